@@ -1,0 +1,18 @@
+"""Shared pieces of the benchmark scripts: the fixed set of gaits they all evaluate."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hexapod_ga import robot
+from hexapod_ga.config import InitConfig
+from hexapod_ga.operators import random_chromosomes
+
+
+def benchmark_gaits(n_random: int = 20, seed: int = 2024) -> list[tuple[str, np.ndarray]]:
+    """The reference tripod and ``n_random`` seeded random genomes, drawn as the GA draws them."""
+    rng = np.random.default_rng(seed)
+    gaits = [("tripod", robot.reference_tripod_genome())]
+    for i, genome in enumerate(random_chromosomes((n_random, robot.N_LEGS), InitConfig(), rng)):
+        gaits.append((f"random-{i:02d}", genome))
+    return gaits

@@ -1,0 +1,16 @@
+# The configuration of one run of `python -m hexapod_ga`. Its schema, with the source of every
+# default ([paper], [authors], [mantis], [study], [choice]), is src/hexapod_ga/config.py.
+# Override any key on the command line: `python -m hexapod_ga strategy=coev ablate=2 seed=3`.
+defaults:
+  - run_schema
+  - strategy: decentralized
+  - scale: demo
+  - _self_
+
+hydra:
+  run:
+    dir: ${out}          # the run folder, fixed by strategy, ablated leg and seed
+  output_subdir: .hydra  # Hydra's record of how the run was composed, inside the run folder
+  job:
+    name: evolve         # the run's log file is <run folder>/evolve.log
+    chdir: false

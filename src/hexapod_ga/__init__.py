@@ -1,0 +1,1 @@
+"""Evolving hexapod gaits: decentralized GA, cooperative coevolution and a centralized GA."""

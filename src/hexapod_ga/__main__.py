@@ -1,0 +1,106 @@
+"""``python -m hexapod_ga [key=value ...]``: evolve gaits of the Mantis, one run.
+
+Examples::
+
+    python -m hexapod_ga strategy=coev ablate=2          # the demo scale, a few minutes
+    python -m hexapod_ga strategy=decentralized seed=3 workers=2 scale=paper
+    python -m hexapod_ga --cfg job                       # print the composed config
+
+The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config``. A wrong key or
+value gets one line naming the key, the value and what is allowed, and exit code 2.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+import hydra
+from omegaconf import DictConfig
+
+from hexapod_ga import robot
+from hexapod_ga.cli_config import (
+    CONF_DIR,
+    ConfigError,
+    check_out_dir,
+    compose_config,
+    register_configs,
+    to_run_config,
+)
+from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig
+
+log = logging.getLogger("hexapod_ga")
+USAGE_ERROR = 2
+# Hydra flags after which the pre-check must not second-guess Hydra (help, multirun, info, ...)
+HYDRA_FLAGS = {"-h", "--help", "--hydra-help", "-c", "--cfg", "-m", "--multirun", "-i", "--info",
+               "--shell-completion", "-sc", "-p", "--package", "--version", "-cp", "-cn",
+               "--config-path", "--config-name", "-cd", "--config-dir", "--resolve"}
+
+
+def _fail(error: ConfigError) -> None:
+    print(f"hexapod_ga: error: {error}", file=sys.stderr)
+    sys.exit(USAGE_ERROR)
+
+
+def describe(cfg: RunConfig) -> str:
+    """The first line a run prints: what it will run."""
+    from hexapod_ga.run import evaluations_per_generation
+
+    ablate = "none" if cfg.ablate == "none" else (
+        f"{robot.leg_label(int(cfg.ablate))}, {cfg.ablate_mode.value}"
+    )
+    per_generation = evaluations_per_generation(cfg)
+    generations = cfg.budget // per_generation
+    return (
+        f"hexapod_ga: strategy={cfg.strategy.name} ablate={cfg.ablate} ({ablate}) seed={cfg.seed} "
+        f"scale={cfg.scale} budget={cfg.budget} evaluations ({generations} generations x "
+        f"{per_generation} = {generations * per_generation}, "
+        f"{generations * per_generation // EFFECTIVE_GENERATION} effective generations) "
+        f"window={cfg.sim.window:g} s workers={cfg.workers} out={cfg.out}"
+    )
+
+
+def _checked(cfg: DictConfig) -> tuple[RunConfig, dict]:
+    from hexapod_ga.run import evaluations_per_generation
+
+    run_cfg, resolved = to_run_config(cfg)
+    per_generation = evaluations_per_generation(run_cfg)
+    if run_cfg.budget < per_generation:
+        raise ConfigError(
+            "budget",
+            run_cfg.budget,
+            f"at least one {run_cfg.strategy.name} generation ({per_generation} evaluations)",
+        )
+    check_out_dir(run_cfg.out)
+    return run_cfg, resolved
+
+
+register_configs()
+
+
+@hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
+def _evolve(cfg: DictConfig) -> None:
+    from hexapod_ga.run import run
+
+    try:
+        run_cfg, resolved = _checked(cfg)
+    except ConfigError as error:
+        _fail(error)
+    print(describe(run_cfg), flush=True)
+    run_dir = run(run_cfg, run_cfg.out, resolved)
+    print(f"hexapod_ga: outputs in {run_dir}/ (evaluations.parquet, generations.parquet, "
+          "best.json, manifest.json)", flush=True)
+
+
+def main() -> None:
+    argv = sys.argv[1:]
+    if not HYDRA_FLAGS.intersection(argv):
+        try:
+            _checked(compose_config(argv))
+        except ConfigError as error:
+            _fail(error)
+    _evolve()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,177 @@
+"""From command-line overrides to a checked ``RunConfig``: Hydra composition and value checks.
+
+A user's mistake gets one line that names the key, the value and what is allowed
+(``ConfigError``); ``__main__`` turns it into exit code 2. Hydra's structured configs catch wrong
+types and unknown keys when the config is composed; ``check_run_config`` catches values that have
+the right type but are not allowed (``ablate=6``, ``seed=-1``, ``workers=0``, ...).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, OmegaConf
+
+from hexapod_ga import robot
+from hexapod_ga.config import (
+    CentralizedConfig,
+    CoevConfig,
+    DecentralizedConfig,
+    RunConfig,
+)
+
+CONF_DIR = robot.REPO_ROOT / "conf"
+GROUPS = ("strategy", "scale")
+
+
+class ConfigError(ValueError):
+    """A configuration value a user gave that is not allowed."""
+
+    def __init__(self, key: str, value: Any, allowed: str) -> None:
+        self.key, self.value, self.allowed = key, value, allowed
+        super().__init__(f"{key}={value} is not allowed: {allowed}")
+
+
+def register_configs() -> None:
+    """Store the schemas in Hydra's ConfigStore (idempotent)."""
+    cs = ConfigStore.instance()
+    cs.store(name="run_schema", node=RunConfig)
+    cs.store(group="strategy", name="decentralized_schema", node=DecentralizedConfig)
+    cs.store(group="strategy", name="coev_schema", node=CoevConfig)
+    cs.store(group="strategy", name="centralized_schema", node=CentralizedConfig)
+
+
+def group_options(group: str) -> list[str]:
+    """The choices of a config group: its YAML files in ``conf/<group>/``."""
+    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
+
+
+def check_group_choices(overrides: list[str]) -> None:
+    """Unknown ``strategy=``/``scale=`` choices, caught before Hydra's longer message."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(overrides)
+    except Exception as exc:  # Hydra's parse error: name the override that failed
+        raise ConfigError("override", " ".join(overrides), f"not Hydra syntax ({exc})") from None
+    for override in parsed:
+        key = override.key_or_group
+        if key in GROUPS and override.value_type is not None:
+            value = override.value()
+            options = group_options(key)
+            if isinstance(value, str) and value not in options:
+                raise ConfigError(key, value, "one of " + ", ".join(options))
+
+
+def _explain(exc: BaseException) -> ConfigError:
+    """Turn an OmegaConf/Hydra composition error into a ConfigError."""
+    from omegaconf.errors import OmegaConfBaseException
+
+    cause: BaseException | None = exc
+    while cause is not None and not isinstance(cause, OmegaConfBaseException):
+        cause = cause.__cause__ or cause.__context__
+    if isinstance(cause, OmegaConfBaseException):
+        key = getattr(cause, "full_key", None) or "config"
+        msg = str(getattr(cause, "msg", None) or cause).splitlines()[0]
+        value = getattr(cause, "value", None)
+        allowed = msg
+        if getattr(cause, "ref_type", None) is not None and hasattr(cause, "object_type"):
+            allowed = msg
+        return ConfigError(str(key), "?" if value is None else value, allowed)
+    first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return ConfigError("config", "?", first)
+
+
+def compose_config(overrides: list[str]) -> DictConfig:
+    """Compose ``conf/config.yaml`` with overrides, as ``python -m hexapod_ga`` would."""
+    from hydra import compose, initialize_config_dir
+
+    register_configs()
+    check_group_choices(overrides)
+    try:
+        with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+            return compose(config_name="config", overrides=overrides)
+    except Exception as exc:
+        raise _explain(exc) from None
+
+
+def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
+    """The typed config and its resolved plain form (for the manifest), checked."""
+    try:
+        resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
+        run_cfg = OmegaConf.to_object(cfg)
+    except Exception as exc:
+        raise _explain(exc) from None
+    check_run_config(run_cfg)
+    return run_cfg, resolved
+
+
+def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
+    if not ok:
+        raise ConfigError(key, value, allowed)
+
+
+def check_run_config(cfg: RunConfig) -> None:
+    """Values with the right type that are still not allowed."""
+    from hexapod_ga.strategies import STRATEGIES
+
+    _require(
+        cfg.strategy.name in STRATEGIES,
+        "strategy.name",
+        cfg.strategy.name,
+        "one of " + ", ".join(sorted(STRATEGIES)),
+    )
+    allowed_ablate = ["none", *map(str, range(robot.N_LEGS))]
+    _require(str(cfg.ablate) in allowed_ablate, "ablate", cfg.ablate, "none or a leg index 0-5")
+    _require(cfg.seed >= 0, "seed", cfg.seed, "an integer >= 0")
+    _require(cfg.workers >= 1, "workers", cfg.workers, "an integer >= 1")
+    _require(cfg.budget > 0, "budget", cfg.budget, "a positive number of evaluations")
+    sim = cfg.sim
+    _require(sim.control_step > 0, "sim.control_step", sim.control_step, "> 0 seconds")
+    substeps = sim.control_step / sim.physics_step if sim.physics_step > 0 else 0
+    _require(
+        sim.physics_step > 0 and abs(substeps - round(substeps)) < 1e-9,
+        "sim.physics_step",
+        sim.physics_step,
+        f"> 0 and dividing sim.control_step={sim.control_step} into whole steps",
+    )
+    _require(sim.window >= sim.control_step, "sim.window", sim.window, ">= one control step")
+    _require(sim.settle_steps >= 0, "sim.settle_steps", sim.settle_steps, "an integer >= 0")
+    _require(sim.solver_iterations >= 1, "sim.solver_iterations", sim.solver_iterations, ">= 1")
+    _require(sim.friction >= 0, "sim.friction", sim.friction, ">= 0")
+    _require(cfg.controller.frequency > 0, "controller.frequency", cfg.controller.frequency, "> 0")
+    _require(
+        cfg.controller.max_step_change_deg > 0,
+        "controller.max_step_change_deg",
+        cfg.controller.max_step_change_deg,
+        "> 0 degrees",
+    )
+    ga = cfg.ga
+    _require(ga.population_size >= 2, "ga.population_size", ga.population_size, ">= 2")
+    _require(
+        0 <= ga.elite_fraction < 1, "ga.elite_fraction", ga.elite_fraction, "in [0, 1)"
+    )
+    _require(
+        0 <= ga.mutation.probability <= 1,
+        "ga.mutation.probability",
+        ga.mutation.probability,
+        "in [0, 1]",
+    )
+    _require(ga.mutation.size >= 0, "ga.mutation.size", ga.mutation.size, ">= 0 rad")
+    _require(cfg.fitness.height_weight >= 0, "fitness.height_weight", cfg.fitness.height_weight,
+             ">= 0")
+
+
+def check_out_dir(out: str) -> Path:
+    """The run folder, made if needed; ConfigError if it cannot be written."""
+    from hexapod_ga.records import check_writable
+
+    path = Path(out)
+    try:
+        check_writable(path)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise ConfigError("out", out, f"a folder that can be created and written ({reason})")
+    return path

@@ -1,0 +1,145 @@
+"""Typed settings: the Hydra structured configs, used as plain parameter objects by the science code.
+
+Each default names its source: [paper] the paper's words, [authors] the authors' public Webots
+code (``shared/reference/authors-implementation.md``), [mantis] the Webots Mantis model
+(``shared/reference/mantis.md``), [study] this project's own measurement (docs/physics-study.md),
+[choice] a choice made here where nothing else decides, with its reason in the docs.
+
+The dataclasses import nothing from Hydra: the simulator, the controller, the operators and the
+strategies take them as ordinary arguments (``OmegaConf.to_object`` turns a composed config into
+these instances).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any
+
+from omegaconf import MISSING
+
+
+class AblateMode(str, Enum):
+    """What a disabled leg does."""
+
+    locked = "locked"  # [authors] its motors hold the standing pose
+    limp = "limp"  # no motor torque: the joints swing free
+    lifted = "lifted"  # folded up off the ground and held there
+
+
+class DistanceKind(str, Enum):
+    """Which displacement the fitness measures."""
+
+    euclidean = "euclidean"  # [paper] horizontal Euclidean distance from the start
+    forward = "forward"  # displacement along +x only (the paper also says "on the X-axis")
+
+
+class MutationKind(str, Enum):
+    single_point = "single_point"  # [paper] one number of each child leg chromosome
+    per_joint = "per_joint"  # [authors] each joint w.p. `probability`: A, phi and O all perturbed
+
+
+class Pairing(str, Enum):
+    shuffle = "shuffle"  # [paper] "sampling one individual from each leg's population"
+    rank = "rank"  # [authors] gait i = the i-th best of every leg's population
+
+
+class Collaborators(str, Enum):
+    previous = "previous"  # [paper] the best of the previous generation
+    current = "current"  # [authors] a leg's best is updated as soon as its pass is done
+
+
+@dataclass
+class SimConfig:
+    """Simulation settings. Times in seconds."""
+
+    control_step: float = 0.032  # [paper] one "timestep"
+    physics_step: float = 0.008  # [study] cheapest step keeping the 1 ms ranking (rho >= 0.95)
+    solver_iterations: int = 50  # [study]
+    window: float = 20.0  # [paper] evaluation window
+    settle_steps: int = 10  # [authors] control steps before the window starts
+    gravity: float = 9.81  # [paper] standard gravity
+    friction: float = 1.0  # [choice] lateral Coulomb friction, "moderate grip" (rubber on concrete)
+    motor_gain: float = 10.0  # [mantis] Webots P-gain: joint velocity = gain * error
+    max_velocity: float = 10.0  # [mantis] rad/s
+    settle_time: float = 3.0  # [choice] seconds the standing pose settles once, before saveState
+
+
+@dataclass
+class ControllerConfig:
+    frequency: float = 0.5  # [authors] Hz, shared by all joints (the paper: "fixed")
+    max_step_change_deg: float = 5.0  # [paper] per control step
+
+
+@dataclass
+class FitnessConfig:
+    distance: DistanceKind = DistanceKind.euclidean  # [paper]
+    height_weight: float = 0.0  # [paper] 0; the authors' code used 0.2 x mean body height
+
+
+@dataclass
+class MutationConfig:
+    kind: MutationKind = MutationKind.single_point  # [paper]
+    probability: float = 1.0  # per child leg chromosome (single_point) or per joint (per_joint)
+    size: float = 0.05  # [authors] rad, half-width of the uniform perturbation
+
+
+@dataclass
+class InitConfig:
+    """[authors] initial ranges (rad); offsets are then clipped into each joint's range."""
+
+    amplitude: tuple[float, float] = (0.0, 0.5)
+    phase: tuple[float, float] = (0.0, 6.283185307179586)
+    offset: tuple[float, float] = (-0.5, 0.5)
+
+
+@dataclass
+class GAConfig:
+    population_size: int = 50  # [paper] per leg
+    elite_fraction: float = 0.5  # [authors] top half survives; 0 gives pure roulette
+    mutation: MutationConfig = field(default_factory=MutationConfig)
+    init: InitConfig = field(default_factory=InitConfig)
+
+
+@dataclass
+class StrategyConfig:
+    name: str = MISSING
+
+
+@dataclass
+class DecentralizedConfig(StrategyConfig):
+    name: str = "decentralized"
+    pairing: Pairing = Pairing.shuffle
+
+
+@dataclass
+class CoevConfig(StrategyConfig):
+    name: str = "coev"
+    collaborators: Collaborators = Collaborators.previous
+
+
+@dataclass
+class CentralizedConfig(StrategyConfig):
+    name: str = "centralized"
+
+
+@dataclass
+class RunConfig:
+    """The whole configuration of one run (``python -m hexapod_ga``)."""
+
+    strategy: Any = MISSING
+    scale: str = MISSING  # set by the scale group: smoke, demo or paper
+    budget: int = MISSING  # evaluations (simulated gaits) per run
+    ablate: str = "none"  # "none" or a leg index 0-5 (see hexapod_ga.robot)
+    ablate_mode: AblateMode = AblateMode.locked
+    seed: int = 0
+    workers: int = 1
+    out: str = "data/runs/${scale}/${strategy.name}/ablate-${ablate}/seed-${seed}"
+    progress: bool = True
+    sim: SimConfig = field(default_factory=SimConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    ga: GAConfig = field(default_factory=GAConfig)
+
+
+EFFECTIVE_GENERATION = 50  # [paper] evaluations in one effective generation

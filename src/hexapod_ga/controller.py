@@ -1,0 +1,123 @@
+"""The central pattern generator: joint commands of a gait, step by step.
+
+For each of the 18 joints, ``theta(t) = A * sin(2*pi*f*t + phi) + O`` with one shared frequency f
+(the paper's equation 1). Each control step's command is clipped to the joint's range (the paper's
+ranges, ``robot.JOINT_LOWER``/``JOINT_UPPER``) and then to within ``max_step_change_deg`` (5 deg)
+of the command of the step before. A disabled leg ignores its genes: it holds the standing pose
+(``locked``, its joints braked: ``robot.LOCKED_TORQUE_FACTOR`` times the motor torque), the lifted
+pose (``lifted``), or gets no motor torque at all (``limp``).
+
+The commands are pure feed-forward (they do not depend on the measured angles), so the whole
+sequence is computed before the simulation starts, vectorised over joints.
+
+Timing: the robot starts every evaluation at rest in the standing pose (the simulator's saved
+state). During ``settle_steps`` control steps the commands move, rate-limited, from the standing
+pose towards the gait's pose at t = 0; then the window's control step k commands theta(k * dt).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hexapod_ga import robot
+from hexapod_ga.config import AblateMode, ControllerConfig
+
+
+@dataclass(frozen=True)
+class MotorPlan:
+    """What the motors are told for one evaluation.
+
+    Attributes:
+        targets: (settle_steps + window_steps, 18) commanded joint angles (rad), joint order
+            ``leg * 3 + joint`` (see ``hexapod_ga.robot``).
+        max_torque: (18,) motor torque limits (N m); 0 for the joints of a limp leg.
+        settle_steps: how many of the first rows belong to the settling period.
+    """
+
+    targets: np.ndarray
+    max_torque: np.ndarray
+    settle_steps: int
+
+
+def oscillator_angles(genome: np.ndarray, times: np.ndarray, frequency: float) -> np.ndarray:
+    """Unclipped joint angles ``A sin(2 pi f t + phi) + O``.
+
+    Args:
+        genome: (6, 3, 3) amplitudes, phases, offsets (rad).
+        times: (T,) seconds.
+        frequency: Hz.
+
+    Returns:
+        (T, 6, 3) angles (rad).
+    """
+    amplitude = genome[..., robot.AMPLITUDE]
+    phase = genome[..., robot.PHASE]
+    offset = genome[..., robot.OFFSET]
+    arg = 2.0 * np.pi * frequency * times[:, None, None] + phase
+    return amplitude * np.sin(arg) + offset
+
+
+def rate_limit(desired: np.ndarray, start: np.ndarray, max_change: float) -> np.ndarray:
+    """Clip each step's command to within ``max_change`` of the command before.
+
+    Args:
+        desired: (T, J) wished-for commands (rad).
+        start: (J,) the command in force before the first step (rad).
+        max_change: largest change per step (rad).
+
+    Returns:
+        (T, J) commands.
+    """
+    out = np.empty_like(desired)
+    previous = start
+    for k in range(desired.shape[0]):  # sequential by nature; 625 tiny steps cost ~1 ms
+        previous = np.clip(desired[k], previous - max_change, previous + max_change)
+        out[k] = previous
+    return out
+
+
+def motor_plan(
+    genome: np.ndarray,
+    *,
+    controller: ControllerConfig,
+    control_step: float,
+    settle_steps: int,
+    window_steps: int,
+    ablate: int | None = None,
+    ablate_mode: AblateMode = AblateMode.locked,
+) -> MotorPlan:
+    """The commands of one evaluation.
+
+    Args:
+        genome: (6, 3, 3) gait parameters (validated by the caller).
+        controller: frequency and rate limit.
+        control_step: seconds per control step (0.032).
+        settle_steps: control steps before the window.
+        window_steps: control steps in the evaluation window (625 for 20 s).
+        ablate: the disabled leg (0-5) or None.
+        ablate_mode: what the disabled leg does.
+
+    Returns:
+        The motor plan; its targets stay inside the joint ranges and change by at most the rate
+        limit per step, starting from the standing pose.
+    """
+    times = np.arange(window_steps) * control_step
+    desired = oscillator_angles(genome, times, controller.frequency)  # (T, 6, 3)
+    desired = np.concatenate([np.repeat(desired[:1], settle_steps, axis=0), desired], axis=0)
+    max_torque = np.tile(robot.JOINT_MAX_TORQUE, (robot.N_LEGS, 1))
+    if ablate is not None:
+        pose = robot.LIFTED_POSE if ablate_mode is AblateMode.lifted else robot.STANDING_POSE
+        desired[:, ablate, :] = pose[ablate]
+        if ablate_mode is AblateMode.limp:
+            max_torque[ablate, :] = 0.0
+        elif ablate_mode is AblateMode.locked:
+            max_torque[ablate, :] *= robot.LOCKED_TORQUE_FACTOR
+    desired = np.clip(desired, robot.JOINT_LOWER, robot.JOINT_UPPER)
+    targets = rate_limit(
+        desired.reshape(desired.shape[0], robot.N_JOINTS),
+        robot.STANDING_POSE.reshape(-1),
+        np.deg2rad(controller.max_step_change_deg),
+    )
+    return MotorPlan(targets=targets, max_torque=max_torque.reshape(-1), settle_steps=settle_steps)

@@ -1,0 +1,118 @@
+"""One evaluation: genome -> motor plan (controller) -> rollout (simulator) -> fitness.
+
+This is the function everything else stands on: simulate one gait of the Mantis for the window
+(20 s by default) and return its fitness. ``GaitEvaluator.fitness`` is the plain, fast path;
+``GaitEvaluator.rollout(..., record=True)`` also returns the per-step traces for replays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hexapod_ga import robot
+from hexapod_ga.config import AblateMode, ControllerConfig, FitnessConfig, SimConfig
+from hexapod_ga.controller import MotorPlan, motor_plan
+from hexapod_ga.fitness import fitness as fitness_of
+from hexapod_ga.sim import Rollout, Simulator
+
+
+def validate_genome(genome: np.ndarray) -> np.ndarray:
+    """Return the genome as a float array, or raise ValueError naming what is wrong."""
+    genome = np.asarray(genome, dtype=float)
+    if genome.shape != robot.GENOME_SHAPE:
+        raise ValueError(
+            f"genome has shape {genome.shape}; expected {robot.GENOME_SHAPE} "
+            "(6 legs, 3 joints, 3 parameters A, phi, O)"
+        )
+    bad = ~np.isfinite(genome)
+    if bad.any():
+        leg, joint, param = np.argwhere(bad)[0]
+        raise ValueError(
+            f"genome holds a non-finite value ({genome[leg, joint, param]}) at "
+            f"{robot.LEG_NAMES[leg]} {robot.JOINT_NAMES[joint]} {robot.PARAM_NAMES[param]}; "
+            "every number must be finite"
+        )
+    return genome
+
+
+def validate_ablation(ablate: int | None, mode: AblateMode | str) -> tuple[int | None, AblateMode]:
+    """Check a disabled leg and mode; return them normalised, or raise ValueError."""
+    if ablate is not None:
+        if isinstance(ablate, bool) or not isinstance(ablate, int | np.integer):
+            raise ValueError(f"ablate={ablate!r} must be None or a leg index 0-5")
+        if not 0 <= ablate < robot.N_LEGS:
+            raise ValueError(f"ablate={ablate} is not a leg; allowed: none or 0-5")
+        ablate = int(ablate)
+    try:
+        mode = AblateMode(mode)
+    except ValueError:
+        allowed = ", ".join(m.value for m in AblateMode)
+        raise ValueError(f"ablate_mode={mode!r} is not known; allowed: {allowed}") from None
+    return ablate, mode
+
+
+@dataclass(frozen=True)
+class EvaluationSettings:
+    """Everything one evaluation depends on besides the genome (picklable, for workers)."""
+
+    sim: SimConfig = field(default_factory=SimConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    ablate: int | None = None
+    ablate_mode: AblateMode = AblateMode.locked
+
+    def __post_init__(self) -> None:
+        ablate, mode = validate_ablation(self.ablate, self.ablate_mode)
+        object.__setattr__(self, "ablate", ablate)
+        object.__setattr__(self, "ablate_mode", mode)
+
+    @property
+    def window_steps(self) -> int:
+        """Control steps in the evaluation window (625 for 20 s of 32 ms)."""
+        return int(round(self.sim.window / self.sim.control_step))
+
+
+class GaitEvaluator:
+    """Simulates gaits of the Mantis and scores them; holds one simulator for its lifetime.
+
+    Args:
+        settings: simulation, controller, fitness and ablation settings.
+        urdf_path: the robot model.
+    """
+
+    def __init__(self, settings: EvaluationSettings, urdf_path: Path | str = robot.URDF_PATH):
+        self.settings = settings
+        self.simulator = Simulator(settings.sim, urdf_path)
+
+    def plan(self, genome: np.ndarray) -> MotorPlan:
+        s = self.settings
+        return motor_plan(
+            validate_genome(genome),
+            controller=s.controller,
+            control_step=s.sim.control_step,
+            settle_steps=s.sim.settle_steps,
+            window_steps=s.window_steps,
+            ablate=s.ablate,
+            ablate_mode=s.ablate_mode,
+        )
+
+    def rollout(self, genome: np.ndarray, record: bool = False) -> tuple[float, Rollout]:
+        """Fitness and rollout of one gait; ``record=True`` adds the per-step traces."""
+        result = self.simulator.run(self.plan(genome), record=record)
+        return fitness_of(result.gps, self.settings.fitness), result
+
+    def fitness(self, genome: np.ndarray) -> float:
+        """Fitness (m) of one gait."""
+        return self.rollout(genome)[0]
+
+    def close(self) -> None:
+        self.simulator.close()
+
+    def __enter__(self) -> GaitEvaluator:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

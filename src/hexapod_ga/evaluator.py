@@ -1,0 +1,89 @@
+"""A pool of simulators: evaluates batches of gaits, in order, in persistent worker processes.
+
+Each worker process holds its own ``GaitEvaluator`` (its own PyBullet client, URDF loaded once)
+for the life of the pool. Because every evaluation starts from the simulator's saved state and
+the engine is deterministic from it, a gait's fitness does not depend on which worker flew it or
+what that worker flew before: results are bit-identical for any number of workers.
+With ``workers=1`` the simulator lives in the calling process (no inter-process traffic).
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+from pathlib import Path
+
+import numpy as np
+
+from hexapod_ga import robot
+from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+
+_worker_evaluator: GaitEvaluator | None = None
+
+
+def _start_worker(settings: EvaluationSettings, urdf_path: str) -> None:
+    global _worker_evaluator
+    _worker_evaluator = GaitEvaluator(settings, urdf_path)
+
+
+def _evaluate_in_worker(genome: np.ndarray) -> float:
+    assert _worker_evaluator is not None, "worker not started"
+    return _worker_evaluator.fitness(genome)
+
+
+class Evaluator:
+    """Evaluates batches of whole gaits.
+
+    Args:
+        settings: what every evaluation depends on besides the genome.
+        workers: number of worker processes (>= 1).
+        urdf_path: the robot model.
+    """
+
+    def __init__(
+        self,
+        settings: EvaluationSettings,
+        workers: int = 1,
+        urdf_path: Path | str = robot.URDF_PATH,
+    ) -> None:
+        if workers < 1:
+            raise ValueError(f"workers={workers} must be at least 1")
+        self.workers = workers
+        self._local: GaitEvaluator | None = None
+        self._pool = None
+        if workers == 1:
+            self._local = GaitEvaluator(settings, urdf_path)
+        else:
+            # spawn: a fresh interpreter per worker, no PyBullet state inherited through fork
+            ctx = mp.get_context("spawn")
+            self._pool = ctx.Pool(workers, _start_worker, (settings, str(urdf_path)))
+
+    def evaluate(self, genomes: np.ndarray) -> np.ndarray:
+        """Fitness of each gait.
+
+        Args:
+            genomes: (n, 6, 3, 3) gaits.
+
+        Returns:
+            (n,) fitness (m), in the order of ``genomes``.
+        """
+        genomes = np.asarray(genomes, dtype=float)
+        if self._local is not None:
+            return np.array([self._local.fitness(g) for g in genomes], dtype=float)
+        # chunks of one: evaluations take ~0.1-0.5 s, the round trip ~0.1 ms; small chunks
+        # balance the load best.
+        return np.array(self._pool.map(_evaluate_in_worker, list(genomes), chunksize=1))
+
+    def close(self) -> None:
+        if self._local is not None:
+            self._local.close()
+            self._local = None
+        if self._pool is not None:
+            self._pool.terminate()
+            self._pool.join()
+            self._pool = None
+
+    def __enter__(self) -> Evaluator:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

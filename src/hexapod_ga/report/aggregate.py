@@ -1,0 +1,327 @@
+"""Aggregation: every run folder of one scale, read once, into ``data/summary/{scale}/``.
+
+=====================  ===================================================================
+output                 one row per / what
+=====================  ===================================================================
+``curves.parquet``     (strategy, ablate, seed, effective_generation): ``evaluations`` (so far),
+                       ``fitness_mean``, ``fitness_max`` (best of that effective generation),
+                       ``best_so_far``; fitness in metres
+``finals.parquet``     run: ``best_fitness_common`` (best fitness among the first
+                       ``common_evaluations`` evaluations), ``best_fitness`` (the run's own
+                       final best), ``evaluations`` (done), ``generations`` (effective),
+                       ``run`` (its folder)
+``meta.json``          scale, seeds, strategies, conditions, budget, window, physics and
+                       control step, ``common_evaluations``, and every run with its status and
+                       git commit
+=====================  ===================================================================
+
+The common evaluation count is the largest number of evaluations that every run of the scale
+reached: strategies spend their budget in whole generations of different sizes (50, 300, or 250
+with a leg disabled), so their runs can end at different counts, and final values are compared
+there.
+
+Only the columns needed are read from ``evaluations.parquet`` (it holds 150,000 rows of 60
+columns per run at paper scale). Aggregation refuses runs that are not complete, and runs that
+disagree on the scale, the budget or the simulation's window and steps.
+
+Command line (what the Snakemake rule ``aggregate`` calls)::
+
+    python -m hexapod_ga.report.aggregate --scale demo --curves data/summary/demo/curves.parquet \\
+        --finals data/summary/demo/finals.parquet --meta data/summary/demo/meta.json RUN_DIR...
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+
+from hexapod_ga import records
+from hexapod_ga.config import EFFECTIVE_GENERATION
+from hexapod_ga.report import labels
+
+KEYS = ["strategy", "ablate", "seed"]
+CURVE_COLUMNS = ["effective_generation", "evaluations", "fitness_mean", "fitness_max", "best_so_far"]
+# The settings all runs of one scale must share for their numbers to be comparable.
+SHARED_SETTINGS = {
+    "scale": ("scale",),
+    "budget": ("budget",),
+    "window": ("sim", "window"),
+    "physics_step": ("sim", "physics_step"),
+    "control_step": ("sim", "control_step"),
+}
+
+
+class AggregationError(RuntimeError):
+    """The run folders cannot be summarised together; the message says which and why."""
+
+
+@dataclass(frozen=True)
+class RunFolder:
+    """What is known of a run before its logs are read."""
+
+    path: Path
+    manifest: dict[str, Any]
+    evaluations: int  # rows of evaluations.parquet, read from the file's footer
+
+    @property
+    def config(self) -> dict[str, Any]:
+        return self.manifest.get("config", {})
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        strategy = self.config.get("strategy", {})
+        name = strategy.get("name") if isinstance(strategy, dict) else strategy
+        return str(name), str(self.config.get("ablate")), int(self.config.get("seed"))
+
+
+@dataclass(frozen=True)
+class Summary:
+    curves: pd.DataFrame
+    finals: pd.DataFrame
+    meta: dict[str, Any]
+
+
+def open_run(path: Path) -> RunFolder:
+    """Read a run's manifest and its number of evaluations (from the parquet footer only)."""
+    path = Path(path)
+    manifest_path = path / records.MANIFEST
+    if not manifest_path.exists():
+        raise AggregationError(f"{path}: no {records.MANIFEST}; is this a run folder?")
+    manifest = records.read_json(manifest_path)
+    evaluations_path = path / records.EVALUATIONS
+    n = pq.ParquetFile(evaluations_path).metadata.num_rows if evaluations_path.exists() else 0
+    return RunFolder(path=path, manifest=manifest, evaluations=n)
+
+
+def check_runs(runs: Sequence[RunFolder], scale: str) -> dict[str, Any]:
+    """Refuse runs that are unfinished, duplicated, or disagree on a shared setting.
+
+    Returns:
+        The shared settings (``scale``, ``budget``, ``window``, ``physics_step``,
+        ``control_step``) the runs agree on.
+    """
+    if not runs:
+        raise AggregationError(f"no run folders given for scale {scale!r}")
+    unfinished = [
+        f"{run.path} (status {run.manifest.get('status')!r})"
+        for run in runs
+        if run.manifest.get("status") != "complete"
+    ]
+    if unfinished:
+        raise AggregationError(
+            f"{len(unfinished)} run(s) are not complete; finish them (rerun the workflow, which "
+            "resumes them) before aggregating:\n  " + "\n  ".join(unfinished)
+        )
+    seen: dict[tuple[str, str, int], Path] = {}
+    for run in runs:
+        if run.key in seen:
+            raise AggregationError(f"{run.path} and {seen[run.key]} are the same run {run.key}")
+        seen[run.key] = run.path
+
+    shared: dict[str, Any] = {}
+    for name, keys in SHARED_SETTINGS.items():
+        values: dict[Any, list[Path]] = {}
+        for run in runs:
+            values.setdefault(_lookup(run, keys), []).append(run.path)
+        if len(values) > 1:
+            listing = "\n  ".join(
+                f"{name} = {value!r}: {len(paths)} run(s), e.g. {paths[0]}"
+                for value, paths in values.items()
+            )
+            raise AggregationError(f"the runs disagree on {name}:\n  {listing}")
+        shared[name] = next(iter(values))
+    if shared["scale"] != scale:
+        raise AggregationError(
+            f"the runs are of scale {shared['scale']!r}, not {scale!r} as asked (e.g. {runs[0].path})"
+        )
+    return shared
+
+
+def summarise_run(
+    key: tuple[str, str, int],
+    generations: pd.DataFrame,
+    evaluations: pd.DataFrame,
+    common_evaluations: int,
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """One run's curve and final numbers from its logs.
+
+    Args:
+        key: (strategy, ablate, seed).
+        generations: ``generations.parquet`` with at least :data:`CURVE_COLUMNS`.
+        evaluations: ``evaluations.parquet`` with at least ``evaluation`` and ``fitness``.
+        common_evaluations: the evaluation count every run of the scale reached.
+
+    Returns:
+        The curve (``KEYS`` + :data:`CURVE_COLUMNS`, one row per effective generation) and the
+        run's row of ``finals`` (without its path).
+    """
+    evaluation = evaluations["evaluation"].to_numpy()
+    order = np.argsort(evaluation, kind="stable")
+    evaluation = evaluation[order]
+    fitness = evaluations["fitness"].to_numpy(dtype=float)[order]
+    n = evaluation.size
+    if not np.array_equal(evaluation, np.arange(n)):
+        raise AggregationError(f"run {key}: evaluations are not numbered 0..{n - 1} once each")
+    if n < common_evaluations:
+        raise AggregationError(f"run {key}: {n} evaluations, fewer than {common_evaluations}")
+    curve = generations[CURVE_COLUMNS].sort_values("effective_generation", kind="stable")
+    if len(curve) and int(curve["evaluations"].iloc[-1]) != n:
+        raise AggregationError(
+            f"run {key}: generations.parquet ends at {int(curve['evaluations'].iloc[-1])} "
+            f"evaluations but evaluations.parquet holds {n}"
+        )
+    curve = curve.astype({"effective_generation": "int64", "evaluations": "int64"})
+    curve.insert(0, "seed", np.int64(key[2]))
+    curve.insert(0, "ablate", key[1])
+    curve.insert(0, "strategy", key[0])
+    final = {
+        "strategy": key[0],
+        "ablate": key[1],
+        "seed": key[2],
+        "best_fitness_common": float(fitness[:common_evaluations].max()),
+        "best_fitness": float(fitness.max()),
+        "evaluations": n,
+        "generations": n // EFFECTIVE_GENERATION,
+    }
+    return curve.reset_index(drop=True), final
+
+
+def aggregate(run_dirs: Sequence[Path], scale: str) -> Summary:
+    """Read every run folder once and summarise them (see the module's docstring)."""
+    runs = [open_run(Path(p)) for p in run_dirs]
+    shared = check_runs(runs, scale)
+    common = min(run.evaluations for run in runs)
+    if common == 0:
+        empty = [str(run.path) for run in runs if run.evaluations == 0]
+        raise AggregationError(f"runs without evaluations: {', '.join(empty)}")
+
+    curves, finals = [], []
+    for run in runs:
+        generations = pd.read_parquet(run.path / records.GENERATIONS, columns=CURVE_COLUMNS)
+        evaluations = pd.read_parquet(
+            run.path / records.EVALUATIONS, columns=["evaluation", "fitness"]
+        )
+        curve, final = summarise_run(run.key, generations, evaluations, common)
+        best = records.read_json(run.path / records.BEST)
+        if not math.isclose(float(best["fitness"]), final["best_fitness"], rel_tol=1e-9):
+            raise AggregationError(
+                f"{run.path}: best.json says {best['fitness']} but the best evaluation scored "
+                f"{final['best_fitness']}"
+            )
+        final["run"] = str(run.path)
+        curves.append(curve)
+        finals.append(final)
+
+    curves_frame = _canonical_order(pd.concat(curves, ignore_index=True), ["effective_generation"])
+    finals_frame = _canonical_order(pd.DataFrame(finals), [])
+    finals_frame = finals_frame.astype({"seed": "int64", "evaluations": "int64"})
+    meta = {
+        **shared,
+        "effective_generation": EFFECTIVE_GENERATION,
+        "common_evaluations": int(common),
+        "common_generations": int(common // EFFECTIVE_GENERATION),
+        "strategies": labels.ordered(finals_frame["strategy"], labels.STRATEGIES),
+        "conditions": labels.ordered(finals_frame["ablate"], labels.CONDITIONS),
+        "seeds": sorted(int(s) for s in finals_frame["seed"].unique()),
+        "runs": [_run_record(run) for run in _sorted_runs(runs)],
+    }
+    return Summary(curves=curves_frame, finals=finals_frame, meta=meta)
+
+
+def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> None:
+    """Write the three summary files, each atomically."""
+    for path in (curves, finals, meta):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_parquet(Path(curves), summary.curves)
+    records.atomic_write_parquet(Path(finals), summary.finals)
+    records.atomic_write_json(Path(meta), summary.meta)
+
+
+def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:
+    value: Any = run.config
+    for k in keys:
+        if not isinstance(value, dict) or k not in value:
+            raise AggregationError(f"{run.path}: manifest config has no {'.'.join(keys)}")
+        value = value[k]
+    return value
+
+
+def _sort_frame_key(column: pd.Series) -> pd.Series:
+    if column.name == "strategy":
+        return column.map(_rank(labels.STRATEGIES))
+    if column.name == "ablate":
+        return column.map(_rank(labels.CONDITIONS))
+    return column
+
+
+def _rank(order: tuple[str, ...]) -> dict[str, int]:
+    return {name: i for i, name in enumerate(order)}
+
+
+def _canonical_order(frame: pd.DataFrame, extra: list[str]) -> pd.DataFrame:
+    return frame.sort_values([*KEYS, *extra], key=_sort_frame_key, kind="stable").reset_index(
+        drop=True
+    )
+
+
+def _sorted_runs(runs: Sequence[RunFolder]) -> list[RunFolder]:
+    strategies, conditions = _rank(labels.STRATEGIES), _rank(labels.CONDITIONS)
+    return sorted(
+        runs,
+        key=lambda r: (
+            strategies.get(r.key[0], len(strategies)),
+            conditions.get(r.key[1], len(conditions)),
+            r.key[2],
+        ),
+    )
+
+
+def _run_record(run: RunFolder) -> dict[str, Any]:
+    git = run.manifest.get("git") or {}
+    strategy, ablate, seed = run.key
+    return {
+        "strategy": strategy,
+        "ablate": ablate,
+        "seed": seed,
+        "run": str(run.path),
+        "status": run.manifest.get("status"),
+        "evaluations": run.evaluations,
+        "git_commit": git.get("commit"),
+        "git_dirty": git.get("dirty"),
+        "environment_lock_sha256": run.manifest.get("environment_lock_sha256"),
+        "started": run.manifest.get("started"),
+        "finished": run.manifest.get("finished"),
+    }
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.report.aggregate", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("--scale", required=True, help="smoke, demo or paper")
+    parser.add_argument("--curves", required=True, type=Path, help="curves.parquet to write")
+    parser.add_argument("--finals", required=True, type=Path, help="finals.parquet to write")
+    parser.add_argument("--meta", required=True, type=Path, help="meta.json to write")
+    parser.add_argument("runs", nargs="+", type=Path, help="run folders")
+    args = parser.parse_args(argv)
+    try:
+        summary = aggregate(args.runs, args.scale)
+    except AggregationError as error:
+        parser.exit(1, f"aggregate: {error}\n")
+    write_summary(summary, args.curves, args.finals, args.meta)
+    print(
+        f"aggregated {len(summary.finals)} runs of scale {args.scale}: common evaluation count "
+        f"{summary.meta['common_evaluations']}"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,253 @@
+"""Figures from the summary (``data/summary/{scale}/``) only; each as PDF and PNG.
+
+=========================================  ================================================
+file (in the output folder)                what
+=========================================  ================================================
+``mean-fitness_ablate-{ablate}.{pdf,png}``  mean fitness of each effective generation, one
+                                            line per strategy: mean over seeds and its 95 %
+                                            t-based confidence band (the paper's "mean
+                                            fitness over time")
+``max-fitness_ablate-{ablate}.{pdf,png}``   the best fitness of each effective generation,
+                                            likewise (the paper's "maximum fitness over time")
+``summary-grid.{pdf,png}``                  both, for all conditions side by side
+``final-best.{pdf,png}``                    best fitness at the common evaluation count, per
+                                            condition and strategy, one dot per seed
+=========================================  ================================================
+
+``ablate`` is ``none`` or the disabled leg's index. The x axis is effective generations
+(evaluations / 50) so that strategies with generations of different sizes line up. Every figure
+states its scale, seeds, budget and window.
+
+Command line (what the Snakemake rule ``figures`` calls)::
+
+    python -m hexapod_ga.report.figures --curves data/summary/demo/curves.parquet \\
+        --finals data/summary/demo/finals.parquet --meta data/summary/demo/meta.json \\
+        --out reports/figures
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import seaborn as sns  # noqa: E402
+
+from hexapod_ga import records  # noqa: E402
+from hexapod_ga.report import labels, stats  # noqa: E402
+
+class Metric(NamedTuple):
+    stem: str  # of the file name
+    title: str
+    ylabel: str
+    short: str  # y label in the grid
+
+
+METRICS: dict[str, Metric] = {  # by curve column
+    "fitness_mean": Metric(
+        "mean-fitness",
+        "Mean fitness over time",
+        "mean fitness of the generation (m)",
+        "mean fitness (m)",
+    ),
+    "fitness_max": Metric(
+        "max-fitness",
+        "Maximum fitness over time",
+        "best fitness of the generation (m)",
+        "maximum fitness (m)",
+    ),
+}
+FORMATS = ("pdf", "png")
+XLABEL = "effective generation (50 evaluations)"
+CONFIDENCE = 0.95
+# No dates in the files: the same summary gives the same bytes.
+_METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
+
+
+def seed_matrix(
+    curves: pd.DataFrame, column: str, per_generation: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """One strategy's and condition's curves as ``(x, values)``.
+
+    Args:
+        curves: rows of one (strategy, ablate), columns ``seed``, ``evaluations``, ``column``.
+        column: the curve to take.
+        per_generation: evaluations in one effective generation (50).
+
+    Returns:
+        ``x``, shape ``(points,)``: effective generations done (evaluations / 50); ``values``,
+        shape ``(seeds, points)``, NaN where a seed has no value.
+    """
+    table = curves.pivot_table(index="seed", columns="evaluations", values=column, aggfunc="first")
+    x = table.columns.to_numpy(dtype=float) / per_generation
+    return x, table.to_numpy(dtype=float)
+
+
+def draw_curves(ax: plt.Axes, curves: pd.DataFrame, ablate: str, column: str, meta: dict) -> None:
+    """One line per strategy with its confidence band, for one condition."""
+    rows = curves[curves["ablate"] == ablate]
+    for strategy in labels.ordered(rows["strategy"], labels.STRATEGIES):
+        one = rows[rows["strategy"] == strategy]
+        x, values = seed_matrix(one, column, meta["effective_generation"])
+        band = stats.mean_confidence_interval(values, CONFIDENCE)
+        colour = labels.STRATEGY_COLOURS.get(strategy)
+        n = int(band.n.max()) if band.n.size else 0
+        ax.plot(x, band.mean, color=colour, lw=1.4, label=f"{strategy} (n={n})")
+        ax.fill_between(x, band.low, band.high, color=colour, alpha=0.2, lw=0)
+    ax.set_xlabel(XLABEL)
+    ax.set_ylabel(METRICS[column].ylabel)
+    ax.set_xlim(left=0)
+
+
+def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict) -> plt.Figure:
+    """The paper's figure for one condition: mean or maximum fitness over time."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
+    draw_curves(ax, curves, ablate, column, meta)
+    ax.set_title(f"{METRICS[column].title} ({labels.condition_label(ablate)})")
+    ax.legend(title=f"strategy; mean and {CONFIDENCE:.0%} CI over seeds", loc="lower right")
+    _footer(fig, meta)
+    return fig
+
+
+def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
+    """Mean (top row) and maximum (bottom row) fitness for every condition."""
+    conditions = meta["conditions"]
+    fig, axes = plt.subplots(
+        2,
+        len(conditions),
+        figsize=(2.6 * len(conditions), 5.6),
+        sharex=True,
+        sharey="row",
+        squeeze=False,
+        layout="constrained",
+    )
+    for col, ablate in enumerate(conditions):
+        for row, column in enumerate(METRICS):
+            ax = axes[row, col]
+            draw_curves(ax, curves, ablate, column, meta)
+            ax.set_title(labels.condition_label(ablate) if row == 0 else "", fontsize="medium")
+            ax.set_xlabel(XLABEL if row == len(METRICS) - 1 else "")
+            ax.set_ylabel(METRICS[column].short if col == 0 else "")
+    handles, names = axes[0, 0].get_legend_handles_labels()
+    fig.legend(
+        handles,
+        [name.split(" (n=")[0] for name in names],
+        loc="outside upper center",
+        ncols=len(names),
+        title=f"mean and {CONFIDENCE:.0%} t-CI over seeds",
+    )
+    _footer(fig, meta)
+    return fig
+
+
+def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
+    """Best fitness at the common evaluation count: one dot per seed, per condition and strategy."""
+    frame = finals.assign(condition=finals["ablate"].map(labels.condition_label))
+    order = [labels.condition_label(a) for a in meta["conditions"]]
+    strategies = meta["strategies"]
+    palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
+    fig, ax = plt.subplots(figsize=(1.3 * len(order) + 2.0, 4.2), layout="constrained")
+    sns.stripplot(
+        data=frame,
+        x="condition",
+        y="best_fitness_common",
+        hue="strategy",
+        order=order,
+        hue_order=strategies,
+        palette=palette,
+        dodge=True,
+        jitter=0.15,
+        size=5,
+        ax=ax,
+    )
+    sns.pointplot(
+        data=frame,
+        x="condition",
+        y="best_fitness_common",
+        hue="strategy",
+        order=order,
+        hue_order=strategies,
+        palette=palette,
+        dodge=0.8 - 0.8 / max(len(strategies), 1),
+        errorbar=None,
+        markers="_",
+        markersize=16,
+        linestyle="none",
+        legend=False,
+        ax=ax,
+    )
+    ax.set_xlabel("")
+    ax.set_ylabel("best fitness (m)")
+    ax.set_title(
+        f"Best fitness after {meta['common_evaluations']:,} evaluations "
+        f"({meta['common_generations']} effective generations); bar: mean over seeds"
+    )
+    ax.tick_params(axis="x", labelrotation=20)
+    ax.legend(title="strategy (one dot per seed)")
+    _footer(fig, meta)
+    return fig
+
+
+def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[str, Any]:
+    """Every figure, by file stem, as callables that draw it (so one is open at a time)."""
+    figures: dict[str, Any] = {}
+    for ablate in meta["conditions"]:
+        for column, metric in METRICS.items():
+            figures[f"{metric.stem}_ablate-{ablate}"] = (condition_figure, (curves, ablate, column, meta))
+    figures["summary-grid"] = (summary_grid, (curves, meta))
+    figures["final-best"] = (final_best_figure, (finals, meta))
+    return figures
+
+
+def write_figures(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict, out: Path) -> list[Path]:
+    """Draw every figure into ``out`` (each file written atomically); return the files."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
+        for stem, (draw, args) in figure_set(curves, finals, meta).items():
+            fig = draw(*args)
+            for fmt in FORMATS:
+                buffer = io.BytesIO()
+                fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
+                path = out / f"{stem}.{fmt}"
+                records.atomic_write_bytes(path, buffer.getvalue())
+                written.append(path)
+            plt.close(fig)
+    return written
+
+
+def _footer(fig: plt.Figure, meta: dict) -> None:
+    fig.get_layout_engine().set(rect=(0, 0.05, 1, 0.95))
+    fig.text(0.5, 0.01, labels.provenance(meta), ha="center", va="bottom", fontsize="small")
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.report.figures", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("--curves", required=True, type=Path)
+    parser.add_argument("--finals", required=True, type=Path)
+    parser.add_argument("--meta", required=True, type=Path)
+    parser.add_argument("--out", required=True, type=Path, help="folder to draw into")
+    args = parser.parse_args(argv)
+    written = write_figures(
+        pd.read_parquet(args.curves),
+        pd.read_parquet(args.finals),
+        records.read_json(args.meta),
+        args.out,
+    )
+    print(f"wrote {len(written)} files to {args.out}")
+
+
+if __name__ == "__main__":
+    main()

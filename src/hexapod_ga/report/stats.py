@@ -1,0 +1,142 @@
+"""The statistics of the report, as pure functions of arrays.
+
+=====================================  ===========================================================
+function                               what
+=====================================  ===========================================================
+:func:`mean_confidence_interval`       mean over seeds with a two-sided t-based confidence band
+:func:`mann_whitney_u`                 two-sided Mann-Whitney U test of two samples (scipy)
+:func:`holm`                           Holm's step-down correction of a family of p-values
+:func:`vargha_delaney_a12`             Vargha-Delaney A12 effect size, P(a > b) + P(a = b) / 2
+:func:`generations_to_fraction`        first x at which a curve reaches a fraction of its end
+=====================================  ===========================================================
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+
+@dataclass(frozen=True)
+class ConfidenceBand:
+    """Mean and t-based confidence band per point, each of shape ``(points,)``.
+
+    ``n`` counts the finite values behind each point; ``low`` and ``high`` are NaN where
+    ``n < 2`` (one seed gives no spread).
+    """
+
+    mean: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    n: np.ndarray
+
+
+def mean_confidence_interval(values: np.ndarray, confidence: float = 0.95) -> ConfidenceBand:
+    """Mean over the first axis with a two-sided Student-t confidence interval.
+
+    Args:
+        values: shape ``(seeds, points)``; NaN marks a seed without a value at a point.
+        confidence: the interval's coverage, e.g. 0.95.
+
+    Returns:
+        The band: ``mean +- t_{(1+confidence)/2, n-1} * s / sqrt(n)``, with ``s`` the sample
+        standard deviation (``ddof=1``) over the seeds present at each point.
+    """
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    finite = np.isfinite(values)
+    n = finite.sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        total = np.where(finite, values, 0.0).sum(axis=0)
+        mean = np.where(n > 0, total / np.maximum(n, 1), np.nan)
+        squares = np.where(finite, (values - mean) ** 2, 0.0).sum(axis=0)
+        sd = np.sqrt(squares / (n - 1))
+        half = stats.t.ppf(0.5 + confidence / 2.0, n - 1) * sd / np.sqrt(n)
+    half = np.where(n >= 2, half, np.nan)
+    return ConfidenceBand(mean=mean, low=mean - half, high=mean + half, n=n)
+
+
+def mann_whitney_u(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Two-sided Mann-Whitney U test (scipy's exact test when small and untied).
+
+    Args:
+        a, b: the two samples, shape ``(n_a,)`` and ``(n_b,)``; NaNs are dropped.
+
+    Returns:
+        ``(U, p)``: U of sample ``a`` and the two-sided p-value; ``(nan, nan)`` if either sample
+        is empty, ``(U, 1.0)`` if all values are tied (no evidence of a difference).
+    """
+    a = _finite(a)
+    b = _finite(b)
+    if a.size == 0 or b.size == 0:
+        return float("nan"), float("nan")
+    if np.unique(np.concatenate([a, b])).size == 1:
+        return a.size * b.size / 2.0, 1.0
+    result = stats.mannwhitneyu(a, b, alternative="two-sided", method="auto")
+    return float(result.statistic), float(result.pvalue)
+
+
+def holm(p_values: np.ndarray) -> np.ndarray:
+    """Holm's step-down adjustment of a family of p-values.
+
+    The ``i``-th smallest of ``m`` p-values becomes ``max_{j<=i} min(1, (m - j) * p_(j))``
+    (0-based ``j``), which controls the family-wise error rate.
+
+    Args:
+        p_values: shape ``(m,)``; NaN entries (tests that could not be done) are left NaN and do
+            not count towards ``m``.
+
+    Returns:
+        The adjusted p-values, shape ``(m,)``, in the input's order.
+    """
+    p = np.asarray(p_values, dtype=float)
+    adjusted = np.full_like(p, np.nan)
+    present = np.flatnonzero(np.isfinite(p))
+    m = present.size
+    if m == 0:
+        return adjusted
+    order = present[np.argsort(p[present], kind="stable")]
+    stepped = np.minimum(1.0, (m - np.arange(m)) * p[order])
+    adjusted[order] = np.maximum.accumulate(stepped)
+    return adjusted
+
+
+def vargha_delaney_a12(a: np.ndarray, b: np.ndarray) -> float:
+    """Vargha-Delaney A12: the probability that a value of ``a`` beats one of ``b``, ties half.
+
+    ``A12 = (#{a_i > b_j} + 0.5 * #{a_i = b_j}) / (n_a * n_b)``; 0.5 means no effect, 1 that
+    every value of ``a`` is larger. NaNs are dropped; NaN if either sample is empty.
+    """
+    a = _finite(a)
+    b = _finite(b)
+    if a.size == 0 or b.size == 0:
+        return float("nan")
+    greater = (a[:, None] > b[None, :]).sum()
+    ties = (a[:, None] == b[None, :]).sum()
+    return float((greater + 0.5 * ties) / (a.size * b.size))
+
+
+def generations_to_fraction(x: np.ndarray, y: np.ndarray, fraction: float = 0.9) -> float:
+    """The first ``x`` at which the curve ``y`` reaches ``fraction`` of its last value.
+
+    Args:
+        x: shape ``(points,)``, increasing (e.g. effective generations).
+        y: shape ``(points,)``, the curve (e.g. the mean best-so-far fitness over seeds).
+        fraction: of the last value, e.g. 0.9.
+
+    Returns:
+        ``x[i]`` for the smallest ``i`` with ``y[i] >= fraction * y[-1]``; NaN when the curve is
+        empty or its last value is not positive (a fraction of it means nothing then).
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if y.size == 0 or not np.isfinite(y[-1]) or y[-1] <= 0:
+        return float("nan")
+    reached = np.flatnonzero(y >= fraction * y[-1])
+    return float(x[reached[0]])
+
+
+def _finite(values: np.ndarray) -> np.ndarray:
+    values = np.asarray(values, dtype=float).ravel()
+    return values[np.isfinite(values)]

@@ -1,0 +1,196 @@
+"""The results table, ``reports/results.tex``, from the summary only.
+
+One row per condition (all legs working, leg 0..5 disabled). For each strategy: the best
+fitness at the common evaluation count, mean +- s.d. over seeds (the best mean of the row in
+bold), and its convergence speed ``g90``: the effective generations until the mean best-so-far
+curve over seeds reaches 90 % of its value at the common evaluation count. For decentralized
+against coev: the two-sided Mann-Whitney U p-value, Holm-corrected across the conditions, and
+the Vargha-Delaney A12 (the probability that a decentralized run beats a coev run).
+
+The numbers are computed by :func:`results` (a data frame, tested against ``finals.parquet``)
+and typeset by :func:`to_latex` (booktabs; nothing else needed in the preamble).
+
+Command line (what the Snakemake rule ``table`` calls)::
+
+    python -m hexapod_ga.report.table --curves data/summary/demo/curves.parquet \\
+        --finals data/summary/demo/finals.parquet --meta data/summary/demo/meta.json \\
+        --out reports/results.tex
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from hexapod_ga import records
+from hexapod_ga.report import labels, stats
+
+CONVERGENCE_FRACTION = 0.9
+COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
+
+
+def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
+    """The table's numbers, one row per condition of ``meta["conditions"]``.
+
+    Columns, for each strategy ``s`` of ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd``
+    (``ddof=1``), ``{s}_n`` of ``best_fitness_common``; ``{s}_g90`` (effective generations).
+    Then ``p`` (two-sided Mann-Whitney U, decentralized vs coev), ``p_holm`` (Holm over the
+    conditions) and ``a12``; NaN where a strategy or a test is missing.
+    """
+    conditions, strategies = meta["conditions"], meta["strategies"]
+    common = meta["common_evaluations"]
+    per_generation = meta["effective_generation"]
+    rows = []
+    for ablate in conditions:
+        row: dict[str, float | str] = {"ablate": ablate}
+        for strategy in strategies:
+            values = _sample(finals, strategy, ablate)
+            row[f"{strategy}_mean"] = values.mean() if values.size else np.nan
+            row[f"{strategy}_sd"] = values.std(ddof=1) if values.size > 1 else np.nan
+            row[f"{strategy}_n"] = values.size
+            one = curves[
+                (curves["strategy"] == strategy)
+                & (curves["ablate"] == ablate)
+                & (curves["evaluations"] <= common)
+            ]
+            mean_best = one.groupby("evaluations")["best_so_far"].mean()
+            row[f"{strategy}_g90"] = stats.generations_to_fraction(
+                mean_best.index.to_numpy() / per_generation,
+                mean_best.to_numpy(),
+                CONVERGENCE_FRACTION,
+            )
+        a, b = (_sample(finals, s, ablate) for s in COMPARED)
+        row["p"] = stats.mann_whitney_u(a, b)[1]
+        row["a12"] = stats.vargha_delaney_a12(a, b)
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    table["p_holm"] = stats.holm(table["p"].to_numpy())
+    return table
+
+
+def to_latex(table: pd.DataFrame, meta: dict) -> str:
+    """The table as a booktabs ``table`` environment (see the module's docstring)."""
+    strategies = meta["strategies"]
+    compare = all(s in strategies for s in COMPARED)
+    columns = "l" + "rr" * len(strategies) + ("rr" if compare else "")
+    head1 = [""] + [rf"\multicolumn{{2}}{{c}}{{{s}}}" for s in strategies]
+    head2 = ["condition"] + [r"fitness (m)", r"$g_{90}$"] * len(strategies)
+    rules = [rf"\cmidrule(lr){{{2 + 2 * i}-{3 + 2 * i}}}" for i in range(len(strategies))]
+    if compare:
+        first = 2 + 2 * len(strategies)
+        # two lines, so that the header is no wider than its two narrow columns
+        pair = rf"\begin{{tabular}}{{@{{}}c@{{}}}}{COMPARED[0]}\\vs {COMPARED[1]}\end{{tabular}}"
+        head1.append(rf"\multicolumn{{2}}{{c}}{{{pair}}}")
+        head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
+        rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
+
+    body = []
+    for _, row in table.iterrows():
+        means = {s: _fixed(row[f"{s}_mean"]) for s in strategies}
+        shown = [float(m) for m in means.values() if m is not None]
+        best = max(shown) if shown else None
+        cells = [labels.condition_label(row["ablate"])]
+        for s in strategies:
+            cells.append(_mean_sd(means[s], row[f"{s}_sd"], bold=means[s] == _fixed(best)))
+            cells.append(_generations(row[f"{s}_g90"]))
+        if compare:
+            cells += [_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
+        body.append(" & ".join(cells) + r" \\")
+
+    lines = [
+        r"\begin{table}[ht]",
+        r"\centering",
+        rf"\caption{{{_caption(meta, len(table))}}}",
+        r"\label{tab:results}",
+        r"\footnotesize",
+        r"\setlength{\tabcolsep}{3pt}",
+        rf"\begin{{tabular}}{{{columns}}}",
+        r"\toprule",
+        " & ".join(head1) + r" \\",
+        " ".join(rules),
+        " & ".join(head2) + r" \\",
+        r"\midrule",
+        *body,
+        r"\bottomrule",
+        r"\end{tabular}",
+        r"\end{table}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _caption(meta: dict, n_conditions: int) -> str:
+    common = meta["common_evaluations"]
+    text = (
+        f"Best fitness (m) after {common:,} evaluations ({meta['common_generations']} effective "
+        "generations of 50), the largest count all runs reached: mean $\\pm$ s.d. over seeds, the "
+        "best of each row in bold. $g_{90}$: effective generations until the mean best-so-far "
+        "curve over seeds of that strategy and condition reaches 90\\,\\% of its value at that "
+        "count."
+    )
+    if all(s in meta["strategies"] for s in COMPARED):
+        text += (
+            f" $p_\\mathrm{{Holm}}$: two-sided Mann--Whitney U test of {COMPARED[0]} against "
+            f"{COMPARED[1]}, Holm-corrected across the {n_conditions} conditions; $A_{{12}}$: "
+            f"Vargha--Delaney effect size, the probability that a {COMPARED[0]} run beats a "
+            f"{COMPARED[1]} run."
+        )
+    provenance = labels.provenance(meta).replace("-", "--")
+    return f"{text} {provenance[0].upper()}{provenance[1:]}."
+
+
+def _sample(finals: pd.DataFrame, strategy: str, ablate: str) -> np.ndarray:
+    chosen = (finals["strategy"] == strategy) & (finals["ablate"] == ablate)
+    return finals.loc[chosen, "best_fitness_common"].to_numpy(dtype=float)
+
+
+def _fixed(value: float | None) -> str | None:
+    """Two decimals, or None for a missing number."""
+    if value is None or not np.isfinite(value):
+        return None
+    return f"{value:.2f}"
+
+
+def _mean_sd(mean: str | None, sd: float, bold: bool) -> str:
+    if mean is None:
+        return "--"
+    sd_text = _fixed(sd)
+    if bold:
+        mean = rf"\mathbf{{{mean}}}"
+        sd_text = sd_text and rf"\mathbf{{{sd_text}}}"
+    return f"${mean} \\pm {sd_text}$" if sd_text else f"${mean}$"
+
+
+def _generations(value: float) -> str:
+    if not np.isfinite(value):
+        return "--"
+    return f"{value:g}"
+
+
+def _p_value(p: float) -> str:
+    if not np.isfinite(p):
+        return "--"
+    return "$<0.001$" if p < 0.001 else f"{p:.3f}"
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.report.table", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("--curves", required=True, type=Path)
+    parser.add_argument("--finals", required=True, type=Path)
+    parser.add_argument("--meta", required=True, type=Path)
+    parser.add_argument("--out", required=True, type=Path, help="results.tex to write")
+    args = parser.parse_args(argv)
+    meta = records.read_json(args.meta)
+    table = results(pd.read_parquet(args.curves), pd.read_parquet(args.finals), meta)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_bytes(args.out, to_latex(table, meta).encode())
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,221 @@
+"""Synthetic run folders for the report's and the workflow's tests; no simulation.
+
+:func:`fabricate_run` writes a complete run folder that follows the engine's contract (the
+columns of ``evaluations.parquet`` and ``generations.parquet``, ``best.json``, ``manifest.json``)
+from seeded random numbers. :func:`stand_in_engine` is a ``python -m hexapod_ga`` look-alike
+built on it, with checkpoints and resume, so the Snakemake workflow can be run end to end and
+interrupted in tests in seconds.
+
+The numbers depend only on (strategy, ablate, seed, budget), so a resumed stand-in run ends
+with the same files as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import os
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hexapod_ga import records, robot
+from hexapod_ga.config import EFFECTIVE_GENERATION
+from hexapod_ga.report import labels
+
+# Scales of the stand-in, the same numbers as conf/scale/*.yaml.
+STAND_IN_SCALES: dict[str, dict[str, float]] = {
+    "smoke": {"budget": 300, "window": 1.0},
+    "demo": {"budget": 600, "window": 5.0},
+    "paper": {"budget": 150_000, "window": 20.0},
+}
+_LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, made up
+
+
+def generation_size(strategy: str, ablate: str) -> int:
+    """Evaluations per generation of a strategy (the engine's rule)."""
+    if strategy == "coev":
+        legs = robot.N_LEGS - (ablate != "none")
+        return legs * EFFECTIVE_GENERATION
+    return EFFECTIVE_GENERATION
+
+
+def evaluations_in_budget(strategy: str, ablate: str, budget: int) -> int:
+    """A budget is spent in whole generations, up to the budget."""
+    size = generation_size(strategy, ablate)
+    return (budget // size) * size
+
+
+def _rng(strategy: str, ablate: str, seed: int) -> np.random.Generator:
+    return np.random.default_rng(
+        [seed, labels.STRATEGIES.index(strategy), labels.CONDITIONS.index(ablate)]
+    )
+
+
+def synthetic_logs(
+    strategy: str, ablate: str, seed: int, budget: int
+) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]:
+    """``evaluations.parquet``, ``generations.parquet`` and ``best.json`` of a made-up run."""
+    n = evaluations_in_budget(strategy, ablate, budget)
+    size = generation_size(strategy, ablate)
+    rng = _rng(strategy, ablate, seed)
+    evaluation = np.arange(n, dtype=np.int64)
+    level = _LEVEL[strategy] * (1.0 if ablate == "none" else 0.7) * rng.uniform(0.8, 1.2)
+    progress = 1.0 - np.exp(-(evaluation + 1) / max(budget / 4, 1))
+    fitness = np.maximum(
+        0.0, level * progress * rng.uniform(0.2, 1.0, n) + rng.normal(0.0, 0.2, n)
+    )
+    if strategy == "coev":
+        legs = [leg for leg in range(robot.N_LEGS) if str(leg) != ablate]
+        scored_leg = np.asarray(legs, dtype=np.int64)[(evaluation % size) // EFFECTIVE_GENERATION]
+    else:
+        scored_leg = np.full(n, -1, dtype=np.int64)
+    genomes = rng.uniform(-1.0, 1.0, (n, robot.GENOME_SIZE))
+    columns: dict[str, Any] = {
+        "evaluation": evaluation,
+        "generation": evaluation // size,
+        "effective_generation": evaluation // EFFECTIVE_GENERATION,
+        "fitness": fitness,
+        "scored_leg": scored_leg,
+    }
+    columns.update(dict(zip(robot.genome_column_names(), genomes.T, strict=True)))
+    evaluations = pd.DataFrame(columns)
+    evaluations["strategy"] = strategy
+    evaluations["ablate"] = ablate
+    evaluations["seed"] = np.int64(seed)
+
+    blocks = fitness.reshape(-1, EFFECTIVE_GENERATION)
+    effective = np.arange(blocks.shape[0], dtype=np.int64)
+    generations = pd.DataFrame(
+        {
+            "effective_generation": effective,
+            "evaluations": (effective + 1) * EFFECTIVE_GENERATION,
+            "generation": ((effective + 1) * EFFECTIVE_GENERATION - 1) // size,
+            "fitness_mean": blocks.mean(axis=1),
+            "fitness_max": blocks.max(axis=1),
+            "fitness_min": blocks.min(axis=1),
+            "fitness_std": blocks.std(axis=1),
+            "best_so_far": np.maximum.accumulate(blocks.max(axis=1)),
+            "wall_time": 0.1 * (effective + 1),
+        }
+    )
+    generations["strategy"] = strategy
+    generations["ablate"] = ablate
+    generations["seed"] = np.int64(seed)
+    best_index = int(np.argmax(fitness))
+    best = {
+        "fitness": float(fitness[best_index]),
+        "genome": genomes[best_index].reshape(robot.GENOME_SHAPE).tolist(),
+        "evaluation": best_index,
+        "generation": int(best_index // size),
+        "effective_generation": int(best_index // EFFECTIVE_GENERATION),
+    }
+    return evaluations, generations, best
+
+
+def manifest(
+    strategy: str,
+    ablate: str,
+    seed: int,
+    scale: str,
+    budget: int,
+    window: float,
+    status: str = "complete",
+    physics_step: float = 0.008,
+) -> dict[str, Any]:
+    """A manifest with the fields the report reads."""
+    stamp = dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
+    return {
+        "status": status,
+        "config": {
+            "strategy": {"name": strategy},
+            "scale": scale,
+            "budget": int(budget),
+            "ablate": ablate,
+            "seed": int(seed),
+            "sim": {"window": float(window), "physics_step": physics_step, "control_step": 0.032},
+        },
+        "git": {"commit": "0" * 40, "dirty": False},
+        "environment_lock_sha256": None,
+        "started": stamp,
+        "finished": stamp if status == "complete" else None,
+    }
+
+
+def fabricate_run(
+    out: Path,
+    strategy: str,
+    ablate: str,
+    seed: int,
+    scale: str = "smoke",
+    budget: int | None = None,
+    window: float | None = None,
+    **manifest_fields: Any,
+) -> Path:
+    """Write a complete synthetic run folder at ``out`` and return it."""
+    settings = STAND_IN_SCALES[scale]
+    budget = int(settings["budget"] if budget is None else budget)
+    window = float(settings["window"] if window is None else window)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget)
+    records.atomic_write_parquet(out / records.EVALUATIONS, evaluations)
+    records.atomic_write_parquet(out / records.GENERATIONS, generations)
+    records.atomic_write_json(out / records.BEST, best)
+    records.atomic_write_json(
+        out / records.MANIFEST,
+        manifest(strategy, ablate, seed, scale, budget, window, **manifest_fields),
+    )
+    return out
+
+
+def stand_in_engine(argv: Sequence[str]) -> int:
+    """``python -m hexapod_ga key=value ...`` without a simulator, for workflow tests.
+
+    Takes the engine's overrides ``strategy ablate seed scale workers out`` (and ``budget``).
+    Like the engine, it does nothing on a complete run folder and resumes from
+    ``checkpoint.pkl``; the environment variable ``HEXAPOD_STAND_IN_DELAY`` (seconds per
+    effective generation, default 0) slows it down so a test can interrupt it.
+    """
+    args = dict(arg.split("=", 1) for arg in argv)
+    strategy, ablate, seed = args["strategy"], args["ablate"], int(args["seed"])
+    scale = args["scale"]
+    budget = int(args.get("budget", STAND_IN_SCALES[scale]["budget"]))
+    window = STAND_IN_SCALES[scale]["window"]
+    out = Path(args["out"])
+    manifest_path = out / records.MANIFEST
+    if manifest_path.exists() and records.read_json(manifest_path).get("status") == "complete":
+        print(f"{out} is complete: nothing to do")
+        return 0
+    out.mkdir(parents=True, exist_ok=True)
+    checkpoint = out / records.CHECKPOINT
+    done = records.read_pickle(checkpoint)["effective_generation"] if checkpoint.exists() else 0
+    running = manifest(strategy, ablate, seed, scale, budget, window, status="running")
+    if done:
+        running["started"] = records.read_pickle(checkpoint)["started"]
+    records.atomic_write_json(manifest_path, running)
+    delay = float(os.environ.get("HEXAPOD_STAND_IN_DELAY", "0"))
+    total = evaluations_in_budget(strategy, ablate, budget) // EFFECTIVE_GENERATION
+    for generation in range(done, total):
+        time.sleep(delay)
+        records.atomic_write_pickle(
+            checkpoint, {"effective_generation": generation + 1, "started": running["started"]}
+        )
+        print(f"effective generation {generation + 1}/{total}", flush=True)
+    evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget)
+    records.atomic_write_parquet(out / records.EVALUATIONS, evaluations)
+    records.atomic_write_parquet(out / records.GENERATIONS, generations)
+    records.atomic_write_json(out / records.BEST, best)
+    finished = dict(running, status="complete")
+    finished["finished"] = dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
+    records.atomic_write_json(manifest_path, finished)
+    checkpoint.unlink()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(stand_in_engine(sys.argv[1:]))

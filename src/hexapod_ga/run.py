@@ -1,0 +1,264 @@
+"""The run loop, the same for every strategy: ask -> evaluate -> tell, log, checkpoint, resume.
+
+The budget is counted in evaluations (simulated gaits). A strategy spends it in whole generations
+up to the budget: ``budget // evaluations_per_generation`` generations (a budget that is a
+multiple of 1500 is met exactly by all three strategies, with or without a disabled leg). After
+every batch the run appends the batch's evaluations to the journal and saves a checkpoint; the
+same command on a folder with a checkpoint resumes from it and finishes with outputs bit-identical
+to those of a run never interrupted (``generations.parquet``'s ``wall_time`` aside).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hexapod_ga import records, robot
+from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig
+from hexapod_ga.evaluation import EvaluationSettings
+from hexapod_ga.evaluator import Evaluator
+from hexapod_ga.strategies import make_strategy
+
+log = logging.getLogger("hexapod_ga")
+
+
+def parse_ablate(ablate: str) -> int | None:
+    """``"none"`` -> None, ``"2"`` -> 2 (the value is validated when the config is read)."""
+    return None if str(ablate) == "none" else int(ablate)
+
+
+def evaluation_settings(cfg: RunConfig) -> EvaluationSettings:
+    return EvaluationSettings(
+        sim=cfg.sim,
+        controller=cfg.controller,
+        fitness=cfg.fitness,
+        ablate=parse_ablate(cfg.ablate),
+        ablate_mode=cfg.ablate_mode,
+    )
+
+
+def evaluations_per_generation(cfg: RunConfig) -> int:
+    """How many evaluations one generation of the configured strategy takes."""
+    strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(0))
+    return strategy.evaluations_per_generation
+
+
+def generations_in_budget(budget: int, evaluations_per_generation: int) -> int:
+    return budget // evaluations_per_generation
+
+
+@dataclass
+class RunState:
+    """Everything a checkpoint holds."""
+
+    strategy: dict[str, Any]
+    evaluations: int = 0
+    generation_rows: list[dict[str, Any]] = field(default_factory=list)
+    best_fitness: float = -math.inf
+    best_genome: np.ndarray | None = None
+    best_evaluation: int = -1
+    best_generation: int = -1
+    wall_time: float = 0.0  # seconds spent in earlier sessions of this run
+
+
+def _seeded_rng(seed: int) -> np.random.Generator:
+    # one stream for the strategy; SeedSequence keeps room for more streams later
+    return np.random.default_rng(np.random.SeedSequence(seed))
+
+
+class Progress:
+    """A progress bar on a terminal; plain log lines, at most every 10 s, elsewhere."""
+
+    def __init__(self, total: int, done: int, enabled: bool) -> None:
+        self.total, self.start_done = total, done
+        self.t0 = self.last = time.monotonic()
+        self.bar = None
+        self.enabled = enabled
+        if enabled and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, initial=done, unit="eval", dynamic_ncols=True)
+
+    def update(self, done: int, n: int, best: float) -> None:
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            self.bar.set_postfix(best=f"{best:.3f} m", refresh=False)
+            self.bar.update(n)
+            return
+        t = time.monotonic()
+        if t - self.last < 10 and done < self.total:
+            return
+        self.last = t
+        rate = (done - self.start_done) / max(t - self.t0, 1e-9)
+        left = (self.total - done) / rate if rate > 0 else float("nan")
+        log.info(
+            "%d/%d evaluations (%.0f%%), best %.3f m, %.2f evaluations/s, %.0f s left",
+            done,
+            self.total,
+            100 * done / self.total,
+            best,
+            rate,
+            left,
+        )
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
+    """Evolve gaits as ``cfg`` says, in ``run_dir``; resume if a checkpoint is there.
+
+    Args:
+        cfg: the validated configuration.
+        run_dir: the run folder.
+        resolved_config: the config as a plain dict, for the manifest.
+
+    Returns:
+        The run folder.
+    """
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    manifest_path = run_dir / records.MANIFEST
+    checkpoint_path = run_dir / records.CHECKPOINT
+    outputs = [records.EVALUATIONS, records.GENERATIONS, records.BEST, records.MANIFEST]
+    if manifest_path.exists() and all((run_dir / name).exists() for name in outputs):
+        manifest = records.read_json(manifest_path)
+        if manifest.get("status") == "complete":
+            if manifest.get("config") != resolved_config:
+                raise RuntimeError(
+                    f"{run_dir} holds a complete run made with another configuration; "
+                    "choose another out= or remove the folder"
+                )
+            log.info("run already complete: %s (nothing to do)", run_dir)
+            return run_dir
+
+    ablate = parse_ablate(cfg.ablate)
+    strategy = make_strategy(cfg.strategy, cfg.ga, ablate, _seeded_rng(cfg.seed))
+    n_generations = generations_in_budget(cfg.budget, strategy.evaluations_per_generation)
+    total = n_generations * strategy.evaluations_per_generation
+    journal = records.Journal(run_dir / records.JOURNAL)
+
+    if checkpoint_path.exists():
+        saved = records.read_pickle(checkpoint_path)
+        if saved["config"] != resolved_config:
+            raise RuntimeError(
+                f"{run_dir} holds a checkpoint of a run with another configuration; "
+                "choose another out= or remove the folder"
+            )
+        state: RunState = saved["state"]
+        strategy.restore(state.strategy)
+        journal.truncate(state.evaluations)
+        manifest = records.read_json(manifest_path) if manifest_path.exists() else None
+        if manifest is None:
+            manifest = records.new_manifest(resolved_config)
+        manifest["resumed"].append({"at": records.now(), "evaluations": state.evaluations})
+        log.info("resuming from checkpoint at %d/%d evaluations", state.evaluations, total)
+    else:
+        state = RunState(strategy=strategy.state())
+        journal.truncate(0)
+        manifest = records.new_manifest(resolved_config)
+    manifest["status"] = "running"
+    records.atomic_write_json(manifest_path, manifest)
+
+    session_start = time.monotonic()
+    progress = Progress(total, state.evaluations, cfg.progress)
+    try:
+        with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
+            while strategy.generation < n_generations:
+                batch = strategy.ask()
+                fitness = evaluator.evaluate(batch.genomes)
+                strategy.tell(fitness)
+                _record_batch(state, batch, fitness, journal, session_start)
+                state.strategy = strategy.state()
+                records.atomic_write_pickle(
+                    checkpoint_path, {"config": resolved_config, "state": state}
+                )
+                progress.update(state.evaluations, len(fitness), state.best_fitness)
+    except BaseException as exc:
+        progress.close()
+        interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
+        manifest.update(
+            status="failed",
+            error=("interrupted" if interrupted else repr(exc)) + "; resumable from checkpoint",
+            evaluations=state.evaluations,
+        )
+        records.atomic_write_json(manifest_path, manifest)
+        raise
+    progress.close()
+
+    _write_outputs(cfg, run_dir, state, journal)
+    manifest.update(status="complete", finished=records.now(), evaluations=state.evaluations)
+    records.atomic_write_json(manifest_path, manifest)
+    journal.remove()
+    checkpoint_path.unlink(missing_ok=True)
+    return run_dir
+
+
+def _record_batch(state: RunState, batch, fitness: np.ndarray, journal, session_start) -> None:
+    first = state.evaluations
+    journal.append(
+        records.journal_records(first, batch.generation, batch.scored_leg, fitness, batch.genomes)
+    )
+    best = int(np.argmax(fitness))
+    if fitness[best] > state.best_fitness:
+        state.best_fitness = float(fitness[best])
+        state.best_genome = np.array(batch.genomes[best])
+        state.best_evaluation = first + best
+        state.best_generation = batch.generation
+    wall = state.wall_time + (time.monotonic() - session_start)
+    running_best = state.generation_rows[-1]["best_so_far"] if state.generation_rows else -np.inf
+    for start in range(0, len(fitness), EFFECTIVE_GENERATION):
+        chunk = fitness[start : start + EFFECTIVE_GENERATION]
+        running_best = max(running_best, float(chunk.max()))
+        done = first + start + len(chunk)
+        state.generation_rows.append(
+            {
+                "effective_generation": (first + start) // EFFECTIVE_GENERATION,
+                "evaluations": done,
+                "generation": batch.generation,
+                "fitness_mean": float(chunk.mean()),
+                "fitness_max": float(chunk.max()),
+                "fitness_min": float(chunk.min()),
+                "fitness_std": float(chunk.std(ddof=0)),
+                "best_so_far": running_best,
+                "wall_time": wall,
+            }
+        )
+    state.evaluations = first + len(fitness)
+
+
+def _write_outputs(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:
+    strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
+    evaluations = records.evaluations_frame(
+        journal.read()[: state.evaluations], strategy_name, ablate, seed, EFFECTIVE_GENERATION
+    )
+    records.atomic_write_parquet(run_dir / records.EVALUATIONS, evaluations)
+    generations = pd.DataFrame(state.generation_rows)
+    generations["strategy"] = strategy_name
+    generations["ablate"] = ablate
+    generations["seed"] = np.int64(seed)
+    records.atomic_write_parquet(run_dir / records.GENERATIONS, generations)
+    records.atomic_write_json(
+        run_dir / records.BEST,
+        {
+            "fitness": state.best_fitness,
+            "genome": np.asarray(state.best_genome).tolist(),
+            "genome_layout": "legs x joints x (A, phi, O); legs " + " ".join(robot.LEG_NAMES),
+            "evaluation": state.best_evaluation,
+            "generation": state.best_generation,
+            "effective_generation": state.best_evaluation // EFFECTIVE_GENERATION,
+            "strategy": strategy_name,
+            "ablate": ablate,
+            "seed": seed,
+        },
+    )

@@ -1,0 +1,308 @@
+"""The Mantis in PyBullet: one DIRECT client, loaded once, every evaluation from one saved state.
+
+=====================  =====================================================================
+in                     ``MotorPlan``: (T, 18) joint targets (rad), (18,) torque limits (N m)
+out                    ``Rollout``: (W+1, 3) body centre of mass (m) at the window's start and
+                       after each of its W control steps; with ``record=True`` also ``Traces``
+physics               flat plane, gravity ``sim.gravity``, lateral friction ``sim.friction`` on
+                       feet and ground, ``sim.physics_step`` seconds per physics step,
+                       ``sim.solver_iterations``, self-collision off
+motors                 PyBullet position control with positionGain = ``motor_gain`` * dt and
+                       velocityGain = 1, which makes the commanded joint velocity
+                       ``motor_gain`` * error (Webots' P-gain 10), capped at ``max_velocity``
+                       and at the URDF's effort limits
+=====================  =====================================================================
+
+Why one saved state: ``restoreState`` takes microseconds, a new client and ``loadURDF`` about
+15 ms; and with the engine parameter ``deterministicOverlappingPairs=1`` every replay from the
+saved state is bit-identical, whatever was simulated before (bullet3 issues #2982, #4387, #4722),
+so results do not depend on how evaluations are spread over worker processes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+from hexapod_ga import robot
+from hexapod_ga.config import SimConfig
+from hexapod_ga.controller import MotorPlan
+
+
+@dataclass(frozen=True)
+class Traces:
+    """Per control step of the window (W steps), for replays and recordings.
+
+    Attributes:
+        time: (W,) seconds since the window started, at the end of each step.
+        commanded: (W, 6, 3) commanded joint angles (rad).
+        measured: (W, 6, 3) measured joint angles (rad) at the end of each step.
+        base_position: (W, 3) body centre of mass (m).
+        base_orientation: (W, 4) body orientation, quaternion (x, y, z, w).
+        foot_contact: (W, 6) whether each foot touches the ground.
+        link_position: (W, L, 3) world position of every link frame (m), links in
+            ``Simulator.link_names`` order.
+        link_orientation: (W, L, 4) world orientation of every link frame (x, y, z, w).
+    """
+
+    time: np.ndarray
+    commanded: np.ndarray
+    measured: np.ndarray
+    base_position: np.ndarray
+    base_orientation: np.ndarray
+    foot_contact: np.ndarray
+    link_position: np.ndarray
+    link_orientation: np.ndarray
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """What one evaluation returns.
+
+    Attributes:
+        gps: (W+1, 3) body centre of mass (m): row 0 at the window's start, row k after step k.
+        traces: the full per-step record, only when asked for.
+    """
+
+    gps: np.ndarray
+    traces: Traces | None = None
+
+
+class Simulator:
+    """One PyBullet physics client holding the Mantis on flat ground.
+
+    Args:
+        sim: physics settings.
+        urdf_path: the robot model.
+
+    Raises:
+        FileNotFoundError: the URDF is missing.
+    """
+
+    def __init__(self, sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> None:
+        urdf_path = Path(urdf_path)
+        if not urdf_path.is_file():
+            raise FileNotFoundError(f"robot model not found: {urdf_path} (expected a URDF file)")
+        substeps = sim.control_step / sim.physics_step
+        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+            raise ValueError(
+                f"sim.physics_step={sim.physics_step} must divide sim.control_step="
+                f"{sim.control_step} into a whole number of steps"
+            )
+        self.sim = sim
+        self.substeps = int(round(substeps))
+        self.client = p.connect(p.DIRECT)
+        cid = self.client
+        p.resetSimulation(physicsClientId=cid)
+        p.setGravity(0, 0, -sim.gravity, physicsClientId=cid)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=sim.physics_step,
+            numSolverIterations=sim.solver_iterations,
+            deterministicOverlappingPairs=1,
+            physicsClientId=cid,
+        )
+        self.plane = p.loadURDF(
+            str(Path(pybullet_data.getDataPath()) / "plane.urdf"), physicsClientId=cid
+        )
+        self.robot = p.loadURDF(
+            str(urdf_path), basePosition=[0, 0, 2.0], useFixedBase=False, physicsClientId=cid
+        )
+        self._index_joints()
+        p.changeDynamics(self.plane, -1, lateralFriction=sim.friction, physicsClientId=cid)
+        for link in range(-1, p.getNumJoints(self.robot, physicsClientId=cid)):
+            p.changeDynamics(
+                self.robot,
+                link,
+                lateralFriction=sim.friction,
+                linearDamping=0.0,
+                angularDamping=0.0,
+                jointDamping=0.0,
+                maxJointVelocity=sim.max_velocity,
+                physicsClientId=cid,
+            )
+        # Turn off the default velocity motors so that only our position motors act.
+        p.setJointMotorControlArray(
+            self.robot,
+            self.joint_ids,
+            p.VELOCITY_CONTROL,
+            forces=[0.0] * robot.N_JOINTS,
+            physicsClientId=cid,
+        )
+        self._position_gains = [sim.motor_gain * sim.physics_step] * robot.N_JOINTS
+        self._velocity_gains = [1.0] * robot.N_JOINTS
+        self._stand()
+        self.state = p.saveState(physicsClientId=cid)
+
+    # -- set-up ---------------------------------------------------------------------------
+    def _index_joints(self) -> None:
+        cid = self.client
+        by_name: dict[str, int] = {}
+        link_names = []
+        for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
+            info = p.getJointInfo(self.robot, j, physicsClientId=cid)
+            by_name[info[1].decode()] = j
+            link_names.append(info[12].decode())
+        self.joint_ids = [
+            by_name[robot.joint_name(leg, joint)]
+            for leg in range(robot.N_LEGS)
+            for joint in range(robot.N_JOINTS_PER_LEG)
+        ]
+        self.foot_links = [by_name[f"{name}_foot"] for name in robot.LEG_NAMES]
+        self.link_names: tuple[str, ...] = tuple(link_names)
+
+    def _stand(self) -> None:
+        """Put the robot in the standing pose with its feet on the ground, and let it settle."""
+        cid = self.client
+        pose = robot.STANDING_POSE.reshape(-1)
+        for j, q in zip(self.joint_ids, pose, strict=True):
+            p.resetJointState(self.robot, j, float(q), 0.0, physicsClientId=cid)
+        p.resetBasePositionAndOrientation(self.robot, [0, 0, 2.0], [0, 0, 0, 1], physicsClientId=cid)
+        lowest = min(
+            p.getLinkState(self.robot, f, computeForwardKinematics=1, physicsClientId=cid)[0][2]
+            for f in self.foot_links
+        )
+        drop = lowest - 0.15 - 0.002  # feet 2 mm above the ground
+        p.resetBasePositionAndOrientation(
+            self.robot, [0, 0, 2.0 - drop], [0, 0, 0, 1], physicsClientId=cid
+        )
+        n_settle = int(round(self.sim.settle_time / self.sim.control_step))
+        hold = np.tile(pose, (n_settle, 1))
+        self._play(MotorPlan(hold, np.tile(robot.JOINT_MAX_TORQUE, robot.N_LEGS), 0), False)
+
+    # -- properties ----------------------------------------------------------------------
+    def total_mass(self) -> float:
+        """Sum of the masses of the base and every link (kg), as PyBullet has them."""
+        cid = self.client
+        return sum(
+            p.getDynamicsInfo(self.robot, link, physicsClientId=cid)[0]
+            for link in range(-1, p.getNumJoints(self.robot, physicsClientId=cid))
+        )
+
+    def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
+        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state.
+
+        A joint sits at the origin of its child link's frame.
+        """
+        cid = self.client
+        joints = [self.joint_ids[leg * robot.N_JOINTS_PER_LEG + leg_joint] for leg in range(6)]
+        states = p.getLinkStates(
+            self.robot, joints, computeForwardKinematics=1, physicsClientId=cid
+        )
+        return np.asarray([s[4] for s in states])
+
+    def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position of the body frame's origin (the coxa plane) and its orientation, now."""
+        cid = self.client
+        com, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        inertial = p.getDynamicsInfo(self.robot, -1, physicsClientId=cid)[3]
+        rot = np.asarray(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        return np.asarray(com) - rot @ np.asarray(inertial), np.asarray(orn)
+
+    # -- evaluation ----------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the saved standing state."""
+        p.restoreState(stateId=self.state, physicsClientId=self.client)
+
+    def run(self, plan: MotorPlan, record: bool = False) -> Rollout:
+        """Play a motor plan from the standing state.
+
+        Args:
+            plan: targets for settling + window steps and torque limits.
+            record: also return the per-step traces (costs extra PyBullet queries).
+
+        Returns:
+            The GPS trace of the window, and the traces if asked for.
+        """
+        self.reset()
+        return self._play(plan, record)
+
+    def _play(self, plan: MotorPlan, record: bool) -> Rollout:
+        cid, body = self.client, self.robot
+        targets = plan.targets.tolist()  # lists are cheaper to hand to PyBullet than arrays
+        forces = plan.max_torque.tolist()
+        joints, kp, kd = self.joint_ids, self._position_gains, self._velocity_gains
+        n_window = len(targets) - plan.settle_steps
+        gps = np.empty((n_window + 1, 3))
+        set_motors, step = p.setJointMotorControlArray, p.stepSimulation
+        get_base, mode, substeps = p.getBasePositionAndOrientation, p.POSITION_CONTROL, self.substeps
+        recorder = _Recorder(self, n_window) if record else None
+        if plan.settle_steps == 0:
+            gps[0] = get_base(body, physicsClientId=cid)[0]
+        for k, target in enumerate(targets):
+            set_motors(
+                body,
+                joints,
+                mode,
+                targetPositions=target,
+                forces=forces,
+                positionGains=kp,
+                velocityGains=kd,
+                physicsClientId=cid,
+            )
+            for _ in range(substeps):
+                step(physicsClientId=cid)
+            w = k - plan.settle_steps  # the window step just done; -1 is the last settling step
+            if w >= -1:
+                gps[w + 1] = get_base(body, physicsClientId=cid)[0]
+                if recorder is not None and w >= 0:
+                    recorder.sample(w, target)
+        return Rollout(gps=gps, traces=recorder.finish() if recorder else None)
+
+    def close(self) -> None:
+        if p.isConnected(self.client):
+            p.disconnect(self.client)
+
+    def __enter__(self) -> Simulator:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class _Recorder:
+    """Collects the traces of one rollout (only used when traces are asked for)."""
+
+    def __init__(self, sim: Simulator, n: int) -> None:
+        self.sim = sim
+        n_links = len(sim.link_names)
+        self.commanded = np.empty((n, robot.N_JOINTS))
+        self.measured = np.empty((n, robot.N_JOINTS))
+        self.base_position = np.empty((n, 3))
+        self.base_orientation = np.empty((n, 4))
+        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
+        self.link_position = np.empty((n, n_links, 3))
+        self.link_orientation = np.empty((n, n_links, 4))
+
+    def sample(self, w: int, target: list[float]) -> None:
+        sim, cid, body = self.sim, self.sim.client, self.sim.robot
+        self.commanded[w] = target
+        states = p.getJointStates(body, sim.joint_ids, physicsClientId=cid)
+        self.measured[w] = [s[0] for s in states]
+        pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=cid)
+        self.base_position[w], self.base_orientation[w] = pos, orn
+        for leg, foot in enumerate(sim.foot_links):
+            self.foot_contact[w, leg] = bool(
+                p.getContactPoints(body, sim.plane, linkIndexA=foot, physicsClientId=cid)
+            )
+        links = p.getLinkStates(body, list(range(len(sim.link_names))), physicsClientId=cid)
+        for i, ls in enumerate(links):
+            self.link_position[w, i] = ls[4]
+            self.link_orientation[w, i] = ls[5]
+
+    def finish(self) -> Traces:
+        n = self.commanded.shape[0]
+        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
+        return Traces(
+            time=(np.arange(n) + 1) * self.sim.sim.control_step,
+            commanded=self.commanded.reshape(shape),
+            measured=self.measured.reshape(shape),
+            base_position=self.base_position,
+            base_orientation=self.base_orientation,
+            foot_contact=self.foot_contact,
+            link_position=self.link_position,
+            link_orientation=self.link_orientation,
+        )

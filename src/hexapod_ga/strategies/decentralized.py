@@ -1,0 +1,90 @@
+"""Decentralized evolution (the paper's method): one GA per leg, credited with the gait's fitness.
+
+Six populations of leg chromosomes evolve on their own. Each generation forms
+``population_size`` gaits by taking one individual from every leg's population; every leg's
+individual in a gait receives that gait's fitness, and each active leg's population then
+reproduces with :func:`hexapod_ga.operators.next_generation`. No leg sees another leg's
+chromosome.
+
+Pairing of the individuals into gaits (``DecentralizedConfig.pairing``):
+
+- ``shuffle`` [paper] "formed by sampling one individual from each leg's population": a fresh
+  random permutation per leg per generation, so each individual flies exactly once.
+- ``rank`` [authors] gait i is made of the i-th individual of every population. Because
+  ``next_generation`` puts the elites first in fitness order and every leg's individual in a gait
+  has the same fitness, the elite gaits survive intact as gaits.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from hexapod_ga.config import DecentralizedConfig, GAConfig, Pairing
+from hexapod_ga.operators import next_generation, random_chromosomes
+from hexapod_ga.robot import N_LEGS
+from hexapod_ga.strategies.base import Batch, Strategy, standing_chromosome
+
+
+class DecentralizedGA(Strategy):
+    """Six independent leg GAs evaluated together, ``population_size`` gaits per generation.
+
+    Attributes:
+        populations: ``(6, n, 3, 3)`` leg chromosomes; a disabled leg's population holds its
+            standing chromosome and never evolves.
+    """
+
+    name: ClassVar[str] = "decentralized"
+    config_type: ClassVar[type] = DecentralizedConfig
+    state_attributes: ClassVar[tuple[str, ...]] = ("populations", "_pairing")
+
+    def __init__(
+        self,
+        config: DecentralizedConfig,
+        ga: GAConfig,
+        ablate: int | None,
+        rng: np.random.Generator,
+    ) -> None:
+        super().__init__(config, ga, ablate, rng)
+        self.pairing = Pairing(config.pairing)
+        # Drawn for all six legs, so the active legs start alike with and without an ablation.
+        self.populations = random_chromosomes((N_LEGS, self.population_size), ga.init, rng)
+        if self.ablate is not None:
+            self.populations[self.ablate] = standing_chromosome(self.ablate)
+        # (6, n) int: gait g of the pending batch is made of individual _pairing[leg, g] of
+        # every leg; None when no batch is pending.
+        self._pairing: np.ndarray | None = None
+
+    @property
+    def evaluations_per_generation(self) -> int:
+        return self.population_size
+
+    def _propose(self) -> Batch:
+        n = self.population_size
+        identity = np.tile(np.arange(n), (N_LEGS, 1))
+        if self.pairing is Pairing.shuffle:
+            pairing = self.rng.permuted(identity, axis=1)
+        else:
+            pairing = identity
+        self._pairing = pairing
+        genomes = self.populations[np.arange(N_LEGS)[:, None], pairing]  # (6, n, 3, 3)
+        return Batch(
+            genomes=genomes.transpose(1, 0, 2, 3),
+            scored_leg=np.full(n, -1),
+            generation=self.generation,
+        )
+
+    def _update(self, batch: Batch, fitness: np.ndarray) -> None:
+        pairing = self._pairing
+        assert pairing is not None  # set by _propose with the pending batch
+        leg_fitness = np.empty(pairing.shape)  # (6, n), per individual of each leg
+        leg_fitness[np.arange(N_LEGS)[:, None], pairing] = fitness[None, :]
+        populations = self.populations.copy()
+        for leg in self.active_legs:
+            populations[leg] = next_generation(
+                self.populations[leg], leg_fitness[leg], self.ga, self.rng
+            ).population
+        self.populations = populations
+        self._pairing = None
+        self.generation += 1
