@@ -68,11 +68,15 @@ def main() -> None:
     ok = [r for r in rows if r[4] >= MIN_RHO and r[5] <= MAX_TRIPOD_ERROR]
     chosen = min(ok, key=lambda r: r[3])
     print()
-    print(f"{len(gaits)} gaits (reference tripod + {args.random} random), 20 s window, 32 ms control")
+    print(
+        f"{len(gaits)} gaits (reference tripod + {args.random} random), 20 s window, 32 ms control"
+    )
     print("step, iterations: the cost of one 20 s evaluation and fidelity to 1 ms / 50 iterations")
     print()
-    print("| physics step | solver iterations | wall s / eval | CPU s / eval | Spearman rho | "
-          "tripod fitness (m) | tripod error | median random (m) | meets both |")
+    print(
+        "| physics step | solver iterations | wall s / eval | CPU s / eval | Spearman rho | "
+        "tripod fitness (m) | tripod error | median random (m) | meets both |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for step_ms, it, wall, cpu, rho, err, tripod, values in rows:
         meets = "yes" if rho >= MIN_RHO and err <= MAX_TRIPOD_ERROR else "no"

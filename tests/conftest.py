@@ -1,4 +1,4 @@
-"""Shared fixtures: simulators are costly to build (URDF load + 3 s settling), so tests share them."""
+"""Shared fixtures: a simulator costs a URDF load and 3 s of settling to build; tests share them."""
 
 from __future__ import annotations
 

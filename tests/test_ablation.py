@@ -1,4 +1,4 @@
-"""A disabled leg: `locked` holds the standing pose, `limp` swings free, `lifted` stays off the ground."""
+"""A disabled leg: `locked` holds its pose, `limp` swings, `lifted` stays off the ground."""
 
 from __future__ import annotations
 
@@ -48,7 +48,9 @@ def test_limp_leg_gets_no_torque_and_swings_free(evaluators):
     )
     tr = rollout.traces
     # commanded to the standing pose, but nothing holds it: the leg is pushed far from it
-    np.testing.assert_allclose(tr.commanded[:, leg], np.broadcast_to(robot.STANDING_POSE[leg], (625, 3)))
+    np.testing.assert_allclose(
+        tr.commanded[:, leg], np.broadcast_to(robot.STANDING_POSE[leg], (625, 3))
+    )
     deviation = np.abs(tr.measured[:, leg] - robot.STANDING_POSE[leg]).max(axis=0)
     assert deviation.max() > np.deg2rad(10)
     # a limp leg moves; a locked one under the same gait does not

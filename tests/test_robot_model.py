@@ -1,4 +1,4 @@
-"""The URDF is the Webots Mantis: it parses, weighs what Webots says, and has its legs where Webots does."""
+"""The URDF is the Webots Mantis: it parses, weighs what Webots says, has its legs in place."""
 
 from __future__ import annotations
 

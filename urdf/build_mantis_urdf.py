@@ -44,7 +44,8 @@ def inertial(mass: float, xyz: tuple[float, float, float], diag: tuple[float, fl
     return (
         f'    <inertial>\n      <origin xyz="{xyz[0]:g} {xyz[1]:g} {xyz[2]:g}" rpy="0 0 0"/>\n'
         f'      <mass value="{mass:g}"/>\n'
-        f'      <inertia ixx="{ixx:.6g}" ixy="0" ixz="0" iyy="{iyy:.6g}" iyz="0" izz="{izz:.6g}"/>\n'
+        f'      <inertia ixx="{ixx:.6g}" ixy="0" ixz="0" '
+        f'iyy="{iyy:.6g}" iyz="0" izz="{izz:.6g}"/>\n'
         "    </inertial>\n"
     )
 
@@ -84,7 +85,8 @@ def revolute(name, parent, child, xyz, rpy, axis, joint: int) -> str:
     return (
         f'  <joint name="{name}" type="revolute">\n'
         f'    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
-        f'    <origin xyz="{xyz[0]:g} {xyz[1]:g} {xyz[2]:g}" rpy="{rpy[0]:g} {rpy[1]:g} {rpy[2]:.9g}"/>\n'
+        f'    <origin xyz="{xyz[0]:g} {xyz[1]:g} {xyz[2]:g}" '
+        f'rpy="{rpy[0]:g} {rpy[1]:g} {rpy[2]:.9g}"/>\n'
         f'    <axis xyz="{axis[0]:g} {axis[1]:g} {axis[2]:g}"/>\n'
         f'    <limit lower="{lower:.9g}" upper="{upper:.9g}" effort="{effort:g}" '
         f'velocity="{robot.JOINT_MAX_VELOCITY:g}"/>\n'

@@ -1,6 +1,10 @@
 # @package _global_
-# For tests: one coevolution generation (300 evaluations) of a 1 s window.
+# For tests and a quick look: 1500 evaluations (the smallest budget every strategy meets exactly:
+# 30 x 50 = 5 x 300 = 6 x 250) of a 0.32 s window (10 control steps) after 2 settling steps, at a
+# 16 ms physics step. Gaits barely move in 0.32 s: this scale checks the machinery, not the science.
 scale: smoke
-budget: 300
+budget: 1500
 sim:
-  window: 1.0
+  window: 0.32
+  settle_steps: 2
+  physics_step: 0.016

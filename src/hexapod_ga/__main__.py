@@ -32,9 +32,29 @@ from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig
 log = logging.getLogger("hexapod_ga")
 USAGE_ERROR = 2
 # Hydra flags after which the pre-check must not second-guess Hydra (help, multirun, info, ...)
-HYDRA_FLAGS = {"-h", "--help", "--hydra-help", "-c", "--cfg", "-m", "--multirun", "-i", "--info",
-               "--shell-completion", "-sc", "-p", "--package", "--version", "-cp", "-cn",
-               "--config-path", "--config-name", "-cd", "--config-dir", "--resolve"}
+HYDRA_FLAGS = {
+    "-h",
+    "--help",
+    "--hydra-help",
+    "-c",
+    "--cfg",
+    "-m",
+    "--multirun",
+    "-i",
+    "--info",
+    "--shell-completion",
+    "-sc",
+    "-p",
+    "--package",
+    "--version",
+    "-cp",
+    "-cn",
+    "--config-path",
+    "--config-name",
+    "-cd",
+    "--config-dir",
+    "--resolve",
+}
 
 
 def _fail(error: ConfigError) -> None:
@@ -46,8 +66,10 @@ def describe(cfg: RunConfig) -> str:
     """The first line a run prints: what it will run."""
     from hexapod_ga.run import evaluations_per_generation
 
-    ablate = "none" if cfg.ablate == "none" else (
-        f"{robot.leg_label(int(cfg.ablate))}, {cfg.ablate_mode.value}"
+    ablate = (
+        "none"
+        if cfg.ablate == "none"
+        else (f"{robot.leg_label(int(cfg.ablate))}, {cfg.ablate_mode.value}")
     )
     per_generation = evaluations_per_generation(cfg)
     generations = cfg.budget // per_generation
@@ -88,8 +110,11 @@ def _evolve(cfg: DictConfig) -> None:
         _fail(error)
     print(describe(run_cfg), flush=True)
     run_dir = run(run_cfg, run_cfg.out, resolved)
-    print(f"hexapod_ga: outputs in {run_dir}/ (evaluations.parquet, generations.parquet, "
-          "best.json, manifest.json)", flush=True)
+    print(
+        f"hexapod_ga: outputs in {run_dir}/ (evaluations.parquet, generations.parquet, "
+        "best.json, manifest.json)",
+        flush=True,
+    )
 
 
 def main() -> None:

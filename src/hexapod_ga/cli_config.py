@@ -150,9 +150,7 @@ def check_run_config(cfg: RunConfig) -> None:
     )
     ga = cfg.ga
     _require(ga.population_size >= 2, "ga.population_size", ga.population_size, ">= 2")
-    _require(
-        0 <= ga.elite_fraction < 1, "ga.elite_fraction", ga.elite_fraction, "in [0, 1)"
-    )
+    _require(0 <= ga.elite_fraction < 1, "ga.elite_fraction", ga.elite_fraction, "in [0, 1)")
     _require(
         0 <= ga.mutation.probability <= 1,
         "ga.mutation.probability",
@@ -160,8 +158,9 @@ def check_run_config(cfg: RunConfig) -> None:
         "in [0, 1]",
     )
     _require(ga.mutation.size >= 0, "ga.mutation.size", ga.mutation.size, ">= 0 rad")
-    _require(cfg.fitness.height_weight >= 0, "fitness.height_weight", cfg.fitness.height_weight,
-             ">= 0")
+    _require(
+        cfg.fitness.height_weight >= 0, "fitness.height_weight", cfg.fitness.height_weight, ">= 0"
+    )
 
 
 def check_out_dir(out: str) -> Path:
@@ -173,5 +172,18 @@ def check_out_dir(out: str) -> Path:
         check_writable(path)
     except OSError as exc:
         reason = exc.strerror or str(exc)
-        raise ConfigError("out", out, f"a folder that can be created and written ({reason})")
+        raise ConfigError(
+            "out", out, f"a folder that can be created and written ({reason})"
+        ) from None
     return path
+
+
+def run_config_from_dict(resolved: dict[str, Any]) -> RunConfig:
+    """Rebuild the typed config of a run from its resolved form (e.g. ``manifest.json``)."""
+    from hexapod_ga.strategies import STRATEGIES
+
+    strategy_type = STRATEGIES[resolved["strategy"]["name"]].config_type
+    rest = {k: v for k, v in resolved.items() if k != "strategy"}
+    cfg = OmegaConf.merge(OmegaConf.structured(RunConfig), rest)
+    cfg.strategy = OmegaConf.merge(OmegaConf.structured(strategy_type), resolved["strategy"])
+    return OmegaConf.to_object(cfg)

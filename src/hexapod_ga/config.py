@@ -1,4 +1,4 @@
-"""Typed settings: the Hydra structured configs, used as plain parameter objects by the science code.
+"""Typed settings: Hydra structured configs, used as plain parameter objects by the science code.
 
 Each default names its source: [paper] the paper's words, [authors] the authors' public Webots
 code (``shared/reference/authors-implementation.md``), [mantis] the Webots Mantis model
@@ -13,13 +13,13 @@ these instances).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 from typing import Any
 
 from omegaconf import MISSING
 
 
-class AblateMode(str, Enum):
+class AblateMode(StrEnum):
     """What a disabled leg does."""
 
     locked = "locked"  # [authors] its motors hold the standing pose
@@ -27,24 +27,29 @@ class AblateMode(str, Enum):
     lifted = "lifted"  # folded up off the ground and held there
 
 
-class DistanceKind(str, Enum):
+class DistanceKind(StrEnum):
     """Which displacement the fitness measures."""
 
     euclidean = "euclidean"  # [paper] horizontal Euclidean distance from the start
     forward = "forward"  # displacement along +x only (the paper also says "on the X-axis")
 
 
-class MutationKind(str, Enum):
+class MutationKind(StrEnum):
+    """Which mutation operator makes children (``hexapod_ga.operators``).
+
+    With ``per_joint``, set ``ga.mutation.probability=0.1`` for the authors' rate.
+    """
+
     single_point = "single_point"  # [paper] one number of each child leg chromosome
     per_joint = "per_joint"  # [authors] each joint w.p. `probability`: A, phi and O all perturbed
 
 
-class Pairing(str, Enum):
+class Pairing(StrEnum):
     shuffle = "shuffle"  # [paper] "sampling one individual from each leg's population"
     rank = "rank"  # [authors] gait i = the i-th best of every leg's population
 
 
-class Collaborators(str, Enum):
+class Collaborators(StrEnum):
     previous = "previous"  # [paper] the best of the previous generation
     current = "current"  # [authors] a leg's best is updated as soon as its pass is done
 

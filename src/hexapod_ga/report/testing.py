@@ -23,17 +23,24 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from omegaconf import OmegaConf
+
 from hexapod_ga import records, robot
-from hexapod_ga.config import EFFECTIVE_GENERATION
+from hexapod_ga.config import EFFECTIVE_GENERATION, SimConfig
 from hexapod_ga.report import labels
 
-# Scales of the stand-in, the same numbers as conf/scale/*.yaml.
-STAND_IN_SCALES: dict[str, dict[str, float]] = {
-    "smoke": {"budget": 300, "window": 1.0},
-    "demo": {"budget": 600, "window": 5.0},
-    "paper": {"budget": 150_000, "window": 20.0},
-}
 _LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, made up
+
+
+def scale_settings(scale: str) -> dict[str, float]:
+    """Budget, window and physics step of a Hydra scale (``conf/scale/{scale}.yaml``)."""
+    settings = OmegaConf.load(robot.REPO_ROOT / "conf" / "scale" / f"{scale}.yaml")
+    sim = settings.get("sim", {})
+    return {
+        "budget": int(settings.budget),
+        "window": float(sim.get("window", SimConfig.window)),
+        "physics_step": float(sim.get("physics_step", SimConfig.physics_step)),
+    }
 
 
 def generation_size(strategy: str, ablate: str) -> int:
@@ -125,7 +132,7 @@ def manifest(
     budget: int,
     window: float,
     status: str = "complete",
-    physics_step: float = 0.008,
+    physics_step: float = SimConfig.physics_step,
 ) -> dict[str, Any]:
     """A manifest with the fields the report reads."""
     stamp = dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
@@ -157,9 +164,10 @@ def fabricate_run(
     **manifest_fields: Any,
 ) -> Path:
     """Write a complete synthetic run folder at ``out`` and return it."""
-    settings = STAND_IN_SCALES[scale]
+    settings = scale_settings(scale)
     budget = int(settings["budget"] if budget is None else budget)
     window = float(settings["window"] if window is None else window)
+    manifest_fields.setdefault("physics_step", settings["physics_step"])
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget)
@@ -184,8 +192,9 @@ def stand_in_engine(argv: Sequence[str]) -> int:
     args = dict(arg.split("=", 1) for arg in argv)
     strategy, ablate, seed = args["strategy"], args["ablate"], int(args["seed"])
     scale = args["scale"]
-    budget = int(args.get("budget", STAND_IN_SCALES[scale]["budget"]))
-    window = STAND_IN_SCALES[scale]["window"]
+    settings = scale_settings(scale)
+    budget = int(args.get("budget", settings["budget"]))
+    window, physics_step = settings["window"], settings["physics_step"]
     out = Path(args["out"])
     manifest_path = out / records.MANIFEST
     if manifest_path.exists() and records.read_json(manifest_path).get("status") == "complete":
@@ -194,9 +203,10 @@ def stand_in_engine(argv: Sequence[str]) -> int:
     out.mkdir(parents=True, exist_ok=True)
     checkpoint = out / records.CHECKPOINT
     done = records.read_pickle(checkpoint)["effective_generation"] if checkpoint.exists() else 0
-    running = manifest(strategy, ablate, seed, scale, budget, window, status="running")
+    running = manifest(strategy, ablate, seed, scale, budget, window, "running", physics_step)
     if done:
         running["started"] = records.read_pickle(checkpoint)["started"]
+        print(f"resuming from checkpoint at effective generation {done}", flush=True)
     records.atomic_write_json(manifest_path, running)
     delay = float(os.environ.get("HEXAPOD_STAND_IN_DELAY", "0"))
     total = evaluations_in_budget(strategy, ablate, budget) // EFFECTIVE_GENERATION

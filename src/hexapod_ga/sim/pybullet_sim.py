@@ -160,7 +160,9 @@ class Simulator:
         pose = robot.STANDING_POSE.reshape(-1)
         for j, q in zip(self.joint_ids, pose, strict=True):
             p.resetJointState(self.robot, j, float(q), 0.0, physicsClientId=cid)
-        p.resetBasePositionAndOrientation(self.robot, [0, 0, 2.0], [0, 0, 0, 1], physicsClientId=cid)
+        p.resetBasePositionAndOrientation(
+            self.robot, [0, 0, 2.0], [0, 0, 0, 1], physicsClientId=cid
+        )
         lowest = min(
             p.getLinkState(self.robot, f, computeForwardKinematics=1, physicsClientId=cid)[0][2]
             for f in self.foot_links
@@ -228,7 +230,11 @@ class Simulator:
         n_window = len(targets) - plan.settle_steps
         gps = np.empty((n_window + 1, 3))
         set_motors, step = p.setJointMotorControlArray, p.stepSimulation
-        get_base, mode, substeps = p.getBasePositionAndOrientation, p.POSITION_CONTROL, self.substeps
+        get_base, mode, substeps = (
+            p.getBasePositionAndOrientation,
+            p.POSITION_CONTROL,
+            self.substeps,
+        )
         recorder = _Recorder(self, n_window) if record else None
         if plan.settle_steps == 0:
             gps[0] = get_base(body, physicsClientId=cid)[0]

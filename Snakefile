@@ -1,0 +1,27 @@
+# The workflow's index: the sweep config, the rules, the default target. See docs/pipeline.md.
+#
+#   snakemake --cores 2 reports/figures                   # the demo sweep, figures and table
+#   snakemake --cores 2 reports/figures --config scale=smoke
+#   snakemake --profile workflow/profiles/slurm --config scale=paper   # on a SLURM cluster
+
+import os
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: os.path.join(workflow.basedir, "conf", "sweep.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/evolve.smk"
+include: "workflow/rules/report.smk"
+include: "workflow/rules/gaits.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        FIGURES,
+        TABLE,

@@ -1,0 +1,24 @@
+# The sweep of the Snakemake workflow: which runs it makes, nothing else. Every algorithm and
+# simulation parameter (budget, window, population, ...) lives in Hydra's conf/ and is chosen
+# there by `scale`. Validated against workflow/schemas/sweep.schema.yaml.
+# Override on the command line, e.g. `snakemake --cores 2 --config scale=smoke`.
+
+# Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop), paper.
+scale: demo
+
+# The strategies compared (src/hexapod_ga/strategies/).
+strategies:
+  - decentralized
+  - coev
+  - centralized
+
+# Leg-ablation conditions: "none" (all legs working) or the index of the disabled leg
+# (hexapod_ga.robot: 0 RP, 1 RM, 2 RA, 3 LP, 4 LM, 5 LA). Quoted: they are strings.
+conditions: ["none", "0", "1", "2", "3", "4", "5"]
+
+# Independent runs (seeds 0..n-1) per strategy and condition, for each scale.
+# The paper averages 10 runs per condition.
+seeds:
+  smoke: 2
+  demo: 2
+  paper: 10

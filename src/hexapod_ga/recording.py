@@ -1,0 +1,348 @@
+"""Log one replayed gait to rerun: the robot walking, its joints, its footfalls, the run's fitness.
+
+Each call makes a ``RecordingStream`` of its own (never rerun's global one, so that worker
+processes may record in parallel) that streams into memory; the bytes are then written atomically
+(``records.atomic_write_bytes``).
+
+What the recording holds (timeline ``sim_time``: seconds since the window started, one row per
+32 ms control step, at the end of the step as ``Traces.time``; timeline ``generation``: effective
+generations of 50 evaluations):
+
+==================================  =============================================================
+entity                              what
+==================================  =============================================================
+``/mantis/...``                     the robot from ``urdf/mantis.urdf`` (static, rerun's URDF
+                                    loader: ``visual_geometries/{link}/visual_i``,
+                                    ``collision_geometries/...``, frames named after the links,
+                                    joint origins on ``/tf_static``)
+``/transforms/body``                ``Transform3D`` world (``tf#/``) -> ``body`` per step: the body
+                                    link frame (the coxa plane), from the simulated centre of mass
+                                    and orientation and the URDF's inertial offset
+``/transforms/{joint}``             ``Transform3D`` parent link -> child link per step, from the
+                                    measured joint angle (``rr.urdf.UrdfJoint.compute_transform``)
+``/world/path``, ``/world/start``   the body's centre of mass projected on the ground (static
+                                    ``LineStrips3D``) and where it started (``Points3D``)
+``/joints/{LEG}/{joint}/commanded``  ``Scalars``, rad, per step; ``.../measured`` likewise
+``/contacts/{LEG}``                 ``Scalars`` 0/1 per step: foot on the ground
+``/footfall/leg{i}_{LEG}``          ``StateChange`` stance/swing at each change (the viewer's
+                                    state timeline shows it as a footfall diagram)
+``/fitness/mean``, ``/fitness/max``  ``Scalars`` on ``generation``: the run's fitness curve from
+                                    ``generations.parquet``; also ``/fitness/best_so_far``
+==================================  =============================================================
+
+A blueprint is sent with the recording: the 3D view following the robot, the footfall diagram
+under it; joint plots per leg and the fitness curve on the right; the time panel on ``sim_time``.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import rerun as rr
+import rerun.blueprint as rrb
+from scipy.spatial.transform import Rotation
+
+from hexapod_ga import records, robot
+from hexapod_ga.gaits import TRIPOD_COLOURS, TRIPOD_OF_LEG
+from hexapod_ga.sim import Rollout
+
+APPLICATION_ID = "hexapod_ga"
+SIM_TIME = "sim_time"
+GENERATION = "generation"
+ROBOT = "mantis"  # the URDF loader's entity prefix: the URDF's robot name
+WORLD_FRAME = "tf#/"  # the implicit frame of the entity tree's root, which the 3D view shows
+BODY_FRAME = "body"  # the URDF's root link
+TRANSFORMS = "transforms"
+SWING_COLOUR = (210, 210, 210)
+JOINT_COLOURS = ((204, 51, 17), (0, 119, 187), (0, 153, 136))  # coxa, femur, tibia
+
+
+@dataclass(frozen=True)
+class RecordingInfo:
+    """What the recording says about the gait besides its traces.
+
+    Attributes:
+        title: a line naming the run, e.g. ``"smoke decentralized ablate-none seed-0"``.
+        fitness: the gait's fitness (m).
+        disabled: the disabled leg, or None.
+    """
+
+    title: str
+    fitness: float
+    disabled: int | None = None
+
+
+def _rgb(hex_colour: str) -> tuple[int, int, int]:
+    return tuple(int(hex_colour[i : i + 2], 16) for i in (1, 3, 5))
+
+
+def footfall_entity(leg: int) -> str:
+    """``footfall/leg2_RA``: the index first, so that lanes sort in leg order."""
+    return f"footfall/leg{leg}_{robot.LEG_NAMES[leg]}"
+
+
+def joint_entity(leg: int, joint: int, kind: str) -> str:
+    """``joints/RA/femur/commanded`` (kind ``commanded`` or ``measured``)."""
+    return f"joints/{robot.LEG_NAMES[leg]}/{robot.JOINT_NAMES[joint]}/{kind}"
+
+
+def root_inertial_origin(urdf_path: Path | str) -> tuple[np.ndarray, np.ndarray]:
+    """xyz (m) and rpy (rad) of the root link's inertial frame in its link frame (URDF)."""
+    root = ET.parse(urdf_path).getroot()
+    links = {link.get("name") for link in root.iter("link")}
+    children = {joint.find("child").get("link") for joint in root.iter("joint")}
+    (base,) = links - children
+    origin = root.find(f"link[@name='{base}']/inertial/origin")
+    xyz = np.zeros(3) if origin is None else np.fromstring(origin.get("xyz", "0 0 0"), sep=" ")
+    rpy = np.zeros(3) if origin is None else np.fromstring(origin.get("rpy", "0 0 0"), sep=" ")
+    return xyz, rpy
+
+
+def body_link_poses(
+    centre_of_mass: np.ndarray, orientation: np.ndarray, inertial_xyz, inertial_rpy
+) -> tuple[np.ndarray, np.ndarray]:
+    """World pose of the body's link frame from PyBullet's base pose (its inertial frame).
+
+    Args:
+        centre_of_mass: (W, 3) m.
+        orientation: (W, 4) quaternion (x, y, z, w) of the inertial frame.
+        inertial_xyz, inertial_rpy: the inertial frame in the link frame (URDF).
+
+    Returns:
+        (W, 3) positions and (W, 4) quaternions (x, y, z, w) of the link frame.
+    """
+    inertial = Rotation.from_euler("xyz", inertial_rpy)
+    link_rotation = Rotation.from_quat(orientation) * inertial.inv()
+    position = np.asarray(centre_of_mass) - link_rotation.apply(inertial_xyz)
+    return position, link_rotation.as_quat()
+
+
+def blueprint(info: RecordingInfo) -> rrb.Blueprint:
+    """The viewer's layout: 3D view and footfalls left, joint plots and fitness right."""
+    joints = [
+        rrb.TimeSeriesView(
+            name=robot.leg_label(leg) + (" (disabled)" if leg == info.disabled else ""),
+            origin=f"/joints/{robot.LEG_NAMES[leg]}",
+            plot_legend=rrb.PlotLegend(visible=False),
+        )
+        for leg in range(robot.N_LEGS)
+    ]
+    view_3d = rrb.Spatial3DView(
+        name=f"Mantis: {info.title}, fitness {info.fitness:.3f} m",
+        origin="/",
+        contents=["+ /**", f"- /{ROBOT}/collision_geometries/**"],
+        eye_controls=rrb.EyeControls3D(
+            position=(-5.0, -7.0, 3.5),
+            look_target=(0.0, 0.0, 0.4),
+            tracking_entity=f"/{ROBOT}/visual_geometries/{BODY_FRAME}/visual_0",
+        ),
+        line_grid=rrb.LineGrid3D(visible=True, spacing=1.0),
+    )
+    contacts = rrb.Tabs(
+        rrb.StateTimelineView(name="footfall (stance in tripod colours)", origin="/footfall"),
+        rrb.TimeSeriesView(name="foot contact (0/1)", origin="/contacts"),
+        active_tab=0,
+    )
+    # A time series follows the active timeline (sim_time here), so the fitness curve is also
+    # drawn as bar charts (static: shown whatever the timeline).
+    fitness = rrb.Tabs(
+        rrb.BarChartView(name="fitness (m) per effective generation: max, mean", origin="/fitness_bars"),
+        rrb.TimeSeriesView(name="fitness (m) on timeline 'generation'", origin="/fitness"),
+        active_tab=0,
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(view_3d, contacts, row_shares=[3, 2]),
+            rrb.Vertical(
+                rrb.Grid(*joints, grid_columns=2, name="joint angles (rad): commanded, measured"),
+                fitness,
+                row_shares=[3, 1],
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.TimePanel(timeline=SIM_TIME, state="collapsed"),
+        collapse_panels=True,
+    )
+
+
+def log_gait(
+    rec: rr.RecordingStream,
+    rollout: Rollout,
+    info: RecordingInfo,
+    generations: pd.DataFrame | None = None,
+    urdf_path: Path | str = robot.URDF_PATH,
+) -> None:
+    """Log one gait's rollout (with traces) into ``rec``; see the module's table.
+
+    Args:
+        rec: the stream to log to.
+        rollout: a rollout made with ``record=True``.
+        info: title, fitness, disabled leg.
+        generations: the run's ``generations.parquet`` (``effective_generation``,
+            ``fitness_mean``, ``fitness_max``, ``best_so_far``), or None.
+        urdf_path: the robot model the rollout was simulated with.
+    """
+    traces = rollout.traces
+    if traces is None:
+        raise ValueError("the rollout has no traces: simulate it with record=True")
+    urdf_path = Path(urdf_path)
+    times = rr.TimeColumn(SIM_TIME, duration=traces.time)
+    n = len(traces.time)
+
+    rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    rec.log_file_from_path(urdf_path, static=True)
+
+    # The robot's pose: body link frame in the world, each joint from its measured angle.
+    xyz, rpy = root_inertial_origin(urdf_path)
+    position, quaternion = body_link_poses(
+        traces.base_position, traces.base_orientation, xyz, rpy
+    )
+    rec.send_columns(
+        f"{TRANSFORMS}/{BODY_FRAME}",
+        indexes=[times],
+        columns=rr.Transform3D.columns(
+            translation=position,
+            quaternion=quaternion,
+            parent_frame=[WORLD_FRAME] * n,
+            child_frame=[BODY_FRAME] * n,
+        ),
+    )
+    tree = rr.urdf.UrdfTree.from_file_path(urdf_path)
+    for joint in tree.joints():
+        if joint.joint_type == "fixed":
+            continue  # the URDF loader's static transform holds
+        leg_name, joint_name = joint.name.split("_")
+        angles = traces.measured[:, robot.LEG_NAMES.index(leg_name)]
+        angles = angles[:, robot.JOINT_NAMES.index(joint_name)]
+        # The measured angle may pass a limit by a little (a limp leg by a lot): show it as is.
+        rec.send_columns(
+            f"{TRANSFORMS}/{joint.name}",
+            indexes=[times],
+            columns=joint.compute_transform_columns(angles.tolist(), clamp=False),
+        )
+
+    # The body's path on the ground and its start.
+    path = np.asarray(rollout.gps, dtype=float).copy()
+    path[:, 2] = 0.0
+    rec.log("world/path", rr.LineStrips3D([path], radii=0.03, colors=[(40, 40, 40)]), static=True)
+    rec.log(
+        "world/start",
+        rr.Points3D([path[0]], radii=0.12, colors=[(200, 30, 30)], labels=["start"]),
+        static=True,
+    )
+
+    # Joint angles.
+    for leg in range(robot.N_LEGS):
+        for joint in range(robot.N_JOINTS_PER_LEG):
+            colour = JOINT_COLOURS[joint]
+            for kind, series, width in (
+                ("commanded", traces.commanded, 1.0),
+                ("measured", traces.measured, 2.5),
+            ):
+                entity = joint_entity(leg, joint, kind)
+                rec.log(
+                    entity,
+                    rr.SeriesLines(
+                        colors=[colour],
+                        widths=[width],
+                        names=[f"{robot.JOINT_NAMES[joint]} {kind}"],
+                    ),
+                    static=True,
+                )
+                rec.send_columns(
+                    entity, indexes=[times], columns=rr.Scalars.columns(scalars=series[:, leg, joint])
+                )
+
+    # Foot contacts: 0/1 plots and a state timeline (footfall diagram).
+    contacts = np.asarray(traces.foot_contact, dtype=bool)
+    for leg in range(robot.N_LEGS):
+        label = robot.leg_label(leg) + (" disabled" if leg == info.disabled else "")
+        stance = _rgb(TRIPOD_COLOURS[TRIPOD_OF_LEG[leg]])
+        rec.log(
+            f"contacts/{robot.LEG_NAMES[leg]}",
+            rr.SeriesLines(
+                colors=[stance], names=[label], interpolation_mode=rr.components.InterpolationMode.StepBefore
+            ),
+            static=True,
+        )
+        rec.send_columns(
+            f"contacts/{robot.LEG_NAMES[leg]}",
+            indexes=[times],
+            columns=rr.Scalars.columns(scalars=contacts[:, leg].astype(float)),
+        )
+        rec.log(
+            footfall_entity(leg),
+            rr.StateConfiguration(
+                values=["stance", "swing"],
+                labels=["stance", "swing"],
+                colors=[stance, SWING_COLOUR],
+            ),
+            static=True,
+        )
+        x = contacts[:, leg]
+        changes = np.flatnonzero(np.concatenate([[True], x[1:] != x[:-1]])) if n else []
+        rec.send_columns(  # each state from the step it was first seen at, like the plots
+            footfall_entity(leg),
+            indexes=[rr.TimeColumn(SIM_TIME, duration=traces.time[changes])],
+            columns=rr.StateChange.columns(state=np.where(x[changes], "stance", "swing").tolist()),
+        )
+
+    # The run's fitness curve.
+    if generations is not None and len(generations):
+        gen_values = generations["effective_generation"].to_numpy()
+        gen = rr.TimeColumn(GENERATION, sequence=gen_values)
+        for column, name, colour in (
+            ("fitness_mean", "mean", (1, 115, 178)),
+            ("fitness_max", "max", (222, 143, 5)),
+            ("best_so_far", "best so far", (2, 158, 115)),
+        ):
+            if column not in generations:
+                continue
+            entity = f"fitness/{column.removeprefix('fitness_')}"
+            values = generations[column].to_numpy(dtype=float)
+            rec.log(entity, rr.SeriesLines(colors=[colour], names=[name]), static=True)
+            rec.send_columns(entity, indexes=[gen], columns=rr.Scalars.columns(scalars=values))
+            if column != "best_so_far":  # max and mean as bars, max behind
+                rec.log(
+                    f"fitness_bars/{'0' if column == 'fitness_max' else '1'}_{name}",
+                    rr.BarChart(values, color=colour, abscissa=gen_values),
+                    static=True,
+                )
+
+
+def recording_bytes(
+    rollout: Rollout,
+    info: RecordingInfo,
+    generations: pd.DataFrame | None = None,
+    urdf_path: Path | str = robot.URDF_PATH,
+    recording_id: str | None = None,
+) -> bytes:
+    """The ``.rrd`` bytes of one gait, blueprint included (a stream of its own, in memory)."""
+    rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id, make_default=False)
+    memory = rec.memory_recording()
+    rec.send_blueprint(blueprint(info))
+    log_gait(rec, rollout, info, generations, urdf_path)
+    rec.flush()
+    data = memory.drain_as_bytes()
+    rec.disconnect()
+    return data
+
+
+def write_recording(
+    path: Path | str,
+    rollout: Rollout,
+    info: RecordingInfo,
+    generations: pd.DataFrame | None = None,
+    urdf_path: Path | str = robot.URDF_PATH,
+    recording_id: str | None = None,
+) -> Path:
+    """Write the recording of one gait to ``path`` atomically; return the path."""
+    path = Path(path)
+    records.atomic_write_bytes(
+        path, recording_bytes(rollout, info, generations, urdf_path, recording_id)
+    )
+    return path

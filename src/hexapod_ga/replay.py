@@ -1,0 +1,235 @@
+"""Replay a run's best gait: re-simulate it with traces, check it, record it, measure its gait.
+
+    python -m hexapod_ga.replay RUN_DIR [--open] [--no-check]
+
+Reads ``manifest.json`` (the run's resolved config) and ``best.json`` (the best genome and its
+fitness), simulates the genome once more with the run's own settings (``record=True``) and checks
+that the replayed fitness equals the logged one bit for bit (JSON round-trips floats exactly); if
+it does not, nothing is written and the command exits with status 1 (``--no-check`` writes
+anyway and says so). Then it writes, atomically, into the run folder:
+
+=====================  ======================================================================
+file                   what
+=====================  ======================================================================
+``best.rrd``           the rerun recording (``hexapod_ga.recording``): the robot walking, joint
+                       angles, foot contacts, the run's fitness curve, a blueprint
+``gait.json``          the gait's measures (``hexapod_ga.gaits``), the run it belongs to and
+                       the fitness check (NaN written as null)
+``gait.parquet``       the same as one row: ``scale, strategy, ablate, seed, fitness``, then
+                       ``GaitMeasures.to_row()`` columns
+``contacts.parquet``   the W x 6 foot contacts: ``step``, ``time`` (s, end of the step), one
+                       bool column per leg (``RP`` ... ``LA``)
+=====================  ======================================================================
+
+``--open`` then starts the rerun viewer on ``best.rrd``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import subprocess
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hexapod_ga import gaits, records, robot
+from hexapod_ga.cli_config import run_config_from_dict
+from hexapod_ga.config import RunConfig
+from hexapod_ga.evaluation import GaitEvaluator
+from hexapod_ga.recording import RecordingInfo, write_recording
+from hexapod_ga.run import evaluation_settings, parse_ablate
+from hexapod_ga.sim import Rollout, Traces
+
+RECORDING = "best.rrd"
+GAIT_JSON = "gait.json"
+GAIT_PARQUET = "gait.parquet"
+CONTACTS = "contacts.parquet"
+
+
+class ReplayMismatch(RuntimeError):
+    """The replayed fitness is not the logged one."""
+
+
+@dataclass(frozen=True)
+class Replay:
+    """One replayed best gait.
+
+    Attributes:
+        config: the run's configuration.
+        logged_fitness: ``best.json``'s fitness.
+        fitness: the replayed fitness.
+        rollout: the replayed rollout, with traces.
+        measures: the gait's measures.
+    """
+
+    config: RunConfig
+    logged_fitness: float
+    fitness: float
+    rollout: Rollout
+    measures: gaits.GaitMeasures
+
+    @property
+    def matches(self) -> bool:
+        """Replayed and logged fitness are the same float, bit for bit."""
+        return np.float64(self.fitness).tobytes() == np.float64(self.logged_fitness).tobytes()
+
+    @property
+    def disabled(self) -> int | None:
+        return parse_ablate(self.config.ablate)
+
+    def identity(self) -> dict[str, Any]:
+        """scale, strategy, ablate, seed: the run's wildcards."""
+        cfg = self.config
+        return {
+            "scale": cfg.scale,
+            "strategy": cfg.strategy.name,
+            "ablate": str(cfg.ablate),
+            "seed": int(cfg.seed),
+        }
+
+
+def replay(run_dir: Path | str) -> Replay:
+    """Re-simulate the best gait of a complete run folder with its own settings, with traces."""
+    run_dir = Path(run_dir)
+    for name in (records.MANIFEST, records.BEST):
+        if not (run_dir / name).is_file():
+            raise FileNotFoundError(f"{run_dir / name} is missing: is {run_dir} a complete run?")
+    manifest = records.read_json(run_dir / records.MANIFEST)
+    best = records.read_json(run_dir / records.BEST)
+    cfg = run_config_from_dict(manifest["config"])
+    settings = evaluation_settings(cfg)
+    genome = np.asarray(best["genome"], dtype=float)
+    with GaitEvaluator(settings) as evaluator:
+        fitness, rollout = evaluator.rollout(genome, record=True)
+    measures = gaits.analyse_gait(
+        rollout.traces.foot_contact,
+        settings.sim.control_step,
+        settings.controller.frequency,
+        disabled=settings.ablate,
+    )
+    return Replay(cfg, float(best["fitness"]), float(fitness), rollout, measures)
+
+
+def contacts_frame(traces: Traces) -> pd.DataFrame:
+    """The ``contacts.parquet`` table: step, time (s), one bool column per leg."""
+    frame = pd.DataFrame(
+        {"step": np.arange(len(traces.time), dtype=np.int64), "time": traces.time}
+    )
+    for leg, name in enumerate(robot.LEG_NAMES):
+        frame[name] = np.asarray(traces.foot_contact[:, leg], dtype=bool)
+    return frame
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, np.generic):
+        return _json_safe(value.item())
+    return value
+
+
+def gait_record(result: Replay) -> dict[str, Any]:
+    """What ``gait.json`` holds."""
+    return {
+        "run": result.identity(),
+        "fitness": result.fitness,
+        "logged_fitness": result.logged_fitness,
+        "fitness_matches": result.matches,
+        "leg_order": list(robot.LEG_NAMES),
+        "tripods": [[robot.LEG_NAMES[leg] for leg in tripod] for tripod in gaits.TRIPODS],
+        "definitions": "docs/gaits.md",
+        "measures": {k: _json_safe(v) for k, v in result.measures.to_row().items()},
+    }
+
+
+def gait_frame(identity: dict[str, Any], fitness: float, measures: gaits.GaitMeasures):
+    """The ``gait.parquet`` row: the run's wildcards, the fitness, then the measures."""
+    frame = pd.DataFrame([{**identity, "fitness": float(fitness), **measures.to_row()}])
+    frame["seed"] = frame["seed"].astype(np.int64)
+    return frame
+
+
+def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
+    """Write the recording, the gait's measures and its contacts into the run folder."""
+    run_dir = Path(run_dir)
+    ident = result.identity()
+    title = f"{ident['scale']} {ident['strategy']} ablate-{ident['ablate']} seed-{ident['seed']}"
+    generations_path = run_dir / records.GENERATIONS
+    generations = pd.read_parquet(generations_path) if generations_path.is_file() else None
+    paths = {
+        "recording": run_dir / RECORDING,
+        "gait_json": run_dir / GAIT_JSON,
+        "gait_parquet": run_dir / GAIT_PARQUET,
+        "contacts": run_dir / CONTACTS,
+    }
+    write_recording(
+        paths["recording"],
+        result.rollout,
+        RecordingInfo(title=title, fitness=result.fitness, disabled=result.disabled),
+        generations,
+    )
+    records.atomic_write_json(paths["gait_json"], gait_record(result))
+    records.atomic_write_parquet(
+        paths["gait_parquet"], gait_frame(ident, result.fitness, result.measures)
+    )
+    records.atomic_write_parquet(paths["contacts"], contacts_frame(result.rollout.traces))
+    return paths
+
+
+def open_viewer(path: Path) -> subprocess.Popen:
+    """Start the rerun viewer on a recording (detached: it outlives this command)."""
+    return subprocess.Popen([sys.executable, "-m", "rerun", str(path)], start_new_session=True)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.replay", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("run_dir", type=Path, help="a complete run folder")
+    parser.add_argument("--open", action="store_true", help="open best.rrd in the rerun viewer")
+    parser.add_argument(
+        "--no-check",
+        action="store_true",
+        help="write the outputs even if the replayed fitness differs from best.json's",
+    )
+    args = parser.parse_args(argv)
+    try:
+        result = replay(args.run_dir)
+    except (FileNotFoundError, KeyError, ValueError) as exc:
+        print(f"replay: {exc}", file=sys.stderr)
+        return 1
+    print(f"replayed {args.run_dir}: fitness {result.fitness!r} m (best.json {result.logged_fitness!r})")
+    if result.matches:
+        print("replayed fitness matches the logged best bit for bit")
+    else:
+        message = (
+            f"replayed fitness {result.fitness!r} differs from best.json's {result.logged_fitness!r} "
+            f"(by {result.fitness - result.logged_fitness:.3g} m): this code, model or PyBullet "
+            "does not reproduce the run"
+        )
+        if not args.no_check:
+            print(f"replay: {message}; nothing written (--no-check writes anyway)", file=sys.stderr)
+            return 1
+        print(f"warning: {message}; writing anyway (--no-check)", file=sys.stderr)
+    paths = write_outputs(args.run_dir, result)
+    m = result.measures
+    print(
+        f"gait: tripod index {m.tripod_index:.3f}, mean duty factor {m.mean_duty_factor:.3f}, "
+        f"stride frequency {m.gait_stride_frequency:.3f} Hz over {m.duration:g} s"
+    )
+    for path in paths.values():
+        print(f"wrote {path}")
+    if args.open:
+        open_viewer(paths["recording"])
+        print(f"opened the rerun viewer on {paths['recording']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,292 @@
+"""Gaits of the runs' best gaits: footfall diagrams, ``gaits.tex`` and ``gaits.parquet``.
+
+Reads only what ``python -m hexapod_ga.replay`` leaves in each run folder: ``gait.parquet`` (the
+run's wildcards and its gait's measures, ``hexapod_ga.gaits``) and ``contacts.parquet`` (its foot
+contacts per control step); nothing is simulated here.
+
+========================================================  ======================================
+output                                                    what
+========================================================  ======================================
+``{figures}/footfall_{scale}_{strategy}_ablate-{ablate}    per run: legs (``robot.leg_label``)
+_seed-{seed}.{pdf,png}``                                  down, time across, a bar while the foot
+                                                          is on the ground, coloured by tripod;
+                                                          the disabled leg hatched and labelled
+``--table`` (``gaits.tex``)                               booktabs: one row per condition, per
+                                                          strategy the tripod index, mean duty
+                                                          factor and stride frequency, mean
+                                                          +- s.d. over seeds
+``--parquet`` (``gaits.parquet``)                         the table's numbers: one row per
+                                                          condition and strategy, ``{measure}_
+                                                          mean``, ``_sd`` (ddof 1), ``_n``
+========================================================  ======================================
+
+Command line (for a Snakemake rule)::
+
+    python -m hexapod_ga.report.gaits --runs data/runs/demo/*/ablate-*/seed-* \\
+        --figures reports/figures/gaits --table reports/gaits.tex --parquet data/summary/demo/gaits.parquet
+
+``--runs-file FILE`` reads the run folders from a file instead, one a line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+from hexapod_ga import gaits, records, robot  # noqa: E402
+from hexapod_ga.report import labels  # noqa: E402
+
+# What `hexapod_ga.replay` writes (its GAIT_PARQUET, CONTACTS; not imported, so that the report
+# does not load the simulator).
+GAIT = "gait.parquet"
+CONTACTS = "contacts.parquet"
+FORMATS = ("pdf", "png")
+_METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
+# Table columns: (gait.parquet column, header, format)
+MEASURES: tuple[tuple[str, str, str], ...] = (
+    ("tripod_index", r"$T$", "{:.2f}"),
+    ("mean_duty_factor", r"$\beta$", "{:.2f}"),
+    ("stride_frequency", r"$f_s$ (Hz)", "{:.2f}"),
+)
+DISABLED_COLOUR = "#949494"
+
+
+# -- reading ------------------------------------------------------------------------------
+def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """Every run's gait row (one frame) and contacts (by run key ``footfall_...`` stem)."""
+    rows, contacts = [], {}
+    for run_dir in map(Path, run_dirs):
+        for name in (GAIT, CONTACTS):
+            if not (run_dir / name).is_file():
+                raise FileNotFoundError(
+                    f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
+                )
+        row = pd.read_parquet(run_dir / GAIT)
+        row["run_dir"] = str(run_dir)
+        rows.append(row)
+        contacts[footfall_stem(row.iloc[0])] = pd.read_parquet(run_dir / CONTACTS)
+    if not rows:
+        raise ValueError("no run folders given")
+    frame = pd.concat(rows, ignore_index=True)
+    frame["ablate"] = frame["ablate"].astype(str)
+    return frame, contacts
+
+
+def footfall_stem(row: pd.Series) -> str:
+    """``footfall_demo_coev_ablate-2_seed-0``."""
+    return f"footfall_{row['scale']}_{row['strategy']}_ablate-{row['ablate']}_seed-{row['seed']}"
+
+
+def contact_matrix(contacts: pd.DataFrame) -> np.ndarray:
+    """(W, 6) bool from a ``contacts.parquet`` table (leg columns ``RP`` ... ``LA``)."""
+    return contacts[list(robot.LEG_NAMES)].to_numpy(dtype=bool)
+
+
+# -- footfall diagrams --------------------------------------------------------------------
+def footfall_bars(contacts: pd.DataFrame, dt: float) -> list[list[tuple[float, float]]]:
+    """Per leg, the (start, duration) bars of the diagram: the runs on the ground (s)."""
+    return gaits.stance_intervals(contact_matrix(contacts), dt)
+
+
+def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
+    """One gait's footfall diagram (see the module's table)."""
+    dt = float(row["control_step"])
+    bars = footfall_bars(contacts, dt)
+    disabled = None if row["ablate"] == "none" else int(row["ablate"])
+    duration = len(contacts) * dt
+    fig, ax = plt.subplots(figsize=(8.0, 3.2), layout="constrained")
+    for leg in range(robot.N_LEGS):
+        y = robot.N_LEGS - 1 - leg  # leg 0 at the top
+        colour = gaits.TRIPOD_COLOURS[gaits.TRIPOD_OF_LEG[leg]]
+        if leg == disabled:
+            colour = DISABLED_COLOUR
+            ax.axhspan(y - 0.45, y + 0.45, facecolor="none", edgecolor="0.6", hatch="//", lw=0)
+        ax.broken_barh(bars[leg], (y - 0.35, 0.7), facecolors=colour, edgecolor="none")
+    ticks = [
+        robot.leg_label(leg) + (" disabled" if leg == disabled else "")
+        for leg in range(robot.N_LEGS)
+    ]
+    ax.set_yticks(range(robot.N_LEGS), ticks[::-1])
+    ax.set_ylim(-0.6, robot.N_LEGS - 0.4)
+    ax.set_xlim(0, duration)
+    ax.set_xlabel("time in the evaluation window (s); bar: foot on the ground")
+    ax.grid(axis="y", visible=False)
+    tripod_names = [", ".join(robot.LEG_NAMES[leg] for leg in t) for t in gaits.TRIPODS]
+    handles = [
+        Patch(color=gaits.TRIPOD_COLOURS[i], label=f"tripod {'AB'[i]} ({tripod_names[i]})")
+        for i in range(2)
+    ]
+    if disabled is not None:
+        handles.append(Patch(facecolor=DISABLED_COLOUR, hatch="//", label="disabled leg"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
+    index = row["tripod_index"]
+    index_text = f"tripod index {index:.2f}" if np.isfinite(index) else "tripod index -- (short)"
+    fig.suptitle(
+        f"{row['scale']}, {row['strategy']}, {labels.condition_label(row['ablate'])}, seed "
+        f"{row['seed']}: fitness {row['fitness']:.2f} m, {index_text}, duty factor "
+        f"{row['mean_duty_factor']:.2f}",
+        fontsize="medium",
+        x=0.01,
+        ha="left",
+    )
+    return fig
+
+
+def write_footfall_figures(
+    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], out: Path | str
+) -> list[Path]:
+    """Every run's footfall diagram into ``out`` (atomic writes); return the files."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for _, row in frame.iterrows():
+        stem = footfall_stem(row)
+        fig = footfall_figure(row, contacts[stem])
+        for fmt in FORMATS:
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
+            path = out / f"{stem}.{fmt}"
+            records.atomic_write_bytes(path, buffer.getvalue())
+            written.append(path)
+        plt.close(fig)
+    return written
+
+
+# -- the table ----------------------------------------------------------------------------
+def summary(frame: pd.DataFrame) -> pd.DataFrame:
+    """One row per condition and strategy (canonical order): ``{measure}_mean/_sd/_n``.
+
+    Means and s.d. (ddof 1) over the seeds whose value is finite; ``_n`` counts them.
+    """
+    rows = []
+    for ablate in labels.ordered(frame["ablate"], labels.CONDITIONS):
+        for strategy in labels.ordered(frame["strategy"], labels.STRATEGIES):
+            runs = frame[(frame["ablate"] == ablate) & (frame["strategy"] == strategy)]
+            if runs.empty:
+                continue
+            row: dict[str, object] = {
+                "ablate": ablate,
+                "strategy": strategy,
+                "seeds": int(runs["seed"].nunique()),
+            }
+            for column, _, _ in MEASURES:
+                values = runs[column].to_numpy(dtype=float)
+                values = values[np.isfinite(values)]
+                row[f"{column}_mean"] = values.mean() if values.size else np.nan
+                row[f"{column}_sd"] = values.std(ddof=1) if values.size > 1 else np.nan
+                row[f"{column}_n"] = int(values.size)
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _cell(mean: float, sd: float, fmt: str) -> str:
+    if not np.isfinite(mean):
+        return "--"
+    if not np.isfinite(sd):
+        return f"${fmt.format(mean)}$"
+    return f"${fmt.format(mean)} \\pm {fmt.format(sd)}$"
+
+
+def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
+    """``gaits.tex``: a booktabs ``table`` (see the module's table)."""
+    strategies = labels.ordered(table["strategy"], labels.STRATEGIES)
+    k = len(MEASURES)
+    columns = "l" + "r" * (k * len(strategies))
+    head1 = [""] + [rf"\multicolumn{{{k}}}{{c}}{{{s}}}" for s in strategies]
+    rules = [rf"\cmidrule(lr){{{2 + k * i}-{1 + k * (i + 1)}}}" for i in range(len(strategies))]
+    head2 = ["condition"] + [header for _, header, _ in MEASURES] * len(strategies)
+    body = []
+    for ablate in labels.ordered(table["ablate"], labels.CONDITIONS):
+        cells = [labels.condition_label(ablate)]
+        for strategy in strategies:
+            match = table[(table["ablate"] == ablate) & (table["strategy"] == strategy)]
+            for column, _, fmt in MEASURES:
+                if match.empty:
+                    cells.append("--")
+                else:
+                    r = match.iloc[0]
+                    cells.append(_cell(r[f"{column}_mean"], r[f"{column}_sd"], fmt))
+        body.append(" & ".join(cells) + r" \\")
+    lines = [
+        r"\begin{table}[ht]",
+        r"\centering",
+        rf"\caption{{{_caption(frame)}}}",
+        r"\label{tab:gaits}",
+        r"\footnotesize",
+        r"\setlength{\tabcolsep}{3pt}",
+        rf"\begin{{tabular}}{{{columns}}}",
+        r"\toprule",
+        " & ".join(head1) + r" \\",
+        " ".join(rules),
+        " & ".join(head2) + r" \\",
+        r"\midrule",
+        *body,
+        r"\bottomrule",
+        r"\end{tabular}",
+        r"\end{table}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _caption(frame: pd.DataFrame) -> str:
+    scales = ", ".join(sorted(frame["scale"].astype(str).unique()))
+    seeds = labels.seeds_text(sorted(int(s) for s in frame["seed"].unique()))
+    windows = ", ".join(f"{w:g}" for w in sorted(frame["duration"].unique()))
+    return (
+        "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the tripod "
+        "index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} alternate exactly; 0: "
+        "no tripod, e.g.\\ all legs in phase or no rhythm; -- where the window holds fewer than "
+        f"{gaits.MIN_CYCLES:g} CPG cycles), the mean duty factor $\\beta$ (fraction of the "
+        "window a working foot is on the ground) and the stride frequency $f_s$ (from "
+        "touchdown intervals; -- if no leg stepped twice). A disabled leg is left out. "
+        f"Scale {scales}, {seeds.replace('-', '--')}, window {windows} s. Definitions: "
+        "docs/gaits.md."
+    )
+
+
+def write_table(frame: pd.DataFrame, tex: Path | str, parquet: Path | str) -> pd.DataFrame:
+    """Write ``gaits.tex`` and ``gaits.parquet`` (atomic); return the table's frame."""
+    table = summary(frame)
+    tex, parquet = Path(tex), Path(parquet)
+    for path in (tex, parquet):
+        path.parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_bytes(tex, to_latex(table, frame).encode())
+    records.atomic_write_parquet(parquet, table)
+    return table
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.report.gaits", description=__doc__.split("\n\n")[0]
+    )
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--runs", nargs="+", type=Path, help="run folders (replayed)")
+    source.add_argument("--runs-file", type=Path, help="a file listing run folders, one a line")
+    parser.add_argument("--figures", required=True, type=Path, help="folder for footfall diagrams")
+    parser.add_argument("--table", required=True, type=Path, help="gaits.tex to write")
+    parser.add_argument("--parquet", required=True, type=Path, help="gaits.parquet to write")
+    args = parser.parse_args(argv)
+    if args.runs_file is not None:
+        lines = args.runs_file.read_text().splitlines()
+        run_dirs = [Path(line.strip()) for line in lines if line.strip()]
+    else:
+        run_dirs = args.runs
+    frame, contacts = read_runs(run_dirs)
+    figures = write_footfall_figures(frame, contacts, args.figures)
+    write_table(frame, args.table, args.parquet)
+    print(f"wrote {len(figures)} footfall files in {args.figures}, {args.table}, {args.parquet}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,20 @@
+"""Running ``python -m hexapod_ga`` as a user does, for the tests."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+
+def evolve(*overrides: str, cwd: Path, check: bool = True, **kw) -> subprocess.CompletedProcess:
+    out = subprocess.run(
+        [sys.executable, "-m", "hexapod_ga", "progress=false", *overrides],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        **kw,
+    )
+    if check and out.returncode != 0:
+        raise AssertionError(f"exit {out.returncode}\n{out.stdout}\n{out.stderr}")
+    return out

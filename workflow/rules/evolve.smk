@@ -1,0 +1,28 @@
+# One job per run: strategy x leg-ablation condition x seed at the configured scale.
+
+
+rule evolve:
+    """Evolve gaits: one run of `python -m hexapod_ga` into its fixed folder.
+
+    The engine does nothing on a complete folder and resumes from the checkpoint it keeps
+    beside these outputs, so an interrupted job's rerun carries on where it stopped.
+    """
+    output:
+        evaluations=f"{RUN_DIR}/{RUN_FILES['evaluations']}",
+        generations=f"{RUN_DIR}/{RUN_FILES['generations']}",
+        best=f"{RUN_DIR}/{RUN_FILES['best']}",
+        manifest=f"{RUN_DIR}/{RUN_FILES['manifest']}",
+    log:
+        "logs/evolve/{scale}/{strategy}/ablate-{ablate}/seed-{seed}.log",
+    params:
+        out=run_dir_of_output,
+    threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)
+    resources:
+        runtime=evolve_runtime,
+        mem_mb=evolve_mem_mb,
+    conda:
+        "../envs/hexapod_ga.yaml"
+    shell:
+        "python -m hexapod_ga strategy={wildcards.strategy} ablate={wildcards.ablate}"
+        " seed={wildcards.seed} scale={wildcards.scale} workers={threads} out={params.out}"
+        " > {log} 2>&1"
