@@ -14,3 +14,10 @@ hydra:
   job:
     name: evolve         # the run's log file is <run folder>/evolve.log
     chdir: false
+  job_logging:           # plain lines on the console, timestamped lines in evolve.log
+    formatters:
+      plain:
+        format: "%(message)s"
+    handlers:
+      console:
+        formatter: plain

@@ -55,12 +55,22 @@ def sweep(tmp_path_factory) -> list[Path]:
 def summary_files(sweep, tmp_path_factory) -> dict[str, Path]:
     """The summary written by the aggregation's command line."""
     out = tmp_path_factory.mktemp("summary")
-    paths = {name: out / f"{name}.{ext}" for name, ext in (("curves", "parquet"),
-                                                          ("finals", "parquet"),
-                                                          ("meta", "json"))}
+    paths = {
+        name: out / f"{name}.{ext}"
+        for name, ext in (("curves", "parquet"), ("finals", "parquet"), ("meta", "json"))
+    }
     aggregate.main(
-        ["--scale", SCALE, "--curves", str(paths["curves"]), "--finals", str(paths["finals"]),
-         "--meta", str(paths["meta"]), *map(str, sweep)]
+        [
+            "--scale",
+            SCALE,
+            "--curves",
+            str(paths["curves"]),
+            "--finals",
+            str(paths["finals"]),
+            "--meta",
+            str(paths["meta"]),
+            *map(str, sweep),
+        ]
     )
     return paths
 
@@ -78,8 +88,16 @@ def summary(summary_files):
 def figure_dir(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("figures") / "figures"
     figures.main(
-        ["--curves", str(summary_files["curves"]), "--finals", str(summary_files["finals"]),
-         "--meta", str(summary_files["meta"]), "--out", str(out)]
+        [
+            "--curves",
+            str(summary_files["curves"]),
+            "--finals",
+            str(summary_files["finals"]),
+            "--meta",
+            str(summary_files["meta"]),
+            "--out",
+            str(out),
+        ]
     )
     return out
 
@@ -88,8 +106,16 @@ def figure_dir(summary_files, tmp_path_factory) -> Path:
 def results_tex(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("table") / "results.tex"
     table.main(
-        ["--curves", str(summary_files["curves"]), "--finals", str(summary_files["finals"]),
-         "--meta", str(summary_files["meta"]), "--out", str(out)]
+        [
+            "--curves",
+            str(summary_files["curves"]),
+            "--finals",
+            str(summary_files["finals"]),
+            "--meta",
+            str(summary_files["meta"]),
+            "--out",
+            str(out),
+        ]
     )
     return out
 
@@ -151,18 +177,23 @@ def test_aggregation_reads_each_log_once_and_only_the_columns_it_needs(sweep, mo
 
 
 def test_aggregation_refuses_a_run_that_is_not_complete(tmp_path):
-    runs = [testing.fabricate_run(tmp_path / f"s{seed}", "coev", "none", seed, budget=600)
-            for seed in range(2)]
+    runs = [
+        testing.fabricate_run(tmp_path / f"s{seed}", "coev", "none", seed, budget=600)
+        for seed in range(2)
+    ]
     manifest = records.read_json(runs[1] / records.MANIFEST)
     records.atomic_write_json(runs[1] / records.MANIFEST, dict(manifest, status="running"))
-    with pytest.raises(aggregate.AggregationError, match=r"not complete(.|\n)*s1 \(status 'running'"):
+    with pytest.raises(
+        aggregate.AggregationError, match=r"not complete(.|\n)*s1 \(status 'running'"
+    ):
         aggregate.aggregate(runs, "smoke")
 
 
 @pytest.mark.parametrize(("field", "value"), [("budget", 900), ("window", 2.0)])
 def test_aggregation_refuses_runs_that_disagree_on_budget_or_window(tmp_path, field, value):
-    runs = [testing.fabricate_run(tmp_path / "a", "decentralized", "none", 0, budget=600,
-                                  window=1.0)]
+    runs = [
+        testing.fabricate_run(tmp_path / "a", "decentralized", "none", 0, budget=600, window=1.0)
+    ]
     other = {"budget": 600, "window": 1.0, field: value}
     runs.append(testing.fabricate_run(tmp_path / "b", "decentralized", "none", 1, **other))
     with pytest.raises(aggregate.AggregationError, match=f"disagree on {field}"):
@@ -178,9 +209,19 @@ def test_aggregation_refuses_runs_of_another_scale(tmp_path):
 def test_aggregation_command_line_exits_with_the_reason(tmp_path, capsys):
     run = testing.fabricate_run(tmp_path / "a", "coev", "none", 0, budget=600, status="failed")
     with pytest.raises(SystemExit) as stop:
-        aggregate.main(["--scale", "smoke", "--curves", str(tmp_path / "c.parquet"),
-                        "--finals", str(tmp_path / "f.parquet"), "--meta",
-                        str(tmp_path / "m.json"), str(run)])
+        aggregate.main(
+            [
+                "--scale",
+                "smoke",
+                "--curves",
+                str(tmp_path / "c.parquet"),
+                "--finals",
+                str(tmp_path / "f.parquet"),
+                "--meta",
+                str(tmp_path / "m.json"),
+                str(run),
+            ]
+        )
     assert stop.value.code == 1
     assert "status 'failed'" in capsys.readouterr().err
     assert not (tmp_path / "m.json").exists()
@@ -189,7 +230,9 @@ def test_aggregation_command_line_exits_with_the_reason(tmp_path, capsys):
 def test_summary_files_are_written_without_leftover_temporary_files(summary_files):
     folder = summary_files["meta"].parent
     assert sorted(p.name for p in folder.iterdir()) == [
-        "curves.parquet", "finals.parquet", "meta.json"
+        "curves.parquet",
+        "finals.parquet",
+        "meta.json",
     ]
 
 
@@ -331,9 +374,7 @@ def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
 
 
 # -- the table --------------------------------------------------------------------------------
-CELL = re.compile(
-    r"\$(?:\\mathbf\{)?(?P<mean>[\d.]+)\}? \\pm (?:\\mathbf\{)?(?P<sd>[\d.]+)\}?\$"
-)
+CELL = re.compile(r"\$(?:\\mathbf\{)?(?P<mean>[\d.]+)\}? \\pm (?:\\mathbf\{)?(?P<sd>[\d.]+)\}?\$")
 
 
 def table_rows(tex: str) -> dict[str, list[str]]:
@@ -369,8 +410,8 @@ def test_table_tests_decentralized_against_coev_with_holm_over_conditions(result
     _, finals, _ = summary
     raw, a12 = [], []
     for ablate in labels.CONDITIONS:
-        dec = finals.query("strategy == 'decentralized' and ablate == @ablate")
-        coev = finals.query("strategy == 'coev' and ablate == @ablate")
+        dec = finals[(finals["strategy"] == "decentralized") & (finals["ablate"] == ablate)]
+        coev = finals[(finals["strategy"] == "coev") & (finals["ablate"] == ablate)]
         x, y = dec["best_fitness_common"].to_numpy(), coev["best_fitness_common"].to_numpy()
         raw.append(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
         a12.append(np.mean([(a > b) + 0.5 * (a == b) for a in x for b in y]))
@@ -401,8 +442,17 @@ def test_table_convergence_is_where_the_mean_best_so_far_reaches_90_percent(resu
 def test_table_caption_states_scale_seeds_budget_window_and_the_90_percent_rule(results_tex):
     tex = results_tex.read_text()
     caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)
-    for words in ("Scale demo", "3 seeds (0--2)", "budget 600 evaluations", "window 5 s",
-                  "90\\,\\%", "Holm", "Mann--Whitney", "Vargha--Delaney", "500 evaluations"):
+    for words in (
+        "Scale demo",
+        "3 seeds (0--2)",
+        "budget 600 evaluations",
+        "window 5 s",
+        "90\\,\\%",
+        "Holm",
+        "Mann--Whitney",
+        "Vargha--Delaney",
+        "500 evaluations",
+    ):
         assert words in caption, words
 
 

@@ -54,7 +54,11 @@ def test_paper_dry_run_plans_210_evolve_jobs_and_the_report(tmp_path):
     out = snakemake("-n", "-p", "--config", "scale=paper", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert planned_jobs(out.stdout) == {
-        "evolve": 210, "aggregate": 1, "table": 1, "figures": 1, "all": 1
+        "evolve": 210,
+        "aggregate": 1,
+        "table": 1,
+        "figures": 1,
+        "all": 1,
     }
     assert "out=data/runs/paper/coev/ablate-3/seed-9 >" in out.stdout
     assert "data/runs/paper/coev/ablate-3/seed-9/checkpoint.pkl" not in out.stdout
@@ -70,7 +74,13 @@ def test_default_scale_is_demo_with_two_seeds(tmp_path):
 def test_dry_run_with_the_slurm_profile_uses_its_threads_and_resources(tmp_path):
     # A dry run caps threads at --cores (1 by default); with 8 the profile's threads show.
     out = snakemake(
-        "--profile", str(SLURM_PROFILE), "-n", "--cores", "8", "--config", "scale=paper",
+        "--profile",
+        str(SLURM_PROFILE),
+        "-n",
+        "--cores",
+        "8",
+        "--config",
+        "scale=paper",
         cwd=tmp_path,
     )
     assert out.returncode == 0, out.stderr
@@ -130,8 +140,16 @@ def incomplete_outputs(workdir: Path) -> set[str]:
 def stand_in_pipeline(tmp_path_factory, stand_in_env) -> Path:
     """The smoke sweep run through the workflow, uninterrupted, with the stand-in engine."""
     workdir = tmp_path_factory.mktemp("stand-in-pipeline")
-    out = snakemake("--cores", "2", "--config", "scale=smoke", "--", "reports/figures",
-                    cwd=workdir, env=stand_in_env)
+    out = snakemake(
+        "--cores",
+        "2",
+        "--config",
+        "scale=smoke",
+        "--",
+        "reports/figures",
+        cwd=workdir,
+        env=stand_in_env,
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     return workdir
 
@@ -146,12 +164,14 @@ def test_stand_in_pipeline_makes_figures_and_table_then_has_nothing_to_do(
     assert {f"max-fitness_ablate-{a}" for a in labels.CONDITIONS} <= pngs
     assert len(run_folders(workdir)) == 42
     assert (workdir / "logs" / "aggregate" / "smoke.log").exists()
-    again = snakemake("-n", "--config", "scale=smoke", "--", "reports/figures",
-                      cwd=workdir, env=stand_in_env)
+    again = snakemake(
+        "-n", "--config", "scale=smoke", "--", "reports/figures", cwd=workdir, env=stand_in_env
+    )
     assert "Nothing to be done" in again.stdout + again.stderr
 
-    report = snakemake("--report", "report.html", "--config", "scale=smoke", cwd=workdir,
-                       env=stand_in_env)
+    report = snakemake(
+        "--report", "report.html", "--config", "scale=smoke", cwd=workdir, env=stand_in_env
+    )
     assert report.returncode == 0, report.stderr[-3000:]
     html = (workdir / "report.html").read_text()
     assert "summary-grid.png" in html and "results.tex" in html
@@ -162,11 +182,26 @@ def test_stand_in_pipeline_interrupted_keeps_complete_runs_and_resumes_the_other
     tmp_path, stand_in_env, stand_in_pipeline
 ):
     slow = dict(stand_in_env, HEXAPOD_STAND_IN_DELAY="0.05")  # s per effective generation
-    command = [str(SNAKEMAKE), "-s", str(SNAKEFILE), "--cores", "2", "--config", "scale=smoke",
-               "--", "reports/figures"]
+    command = [
+        str(SNAKEMAKE),
+        "-s",
+        str(SNAKEFILE),
+        "--cores",
+        "2",
+        "--config",
+        "scale=smoke",
+        "--",
+        "reports/figures",
+    ]
     with open(tmp_path / "first.log", "w") as log:
-        first = subprocess.Popen(command, cwd=tmp_path, env=slow, stdout=log,
-                                 stderr=subprocess.STDOUT, start_new_session=True)
+        first = subprocess.Popen(
+            command,
+            cwd=tmp_path,
+            env=slow,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
         try:
             wait_for_complete_and_half_done_runs(tmp_path, first)
         finally:
@@ -176,10 +211,23 @@ def test_stand_in_pipeline_interrupted_keeps_complete_runs_and_resumes_the_other
     assert complete and half_done
     started = {run: records.read_json(run / records.MANIFEST)["started"] for run in complete}
 
-    # After a kill Snakemake's lock stays: unlock, then rerun with the default profile.
+    # After a kill Snakemake's lock stays: unlock. Without --rerun-incomplete Snakemake refuses
+    # the runs it left half-done; the default profile sets it.
     assert snakemake("--unlock", cwd=tmp_path, env=stand_in_env).returncode == 0
-    again = snakemake("--workflow-profile", str(DEFAULT_PROFILE), "--config", "scale=smoke",
-                      "--", "reports/figures", cwd=tmp_path, env=stand_in_env)
+    refused = snakemake("-n", "--config", "scale=smoke", cwd=tmp_path, env=stand_in_env)
+    assert "IncompleteFilesException" in refused.stdout + refused.stderr
+    again = snakemake(
+        "--workflow-profile",
+        str(DEFAULT_PROFILE),
+        "--cores",
+        "2",
+        "--config",
+        "scale=smoke",
+        "--",
+        "reports/figures",
+        cwd=tmp_path,
+        env=stand_in_env,
+    )
     assert again.returncode == 0, again.stderr[-3000:]
     for run, stamp in started.items():
         assert records.read_json(run / records.MANIFEST)["started"] == stamp, f"{run} redone"

@@ -108,12 +108,12 @@ def _evolve(cfg: DictConfig) -> None:
         run_cfg, resolved = _checked(cfg)
     except ConfigError as error:
         _fail(error)
-    print(describe(run_cfg), flush=True)
+    log.info(describe(run_cfg))
     run_dir = run(run_cfg, run_cfg.out, resolved)
-    print(
-        f"hexapod_ga: outputs in {run_dir}/ (evaluations.parquet, generations.parquet, "
-        "best.json, manifest.json)",
-        flush=True,
+    log.info(
+        "hexapod_ga: outputs in %s/ (evaluations.parquet, generations.parquet, best.json, "
+        "manifest.json)",
+        run_dir,
     )
 
 

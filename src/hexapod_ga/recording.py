@@ -150,7 +150,9 @@ def blueprint(info: RecordingInfo) -> rrb.Blueprint:
     # A time series follows the active timeline (sim_time here), so the fitness curve is also
     # drawn as bar charts (static: shown whatever the timeline).
     fitness = rrb.Tabs(
-        rrb.BarChartView(name="fitness (m) per effective generation: max, mean", origin="/fitness_bars"),
+        rrb.BarChartView(
+            name="fitness (m) per effective generation: max, mean", origin="/fitness_bars"
+        ),
         rrb.TimeSeriesView(name="fitness (m) on timeline 'generation'", origin="/fitness"),
         active_tab=0,
     )
@@ -198,9 +200,7 @@ def log_gait(
 
     # The robot's pose: body link frame in the world, each joint from its measured angle.
     xyz, rpy = root_inertial_origin(urdf_path)
-    position, quaternion = body_link_poses(
-        traces.base_position, traces.base_orientation, xyz, rpy
-    )
+    position, quaternion = body_link_poses(traces.base_position, traces.base_orientation, xyz, rpy)
     rec.send_columns(
         f"{TRANSFORMS}/{BODY_FRAME}",
         indexes=[times],
@@ -254,7 +254,9 @@ def log_gait(
                     static=True,
                 )
                 rec.send_columns(
-                    entity, indexes=[times], columns=rr.Scalars.columns(scalars=series[:, leg, joint])
+                    entity,
+                    indexes=[times],
+                    columns=rr.Scalars.columns(scalars=series[:, leg, joint]),
                 )
 
     # Foot contacts: 0/1 plots and a state timeline (footfall diagram).
@@ -265,7 +267,9 @@ def log_gait(
         rec.log(
             f"contacts/{robot.LEG_NAMES[leg]}",
             rr.SeriesLines(
-                colors=[stance], names=[label], interpolation_mode=rr.components.InterpolationMode.StepBefore
+                colors=[stance],
+                names=[label],
+                interpolation_mode=rr.components.InterpolationMode.StepBefore,
             ),
             static=True,
         )
@@ -278,7 +282,9 @@ def log_gait(
             footfall_entity(leg),
             rr.StateConfiguration(
                 values=["stance", "swing"],
-                labels=["stance", "swing"],
+                labels=["stance", "swing"]
+                if leg != info.disabled
+                else ["disabled: stance", "swing"],
                 colors=[stance, SWING_COLOUR],
             ),
             static=True,

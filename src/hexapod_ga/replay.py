@@ -118,9 +118,7 @@ def replay(run_dir: Path | str) -> Replay:
 
 def contacts_frame(traces: Traces) -> pd.DataFrame:
     """The ``contacts.parquet`` table: step, time (s), one bool column per leg."""
-    frame = pd.DataFrame(
-        {"step": np.arange(len(traces.time), dtype=np.int64), "time": traces.time}
-    )
+    frame = pd.DataFrame({"step": np.arange(len(traces.time), dtype=np.int64), "time": traces.time})
     for leg, name in enumerate(robot.LEG_NAMES):
         frame[name] = np.asarray(traces.foot_contact[:, leg], dtype=bool)
     return frame
@@ -148,7 +146,9 @@ def gait_record(result: Replay) -> dict[str, Any]:
     }
 
 
-def gait_frame(identity: dict[str, Any], fitness: float, measures: gaits.GaitMeasures):
+def gait_frame(
+    identity: dict[str, Any], fitness: float, measures: gaits.GaitMeasures
+) -> pd.DataFrame:
     """The ``gait.parquet`` row: the run's wildcards, the fitness, then the measures."""
     frame = pd.DataFrame([{**identity, "fitness": float(fitness), **measures.to_row()}])
     frame["seed"] = frame["seed"].astype(np.int64)
@@ -204,13 +204,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (FileNotFoundError, KeyError, ValueError) as exc:
         print(f"replay: {exc}", file=sys.stderr)
         return 1
-    print(f"replayed {args.run_dir}: fitness {result.fitness!r} m (best.json {result.logged_fitness!r})")
+    fitness, logged = result.fitness, result.logged_fitness
+    print(f"replayed {args.run_dir}: fitness {fitness!r} m (best.json {logged!r})")
     if result.matches:
         print("replayed fitness matches the logged best bit for bit")
     else:
         message = (
-            f"replayed fitness {result.fitness!r} differs from best.json's {result.logged_fitness!r} "
-            f"(by {result.fitness - result.logged_fitness:.3g} m): this code, model or PyBullet "
+            f"replayed fitness {fitness!r} differs from best.json's {logged!r} "
+            f"(by {fitness - logged:.3g} m): this code, model or PyBullet "
             "does not reproduce the run"
         )
         if not args.no_check:

@@ -40,9 +40,10 @@ SUMMARY = {
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 
-# Core-minutes one run needs at each scale, with room to spare (conf/scale/*.yaml: smoke 300
-# evaluations of 1 s, demo 600 of 5 s, paper 150,000 of 20 s at ~0.5 core-s each, ~21 h).
-# A cluster job asks for these divided by its threads, and more on each retry.
+# Core-minutes one run needs at each scale, with room to spare (conf/scale/*.yaml: smoke 1500
+# evaluations of 0.32 s, under a minute; demo 600 of 5 s, a few minutes; paper 150,000 of 20 s
+# at ~0.5 core-s each, ~21 h). A cluster job asks for these divided by its threads, and more on
+# each retry.
 RUN_CORE_MINUTES = {"smoke": 10, "demo": 30, "paper": 2 * 21 * 60}
 
 

@@ -48,7 +48,13 @@ from hexapod_ga.config import EFFECTIVE_GENERATION
 from hexapod_ga.report import labels
 
 KEYS = ["strategy", "ablate", "seed"]
-CURVE_COLUMNS = ["effective_generation", "evaluations", "fitness_mean", "fitness_max", "best_so_far"]
+CURVE_COLUMNS = [
+    "effective_generation",
+    "evaluations",
+    "fitness_mean",
+    "fitness_max",
+    "best_so_far",
+]
 # The settings all runs of one scale must share for their numbers to be comparable.
 SHARED_SETTINGS = {
     "scale": ("scale",),
@@ -77,9 +83,12 @@ class RunFolder:
 
     @property
     def key(self) -> tuple[str, str, int]:
-        strategy = self.config.get("strategy", {})
-        name = strategy.get("name") if isinstance(strategy, dict) else strategy
-        return str(name), str(self.config.get("ablate")), int(self.config.get("seed"))
+        """(strategy, ablate, seed), from the manifest's resolved config."""
+        return (
+            str(_lookup(self, ("strategy", "name"))),
+            str(_lookup(self, ("ablate",))),
+            int(_lookup(self, ("seed",))),
+        )
 
 
 @dataclass(frozen=True)
@@ -140,7 +149,8 @@ def check_runs(runs: Sequence[RunFolder], scale: str) -> dict[str, Any]:
         shared[name] = next(iter(values))
     if shared["scale"] != scale:
         raise AggregationError(
-            f"the runs are of scale {shared['scale']!r}, not {scale!r} as asked (e.g. {runs[0].path})"
+            f"the runs are of scale {shared['scale']!r}, not {scale!r} as asked "
+            f"(e.g. {runs[0].path})"
         )
     return shared
 

@@ -45,6 +45,7 @@ import seaborn as sns  # noqa: E402
 from hexapod_ga import records  # noqa: E402
 from hexapod_ga.report import labels, stats  # noqa: E402
 
+
 class Metric(NamedTuple):
     stem: str  # of the file name
     title: str
@@ -202,7 +203,10 @@ def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[s
     figures: dict[str, Any] = {}
     for ablate in meta["conditions"]:
         for column, metric in METRICS.items():
-            figures[f"{metric.stem}_ablate-{ablate}"] = (condition_figure, (curves, ablate, column, meta))
+            figures[f"{metric.stem}_ablate-{ablate}"] = (
+                condition_figure,
+                (curves, ablate, column, meta),
+            )
     figures["summary-grid"] = (summary_grid, (curves, meta))
     figures["final-best"] = (final_best_figure, (finals, meta))
     return figures

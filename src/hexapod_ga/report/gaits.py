@@ -23,7 +23,8 @@ _seed-{seed}.{pdf,png}``                                  down, time across, a b
 Command line (for a Snakemake rule)::
 
     python -m hexapod_ga.report.gaits --runs data/runs/demo/*/ablate-*/seed-* \\
-        --figures reports/figures/gaits --table reports/gaits.tex --parquet data/summary/demo/gaits.parquet
+        --figures reports/figures/gaits --table reports/gaits.tex \\
+        --parquet data/summary/demo/gaits.parquet
 
 ``--runs-file FILE`` reads the run folders from a file instead, one a line.
 """
@@ -53,11 +54,12 @@ GAIT = "gait.parquet"
 CONTACTS = "contacts.parquet"
 FORMATS = ("pdf", "png")
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
-# Table columns: (gait.parquet column, header, format)
-MEASURES: tuple[tuple[str, str, str], ...] = (
-    ("tripod_index", r"$T$", "{:.2f}"),
-    ("mean_duty_factor", r"$\beta$", "{:.2f}"),
-    ("stride_frequency", r"$f_s$ (Hz)", "{:.2f}"),
+# Table columns: (gait.parquet column, header, format, with s.d.); the s.d. of the duty factor
+# and the stride frequency are in gaits.parquet only, so that three strategies fit the page.
+MEASURES: tuple[tuple[str, str, str, bool], ...] = (
+    ("tripod_index", r"$T$", "{:.2f}", True),
+    ("mean_duty_factor", r"$\beta$", "{:.2f}", False),
+    ("stride_frequency", r"$f_s$", "{:.2f}", False),
 )
 DISABLED_COLOUR = "#949494"
 
@@ -180,7 +182,7 @@ def summary(frame: pd.DataFrame) -> pd.DataFrame:
                 "strategy": strategy,
                 "seeds": int(runs["seed"].nunique()),
             }
-            for column, _, _ in MEASURES:
+            for column, *_ in MEASURES:
                 values = runs[column].to_numpy(dtype=float)
                 values = values[np.isfinite(values)]
                 row[f"{column}_mean"] = values.mean() if values.size else np.nan
@@ -205,18 +207,19 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
     columns = "l" + "r" * (k * len(strategies))
     head1 = [""] + [rf"\multicolumn{{{k}}}{{c}}{{{s}}}" for s in strategies]
     rules = [rf"\cmidrule(lr){{{2 + k * i}-{1 + k * (i + 1)}}}" for i in range(len(strategies))]
-    head2 = ["condition"] + [header for _, header, _ in MEASURES] * len(strategies)
+    head2 = ["condition"] + [header for _, header, *_ in MEASURES] * len(strategies)
     body = []
     for ablate in labels.ordered(table["ablate"], labels.CONDITIONS):
         cells = [labels.condition_label(ablate)]
         for strategy in strategies:
             match = table[(table["ablate"] == ablate) & (table["strategy"] == strategy)]
-            for column, _, fmt in MEASURES:
+            for column, _, fmt, with_sd in MEASURES:
                 if match.empty:
                     cells.append("--")
-                else:
-                    r = match.iloc[0]
-                    cells.append(_cell(r[f"{column}_mean"], r[f"{column}_sd"], fmt))
+                    continue
+                r = match.iloc[0]
+                sd = r[f"{column}_sd"] if with_sd else np.nan
+                cells.append(_cell(r[f"{column}_mean"], sd, fmt))
         body.append(" & ".join(cells) + r" \\")
     lines = [
         r"\begin{table}[ht]",
@@ -224,7 +227,7 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
         rf"\caption{{{_caption(frame)}}}",
         r"\label{tab:gaits}",
         r"\footnotesize",
-        r"\setlength{\tabcolsep}{3pt}",
+        r"\setlength{\tabcolsep}{2.5pt}",
         rf"\begin{{tabular}}{{{columns}}}",
         r"\toprule",
         " & ".join(head1) + r" \\",
@@ -248,8 +251,9 @@ def _caption(frame: pd.DataFrame) -> str:
         "index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} alternate exactly; 0: "
         "no tripod, e.g.\\ all legs in phase or no rhythm; -- where the window holds fewer than "
         f"{gaits.MIN_CYCLES:g} CPG cycles), the mean duty factor $\\beta$ (fraction of the "
-        "window a working foot is on the ground) and the stride frequency $f_s$ (from "
-        "touchdown intervals; -- if no leg stepped twice). A disabled leg is left out. "
+        "window a working foot is on the ground) and the stride frequency $f_s$ (Hz, from "
+        "touchdown intervals; -- if no leg stepped twice), both means over seeds. A disabled "
+        "leg is left out. "
         f"Scale {scales}, {seeds.replace('-', '--')}, window {windows} s. Definitions: "
         "docs/gaits.md."
     )

@@ -22,7 +22,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-
 from omegaconf import OmegaConf
 
 from hexapod_ga import records, robot
@@ -73,9 +72,7 @@ def synthetic_logs(
     evaluation = np.arange(n, dtype=np.int64)
     level = _LEVEL[strategy] * (1.0 if ablate == "none" else 0.7) * rng.uniform(0.8, 1.2)
     progress = 1.0 - np.exp(-(evaluation + 1) / max(budget / 4, 1))
-    fitness = np.maximum(
-        0.0, level * progress * rng.uniform(0.2, 1.0, n) + rng.normal(0.0, 0.2, n)
-    )
+    fitness = np.maximum(0.0, level * progress * rng.uniform(0.2, 1.0, n) + rng.normal(0.0, 0.2, n))
     if strategy == "coev":
         legs = [leg for leg in range(robot.N_LEGS) if str(leg) != ablate]
         scored_leg = np.asarray(legs, dtype=np.int64)[(evaluation % size) // EFFECTIVE_GENERATION]

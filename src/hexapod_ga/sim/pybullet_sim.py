@@ -25,12 +25,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pybullet as p
-import pybullet_data
 
 from hexapod_ga import robot
 from hexapod_ga.config import SimConfig
 from hexapod_ga.controller import MotorPlan
+from hexapod_ga.sim._quiet import import_pybullet
+
+p = import_pybullet()
+import pybullet_data  # noqa: E402  (after pybullet, whose banner import_pybullet silences)
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,7 @@
 # Local runs: pass it as `--workflow-profile workflow/profiles/default` (Snakemake finds a
-# default profile by itself only at profiles/default beside the Snakefile).
-
-# Both cores of a laptop-sized machine; override with --cores.
-cores: 2
+# default profile by itself only at profiles/default beside the Snakefile). No `cores` here: a
+# workflow profile also applies under --profile workflow/profiles/slurm, where it would cap
+# every job's threads.
 
 # Rerun jobs left incomplete by an interrupted Snakemake (killed, or the machine went down):
 # their runs resume from the checkpoint in the run folder instead of Snakemake stopping with an

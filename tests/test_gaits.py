@@ -1,0 +1,339 @@
+"""Gait measures (hexapod_ga.gaits) and the gaits report (hexapod_ga.report.gaits)."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hexapod_ga import gaits, records, replay, robot
+from hexapod_ga.report import gaits as report_gaits
+
+DT, F = 0.032, 0.5
+W = 625  # 20 s: ten CPG cycles
+TRIPOD_PHASES = [0.0, 0.5, 0.0, 0.5, 0.0, 0.5]  # legs {0, 2, 4} against {1, 3, 5}
+
+
+def contacts_of(phases, duty=0.5, frequency=F, steps=W):
+    return gaits.synthetic_contacts(phases, duty, frequency, DT, steps)
+
+
+# -- duty factor, stride frequency, touchdowns, phases ---------------------------------------
+def test_duty_factor_is_the_fraction_of_steps_on_the_ground():
+    contacts = contacts_of(TRIPOD_PHASES, duty=[0.5, 0.6, 0.7, 0.3, 0.5, 0.9])
+    expected = [0.5, 0.6, 0.7, 0.3, 0.5, 0.9]
+    np.testing.assert_allclose(gaits.duty_factor(contacts), expected, atol=1.5 / 62.5)
+    assert gaits.duty_factor(np.ones((7, 6), bool)).tolist() == [1.0] * 6
+
+
+@pytest.mark.parametrize("frequency", [0.5, 0.8])
+def test_stride_frequency_comes_from_touchdown_intervals(frequency):
+    contacts = contacts_of(TRIPOD_PHASES, frequency=frequency)
+    m = gaits.analyse_gait(contacts, DT, F)
+    # touchdowns fall on whole steps: the median interval is within one step of 1/frequency
+    period = 1 / m.stride_frequency
+    assert np.all(np.abs(period - 1 / frequency) <= DT)
+    assert m.gait_stride_frequency == pytest.approx(frequency, abs=0.03)
+
+
+def test_a_foot_that_never_lifts_has_no_stride_no_phase_and_no_rhythm():
+    contacts = contacts_of([0.0, np.nan, 0.0, 0.5, 0.0, 0.5])
+    m = gaits.analyse_gait(contacts, DT, F)
+    assert m.touchdowns[1] == 0 and m.duty_factor[1] == 1.0
+    assert np.isnan(m.stride_frequency[1]) and np.isnan(m.phase[1])
+    assert m.rhythmicity[1] == 0.0
+    assert np.all(np.isfinite(m.stride_frequency[[0, 2, 3, 4, 5]]))
+
+
+def test_touchdown_phases_are_recovered_relative_to_leg_0():
+    phases = [0.3, 0.8, 0.3, 0.05, 0.55, 0.9]
+    m = gaits.analyse_gait(contacts_of(phases), DT, F)
+    expected = np.mod(np.array(phases) - phases[0], 1.0)
+    error = np.angle(np.exp(2j * np.pi * (m.relative_phase - expected))) / (2 * np.pi)
+    assert np.all(np.abs(error) <= F * DT + 1e-9)  # within one control step
+    assert m.phase_reference == 0
+    np.testing.assert_allclose(m.rhythmicity, 1.0, atol=1e-3)  # touchdowns on whole steps
+    assert np.all((m.relative_phase >= 0) & (m.relative_phase < 1))
+
+
+def test_bounces_and_scuffs_do_not_count_as_touchdowns():
+    x = np.zeros((40, 6), bool)
+    x[5:15, 0] = True
+    x[9, 0] = False  # a one-step bounce inside a stance
+    x[25, 0] = True  # a one-step scuff during the swing
+    x[30:38, 0] = True
+    cleaned = gaits.clean_contacts(x, min_steps=3)
+    assert cleaned[5:15, 0].all() and not cleaned[25, 0]
+    assert gaits.touchdown_steps(x, 3)[0].tolist() == [5, 30]
+    assert gaits.touchdown_steps(x, 1)[0].tolist() == [5, 10, 25, 30]
+    assert gaits.min_swing_steps(F, DT) == 3
+
+
+def test_a_foot_down_at_the_window_start_has_not_touched_down():
+    x = np.zeros((20, 6), bool)
+    x[:5, 0] = True
+    x[10:15, 0] = True
+    assert gaits.touchdown_steps(x, 1)[0].tolist() == [10]
+
+
+def test_stance_intervals_are_the_runs_on_the_ground_in_seconds():
+    x = np.zeros((10, 6), bool)
+    x[2:5, 3] = True
+    x[8:, 3] = True
+    bars = gaits.stance_intervals(x, 0.5)
+    assert bars[3] == [(1.0, 1.5), (4.0, 1.0)]
+    assert bars[0] == []
+
+
+# -- tripod index -----------------------------------------------------------------------------
+def test_exact_alternating_tripod_has_index_1():
+    assert gaits.analyse_gait(contacts_of(TRIPOD_PHASES), DT, F).tripod_index > 0.99
+
+
+def test_all_legs_in_phase_has_index_0():
+    m = gaits.analyse_gait(contacts_of([0.2] * 6), DT, F)
+    assert np.allclose(m.rhythmicity, 1.0, atol=1e-3)  # rhythmic legs in phase: no tripod
+    assert m.tripod_index < 0.3
+    assert gaits.tripod_index(np.full(6, 0.2), np.ones(6)) == 0.0  # (6 - 9) / 15 < 0 -> 0
+
+
+def test_tripod_index_follows_its_formula_for_tripods_a_little_off_half_a_cycle():
+    phase = np.array([0.0, 0.4, 0.0, 0.4, 0.0, 0.4])
+    expected = (6 + 9 * np.cos(2 * np.pi * 0.1)) / 15
+    assert gaits.tripod_index(phase, np.ones(6)) == pytest.approx(expected)
+    # weights: halving one leg's rhythm scales its 5 pairs
+    rhythm = np.ones(6)
+    rhythm[0] = 0.5
+    pairs0 = 2 * 1 + 3 * np.cos(2 * np.pi * 0.1)  # leg 0: 2 within, 3 across
+    assert gaits.tripod_index(phase, rhythm) == pytest.approx(expected - 0.5 * pairs0 / 15)
+
+
+def test_legs_that_never_lift_pull_the_index_to_0():
+    assert gaits.analyse_gait(np.ones((W, 6), bool), DT, F).tripod_index == 0.0
+
+
+def test_a_disabled_leg_is_left_out_of_the_index_and_the_means():
+    contacts = contacts_of(TRIPOD_PHASES)
+    contacts[:, 2] = True  # a locked leg standing all the time
+    with_leg = gaits.analyse_gait(contacts, DT, F)
+    without = gaits.analyse_gait(contacts, DT, F, disabled=2)
+    assert with_leg.tripod_index < 0.75
+    assert without.tripod_index > 0.99
+    assert without.duty_factor[2] == 1.0  # still reported
+    assert without.mean_duty_factor == pytest.approx(np.mean(without.duty_factor[[0, 1, 3, 4, 5]]))
+
+
+def test_phases_are_relative_to_the_first_working_leg_when_leg_0_is_disabled():
+    m = gaits.analyse_gait(contacts_of([0.1, 0.6, 0.1, 0.6, 0.1, 0.6]), DT, F, disabled=0)
+    assert m.phase_reference == 1
+    assert m.relative_phase[1] == 0.0
+    assert m.relative_phase[2] == pytest.approx(0.5, abs=F * DT)
+    assert m.tripod_index > 0.99
+
+
+def test_a_window_shorter_than_two_cycles_has_no_tripod_index():
+    m = gaits.analyse_gait(contacts_of(TRIPOD_PHASES, steps=100), DT, F)  # 3.2 s: 1.6 cycles
+    assert np.isnan(m.tripod_index)
+    assert np.isfinite(m.mean_duty_factor)
+
+
+def test_bad_input_is_refused_with_a_message():
+    with pytest.raises(ValueError, match="expected"):
+        gaits.analyse_gait(np.ones((10, 5), bool), DT, F)
+    with pytest.raises(ValueError, match="not a leg"):
+        gaits.analyse_gait(np.ones((10, 6), bool), DT, F, disabled=6)
+
+
+def test_measures_flatten_to_one_record_with_a_column_per_leg():
+    row = gaits.analyse_gait(contacts_of(TRIPOD_PHASES), DT, F, disabled=3).to_row()
+    assert row["disabled"] == "3" and row["steps"] == W
+    assert row["duration"] == pytest.approx(20.0)
+    for name in ("duty_factor", "touchdowns", "stride_frequency", "phase", "rhythmicity"):
+        assert [f"{name}_{leg}" in row for leg in robot.LEG_NAMES] == [True] * 6
+
+
+# -- simulated gaits ----------------------------------------------------------------------
+@pytest.fixture(scope="session")
+def reference_tripod(evaluator):
+    """The Webots sample tripod, 20 s with the default settings, with traces."""
+    fitness, rollout = evaluator.rollout(robot.reference_tripod_genome(), record=True)
+    return fitness, rollout
+
+
+@pytest.mark.slow
+def test_reference_tripod_has_tripod_index_above_0_9(reference_tripod, evaluator):
+    _, rollout = reference_tripod
+    s = evaluator.settings
+    m = gaits.analyse_gait(rollout.traces.foot_contact, s.sim.control_step, s.controller.frequency)
+    assert m.steps == 625
+    assert m.tripod_index >= 0.9, m
+    assert m.gait_stride_frequency == pytest.approx(s.controller.frequency, rel=0.05)
+    assert np.all((m.duty_factor > 0.35) & (m.duty_factor < 0.65))
+
+
+@pytest.mark.slow
+def test_a_gait_with_all_legs_in_phase_gets_a_low_index(evaluator):
+    genome = robot.reference_tripod_genome()
+    for leg in gaits.TRIPODS[1]:  # tripod B moves as tripod A does
+        genome[leg, :, robot.PHASE] = np.mod(genome[leg, :, robot.PHASE] + np.pi, 2 * np.pi)
+    _, rollout = evaluator.rollout(genome, record=True)
+    s = evaluator.settings
+    m = gaits.analyse_gait(rollout.traces.foot_contact, s.sim.control_step, s.controller.frequency)
+    assert m.tripod_index < 0.3, m
+
+
+def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F):
+    """What replay leaves for the report: gait.parquet and contacts.parquet."""
+    folder.mkdir(parents=True, exist_ok=True)
+    disabled = None if identity["ablate"] == "none" else int(identity["ablate"])
+    measures = gaits.analyse_gait(contacts, dt, frequency, disabled=disabled)
+    records.atomic_write_parquet(
+        folder / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures)
+    )
+    time = (np.arange(len(contacts)) + 1) * dt
+    frame = pd.DataFrame({"step": np.arange(len(contacts)), "time": time})
+    for leg, name in enumerate(robot.LEG_NAMES):
+        frame[name] = contacts[:, leg]
+    records.atomic_write_parquet(folder / replay.CONTACTS, frame)
+    return folder
+
+
+@pytest.mark.slow
+def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
+    reference_tripod, tmp_path
+):
+    fitness, rollout = reference_tripod
+    run = tmp_path / "run"
+    run.mkdir()
+    identity = {"scale": "paper", "strategy": "decentralized", "ablate": "none", "seed": 0}
+    measures = gaits.analyse_gait(rollout.traces.foot_contact, DT, F)
+    records.atomic_write_parquet(
+        run / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures)
+    )
+    records.atomic_write_parquet(run / replay.CONTACTS, replay.contacts_frame(rollout.traces))
+
+    frame, contacts = report_gaits.read_runs([run])
+    stem = "footfall_paper_decentralized_ablate-none_seed-0"
+    bars = report_gaits.footfall_bars(contacts[stem], float(frame.loc[0, "control_step"]))
+    # rasterise the bars the diagram draws, at 10 ms
+    t = np.arange(0, 20.0, 0.01)
+    down = np.array([[any(s <= x < s + d for s, d in bars[leg]) for x in t] for leg in range(6)])
+    tripod = [down[list(legs)].mean(axis=0) for legs in gaits.TRIPODS]
+    assert np.corrcoef(tripod[0], tripod[1])[0, 1] < -0.8  # the tripods alternate
+    for legs in gaits.TRIPODS:  # and the legs of a tripod step together
+        for i in legs[1:]:
+            assert np.corrcoef(down[legs[0]], down[i])[0, 1] > 0.7
+
+    written = report_gaits.write_footfall_figures(frame, contacts, tmp_path / "figures")
+    assert sorted(p.name for p in written) == [f"{stem}.pdf", f"{stem}.png"]
+    assert written[0].read_bytes().startswith(b"%PDF")
+    assert written[1].read_bytes().startswith(b"\x89PNG")
+
+
+def test_the_report_reads_the_files_replay_writes():
+    assert (report_gaits.GAIT, report_gaits.CONTACTS) == (replay.GAIT_PARQUET, replay.CONTACTS)
+
+
+# -- the table ----------------------------------------------------------------------------
+@pytest.fixture()
+def fake_sweep(tmp_path):
+    """2 strategies x 2 conditions x 2 seeds of synthetic gaits, with a known tripod shift."""
+    folders = []
+    shifts = {
+        ("decentralized", 0): 0.5,
+        ("decentralized", 1): 0.4,
+        ("coev", 0): 0.3,
+        ("coev", 1): 0.2,
+    }
+    for strategy in ("decentralized", "coev"):
+        for ablate in ("none", "2"):
+            for seed in (0, 1):
+                s = shifts[(strategy, seed)]
+                contacts = contacts_of([0.0, s, 0.0, s, 0.0, s])
+                identity = {"scale": "demo", "strategy": strategy, "ablate": ablate, "seed": seed}
+                folder = tmp_path / "runs" / strategy / f"ablate-{ablate}" / f"seed-{seed}"
+                folders.append(fake_run_folder(folder, identity, 1.0 + seed, contacts))
+    return folders
+
+
+def test_gaits_table_holds_mean_and_sd_over_seeds(fake_sweep, tmp_path):
+    frame, _ = report_gaits.read_runs(fake_sweep)
+    table = report_gaits.write_table(frame, tmp_path / "gaits.tex", tmp_path / "gaits.parquet")
+    back = pd.read_parquet(tmp_path / "gaits.parquet")
+    pd.testing.assert_frame_equal(back, table)
+    assert list(zip(back["ablate"], back["strategy"], strict=True)) == [
+        ("none", "decentralized"),
+        ("none", "coev"),
+        ("2", "decentralized"),
+        ("2", "coev"),
+    ]
+    for strategy in ("decentralized", "coev"):
+        runs = frame[(frame.strategy == strategy) & (frame.ablate == "none")]
+        row = back[(back.strategy == strategy) & (back.ablate == "none")].iloc[0]
+        assert row["tripod_index_mean"] == pytest.approx(runs["tripod_index"].mean())
+        assert row["tripod_index_sd"] == pytest.approx(runs["tripod_index"].std(ddof=1))
+        assert row["tripod_index_n"] == 2
+    # a smaller tripod shift is further from the tripod
+    assert back.loc[0, "tripod_index_mean"] > back.loc[1, "tripod_index_mean"]
+
+
+def test_gaits_tex_compiles_with_pdflatex_in_a_minimal_document(fake_sweep, tmp_path):
+    if shutil.which("pdflatex") is None:
+        pytest.fail(
+            "pdflatex is missing: apt-get install texlive-latex-base texlive-latex-recommended"
+        )
+    frame, _ = report_gaits.read_runs(fake_sweep)
+    # all three strategies and seven conditions: the widest table
+    wide = pd.concat(
+        [
+            frame.assign(strategy=s, ablate=a)
+            for s in ("decentralized", "coev", "centralized")
+            for a in ("none", "0", "1", "2", "3", "4", "5")
+        ],
+        ignore_index=True,
+    )
+    report_gaits.write_table(wide, tmp_path / "gaits.tex", tmp_path / "gaits.parquet")
+    tex = (tmp_path / "gaits.tex").read_text()
+    assert r"\toprule" in tex and "leg 2 (RA) disabled" in tex and r"\pm" in tex
+    (tmp_path / "doc.tex").write_text(
+        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
+        "\\input{gaits.tex}\n\\end{document}\n"
+    )
+    result = subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode == 0, result.stdout[-3000:]
+    assert "Overfull \\hbox" not in result.stdout
+
+
+def test_gaits_cli_reads_the_run_folders_from_a_list_file(fake_sweep, tmp_path):
+    listing = tmp_path / "runs.txt"
+    listing.write_text("\n".join(map(str, fake_sweep[:2])) + "\n")
+    report_gaits.main(
+        [
+            "--runs-file",
+            str(listing),
+            "--figures",
+            str(tmp_path / "f"),
+            "--table",
+            str(tmp_path / "t.tex"),
+            "--parquet",
+            str(tmp_path / "t.parquet"),
+        ]
+    )
+    assert len(pd.read_parquet(tmp_path / "t.parquet")) == 1  # one condition, one strategy
+    names = sorted(p.name for p in (tmp_path / "f").iterdir())
+    stems = [f"footfall_demo_decentralized_ablate-none_seed-{seed}" for seed in (0, 1)]
+    assert names == sorted(f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png"))
+
+
+def test_a_run_folder_that_was_not_replayed_is_named(tmp_path):
+    with pytest.raises(FileNotFoundError, match="hexapod_ga.replay"):
+        report_gaits.read_runs([tmp_path])
