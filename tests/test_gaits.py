@@ -233,10 +233,6 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
     assert written[1].read_bytes().startswith(b"\x89PNG")
 
 
-def test_the_report_reads_the_files_replay_writes():
-    assert (report_gaits.GAIT, report_gaits.CONTACTS) == (replay.GAIT_PARQUET, replay.CONTACTS)
-
-
 # -- the table ----------------------------------------------------------------------------
 @pytest.fixture()
 def fake_sweep(tmp_path):
@@ -332,6 +328,20 @@ def test_gaits_cli_reads_the_run_folders_from_a_list_file(fake_sweep, tmp_path):
     names = sorted(p.name for p in (tmp_path / "f").iterdir())
     stems = [f"footfall_demo_decentralized_ablate-none_seed-{seed}" for seed in (0, 1)]
     assert names == sorted(f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png"))
+
+
+def test_gaits_cli_draws_only_the_parts_asked_for(fake_sweep, tmp_path, capsys):
+    runs = ["--runs", str(fake_sweep[0])]
+    report_gaits.main([*runs, "--figures", str(tmp_path / "f")])
+    assert not list(tmp_path.glob("*.tex")) and len(list((tmp_path / "f").iterdir())) == 2
+    report_gaits.main(
+        [*runs, "--table", str(tmp_path / "t.tex"), "--parquet", str(tmp_path / "t.p")]
+    )
+    assert (tmp_path / "t.tex").is_file() and (tmp_path / "t.p").is_file()
+    for bad in ([], ["--table", str(tmp_path / "x.tex")]):
+        with pytest.raises(SystemExit):
+            report_gaits.main([*runs, *bad])
+    assert "--table and --parquet go together" in capsys.readouterr().err
 
 
 def test_a_run_folder_that_was_not_replayed_is_named(tmp_path):

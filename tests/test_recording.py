@@ -262,12 +262,6 @@ def test_logged_link_transforms_equal_pybullet_link_poses(smoke_run, entities):
                 assert angle < 1e-5, (name, step, angle)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Traces.link_position/link_orientation are one physics step stale: _Recorder.sample "
-    "calls getLinkStates without computeForwardKinematics=1 (reported; remove this marker "
-    "when sim/pybullet_sim.py is fixed)",
-)
 def test_traces_link_poses_are_the_poses_after_each_step(smoke_run):
     from hexapod_ga.cli_config import run_config_from_dict
     from hexapod_ga.run import evaluation_settings

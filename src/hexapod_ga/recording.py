@@ -8,27 +8,30 @@ What the recording holds (timeline ``sim_time``: seconds since the window starte
 32 ms control step, at the end of the step as ``Traces.time``; timeline ``generation``: effective
 generations of 50 evaluations):
 
-==================================  =============================================================
-entity                              what
-==================================  =============================================================
-``/mantis/...``                     the robot from ``urdf/mantis.urdf`` (static, rerun's URDF
-                                    loader: ``visual_geometries/{link}/visual_i``,
-                                    ``collision_geometries/...``, frames named after the links,
-                                    joint origins on ``/tf_static``)
-``/transforms/body``                ``Transform3D`` world (``tf#/``) -> ``body`` per step: the body
-                                    link frame (the coxa plane), from the simulated centre of mass
-                                    and orientation and the URDF's inertial offset
-``/transforms/{joint}``             ``Transform3D`` parent link -> child link per step, from the
-                                    measured joint angle (``rr.urdf.UrdfJoint.compute_transform``)
-``/world/path``, ``/world/start``   the body's centre of mass projected on the ground (static
-                                    ``LineStrips3D``) and where it started (``Points3D``)
-``/joints/{LEG}/{joint}/commanded``  ``Scalars``, rad, per step; ``.../measured`` likewise
-``/contacts/{LEG}``                 ``Scalars`` 0/1 per step: foot on the ground
-``/footfall/leg{i}_{LEG}``          ``StateChange`` stance/swing at each change (the viewer's
-                                    state timeline shows it as a footfall diagram)
-``/fitness/mean``, ``/fitness/max``  ``Scalars`` on ``generation``: the run's fitness curve from
-                                    ``generations.parquet``; also ``/fitness/best_so_far``
-==================================  =============================================================
+=====================================  ==========================================================
+entity                                 what
+=====================================  ==========================================================
+``/mantis/...``                        the robot from ``urdf/mantis.urdf`` (static, rerun's URDF
+                                       loader: ``visual_geometries/{link}/visual_i``,
+                                       ``collision_geometries/...``, frames named after the
+                                       links, joint origins on ``/tf_static``)
+``/transforms/body``                   ``Transform3D`` world (``tf#/``) -> ``body`` per step: the
+                                       body link frame (the coxa plane), from the simulated
+                                       centre of mass and orientation and the URDF's inertial
+                                       offset
+``/transforms/{joint}``                ``Transform3D`` parent link -> child link per step, from
+                                       the measured joint angle (``rr.urdf.UrdfJoint``)
+``/world/path``, ``/world/start``      the body's centre of mass projected on the ground (static
+                                       ``LineStrips3D``) and where it started (``Points3D``)
+``/joints/{LEG}/{joint}/commanded``    ``Scalars``, rad, per step; ``.../measured`` likewise
+``/contacts/{LEG}``                    ``Scalars`` 0/1 per step: foot on the ground
+``/footfall/leg{i}_{LEG}``             ``StateChange`` stance/swing at each change (the viewer's
+                                       state timeline shows it as a footfall diagram)
+``/fitness/{mean,max,best_so_far}``    ``Scalars`` on ``generation``: the run's fitness curve
+                                       from ``generations.parquet``
+``/fitness_bars/{max,mean}``           the same as static ``BarChart`` s (a time series shows
+                                       only on its own timeline; bars show on any)
+=====================================  ==========================================================
 
 A blueprint is sent with the recording: the 3D view following the robot, the footfall diagram
 under it; joint plots per leg and the fitness curve on the right; the time panel on ``sim_time``.
@@ -312,10 +315,16 @@ def log_gait(
             values = generations[column].to_numpy(dtype=float)
             rec.log(entity, rr.SeriesLines(colors=[colour], names=[name]), static=True)
             rec.send_columns(entity, indexes=[gen], columns=rr.Scalars.columns(scalars=values))
-            if column != "best_so_far":  # max and mean as bars, max behind
+            if column != "best_so_far":  # max and mean as bars side by side, not overlapping
+                shift = -0.2 if column == "fitness_max" else 0.2
                 rec.log(
-                    f"fitness_bars/{'0' if column == 'fitness_max' else '1'}_{name}",
-                    rr.BarChart(values, color=colour, abscissa=gen_values),
+                    f"fitness_bars/{name}",
+                    rr.BarChart(
+                        values,
+                        color=colour,
+                        abscissa=gen_values + shift,
+                        widths=np.full(len(values), 0.4),
+                    ),
                     static=True,
                 )
 

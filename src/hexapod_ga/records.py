@@ -49,6 +49,11 @@ BEST = "best.json"
 MANIFEST = "manifest.json"
 CHECKPOINT = "checkpoint.pkl"
 JOURNAL = "evaluations.journal"
+# written by `python -m hexapod_ga.replay` (hexapod_ga.replay)
+RECORDING = "best.rrd"
+GAIT_JSON = "gait.json"
+GAIT_PARQUET = "gait.parquet"
+CONTACTS = "contacts.parquet"
 
 JOURNAL_DTYPE = np.dtype(
     [

@@ -46,10 +46,8 @@ from hexapod_ga.recording import RecordingInfo, write_recording
 from hexapod_ga.run import evaluation_settings, parse_ablate
 from hexapod_ga.sim import Rollout, Traces
 
-RECORDING = "best.rrd"
-GAIT_JSON = "gait.json"
-GAIT_PARQUET = "gait.parquet"
-CONTACTS = "contacts.parquet"
+RECORDING, GAIT_JSON = records.RECORDING, records.GAIT_JSON
+GAIT_PARQUET, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
 
 
 class ReplayMismatch(RuntimeError):

@@ -26,7 +26,9 @@ Command line (for a Snakemake rule)::
         --figures reports/figures/gaits --table reports/gaits.tex \\
         --parquet data/summary/demo/gaits.parquet
 
-``--runs-file FILE`` reads the run folders from a file instead, one a line.
+``--runs-file FILE`` reads the run folders from a file instead, one a line. ``--figures`` and
+``--table``/``--parquet`` may be given apart, so that the figures job and a table rule each call
+only their part.
 """
 
 from __future__ import annotations
@@ -48,10 +50,8 @@ from matplotlib.patches import Patch  # noqa: E402
 from hexapod_ga import gaits, records, robot  # noqa: E402
 from hexapod_ga.report import labels  # noqa: E402
 
-# What `hexapod_ga.replay` writes (its GAIT_PARQUET, CONTACTS; not imported, so that the report
-# does not load the simulator).
-GAIT = "gait.parquet"
-CONTACTS = "contacts.parquet"
+# What `hexapod_ga.replay` writes in each run folder (names kept in hexapod_ga.records)
+GAIT, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
 FORMATS = ("pdf", "png")
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
 # Table columns: (gait.parquet column, header, format, with s.d.); the s.d. of the duty factor
@@ -277,19 +277,26 @@ def main(argv: Sequence[str] | None = None) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--runs", nargs="+", type=Path, help="run folders (replayed)")
     source.add_argument("--runs-file", type=Path, help="a file listing run folders, one a line")
-    parser.add_argument("--figures", required=True, type=Path, help="folder for footfall diagrams")
-    parser.add_argument("--table", required=True, type=Path, help="gaits.tex to write")
-    parser.add_argument("--parquet", required=True, type=Path, help="gaits.parquet to write")
+    parser.add_argument("--figures", type=Path, help="folder for the footfall diagrams")
+    parser.add_argument("--table", type=Path, help="gaits.tex to write (needs --parquet)")
+    parser.add_argument("--parquet", type=Path, help="gaits.parquet to write (needs --table)")
     args = parser.parse_args(argv)
+    if args.figures is None and args.table is None:
+        parser.error("nothing to do: give --figures, or --table and --parquet, or all three")
+    if (args.table is None) != (args.parquet is None):
+        parser.error("--table and --parquet go together (the same numbers)")
     if args.runs_file is not None:
         lines = args.runs_file.read_text().splitlines()
         run_dirs = [Path(line.strip()) for line in lines if line.strip()]
     else:
         run_dirs = args.runs
     frame, contacts = read_runs(run_dirs)
-    figures = write_footfall_figures(frame, contacts, args.figures)
-    write_table(frame, args.table, args.parquet)
-    print(f"wrote {len(figures)} footfall files in {args.figures}, {args.table}, {args.parquet}")
+    if args.figures is not None:
+        figures = write_footfall_figures(frame, contacts, args.figures)
+        print(f"wrote {len(figures)} footfall files in {args.figures}")
+    if args.table is not None:
+        write_table(frame, args.table, args.parquet)
+        print(f"wrote {args.table} and {args.parquet}")
 
 
 if __name__ == "__main__":

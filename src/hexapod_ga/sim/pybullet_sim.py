@@ -296,7 +296,13 @@ class _Recorder:
             self.foot_contact[w, leg] = bool(
                 p.getContactPoints(body, sim.plane, linkIndexA=foot, physicsClientId=cid)
             )
-        links = p.getLinkStates(body, list(range(len(sim.link_names))), physicsClientId=cid)
+        # computeForwardKinematics: without it PyBullet returns the poses of one physics step ago
+        links = p.getLinkStates(
+            body,
+            list(range(len(sim.link_names))),
+            computeForwardKinematics=1,
+            physicsClientId=cid,
+        )
         for i, ls in enumerate(links):
             self.link_position[w, i] = ls[4]
             self.link_orientation[w, i] = ls[5]
