@@ -25,3 +25,4 @@ rule all:
     input:
         FIGURES,
         TABLE,
+        GAITS_TABLE,

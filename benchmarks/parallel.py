@@ -1,16 +1,20 @@
 """Evaluations per second with 1 and with N worker processes, side by side in one run.
 
-The same batch of gaits (the shape of one coevolution generation, 300 by default) is evaluated by
-``Evaluator(workers=1)`` and ``Evaluator(workers=N)``, alternately, ``--repeats`` times; pool
-start-up is outside the timing (a run starts its pool once). Prints evaluations/s of each and
-the speed-up, and checks that both gave bit-identical fitness.
+Batches of gaits (one generation of 50 by default, different gaits each round) are evaluated by
+``Evaluator(workers=1)``, ``Evaluator(workers=N)`` and, for the machine's ceiling, by N processes
+that share nothing (each its own simulator and 1/N of the batch, no pool) in turn, for
+``--repeats`` rounds, so that the machine's drift (seen here: +-25 % between back-to-back runs)
+hits all alike; start-up is outside the timing (a run starts its pool once). Prints
+evaluations/s of each, the speed-ups of the totals and the medians of the per-round speed-ups,
+and checks that 1 and N workers gave bit-identical fitness.
 
-Run: ``python benchmarks/parallel.py [--workers 2] [--window 5] [--batch 300] [--repeats 2]``.
+Run: ``python benchmarks/parallel.py [--workers 2] [--window 5] [--batch 50] [--repeats 8]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import time
 from dataclasses import replace
 
@@ -18,40 +22,89 @@ import numpy as np
 
 from hexapod_ga import robot
 from hexapod_ga.config import InitConfig, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings
+from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evaluator import Evaluator
 from hexapod_ga.operators import random_chromosomes
+
+
+def _independent(settings, genomes, start, done) -> None:
+    """One of N processes that share nothing: evaluate a slice when told to, report when done."""
+    evaluator = GaitEvaluator(settings)
+    for batch in genomes:
+        start.wait()
+        for genome in batch:
+            evaluator.fitness(genome)
+        done.wait()
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--window", type=float, default=5.0, help="evaluation window (s)")
-    parser.add_argument("--batch", type=int, default=300)
-    parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument("--batch", type=int, default=50, help="gaits per batch (a generation)")
+    parser.add_argument("--repeats", type=int, default=8, help="alternating rounds")
     args = parser.parse_args()
     settings = EvaluationSettings(sim=replace(SimConfig(), window=args.window))
-    genomes = random_chromosomes((args.batch, robot.N_LEGS), InitConfig(), np.random.default_rng(0))
-    seconds = {1: 0.0, args.workers: 0.0}
-    results = {}
+    batches = random_chromosomes(
+        (args.repeats, args.batch, robot.N_LEGS), InitConfig(), np.random.default_rng(0)
+    )
+    seconds = {1: 0.0, args.workers: 0.0, "independent": 0.0}
+    round_ratios, ceiling_ratios = [], []
+    same = True
+    # The machine's own ceiling: N processes that share nothing, each with its own simulator,
+    # evaluating 1/N of the batch (no pool, no pipes), started together by a barrier.
+    ctx = mp.get_context("spawn")
+    start, done = ctx.Barrier(args.workers + 1), ctx.Barrier(args.workers + 1)
+    slices = [batches[:, i :: args.workers] for i in range(args.workers)]
+    independents = [
+        ctx.Process(target=_independent, args=(settings, part, start, done)) for part in slices
+    ]
+    for proc in independents:
+        proc.start()
     with Evaluator(settings, 1) as serial, Evaluator(settings, args.workers) as pool:
-        pool.evaluate(genomes[: args.workers])  # workers are up and have built their simulators
-        for _ in range(args.repeats):
+        pool.evaluate(batches[0, : args.workers])  # workers up, simulators built
+        for genomes in batches:
+            took, results = {}, {}
             for n, ev in ((1, serial), (args.workers, pool)):
                 t = time.perf_counter()
                 results[n] = ev.evaluate(genomes)
-                seconds[n] += time.perf_counter() - t
+                took[n] = time.perf_counter() - t
+                seconds[n] += took[n]
+            start.wait()
+            t = time.perf_counter()
+            done.wait()
+            took["independent"] = time.perf_counter() - t
+            seconds["independent"] += took["independent"]
+            round_ratios.append(took[1] / took[args.workers])
+            ceiling_ratios.append(took[1] / took["independent"])
+            same = same and np.array_equal(results[1], results[args.workers])
+    for proc in independents:
+        proc.join()
     total = args.batch * args.repeats
     print(
         f"{total} evaluations of {args.window:g} s per setting, batches of {args.batch}, "
         f"{settings.sim.physics_step * 1000:g} ms physics step"
     )
-    print("| workers | wall s | evaluations / s |")
+    print("| evaluated by | wall s | evaluations / s |")
     print("|---|---|---|")
-    for n, s in seconds.items():
-        print(f"| {n} | {s:.2f} | {total / s:.2f} |")
-    print(f"speed-up with {args.workers} workers: {seconds[1] / seconds[args.workers]:.2f}x")
-    same = np.array_equal(results[1], results[args.workers])
+    names = {
+        1: "workers=1",
+        args.workers: f"workers={args.workers}",
+        "independent": f"{args.workers} independent processes (the machine's ceiling)",
+    }
+    for n, sec in seconds.items():
+        print(f"| {names[n]} | {sec:.2f} | {total / sec:.2f} |")
+    print(
+        f"speed-up with {args.workers} workers: {seconds[1] / seconds[args.workers]:.2f}x "
+        f"(totals); per round: median {np.median(round_ratios):.2f}x, "
+        f"range {min(round_ratios):.2f}-{max(round_ratios):.2f}x"
+    )
+    print(
+        f"ceiling, {args.workers} independent processes: "
+        f"{seconds[1] / seconds['independent']:.2f}x (totals); per round: median "
+        f"{np.median(ceiling_ratios):.2f}x, range {min(ceiling_ratios):.2f}-"
+        f"{max(ceiling_ratios):.2f}x"
+    )
     print(f"fitness bit-identical between 1 and {args.workers} workers: {same}")
 
 

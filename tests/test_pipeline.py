@@ -1,30 +1,26 @@
-"""The whole pipeline with the real engine at smoke scale: every figure, the table, and a run that
-is killed half-way and resumed to the same results.
+"""The whole pipeline with the real engine at smoke scale: every figure, both tables, every
+recording; and a pipeline interrupted like a user's Ctrl-C, started again with the same command.
 
-Slow: the smoke sweep is 42 runs of ``python -m hexapod_ga`` on 2 cores, and the second test runs
-it again with an interruption.
+Slow: the smoke sweep is 42 runs of ``python -m hexapod_ga`` and 42 replays on 2 cores, and the
+second test runs most of it again.
 """
 
 from __future__ import annotations
 
+import base64
+import json
 import os
+import shutil
 import signal
 import subprocess
+import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
 from PIL import Image
 from test_report import CELL, compile_latex, expected_figure_stems, pdf_pages, table_rows
-from test_workflow import (
-    DEFAULT_PROFILE,
-    SNAKEFILE,
-    SNAKEMAKE,
-    assert_same_results,
-    complete_and_half_done_runs,
-    evolve_log,
-    snakemake,
-    wait_for_complete_and_half_done_runs,
-)
+from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga import records
 from hexapod_ga.report import labels
@@ -32,6 +28,7 @@ from hexapod_ga.report import labels
 pytestmark = pytest.mark.slow
 COMMAND = ("--cores", "2", "--config", "scale=smoke", "--", "reports/figures")
 TIMEOUT = 3600  # s, for one pipeline
+RERUN = Path(SNAKEMAKE).with_name("rerun")
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +38,10 @@ def smoke_pipeline(tmp_path_factory):
     out = snakemake(*COMMAND, cwd=workdir, timeout=TIMEOUT)
     assert out.returncode == 0, out.stderr[-5000:]
     return workdir
+
+
+def run_folders(workdir: Path) -> list[Path]:
+    return sorted(p.parent for p in workdir.glob("data/runs/smoke/*/*/*/manifest.json"))
 
 
 def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipeline, tmp_path):
@@ -68,8 +69,61 @@ def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipe
             assert match and match["mean"] == f"{values.mean():.2f}", cells[2 * i]
             assert match["sd"] == f"{values.std(ddof=1):.2f}", cells[2 * i]
 
+    again = snakemake("-n", *COMMAND, cwd=smoke_pipeline)
+    assert "Nothing to be done" in again.stdout + again.stderr
+    report = snakemake("--report", "report.html", "--config", "scale=smoke", cwd=smoke_pipeline)
+    assert report.returncode == 0, report.stderr[-3000:]
+    html = (smoke_pipeline / "report.html").read_text()
+    assert "summary-grid.png" in html and "results.tex" in html
 
-def test_killed_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
+
+def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeline, tmp_path):
+    runs = run_folders(smoke_pipeline)
+    assert len(runs) == 42
+    recordings = [run / records.RECORDING for run in runs]
+    verified = subprocess.run(
+        [str(RERUN), "rrd", "verify", *map(str, recordings)], capture_output=True, text=True
+    )
+    assert verified.returncode == 0, verified.stderr[-3000:]
+    assert f"{len(recordings)} files verified without error" in verified.stdout + verified.stderr
+    for run in runs:
+        gait = json.loads((run / records.GAIT_JSON).read_text())
+        best = json.loads((run / records.BEST).read_text())
+        assert gait["fitness"] == best["fitness"], run
+    footfalls = sorted((smoke_pipeline / "reports" / "figures" / "gaits").glob("footfall_*.png"))
+    assert len(footfalls) == 42
+    gaits_tex = smoke_pipeline / "reports" / "gaits.tex"
+    assert compile_latex(gaits_tex, tmp_path).returncode == 0
+    gaits = pd.read_parquet(smoke_pipeline / "data" / "summary" / "smoke" / "gaits.parquet")
+    assert set(gaits["strategy"]) == set(labels.STRATEGIES)
+
+
+def incomplete_outputs(workdir: Path) -> set[str]:
+    """Outputs Snakemake has marked incomplete (their jobs started and did not finish)."""
+    marks = workdir / ".snakemake" / "incomplete"
+    if not marks.exists():
+        return set()
+    return {base64.b64decode(p.name).decode() for p in marks.iterdir()}
+
+
+def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
+    """Runs complete (and known to Snakemake as such), and runs that hold a checkpoint."""
+    unfinished = incomplete_outputs(workdir)
+    complete, half_done = [], []
+    for run in run_folders(workdir):
+        best = run.relative_to(workdir) / records.BEST
+        try:
+            status = records.read_json(run / records.MANIFEST).get("status")
+        except (OSError, json.JSONDecodeError):
+            continue
+        if status == "complete" and (run / records.BEST).exists() and str(best) not in unfinished:
+            complete.append(run)
+        elif (run / records.CHECKPOINT).exists():
+            half_done.append(run)
+    return complete, half_done
+
+
+def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
     smoke_pipeline, tmp_path
 ):
     command = [str(SNAKEMAKE), "-s", str(SNAKEFILE), *COMMAND]
@@ -77,13 +131,17 @@ def test_killed_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
         first = subprocess.Popen(
             command, cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
         )
-        try:
-            wait_for_complete_and_half_done_runs(tmp_path, first, timeout=TIMEOUT)
-        finally:
-            os.killpg(first.pid, signal.SIGKILL)  # Snakemake and every run, with no clean-up
-            first.wait(timeout=60)
+        deadline = time.monotonic() + TIMEOUT
+        while time.monotonic() < deadline and first.poll() is None:
+            complete, half_done = complete_and_half_done_runs(tmp_path)
+            if len(complete) >= 2 and half_done:
+                break
+            time.sleep(0.05)
+        assert first.poll() is None, "the pipeline ended before it could be interrupted"
+        os.killpg(first.pid, signal.SIGINT)  # Ctrl-C: Snakemake and the runs it started
+        first.wait(timeout=120)
     complete, half_done = complete_and_half_done_runs(tmp_path)
-    assert complete and half_done
+    assert len(complete) >= 2 and half_done
     before = {
         run: (
             records.read_json(run / records.MANIFEST)["started"],
@@ -91,17 +149,29 @@ def test_killed_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
         )
         for run in complete
     }
-
-    assert snakemake("--unlock", cwd=tmp_path).returncode == 0
-    again = snakemake(
-        "--workflow-profile", str(DEFAULT_PROFILE), *COMMAND, cwd=tmp_path, timeout=TIMEOUT
-    )
+    # the same command again: no unlocking, no extra flags
+    again = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=TIMEOUT)
     assert again.returncode == 0, again.stderr[-5000:]
     for run, (started, mtime) in before.items():
         assert records.read_json(run / records.MANIFEST)["started"] == started, f"{run} redone"
         assert (run / records.EVALUATIONS).stat().st_mtime_ns == mtime, f"{run} rewritten"
+    resumed = 0
     for run in half_done:
-        assert not (run / records.CHECKPOINT).exists(), run
-        assert records.read_json(run / records.MANIFEST)["status"] == "complete"
-        assert "resuming from checkpoint" in evolve_log(tmp_path, run).read_text(), run
-    assert_same_results(tmp_path, smoke_pipeline, "smoke")
+        manifest = records.read_json(run / records.MANIFEST)
+        assert manifest["status"] == "complete" and not (run / records.CHECKPOINT).exists()
+        resumed += bool(manifest["resumed"])
+    assert resumed >= 1  # at least one run carried on from its checkpoint
+    for run in run_folders(tmp_path):
+        reference = smoke_pipeline / run.relative_to(tmp_path)
+        assert (run / records.EVALUATIONS).read_bytes() == (
+            reference / records.EVALUATIONS
+        ).read_bytes(), run
+    tex = (tmp_path / "reports" / "results.tex").read_bytes()
+    assert tex == (smoke_pipeline / "reports" / "results.tex").read_bytes()
+    finals = pd.read_parquet(tmp_path / "data" / "summary" / "smoke" / "finals.parquet")
+    expected = pd.read_parquet(smoke_pipeline / "data" / "summary" / "smoke" / "finals.parquet")
+    pd.testing.assert_frame_equal(
+        finals.drop(columns="run"),
+        expected.drop(columns="run"),
+    )
+    shutil.rmtree(tmp_path / "data" / "runs")  # 42 runs' parquets: free the disk early

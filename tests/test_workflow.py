@@ -1,23 +1,15 @@
-"""The Snakemake workflow: lint, the jobs it plans, its profiles, and (with a stand-in engine that
-simulates nothing) the whole pipeline, interrupted and resumed."""
+"""The Snakemake workflow: lint, the jobs it plans, its profiles, its sweep's schema.
+
+The whole pipeline, with the real engine, is run by tests/test_pipeline.py."""
 
 from __future__ import annotations
 
-import base64
-import json
-import os
 import re
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-import pandas as pd
-import pytest
-
-from hexapod_ga import records, robot
-from hexapod_ga.report import labels
+from hexapod_ga import robot
 
 REPO = robot.REPO_ROOT
 SNAKEFILE = REPO / "Snakefile"
@@ -55,8 +47,11 @@ def test_paper_dry_run_plans_210_evolve_jobs_and_the_report(tmp_path):
     assert out.returncode == 0, out.stderr
     assert planned_jobs(out.stdout) == {
         "evolve": 210,
+        "replay": 210,
         "aggregate": 1,
+        "gaits_summary": 1,
         "table": 1,
+        "gaits_table": 1,
         "figures": 1,
         "all": 1,
     }
@@ -103,182 +98,3 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
     assert out.returncode != 0
     said = out.stdout + out.stderr
     assert "'huge' is not one of ['smoke', 'demo', 'paper']" in said
-
-
-# -- the whole workflow with a stand-in engine ---------------------------------------------------
-@pytest.fixture(scope="module")
-def stand_in_env(tmp_path_factory) -> dict[str, str]:
-    """An environment where ``python -m hexapod_ga`` is the stand-in of hexapod_ga.report.testing.
-
-    A package ``hexapod_ga`` earlier on the path whose ``__main__`` is the stand-in, and whose
-    other modules are the real package's.
-    """
-    shim = tmp_path_factory.mktemp("shim") / "hexapod_ga"
-    shim.mkdir()
-    package = Path(robot.__file__).parent
-    (shim / "__init__.py").write_text(f"__path__.append({str(package)!r})\n")
-    (shim / "__main__.py").write_text(
-        "import sys\nfrom hexapod_ga.report.testing import stand_in_engine\n"
-        "sys.exit(stand_in_engine(sys.argv[1:]))\n"
-    )
-    return dict(os.environ, PYTHONPATH=str(shim.parent))
-
-
-def run_folders(workdir: Path) -> list[Path]:
-    return sorted(p.parent for p in workdir.glob("data/runs/smoke/*/*/*/manifest.json"))
-
-
-def incomplete_outputs(workdir: Path) -> set[str]:
-    """Outputs Snakemake has marked incomplete (their jobs started and did not finish)."""
-    marks = workdir / ".snakemake" / "incomplete"
-    if not marks.exists():
-        return set()
-    return {base64.b64decode(p.name).decode() for p in marks.iterdir()}
-
-
-@pytest.fixture(scope="module")
-def stand_in_pipeline(tmp_path_factory, stand_in_env) -> Path:
-    """The smoke sweep run through the workflow, uninterrupted, with the stand-in engine."""
-    workdir = tmp_path_factory.mktemp("stand-in-pipeline")
-    out = snakemake(
-        "--cores",
-        "2",
-        "--config",
-        "scale=smoke",
-        "--",
-        "reports/figures",
-        cwd=workdir,
-        env=stand_in_env,
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
-    return workdir
-
-
-@pytest.mark.slow
-def test_stand_in_pipeline_makes_figures_and_table_then_has_nothing_to_do(
-    stand_in_pipeline, stand_in_env
-):
-    workdir = stand_in_pipeline
-    assert (workdir / "reports" / "results.tex").exists()
-    pngs = {p.stem for p in (workdir / "reports" / "figures").glob("*.png")}
-    assert {f"max-fitness_ablate-{a}" for a in labels.CONDITIONS} <= pngs
-    assert len(run_folders(workdir)) == 42
-    assert (workdir / "logs" / "aggregate" / "smoke.log").exists()
-    again = snakemake(
-        "-n", "--config", "scale=smoke", "--", "reports/figures", cwd=workdir, env=stand_in_env
-    )
-    assert "Nothing to be done" in again.stdout + again.stderr
-
-    report = snakemake(
-        "--report", "report.html", "--config", "scale=smoke", cwd=workdir, env=stand_in_env
-    )
-    assert report.returncode == 0, report.stderr[-3000:]
-    html = (workdir / "report.html").read_text()
-    assert "summary-grid.png" in html and "results.tex" in html
-
-
-@pytest.mark.slow
-def test_stand_in_pipeline_interrupted_keeps_complete_runs_and_resumes_the_others(
-    tmp_path, stand_in_env, stand_in_pipeline
-):
-    slow = dict(stand_in_env, HEXAPOD_STAND_IN_DELAY="0.05")  # s per effective generation
-    command = [
-        str(SNAKEMAKE),
-        "-s",
-        str(SNAKEFILE),
-        "--cores",
-        "2",
-        "--config",
-        "scale=smoke",
-        "--",
-        "reports/figures",
-    ]
-    with open(tmp_path / "first.log", "w") as log:
-        first = subprocess.Popen(
-            command,
-            cwd=tmp_path,
-            env=slow,
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-        )
-        try:
-            wait_for_complete_and_half_done_runs(tmp_path, first)
-        finally:
-            os.killpg(first.pid, signal.SIGKILL)  # the machine went down: no clean-up at all
-            first.wait(timeout=60)
-    complete, half_done = complete_and_half_done_runs(tmp_path)
-    assert complete and half_done
-    started = {run: records.read_json(run / records.MANIFEST)["started"] for run in complete}
-
-    # After a kill Snakemake's lock stays: unlock. Without --rerun-incomplete Snakemake refuses
-    # the runs it left half-done; the default profile sets it.
-    assert snakemake("--unlock", cwd=tmp_path, env=stand_in_env).returncode == 0
-    refused = snakemake("-n", "--config", "scale=smoke", cwd=tmp_path, env=stand_in_env)
-    assert "IncompleteFilesException" in refused.stdout + refused.stderr
-    again = snakemake(
-        "--workflow-profile",
-        str(DEFAULT_PROFILE),
-        "--cores",
-        "2",
-        "--config",
-        "scale=smoke",
-        "--",
-        "reports/figures",
-        cwd=tmp_path,
-        env=stand_in_env,
-    )
-    assert again.returncode == 0, again.stderr[-3000:]
-    for run, stamp in started.items():
-        assert records.read_json(run / records.MANIFEST)["started"] == stamp, f"{run} redone"
-    for run in half_done:
-        assert not (run / records.CHECKPOINT).exists()
-        log = evolve_log(tmp_path, run).read_text()
-        assert "resuming from checkpoint" in log, log
-    assert_same_results(tmp_path, stand_in_pipeline, "smoke")
-
-
-def evolve_log(workdir: Path, run: Path) -> Path:
-    """The Snakemake log of a run's evolve job."""
-    return workdir / "logs" / "evolve" / f"{run.relative_to(workdir / 'data' / 'runs')}.log"
-
-
-def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
-    """Runs complete (and known to Snakemake as such), and runs that hold a checkpoint."""
-    unfinished = incomplete_outputs(workdir)
-    complete, half_done = [], []
-    for run in run_folders(workdir):
-        manifest = run.relative_to(workdir) / records.MANIFEST
-        try:
-            status = records.read_json(run / records.MANIFEST).get("status")
-        except (OSError, json.JSONDecodeError):
-            continue
-        if status == "complete" and str(manifest) not in unfinished:
-            complete.append(run)
-        elif (run / records.CHECKPOINT).exists():
-            half_done.append(run)
-    return complete, half_done
-
-
-def wait_for_complete_and_half_done_runs(
-    workdir: Path, process: subprocess.Popen, timeout: float = 900
-) -> None:
-    """Poll until a run is complete and another holds a checkpoint."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if process.poll() is not None:
-            pytest.fail("the pipeline ended before it could be interrupted mid-run")
-        complete, half_done = complete_and_half_done_runs(workdir)
-        if complete and half_done:
-            return
-        time.sleep(0.05)
-    pytest.fail("no moment with a complete run and a half-done one")
-
-
-def assert_same_results(workdir: Path, reference: Path, scale: str) -> None:
-    """The same results.tex, byte for byte, and the same finals, as an uninterrupted pipeline."""
-    tex = (workdir / "reports" / "results.tex").read_bytes()
-    assert tex == (reference / "reports" / "results.tex").read_bytes()
-    finals = pd.read_parquet(workdir / "data" / "summary" / scale / "finals.parquet")
-    expected = pd.read_parquet(reference / "data" / "summary" / scale / "finals.parquet")
-    pd.testing.assert_frame_equal(finals, expected)

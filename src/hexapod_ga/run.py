@@ -140,6 +140,8 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
                     "choose another out= or remove the folder"
                 )
             log.info("run already complete: %s (nothing to do)", run_dir)
+            records.Journal(run_dir / records.JOURNAL).remove()  # left by a kill at the very end
+            checkpoint_path.unlink(missing_ok=True)
             return run_dir
 
     ablate = parse_ablate(cfg.ablate)
@@ -196,9 +198,14 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         raise
     progress.close()
 
-    _write_outputs(cfg, run_dir, state, journal)
+    # Order matters for Snakemake, which takes a job as done when its declared outputs exist
+    # (evaluations, generations, best.json; the manifest is not declared, as it exists from the
+    # start): the manifest says complete before best.json, the last output, appears; the
+    # checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
+    _write_tables(cfg, run_dir, state, journal)
     manifest.update(status="complete", finished=records.now(), evaluations=state.evaluations)
     records.atomic_write_json(manifest_path, manifest)
+    _write_best(cfg, run_dir, state)
     journal.remove()
     checkpoint_path.unlink(missing_ok=True)
     return run_dir
@@ -237,7 +244,7 @@ def _record_batch(state: RunState, batch, fitness: np.ndarray, journal, session_
     state.evaluations = first + len(fitness)
 
 
-def _write_outputs(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:
+def _write_tables(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:
     strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
     evaluations = records.evaluations_frame(
         journal.read()[: state.evaluations], strategy_name, ablate, seed, EFFECTIVE_GENERATION
@@ -248,6 +255,10 @@ def _write_outputs(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> N
     generations["ablate"] = ablate
     generations["seed"] = np.int64(seed)
     records.atomic_write_parquet(run_dir / records.GENERATIONS, generations)
+
+
+def _write_best(cfg: RunConfig, run_dir: Path, state: RunState) -> None:
+    strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
     records.atomic_write_json(
         run_dir / records.BEST,
         {

@@ -24,21 +24,37 @@ wildcard_constraints:
 
 # A run's folder is fixed by its wildcards; the engine's default `out` is the same path.
 RUN_DIR = "data/runs/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
-# What a complete run leaves (hexapod_ga.records); a checkpoint beside them is not an output,
-# so that it survives an interrupted job and the rerun resumes from it.
+# What a complete run leaves (hexapod_ga.records), as `evolve`'s declared outputs. Not declared:
+# the checkpoint, so that it survives an interrupted job and the rerun resumes from it; and
+# manifest.json, which exists from the run's start (status "running"), so that a killed job
+# leaves no declared output behind for Snakemake to call incomplete. The engine writes best.json
+# last, after the manifest says "complete".
 RUN_FILES = {
     "evaluations": "evaluations.parquet",
     "generations": "generations.parquet",
     "best": "best.json",
-    "manifest": "manifest.json",
+}
+# What `python -m hexapod_ga.replay` adds to a complete run's folder (hexapod_ga.records).
+REPLAY_FILES = {
+    "recording": "best.rrd",
+    "gait_json": "gait.json",
+    "gait": "gait.parquet",
+    "contacts": "contacts.parquet",
 }
 SUMMARY = {
     "curves": "data/summary/{scale}/curves.parquet",
     "finals": "data/summary/{scale}/finals.parquet",
     "meta": "data/summary/{scale}/meta.json",
 }
+GAITS_SUMMARY = {
+    "gaits_runs": "data/summary/{scale}/gait_runs.parquet",
+    "gaits_contacts": "data/summary/{scale}/contacts.parquet",
+}
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
+GAITS_TABLE = "reports/gaits.tex"
+GAITS_PARQUET = "data/summary/{scale}/gaits.parquet"
+LOGS = "data/logs"
 
 # Core-minutes one run needs at each scale, with room to spare (conf/scale/*.yaml: smoke 1500
 # evaluations of 0.32 s, under a minute; demo 600 of 5 s, a few minutes; paper 150,000 of 20 s
@@ -70,13 +86,33 @@ def runs_of_scale(wildcards):
 
 
 def run_dirs_of_input(wildcards, input):
-    """The run folders behind `aggregate`'s input (its manifests' folders)."""
-    return [os.path.dirname(path) for path in input.manifest]
+    """The run folders behind `aggregate`'s input (the folders of their best.json)."""
+    return [os.path.dirname(path) for path in input.best]
 
 
 def run_dir_of_output(wildcards, output):
-    """The run folder `evolve` writes: the folder of its manifest."""
-    return os.path.dirname(output.manifest)
+    """The run folder `evolve` or `replay` writes: the folder of its first output."""
+    return os.path.dirname(output[0])
+
+
+def replays_of_scale(wildcards):
+    """Input of `gaits_summary`: every run's gait row and contacts at the wildcard's scale."""
+    folders = run_dirs(wildcards.scale)
+    return {
+        "gait": [f"{d}/{REPLAY_FILES['gait']}" for d in folders],
+        "contacts": [f"{d}/{REPLAY_FILES['contacts']}" for d in folders],
+        "recording": [f"{d}/{REPLAY_FILES['recording']}" for d in folders],
+    }
+
+
+def replay_dirs_of_input(wildcards, input):
+    """The run folders behind `gaits_summary`'s input."""
+    return [os.path.dirname(path) for path in input.gait]
+
+
+def gaits_summary(wildcards):
+    """The gaits summary files of the configured scale, by name."""
+    return {name: path.format(scale=config["scale"]) for name, path in GAITS_SUMMARY.items()}
 
 
 def summary(wildcards):
@@ -85,12 +121,16 @@ def summary(wildcards):
 
 
 def figures_input(wildcards):
-    """Input of `figures`: the summary; and the table, so that `reports/figures` builds it too.
-
-    The gaits step (workflow/rules/gaits.smk, to come) adds its traces here: reports/figures/
-    is one directory output, so its footfall diagrams are drawn by the same job.
+    """Input of `figures`: the fitness and gaits summaries; and both tables, so that the main
+    command, `snakemake --cores 2 reports/figures`, builds them too. reports/figures/ is one
+    directory output, so the footfall diagrams (reports/figures/gaits/) are drawn by this job.
     """
-    return {**summary(wildcards), "table": TABLE}
+    return {
+        **summary(wildcards),
+        **gaits_summary(wildcards),
+        "table": TABLE,
+        "gaits_table": GAITS_TABLE,
+    }
 
 
 def evolve_runtime(wildcards, threads, attempt):

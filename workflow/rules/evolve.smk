@@ -11,9 +11,8 @@ rule evolve:
         evaluations=f"{RUN_DIR}/{RUN_FILES['evaluations']}",
         generations=f"{RUN_DIR}/{RUN_FILES['generations']}",
         best=f"{RUN_DIR}/{RUN_FILES['best']}",
-        manifest=f"{RUN_DIR}/{RUN_FILES['manifest']}",
     log:
-        "logs/evolve/{scale}/{strategy}/ablate-{ablate}/seed-{seed}.log",
+        f"{LOGS}/evolve/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
     params:
         out=run_dir_of_output,
     threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)

@@ -7,6 +7,8 @@ localrules:
     aggregate,
     table,
     figures,
+    gaits_summary,
+    gaits_table,
 
 
 rule aggregate:
@@ -18,7 +20,7 @@ rule aggregate:
         finals=SUMMARY["finals"],
         meta=SUMMARY["meta"],
     log:
-        "logs/aggregate/{scale}.log",
+        f"{LOGS}/aggregate/{{scale}}.log",
     params:
         runs=run_dirs_of_input,
     conda:
@@ -36,7 +38,7 @@ rule table:
     output:
         report(TABLE, caption="../report/table.rst", category="Results"),
     log:
-        "logs/table.log",
+        f"{LOGS}/table.log",
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
@@ -45,7 +47,8 @@ rule table:
 
 
 rule figures:
-    """reports/figures/: fitness over time per condition, the grid, final best per seed."""
+    """reports/figures/: fitness over time per condition, the grid, final best per seed, and
+    the footfall diagram of every run's best gait in reports/figures/gaits/."""
     input:
         unpack(figures_input),
     output:
@@ -56,9 +59,12 @@ rule figures:
             category="Figures",
         ),
     log:
-        "logs/figures.log",
+        f"{LOGS}/figures.log",
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
-        " --meta {input.meta} --out {output} > {log} 2>&1"
+        "(python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
+        " --meta {input.meta} --out {output}"
+        " && python -m hexapod_ga.report.gaits"
+        " --summary-in {input.gaits_runs} {input.gaits_contacts} --figures {output}/gaits)"
+        " > {log} 2>&1"

@@ -103,7 +103,9 @@ def draw_curves(ax: plt.Axes, curves: pd.DataFrame, ablate: str, column: str, me
         colour = labels.STRATEGY_COLOURS.get(strategy)
         n = int(band.n.max()) if band.n.size else 0
         ax.plot(x, band.mean, color=colour, lw=1.4, label=f"{strategy} (n={n})")
-        ax.fill_between(x, band.low, band.high, color=colour, alpha=0.2, lw=0)
+        # fitness is a distance, never negative: a t-band over 2 seeds (t = 12.7) can reach far
+        # below 0; draw it from 0 up
+        ax.fill_between(x, np.maximum(band.low, 0.0), band.high, color=colour, alpha=0.2, lw=0)
     ax.set_xlabel(XLABEL)
     ax.set_ylabel(METRICS[column].ylabel)
     ax.set_xlim(left=0)

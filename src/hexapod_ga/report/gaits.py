@@ -85,6 +85,31 @@ def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, p
     return frame, contacts
 
 
+def write_summary(
+    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
+) -> None:
+    """The gaits summary of a scale: one row per run, and every run's contacts in one table."""
+    records.atomic_write_parquet(Path(gaits_path), frame)
+    long = pd.concat(
+        [table.assign(run=stem) for stem, table in contacts.items()], ignore_index=True
+    )
+    records.atomic_write_parquet(Path(contacts_path), long)
+
+
+def read_summary(
+    gaits_path: Path | str, contacts_path: Path | str
+) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """What ``write_summary`` wrote, as ``read_runs`` returns it."""
+    frame = pd.read_parquet(gaits_path)
+    frame["ablate"] = frame["ablate"].astype(str)
+    long = pd.read_parquet(contacts_path)
+    contacts = {
+        stem: table.drop(columns="run").reset_index(drop=True)
+        for stem, table in long.groupby("run", sort=False)
+    }
+    return frame, contacts
+
+
 def footfall_stem(row: pd.Series) -> str:
     """``footfall_demo_coev_ablate-2_seed-0``."""
     return f"footfall_{row['scale']}_{row['strategy']}_ablate-{row['ablate']}_seed-{row['seed']}"
@@ -277,20 +302,40 @@ def main(argv: Sequence[str] | None = None) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--runs", nargs="+", type=Path, help="run folders (replayed)")
     source.add_argument("--runs-file", type=Path, help="a file listing run folders, one a line")
+    source.add_argument(
+        "--summary-in",
+        nargs=2,
+        type=Path,
+        metavar=("GAITS", "CONTACTS"),
+        help="read a gaits summary written by --summary-out instead of run folders",
+    )
+    parser.add_argument(
+        "--summary-out",
+        nargs=2,
+        type=Path,
+        metavar=("GAITS", "CONTACTS"),
+        help="write the gaits summary: one row per run, and all runs' contacts",
+    )
     parser.add_argument("--figures", type=Path, help="folder for the footfall diagrams")
     parser.add_argument("--table", type=Path, help="gaits.tex to write (needs --parquet)")
     parser.add_argument("--parquet", type=Path, help="gaits.parquet to write (needs --table)")
     args = parser.parse_args(argv)
-    if args.figures is None and args.table is None:
-        parser.error("nothing to do: give --figures, or --table and --parquet, or all three")
+    if args.figures is None and args.table is None and args.summary_out is None:
+        parser.error("nothing to do: give --summary-out, --figures, or --table and --parquet")
     if (args.table is None) != (args.parquet is None):
         parser.error("--table and --parquet go together (the same numbers)")
-    if args.runs_file is not None:
-        lines = args.runs_file.read_text().splitlines()
-        run_dirs = [Path(line.strip()) for line in lines if line.strip()]
+    if args.summary_in is not None:
+        frame, contacts = read_summary(*args.summary_in)
     else:
-        run_dirs = args.runs
-    frame, contacts = read_runs(run_dirs)
+        if args.runs_file is not None:
+            lines = args.runs_file.read_text().splitlines()
+            run_dirs = [Path(line.strip()) for line in lines if line.strip()]
+        else:
+            run_dirs = args.runs
+        frame, contacts = read_runs(run_dirs)
+    if args.summary_out is not None:
+        write_summary(frame, contacts, *args.summary_out)
+        print(f"wrote {args.summary_out[0]} and {args.summary_out[1]} ({len(frame)} runs)")
     if args.figures is not None:
         figures = write_footfall_figures(frame, contacts, args.figures)
         print(f"wrote {len(figures)} footfall files in {args.figures}")

@@ -2,21 +2,12 @@
 
 :func:`fabricate_run` writes a complete run folder that follows the engine's contract (the
 columns of ``evaluations.parquet`` and ``generations.parquet``, ``best.json``, ``manifest.json``)
-from seeded random numbers. :func:`stand_in_engine` is a ``python -m hexapod_ga`` look-alike
-built on it, with checkpoints and resume, so the Snakemake workflow can be run end to end and
-interrupted in tests in seconds.
-
-The numbers depend only on (strategy, ablate, seed, budget), so a resumed stand-in run ends
-with the same files as an uninterrupted one.
+from seeded random numbers that depend only on (strategy, ablate, seed, budget).
 """
 
 from __future__ import annotations
 
 import datetime as dt
-import os
-import sys
-import time
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -176,53 +167,3 @@ def fabricate_run(
         manifest(strategy, ablate, seed, scale, budget, window, **manifest_fields),
     )
     return out
-
-
-def stand_in_engine(argv: Sequence[str]) -> int:
-    """``python -m hexapod_ga key=value ...`` without a simulator, for workflow tests.
-
-    Takes the engine's overrides ``strategy ablate seed scale workers out`` (and ``budget``).
-    Like the engine, it does nothing on a complete run folder and resumes from
-    ``checkpoint.pkl``; the environment variable ``HEXAPOD_STAND_IN_DELAY`` (seconds per
-    effective generation, default 0) slows it down so a test can interrupt it.
-    """
-    args = dict(arg.split("=", 1) for arg in argv)
-    strategy, ablate, seed = args["strategy"], args["ablate"], int(args["seed"])
-    scale = args["scale"]
-    settings = scale_settings(scale)
-    budget = int(args.get("budget", settings["budget"]))
-    window, physics_step = settings["window"], settings["physics_step"]
-    out = Path(args["out"])
-    manifest_path = out / records.MANIFEST
-    if manifest_path.exists() and records.read_json(manifest_path).get("status") == "complete":
-        print(f"{out} is complete: nothing to do")
-        return 0
-    out.mkdir(parents=True, exist_ok=True)
-    checkpoint = out / records.CHECKPOINT
-    done = records.read_pickle(checkpoint)["effective_generation"] if checkpoint.exists() else 0
-    running = manifest(strategy, ablate, seed, scale, budget, window, "running", physics_step)
-    if done:
-        running["started"] = records.read_pickle(checkpoint)["started"]
-        print(f"resuming from checkpoint at effective generation {done}", flush=True)
-    records.atomic_write_json(manifest_path, running)
-    delay = float(os.environ.get("HEXAPOD_STAND_IN_DELAY", "0"))
-    total = evaluations_in_budget(strategy, ablate, budget) // EFFECTIVE_GENERATION
-    for generation in range(done, total):
-        time.sleep(delay)
-        records.atomic_write_pickle(
-            checkpoint, {"effective_generation": generation + 1, "started": running["started"]}
-        )
-        print(f"effective generation {generation + 1}/{total}", flush=True)
-    evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget)
-    records.atomic_write_parquet(out / records.EVALUATIONS, evaluations)
-    records.atomic_write_parquet(out / records.GENERATIONS, generations)
-    records.atomic_write_json(out / records.BEST, best)
-    finished = dict(running, status="complete")
-    finished["finished"] = dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
-    records.atomic_write_json(manifest_path, finished)
-    checkpoint.unlink()
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(stand_in_engine(sys.argv[1:]))
