@@ -28,7 +28,6 @@ Command line (what the Snakemake rule ``figures`` calls)::
 from __future__ import annotations
 
 import argparse
-import io
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -43,7 +42,7 @@ import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
 from hexapod_ga import records  # noqa: E402
-from hexapod_ga.report import labels, stats  # noqa: E402
+from hexapod_ga.report import labels, output, stats  # noqa: E402
 
 
 class Metric(NamedTuple):
@@ -67,11 +66,9 @@ METRICS: dict[str, Metric] = {  # by curve column
         "maximum fitness (m)",
     ),
 }
-FORMATS = ("pdf", "png")
 XLABEL = "effective generation (50 evaluations)"
 CONFIDENCE = 0.95
 # No dates in the files: the same summary gives the same bytes.
-_METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
 
 
 def seed_matrix(
@@ -222,13 +219,7 @@ def write_figures(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict, out: P
     with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
         for stem, (draw, args) in figure_set(curves, finals, meta).items():
             fig = draw(*args)
-            for fmt in FORMATS:
-                buffer = io.BytesIO()
-                fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
-                path = out / f"{stem}.{fmt}"
-                records.atomic_write_bytes(path, buffer.getvalue())
-                written.append(path)
-            plt.close(fig)
+            written += output.save_figure(fig, out, stem)
     return written
 
 

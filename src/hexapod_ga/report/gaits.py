@@ -34,7 +34,6 @@ only their part.
 from __future__ import annotations
 
 import argparse
-import io
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -48,12 +47,10 @@ import pandas as pd  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from hexapod_ga import gaits, records, robot  # noqa: E402
-from hexapod_ga.report import labels  # noqa: E402
+from hexapod_ga.report import labels, output  # noqa: E402
 
 # What `hexapod_ga.replay` writes in each run folder (names kept in hexapod_ga.records)
 GAIT, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
-FORMATS = ("pdf", "png")
-_METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
 # Table columns: (gait.parquet column, header, format, with s.d.); the s.d. of the duty factor
 # and the stride frequency are in gaits.parquet only, so that three strategies fit the page.
 MEASURES: tuple[tuple[str, str, str, bool], ...] = (
@@ -180,13 +177,7 @@ def write_footfall_figures(
     for _, row in frame.iterrows():
         stem = footfall_stem(row)
         fig = footfall_figure(row, contacts[stem])
-        for fmt in FORMATS:
-            buffer = io.BytesIO()
-            fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
-            path = out / f"{stem}.{fmt}"
-            records.atomic_write_bytes(path, buffer.getvalue())
-            written.append(path)
-        plt.close(fig)
+        written += output.save_figure(fig, out, stem)
     return written
 
 
@@ -246,25 +237,16 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
                 sd = r[f"{column}_sd"] if with_sd else np.nan
                 cells.append(_cell(r[f"{column}_mean"], sd, fmt))
         body.append(" & ".join(cells) + r" \\")
-    lines = [
-        r"\begin{table}[ht]",
-        r"\centering",
-        rf"\caption{{{_caption(frame)}}}",
-        r"\label{tab:gaits}",
-        r"\footnotesize",
-        r"\setlength{\tabcolsep}{2.5pt}",
-        rf"\begin{{tabular}}{{{columns}}}",
-        r"\toprule",
-        " & ".join(head1) + r" \\",
-        " ".join(rules),
-        " & ".join(head2) + r" \\",
-        r"\midrule",
-        *body,
-        r"\bottomrule",
-        r"\end{tabular}",
-        r"\end{table}",
-    ]
-    return "\n".join(lines) + "\n"
+    return output.booktabs_table(
+        caption=_caption(frame),
+        label="tab:gaits",
+        tabcolsep="2.5pt",
+        columns=columns,
+        head1=head1,
+        rules=rules,
+        head2=head2,
+        body=body,
+    )
 
 
 def _caption(frame: pd.DataFrame) -> str:

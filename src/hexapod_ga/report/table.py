@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import records
-from hexapod_ga.report import labels, stats
+from hexapod_ga.report import labels, output, stats
 
 CONVERGENCE_FRACTION = 0.9
 COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
@@ -101,25 +101,16 @@ def to_latex(table: pd.DataFrame, meta: dict) -> str:
             cells += [_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
         body.append(" & ".join(cells) + r" \\")
 
-    lines = [
-        r"\begin{table}[ht]",
-        r"\centering",
-        rf"\caption{{{_caption(meta, len(table))}}}",
-        r"\label{tab:results}",
-        r"\footnotesize",
-        r"\setlength{\tabcolsep}{3pt}",
-        rf"\begin{{tabular}}{{{columns}}}",
-        r"\toprule",
-        " & ".join(head1) + r" \\",
-        " ".join(rules),
-        " & ".join(head2) + r" \\",
-        r"\midrule",
-        *body,
-        r"\bottomrule",
-        r"\end{tabular}",
-        r"\end{table}",
-    ]
-    return "\n".join(lines) + "\n"
+    return output.booktabs_table(
+        caption=_caption(meta, len(table)),
+        label="tab:results",
+        tabcolsep="3pt",
+        columns=columns,
+        head1=head1,
+        rules=rules,
+        head2=head2,
+        body=body,
+    )
 
 
 def _caption(meta: dict, n_conditions: int) -> str:

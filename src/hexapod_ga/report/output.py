@@ -1,0 +1,64 @@
+"""How the report writes what people look at: figures as PDF and PNG, tables as booktabs LaTeX.
+
+Both are written atomically (``hexapod_ga.records``) and carry no dates, so the same summary
+gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+
+from hexapod_ga import records
+
+FORMATS = ("pdf", "png")
+_METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
+
+
+def save_figure(fig: plt.Figure, out: Path, stem: str) -> list[Path]:
+    """Write ``out/stem.pdf`` and ``out/stem.png`` (150 dpi), close the figure, return the paths."""
+    written = []
+    for fmt in FORMATS:
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
+        path = Path(out) / f"{stem}.{fmt}"
+        records.atomic_write_bytes(path, buffer.getvalue())
+        written.append(path)
+    plt.close(fig)
+    return written
+
+
+def booktabs_table(
+    *,
+    caption: str,
+    label: str,
+    tabcolsep: str,
+    columns: str,
+    head1: Sequence[str],
+    rules: Sequence[str],
+    head2: Sequence[str],
+    body: Sequence[str],
+) -> str:
+    """A ``table`` float holding a booktabs ``tabular`` with a two-row header."""
+    lines = [
+        r"\begin{table}[ht]",
+        r"\centering",
+        rf"\caption{{{caption}}}",
+        rf"\label{{{label}}}",
+        r"\footnotesize",
+        rf"\setlength{{\tabcolsep}}{{{tabcolsep}}}",
+        rf"\begin{{tabular}}{{{columns}}}",
+        r"\toprule",
+        " & ".join(head1) + r" \\",
+        " ".join(rules),
+        " & ".join(head2) + r" \\",
+        r"\midrule",
+        *body,
+        r"\bottomrule",
+        r"\end{tabular}",
+        r"\end{table}",
+    ]
+    return "\n".join(lines) + "\n"
