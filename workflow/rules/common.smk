@@ -57,7 +57,7 @@ GAITS_PARQUET = "data/summary/{scale}/gaits.parquet"
 LOGS = "data/logs"
 
 # Core-minutes one run needs at each scale, with room to spare (conf/scale/*.yaml: smoke 1500
-# evaluations of 0.32 s, under a minute; demo 600 of 5 s, a few minutes; paper 150,000 of 20 s
+# evaluations of 0.32 s, under a minute; demo 600 of 4.16 s, about a minute; paper 150,000 of 20 s
 # at ~0.5 core-s each, ~21 h). A cluster job asks for these divided by its threads, and more on
 # each retry.
 RUN_CORE_MINUTES = {"smoke": 10, "demo": 30, "paper": 2 * 21 * 60}
