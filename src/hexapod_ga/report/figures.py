@@ -110,10 +110,15 @@ def draw_curves(ax: plt.Axes, curves: pd.DataFrame, ablate: str, column: str, me
 
 def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict) -> plt.Figure:
     """The paper's figure for one condition: mean or maximum fitness over time."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.0), layout="constrained")
+    fig, ax = plt.subplots(figsize=(8.0, 4.0), layout="constrained")
     draw_curves(ax, curves, ablate, column, meta)
     ax.set_title(f"{METRICS[column].title} ({labels.condition_label(ablate)})")
-    ax.legend(title=f"strategy; mean and {CONFIDENCE:.0%} CI over seeds", loc="lower right")
+    # beside the axes, not on them: the bands of 2 seeds fill most of the plot
+    ax.legend(
+        title=f"strategy; mean and\n{CONFIDENCE:.0%} CI over seeds",
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+    )
     _footer(fig, meta)
     return fig
 
