@@ -84,39 +84,27 @@ def summary(summary_files):
     )
 
 
+def summary_args(summary_files, out: Path) -> list[str]:
+    """The command line the report steps share: the three summary files and an output."""
+    return [
+        *("--curves", str(summary_files["curves"])),
+        *("--finals", str(summary_files["finals"])),
+        *("--meta", str(summary_files["meta"])),
+        *("--out", str(out)),
+    ]
+
+
 @pytest.fixture(scope="module")
 def figure_dir(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("figures") / "figures"
-    figures.main(
-        [
-            "--curves",
-            str(summary_files["curves"]),
-            "--finals",
-            str(summary_files["finals"]),
-            "--meta",
-            str(summary_files["meta"]),
-            "--out",
-            str(out),
-        ]
-    )
+    figures.main(summary_args(summary_files, out))
     return out
 
 
 @pytest.fixture(scope="module")
 def results_tex(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("table") / "results.tex"
-    table.main(
-        [
-            "--curves",
-            str(summary_files["curves"]),
-            "--finals",
-            str(summary_files["finals"]),
-            "--meta",
-            str(summary_files["meta"]),
-            "--out",
-            str(out),
-        ]
-    )
+    table.main(summary_args(summary_files, out))
     return out
 
 
