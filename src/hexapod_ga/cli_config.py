@@ -76,10 +76,7 @@ def _explain(exc: BaseException) -> ConfigError:
         key = getattr(cause, "full_key", None) or "config"
         msg = str(getattr(cause, "msg", None) or cause).splitlines()[0]
         value = getattr(cause, "value", None)
-        allowed = msg
-        if getattr(cause, "ref_type", None) is not None and hasattr(cause, "object_type"):
-            allowed = msg
-        return ConfigError(str(key), "?" if value is None else value, allowed)
+        return ConfigError(str(key), "?" if value is None else value, msg)
     first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
     return ConfigError("config", "?", first)
 
