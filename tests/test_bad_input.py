@@ -8,7 +8,7 @@ import pytest
 from hexapod_ga import robot
 from hexapod_ga.config import SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
-from hexapod_ga.sim import Simulator
+from hexapod_ga.sim import open_simulator
 
 
 def test_genome_of_the_wrong_shape(evaluator):
@@ -50,4 +50,4 @@ def test_missing_urdf(tmp_path):
 
 def test_physics_step_that_does_not_divide_the_control_step():
     with pytest.raises(ValueError, match=r"sim.physics_step=0.005 must divide"):
-        Simulator(SimConfig(physics_step=0.005))
+        open_simulator(SimConfig(physics_step=0.005))

@@ -44,9 +44,16 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
     out = evolve(f"strategy={strategy}", f"ablate={ablate}", "scale=smoke", cwd=tmp_path)
     first = out.stdout.splitlines()[0]
     assert first.startswith(f"hexapod_ga: strategy={strategy} ablate={ablate}")
-    for word in ("seed=0", "budget=1500", "workers=1", "out=data/runs/smoke/"):
+    words = (
+        "seed=0",
+        "budget=1500",
+        "engine=pybullet",
+        "workers=1",
+        "out=data/runs/pybullet/smoke/",
+    )
+    for word in words:
         assert word in first
-    run_dir = tmp_path / "data/runs/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
+    run_dir = tmp_path / "data/runs/pybullet/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
     assert f"outputs in {run_dir.relative_to(tmp_path)}" in out.stdout
     evaluations = pd.read_parquet(run_dir / records.EVALUATIONS)
     assert list(evaluations.columns) == EXPECTED_COLUMNS

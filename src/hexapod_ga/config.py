@@ -19,6 +19,13 @@ from typing import Any
 from omegaconf import MISSING
 
 
+class Engine(StrEnum):
+    """Which physics engine simulates the Mantis (``hexapod_ga.sim``)."""
+
+    pybullet = "pybullet"  # the reference engine
+    mujoco = "mujoco"  # the second engine: faster, and a cross-check of the conclusions
+
+
 class AblateMode(StrEnum):
     """What a disabled leg does."""
 
@@ -58,6 +65,7 @@ class Collaborators(StrEnum):
 class SimConfig:
     """Simulation settings. Times in seconds."""
 
+    engine: Engine = Engine.pybullet  # [choice] the reference; see docs/mujoco.md for mujoco
     control_step: float = 0.032  # [paper] one "timestep"
     physics_step: float = 0.008  # [study] cheapest step keeping the 1 ms ranking (rho >= 0.95)
     solver_iterations: int = 50  # [study]
@@ -139,7 +147,7 @@ class RunConfig:
     ablate_mode: AblateMode = AblateMode.locked
     seed: int = 0
     workers: int = 1
-    out: str = "data/runs/${scale}/${strategy.name}/ablate-${ablate}/seed-${seed}"
+    out: str = "data/runs/${sim.engine}/${scale}/${strategy.name}/ablate-${ablate}/seed-${seed}"
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)

@@ -16,7 +16,7 @@ from hexapod_ga import robot
 from hexapod_ga.config import AblateMode, ControllerConfig, FitnessConfig, SimConfig
 from hexapod_ga.controller import MotorPlan, motor_plan
 from hexapod_ga.fitness import fitness as fitness_of
-from hexapod_ga.sim import Rollout, Simulator
+from hexapod_ga.sim import Rollout, open_simulator
 
 
 def validate_genome(genome: np.ndarray) -> np.ndarray:
@@ -85,7 +85,7 @@ class GaitEvaluator:
 
     def __init__(self, settings: EvaluationSettings, urdf_path: Path | str = robot.URDF_PATH):
         self.settings = settings
-        self.simulator = Simulator(settings.sim, urdf_path)
+        self.simulator = open_simulator(settings.sim, urdf_path)
 
     def plan(self, genome: np.ndarray) -> MotorPlan:
         s = self.settings

@@ -1,5 +1,26 @@
-"""Simulators of the Mantis. One small interface: ``run(MotorPlan) -> Rollout``; PyBullet first."""
+"""Simulators of the Mantis: one interface (``hexapod_ga.sim.base``), one module per engine."""
 
-from hexapod_ga.sim.pybullet_sim import Rollout, Simulator, Traces
+from __future__ import annotations
 
-__all__ = ["Rollout", "Simulator", "Traces"]
+from pathlib import Path
+
+from hexapod_ga import robot
+from hexapod_ga.config import Engine, SimConfig
+from hexapod_ga.sim.base import Rollout, Simulator, Traces
+
+__all__ = ["Rollout", "Simulator", "Traces", "open_simulator"]
+
+
+def open_simulator(sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> Simulator:
+    """The simulator of ``sim.engine``, loaded with the robot and settled in its standing state.
+
+    Each engine is imported only when asked for, so a run loads one physics library.
+    """
+    engine = Engine(sim.engine)
+    if engine is Engine.pybullet:
+        from hexapod_ga.sim.pybullet_sim import PyBulletSimulator
+
+        return PyBulletSimulator(sim, urdf_path)
+    from hexapod_ga.sim.mujoco_sim import MujocoSimulator
+
+    return MujocoSimulator(sim, urdf_path)

@@ -21,7 +21,6 @@ so results do not depend on how evaluations are spread over worker processes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -30,51 +29,13 @@ from hexapod_ga import robot
 from hexapod_ga.config import SimConfig
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.sim._quiet import import_pybullet
+from hexapod_ga.sim.base import Rollout, Simulator, Traces, check_substeps
 
 p = import_pybullet()
 import pybullet_data  # noqa: E402  (after pybullet, whose banner import_pybullet silences)
 
 
-@dataclass(frozen=True)
-class Traces:
-    """Per control step of the window (W steps), for replays and recordings.
-
-    Attributes:
-        time: (W,) seconds since the window started, at the end of each step.
-        commanded: (W, 6, 3) commanded joint angles (rad).
-        measured: (W, 6, 3) measured joint angles (rad) at the end of each step.
-        base_position: (W, 3) body centre of mass (m).
-        base_orientation: (W, 4) body orientation, quaternion (x, y, z, w).
-        foot_contact: (W, 6) whether each foot touches the ground.
-        link_position: (W, L, 3) world position of every link frame (m), links in
-            ``Simulator.link_names`` order.
-        link_orientation: (W, L, 4) world orientation of every link frame (x, y, z, w).
-    """
-
-    time: np.ndarray
-    commanded: np.ndarray
-    measured: np.ndarray
-    base_position: np.ndarray
-    base_orientation: np.ndarray
-    foot_contact: np.ndarray
-    link_position: np.ndarray
-    link_orientation: np.ndarray
-
-
-@dataclass(frozen=True)
-class Rollout:
-    """What one evaluation returns.
-
-    Attributes:
-        gps: (W+1, 3) body centre of mass (m): row 0 at the window's start, row k after step k.
-        traces: the full per-step record, only when asked for.
-    """
-
-    gps: np.ndarray
-    traces: Traces | None = None
-
-
-class Simulator:
+class PyBulletSimulator(Simulator):
     """One PyBullet physics client holding the Mantis on flat ground.
 
     Args:
@@ -89,14 +50,8 @@ class Simulator:
         urdf_path = Path(urdf_path)
         if not urdf_path.is_file():
             raise FileNotFoundError(f"robot model not found: {urdf_path} (expected a URDF file)")
-        substeps = sim.control_step / sim.physics_step
-        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
-            raise ValueError(
-                f"sim.physics_step={sim.physics_step} must divide sim.control_step="
-                f"{sim.control_step} into a whole number of steps"
-            )
         self.sim = sim
-        self.substeps = int(round(substeps))
+        self.substeps = check_substeps("sim.physics_step", sim.physics_step, sim.control_step)
         self.client = p.connect(p.DIRECT)
         cid = self.client
         p.resetSimulation(physicsClientId=cid)
@@ -263,12 +218,6 @@ class Simulator:
     def close(self) -> None:
         if p.isConnected(self.client):
             p.disconnect(self.client)
-
-    def __enter__(self) -> Simulator:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 class _Recorder:

@@ -1,0 +1,126 @@
+"""The simulator interface: what every physics engine of the Mantis gives the rest of the code.
+
+The controller, the fitness, the ablation modes, the strategies and the logs know only this
+module. An engine takes a ``MotorPlan`` (joint targets for the settling steps and the window, and
+torque limits) and returns a ``Rollout`` (the body's GPS trace, and on request the ``Traces`` a
+replay draws). Engines: ``hexapod_ga.sim.pybullet_sim`` (the reference) and
+``hexapod_ga.sim.mujoco_sim``; ``hexapod_ga.sim.open_simulator`` picks one by ``sim.engine``.
+
+Every engine keeps the same contract:
+
+=====================  =====================================================================
+model                  ``urdf/mantis.urdf`` on a flat plane, lateral friction ``sim.friction``
+motors                 the Webots law: joint velocity = ``sim.motor_gain`` x error, capped at
+                       ``sim.max_velocity`` and at the torque limits of the plan
+standing state         the standing pose settled for ``sim.settle_time``, kept once and
+                       restored before every evaluation
+determinism            the same plan gives bit-identical results, whatever ran before
+=====================  =====================================================================
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from hexapod_ga.controller import MotorPlan
+
+
+@dataclass(frozen=True)
+class Traces:
+    """Per control step of the window (W steps), for replays and recordings.
+
+    Attributes:
+        time: (W,) seconds since the window started, at the end of each step.
+        commanded: (W, 6, 3) commanded joint angles (rad).
+        measured: (W, 6, 3) measured joint angles (rad) at the end of each step.
+        base_position: (W, 3) body centre of mass (m).
+        base_orientation: (W, 4) body orientation, quaternion (x, y, z, w).
+        foot_contact: (W, 6) whether each foot touches the ground.
+        link_position: (W, L, 3) world position of every link frame (m), links in
+            ``Simulator.link_names`` order.
+        link_orientation: (W, L, 4) world orientation of every link frame (x, y, z, w).
+    """
+
+    time: np.ndarray
+    commanded: np.ndarray
+    measured: np.ndarray
+    base_position: np.ndarray
+    base_orientation: np.ndarray
+    foot_contact: np.ndarray
+    link_position: np.ndarray
+    link_orientation: np.ndarray
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """What one evaluation returns.
+
+    Attributes:
+        gps: (W+1, 3) body centre of mass (m): row 0 at the window's start, row k after step k.
+        traces: the full per-step record, only when asked for.
+    """
+
+    gps: np.ndarray
+    traces: Traces | None = None
+
+
+class Simulator(ABC):
+    """One engine holding the Mantis on flat ground, in its settled standing state.
+
+    Attributes:
+        link_names: names of the robot's links in the order of ``Traces.link_position``.
+    """
+
+    link_names: tuple[str, ...]
+
+    @abstractmethod
+    def run(self, plan: MotorPlan, record: bool = False) -> Rollout:
+        """Play a motor plan from the standing state.
+
+        Args:
+            plan: targets for settling + window steps and torque limits.
+            record: also return the per-step traces.
+
+        Returns:
+            The GPS trace of the window, and the traces if asked for.
+        """
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Back to the saved standing state."""
+
+    @abstractmethod
+    def total_mass(self) -> float:
+        """Sum of the masses of the body and every link (kg), as the engine has them."""
+
+    @abstractmethod
+    def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
+        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
+
+    @abstractmethod
+    def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position of the body frame's origin (the coxa plane) and its orientation (x, y, z, w)."""
+
+    @abstractmethod
+    def close(self) -> None:
+        """Free the engine's resources."""
+
+    def __enter__(self) -> Simulator:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def check_substeps(key: str, physics_step: float, control_step: float) -> int:
+    """Physics steps per control step; raise ValueError if ``physics_step`` does not divide it."""
+    substeps = control_step / physics_step
+    if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+        raise ValueError(
+            f"{key}={physics_step} must divide sim.control_step={control_step} into a whole "
+            "number of steps"
+        )
+    return int(round(substeps))
