@@ -26,6 +26,15 @@ class Engine(StrEnum):
     mujoco = "mujoco"  # the second engine: faster, and a cross-check of the conclusions
 
 
+class MujocoIntegrator(StrEnum):
+    """MuJoCo's numerical integrators (``mjtIntegrator``)."""
+
+    euler = "euler"  # semi-implicit Euler; MuJoCo's default
+    implicitfast = "implicitfast"  # velocity-dependent forces (the motors' kv) implicit
+    implicit = "implicit"  # as implicitfast, with the full (non-symmetric) derivatives
+    rk4 = "rk4"  # fourth-order Runge-Kutta
+
+
 class AblateMode(StrEnum):
     """What a disabled leg does."""
 
@@ -62,13 +71,26 @@ class Collaborators(StrEnum):
 
 
 @dataclass
+class MujocoConfig:
+    """MuJoCo's own physics settings (``sim.engine=mujoco``); see docs/mujoco.md. Times in s."""
+
+    timestep: float = 0.004  # [study] physics step
+    integrator: MujocoIntegrator = MujocoIntegrator.implicitfast  # [study]
+    iterations: int = 50  # [study] constraint solver iterations (MuJoCo's default is 100)
+    contact_timeconst: float = 0.01  # [study] solref[0]: contact stiffness as a time constant
+    contact_dampratio: float = 1.0  # [study] solref[1]: critical damping, MuJoCo's default
+    motor_damping: float = 3000.0  # [study] kv (N m s/rad): how hard the servo holds gain*error
+    armature: float = 0.5  # [study] kg m^2 of rotor inertia per joint (PyBullet has none)
+
+
+@dataclass
 class SimConfig:
     """Simulation settings. Times in seconds."""
 
     engine: Engine = Engine.pybullet  # [choice] the reference; see docs/mujoco.md for mujoco
     control_step: float = 0.032  # [paper] one "timestep"
-    physics_step: float = 0.008  # [study] cheapest step keeping the 1 ms ranking (rho >= 0.95)
-    solver_iterations: int = 50  # [study]
+    physics_step: float = 0.008  # [study] PyBullet: cheapest step keeping the 1 ms ranking
+    solver_iterations: int = 50  # [study] PyBullet
     window: float = 20.0  # [paper] evaluation window
     settle_steps: int = 10  # [authors] control steps before the window starts
     gravity: float = 9.81  # [paper] standard gravity
@@ -76,6 +98,7 @@ class SimConfig:
     motor_gain: float = 10.0  # [mantis] Webots P-gain: joint velocity = gain * error
     max_velocity: float = 10.0  # [mantis] rad/s
     settle_time: float = 3.0  # [choice] seconds the standing pose settles once, before saveState
+    mujoco: MujocoConfig = field(default_factory=MujocoConfig)
 
 
 @dataclass

@@ -1,0 +1,291 @@
+"""The Mantis in MuJoCo: the same URDF, the same motor law and ground, another engine.
+
+=====================  =====================================================================
+in                     ``MotorPlan``: (T, 18) joint targets (rad), (18,) torque limits (N m)
+out                    ``Rollout``: (W+1, 3) body centre of mass (m) at the window's start and
+                       after each of its W control steps; with ``record=True`` also ``Traces``
+model                  ``urdf/mantis.urdf`` through MuJoCo's own URDF import (``MjSpec``); added
+                       here in code: a free joint under the body, the floor, one actuator per
+                       joint; fixed joints kept as bodies (the feet), visual geometry dropped
+physics                flat plane, gravity ``sim.gravity``, sliding friction ``sim.friction``
+                       (condim 3: no torsional or rolling friction, as in PyBullet), robot geoms
+                       collide with the floor only (PyBullet's self-collision is off too),
+                       ``sim.mujoco.timestep``, ``integrator``, ``iterations``, contact time
+                       constant ``contact_timeconst`` and damping ratio ``contact_dampratio``
+motors                 the Webots law as a joint servo: torque = kv (gain x error - velocity),
+                       with kv = ``sim.mujoco.motor_damping`` large enough that the joint
+                       velocity follows gain x error within a few milliseconds, clipped to the
+                       plan's torque limits (``actuator_forcerange``); the implicit integrators
+                       treat the kv term implicitly, which keeps a stiff servo stable
+=====================  =====================================================================
+
+Why a copy of the settled ``MjData``: MuJoCo's state is its ``MjData``, and ``mj_copyData`` from
+the settled standing state restores everything, the solver's warm start included, so the same
+plan gives bit-identical results whatever was simulated before and in whichever process.
+
+Webots also caps the commanded velocity at ``sim.max_velocity``. The servo here does not clip it:
+the 5-degree-per-step rate limit keeps commands near 2.7 rad/s, and the commanded velocity,
+gain x error, passes the cap only when a joint lags its target by more than 1 rad
+(``docs/mujoco.md`` measures how rarely).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from hexapod_ga import robot
+from hexapod_ga.config import MujocoIntegrator, SimConfig
+from hexapod_ga.controller import MotorPlan
+from hexapod_ga.sim.base import Rollout, Simulator, Traces, check_substeps
+
+BODY = "body"  # the URDF's root link
+FLOOR = "floor"
+DROP_HEIGHT = 2.0  # m, where the body is put before it is lowered onto its feet
+FOOT_CLEARANCE = 0.002  # m, feet start this far above the ground
+_INTEGRATORS = {
+    MujocoIntegrator.euler: mujoco.mjtIntegrator.mjINT_EULER,
+    MujocoIntegrator.implicitfast: mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+    MujocoIntegrator.implicit: mujoco.mjtIntegrator.mjINT_IMPLICIT,
+    MujocoIntegrator.rk4: mujoco.mjtIntegrator.mjINT_RK4,
+}
+
+
+def build_model(sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> mujoco.MjModel:
+    """Compile the Mantis for MuJoCo from the URDF, with the floor and the motors added.
+
+    Raises:
+        FileNotFoundError: the URDF is missing.
+    """
+    urdf_path = Path(urdf_path)
+    if not urdf_path.is_file():
+        raise FileNotFoundError(f"robot model not found: {urdf_path} (expected a URDF file)")
+    mj = sim.mujoco
+    spec = mujoco.MjSpec.from_file(str(urdf_path))
+    spec.compiler.fusestatic = False  # keep each foot a body of its own, as in the URDF
+    spec.option.timestep = mj.timestep
+    spec.option.integrator = _INTEGRATORS[MujocoIntegrator(mj.integrator)]
+    spec.option.iterations = mj.iterations
+    spec.option.gravity = [0.0, 0.0, -sim.gravity]
+
+    contact = dict(
+        friction=[sim.friction, 0.0, 0.0],
+        condim=3,
+        solref=[mj.contact_timeconst, mj.contact_dampratio],
+    )
+    body = spec.body(BODY)
+    body.add_freejoint(name="root")
+    for geom in spec.geoms:  # the robot's collision geometry: against the floor only
+        geom.contype, geom.conaffinity = 1, 0
+        geom.friction, geom.condim, geom.solref = (
+            contact["friction"],
+            contact["condim"],
+            contact["solref"],
+        )
+    spec.worldbody.add_geom(
+        name=FLOOR,
+        type=mujoco.mjtGeom.mjGEOM_PLANE,
+        size=[0.0, 0.0, 1.0],
+        contype=0,
+        conaffinity=1,
+        **contact,
+    )
+    kv = mj.motor_damping
+    for leg in range(robot.N_LEGS):
+        for joint in range(robot.N_JOINTS_PER_LEG):
+            name = robot.joint_name(leg, joint)
+            spec.joint(name).armature = mj.armature
+            spec.add_actuator(
+                name=name,
+                target=name,
+                trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+                gainprm=[kv * sim.motor_gain] + [0.0] * 9,
+                biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+                biasprm=[0.0, -kv * sim.motor_gain, -kv] + [0.0] * 7,
+                forcelimited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                forcerange=[-robot.JOINT_MAX_TORQUE[joint], robot.JOINT_MAX_TORQUE[joint]],
+                ctrllimited=mujoco.mjtLimited.mjLIMITED_FALSE,
+            )
+    return spec.compile()
+
+
+class MujocoSimulator(Simulator):
+    """One MuJoCo model and data holding the Mantis on flat ground.
+
+    Args:
+        sim: physics settings (``sim.mujoco`` for MuJoCo's own).
+        urdf_path: the robot model.
+
+    Raises:
+        FileNotFoundError: the URDF is missing.
+        ValueError: ``sim.mujoco.timestep`` does not divide the control step.
+    """
+
+    def __init__(self, sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> None:
+        self.sim = sim
+        self.substeps = check_substeps("sim.mujoco.timestep", sim.mujoco.timestep, sim.control_step)
+        self.model = build_model(sim, urdf_path)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.body = m.body(BODY).id
+        # Actuators, joints' qpos/qvel addresses, in the project's joint order (hexapod_ga.robot).
+        names = [
+            robot.joint_name(leg, joint)
+            for leg in range(robot.N_LEGS)
+            for joint in range(robot.N_JOINTS_PER_LEG)
+        ]
+        self.actuators = np.array([m.actuator(n).id for n in names])
+        self.qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in names])
+        self.qvel = np.array([m.jnt_dofadr[m.joint(n).id] for n in names])
+        if not np.array_equal(self.actuators, np.arange(robot.N_JOINTS)):
+            raise RuntimeError("MuJoCo actuators are not in the project's joint order")
+        self.rated_torque = m.actuator_forcerange[:, 1].copy()
+        # Links in URDF joint order, as PyBullet numbers them: every non-root body but the world.
+        self.links = np.array([b for b in range(m.nbody) if b not in (0, self.body)])
+        self.link_names: tuple[str, ...] = tuple(m.body(b).name for b in self.links)
+        self.feet = np.array([m.body(f"{name}_foot_link").id for name in robot.LEG_NAMES])
+        self.floor = m.geom(FLOOR).id
+        self._foot_geoms = {
+            int(g): leg
+            for leg, foot in enumerate(self.feet)
+            for g in np.flatnonzero(m.geom_bodyid == foot)
+        }
+        self._stand()
+        self.state = mujoco.MjData(self.model)
+        mujoco.mj_copyData(self.state, self.model, self.data)
+
+    # -- set-up ---------------------------------------------------------------------------
+    def _stand(self) -> None:
+        """Put the robot in the standing pose with its feet on the ground, and let it settle."""
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        pose = robot.STANDING_POSE.reshape(-1)
+        d.qpos[self.qpos] = pose
+        d.qpos[0:3] = [0.0, 0.0, DROP_HEIGHT]
+        mujoco.mj_kinematics(m, d)
+        foot_radius = float(m.geom_size[next(iter(self._foot_geoms)), 0])
+        lowest = float(d.xpos[self.feet, 2].min())
+        d.qpos[2] = DROP_HEIGHT - (lowest - foot_radius - FOOT_CLEARANCE)
+        mujoco.mj_forward(m, d)
+        n_settle = int(round(self.sim.settle_time / self.sim.control_step))
+        hold = np.tile(pose, (n_settle, 1))
+        self._play(MotorPlan(hold, np.tile(robot.JOINT_MAX_TORQUE, robot.N_LEGS), 0), False)
+
+    # -- properties ----------------------------------------------------------------------
+    def total_mass(self) -> float:
+        """Sum of the masses of the body and every link (kg), as MuJoCo has them."""
+        return float(self.model.body_mass.sum())
+
+    def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
+        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
+        mujoco.mj_kinematics(self.model, self.data)
+        joints = [
+            self.model.joint(robot.joint_name(leg, leg_joint)).id for leg in range(robot.N_LEGS)
+        ]
+        return self.data.xanchor[joints].copy()
+
+    def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """Position of the body frame's origin (the coxa plane) and its orientation, now."""
+        mujoco.mj_kinematics(self.model, self.data)
+        return self.data.xpos[self.body].copy(), _xyzw(self.data.xquat[self.body])
+
+    # -- evaluation ----------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to the saved standing state."""
+        mujoco.mj_copyData(self.data, self.model, self.state)
+
+    def run(self, plan: MotorPlan, record: bool = False) -> Rollout:
+        """Play a motor plan from the standing state.
+
+        Args:
+            plan: targets for settling + window steps and torque limits.
+            record: also return the per-step traces.
+
+        Returns:
+            The GPS trace of the window, and the traces if asked for.
+        """
+        self.reset()
+        return self._play(plan, record)
+
+    def _play(self, plan: MotorPlan, record: bool) -> Rollout:
+        m, d = self.model, self.data
+        m.actuator_forcerange[:, 0] = -plan.max_torque
+        m.actuator_forcerange[:, 1] = plan.max_torque
+        n_window = len(plan.targets) - plan.settle_steps
+        gps = np.empty((n_window + 1, 3))
+        recorder = _Recorder(self, n_window) if record else None
+        step, substeps, body = mujoco.mj_step, self.substeps, self.body
+        if plan.settle_steps == 0:
+            mujoco.mj_kinematics(m, d)
+            gps[0] = d.xipos[body]
+        for k, target in enumerate(plan.targets):
+            d.ctrl[:] = target
+            step(m, d, substeps)
+            w = k - plan.settle_steps  # the window step just done; -1 is the last settling step
+            if w >= -1:
+                # mj_step leaves the poses of the last step's start: bring them to its end.
+                mujoco.mj_kinematics(m, d)
+                gps[w + 1] = d.xipos[body]
+                if recorder is not None and w >= 0:
+                    recorder.sample(w, target)
+        m.actuator_forcerange[:, 0] = -self.rated_torque
+        m.actuator_forcerange[:, 1] = self.rated_torque
+        return Rollout(gps=gps, traces=recorder.finish() if recorder else None)
+
+    def close(self) -> None:
+        """Nothing to free: MuJoCo's model and data are ordinary Python objects."""
+
+
+def _xyzw(wxyz: np.ndarray) -> np.ndarray:
+    """MuJoCo's (w, x, y, z) quaternion as (x, y, z, w), the convention of ``Traces``."""
+    return np.asarray([wxyz[1], wxyz[2], wxyz[3], wxyz[0]])
+
+
+class _Recorder:
+    """Collects the traces of one rollout (only used when traces are asked for)."""
+
+    def __init__(self, sim: MujocoSimulator, n: int) -> None:
+        self.sim = sim
+        n_links = len(sim.links)
+        self.commanded = np.empty((n, robot.N_JOINTS))
+        self.measured = np.empty((n, robot.N_JOINTS))
+        self.base_position = np.empty((n, 3))
+        self.base_orientation = np.empty((n, 4))
+        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
+        self.link_position = np.empty((n, n_links, 3))
+        self.link_orientation = np.empty((n, n_links, 4))
+
+    def sample(self, w: int, target: np.ndarray) -> None:
+        sim, d = self.sim, self.sim.data
+        self.commanded[w] = target
+        self.measured[w] = d.qpos[sim.qpos]
+        # The body's inertial frame has the link frame's orientation in the URDF (rpy 0), which
+        # is what PyBullet reports as the base orientation; MuJoCo's own inertial frame is the
+        # principal axes, so the link frame's quaternion is used.
+        self.base_position[w] = d.xipos[sim.body]
+        self.base_orientation[w] = _xyzw(d.xquat[sim.body])
+        for i in range(d.ncon):
+            contact = d.contact[i]
+            for geom, other in ((contact.geom1, contact.geom2), (contact.geom2, contact.geom1)):
+                leg = sim._foot_geoms.get(int(geom))
+                if leg is not None and other == sim.floor and contact.dist <= 0.0:
+                    self.foot_contact[w, leg] = True
+        self.link_position[w] = d.xpos[sim.links]
+        self.link_orientation[w] = d.xquat[sim.links][:, [1, 2, 3, 0]]
+
+    def finish(self) -> Traces:
+        n = self.commanded.shape[0]
+        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
+        return Traces(
+            time=(np.arange(n) + 1) * self.sim.sim.control_step,
+            commanded=self.commanded.reshape(shape),
+            measured=self.measured.reshape(shape),
+            base_position=self.base_position,
+            base_orientation=self.base_orientation,
+            foot_contact=self.foot_contact,
+            link_position=self.link_position,
+            link_orientation=self.link_orientation,
+        )
