@@ -1,7 +1,12 @@
 # The sweep of the Snakemake workflow: which runs it makes, nothing else. Every algorithm and
 # simulation parameter (budget, window, population, ...) lives in Hydra's conf/ and is chosen
 # there by `scale`. Validated against workflow/schemas/sweep.schema.yaml.
-# Override on the command line, e.g. `snakemake --cores 2 --config scale=smoke`.
+# Override on the command line, e.g. `snakemake --cores 2 --config scale=smoke engine=mujoco`.
+
+# Which physics engine simulates the runs (Hydra's sim.engine): pybullet (the reference) or
+# mujoco; or a list of both, e.g. `--config 'engine=[pybullet,mujoco]'`, to run the sweep under
+# each, side by side (data/runs/{engine}/...), and compare them in the report.
+engine: pybullet
 
 # Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop), paper.
 scale: demo

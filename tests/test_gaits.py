@@ -208,7 +208,13 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
     fitness, rollout = reference_tripod
     run = tmp_path / "run"
     run.mkdir()
-    identity = {"scale": "paper", "strategy": "decentralized", "ablate": "none", "seed": 0}
+    identity = {
+        "engine": "pybullet",
+        "scale": "paper",
+        "strategy": "decentralized",
+        "ablate": "none",
+        "seed": 0,
+    }
     measures = gaits.analyse_gait(rollout.traces.foot_contact, DT, F)
     records.atomic_write_parquet(
         run / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures)
@@ -216,7 +222,7 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
     records.atomic_write_parquet(run / replay.CONTACTS, replay.contacts_frame(rollout.traces))
 
     frame, contacts = report_gaits.read_runs([run])
-    stem = "footfall_paper_decentralized_ablate-none_seed-0"
+    stem = "footfall_pybullet_paper_decentralized_ablate-none_seed-0"
     bars = report_gaits.footfall_bars(contacts[stem], float(frame.loc[0, "control_step"]))
     # rasterise the bars the diagram draws, at 10 ms
     t = np.arange(0, 20.0, 0.01)
@@ -234,9 +240,9 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
 
 
 # -- the table ----------------------------------------------------------------------------
-@pytest.fixture()
-def fake_sweep(tmp_path):
-    """2 strategies x 2 conditions x 2 seeds of synthetic gaits, with a known tripod shift."""
+def fabricate_gaits(root, engine="pybullet", shift=0.0):
+    """2 strategies x 2 conditions x 2 seeds of synthetic gaits, with a known tripod shift
+    (moved by ``shift`` cycles)."""
     folders = []
     shifts = {
         ("decentralized", 0): 0.5,
@@ -247,12 +253,24 @@ def fake_sweep(tmp_path):
     for strategy in ("decentralized", "coev"):
         for ablate in ("none", "2"):
             for seed in (0, 1):
-                s = shifts[(strategy, seed)]
+                s = shifts[(strategy, seed)] - shift
                 contacts = contacts_of([0.0, s, 0.0, s, 0.0, s])
-                identity = {"scale": "demo", "strategy": strategy, "ablate": ablate, "seed": seed}
-                folder = tmp_path / "runs" / strategy / f"ablate-{ablate}" / f"seed-{seed}"
+                identity = {
+                    "engine": engine,
+                    "scale": "demo",
+                    "strategy": strategy,
+                    "ablate": ablate,
+                    "seed": seed,
+                }
+                folder = root / "runs" / engine / strategy / f"ablate-{ablate}" / f"seed-{seed}"
                 folders.append(fake_run_folder(folder, identity, 1.0 + seed, contacts))
     return folders
+
+
+@pytest.fixture()
+def fake_sweep(tmp_path):
+    """2 strategies x 2 conditions x 2 seeds of synthetic gaits, with a known tripod shift."""
+    return fabricate_gaits(tmp_path)
 
 
 def test_gaits_table_holds_mean_and_sd_over_seeds(fake_sweep, tmp_path):
@@ -282,10 +300,11 @@ def test_gaits_tex_compiles_with_pdflatex_in_a_minimal_document(fake_sweep, tmp_
             "pdflatex is missing: apt-get install texlive-latex-base texlive-latex-recommended"
         )
     frame, _ = report_gaits.read_runs(fake_sweep)
-    # all three strategies and seven conditions: the widest table
+    # both engines, all three strategies and seven conditions: the widest and longest table
     wide = pd.concat(
         [
-            frame.assign(strategy=s, ablate=a)
+            frame.assign(engine=e, strategy=s, ablate=a)
+            for e in ("pybullet", "mujoco")
             for s in ("decentralized", "coev", "centralized")
             for a in ("none", "0", "1", "2", "3", "4", "5")
         ],
@@ -294,6 +313,7 @@ def test_gaits_tex_compiles_with_pdflatex_in_a_minimal_document(fake_sweep, tmp_
     report_gaits.write_table(wide, tmp_path / "gaits.tex", tmp_path / "gaits.parquet")
     tex = (tmp_path / "gaits.tex").read_text()
     assert r"\toprule" in tex and "leg 2 (RA) disabled" in tex and r"\pm" in tex
+    assert tex.count("leg 2 (RA) disabled") == 2 and r"\textbf{MuJoCo}" in tex
     (tmp_path / "doc.tex").write_text(
         "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
         "\\input{gaits.tex}\n\\end{document}\n"
@@ -326,7 +346,7 @@ def test_gaits_cli_reads_the_run_folders_from_a_list_file(fake_sweep, tmp_path):
     )
     assert len(pd.read_parquet(tmp_path / "t.parquet")) == 1  # one condition, one strategy
     names = sorted(p.name for p in (tmp_path / "f").iterdir())
-    stems = [f"footfall_demo_decentralized_ablate-none_seed-{seed}" for seed in (0, 1)]
+    stems = [f"footfall_pybullet_demo_decentralized_ablate-none_seed-{seed}" for seed in (0, 1)]
     assert names == sorted(f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png"))
 
 
@@ -334,16 +354,58 @@ def test_gaits_cli_draws_only_the_parts_asked_for(fake_sweep, tmp_path, capsys):
     runs = ["--runs", str(fake_sweep[0])]
     report_gaits.main([*runs, "--figures", str(tmp_path / "f")])
     assert not list(tmp_path.glob("*.tex")) and len(list((tmp_path / "f").iterdir())) == 2
-    report_gaits.main(
-        [*runs, "--table", str(tmp_path / "t.tex"), "--parquet", str(tmp_path / "t.p")]
-    )
-    assert (tmp_path / "t.tex").is_file() and (tmp_path / "t.p").is_file()
-    for bad in ([], ["--table", str(tmp_path / "x.tex")]):
-        with pytest.raises(SystemExit):
-            report_gaits.main([*runs, *bad])
-    assert "--table and --parquet go together" in capsys.readouterr().err
+    report_gaits.main([*runs, "--table", str(tmp_path / "t.tex")])
+    assert (tmp_path / "t.tex").is_file() and not (tmp_path / "t.p").exists()
+    report_gaits.main([*runs, "--parquet", str(tmp_path / "t.p")])
+    assert (tmp_path / "t.p").is_file() and len(list(tmp_path.glob("*.tex"))) == 1
+    with pytest.raises(SystemExit):
+        report_gaits.main(runs)
+    assert "nothing to do" in capsys.readouterr().err
 
 
 def test_a_run_folder_that_was_not_replayed_is_named(tmp_path):
     with pytest.raises(FileNotFoundError, match="hexapod_ga.replay"):
         report_gaits.read_runs([tmp_path])
+
+
+def test_gaits_of_two_engines_get_a_block_each_and_footfalls_named_by_engine(tmp_path, capsys):
+    summaries = []
+    for engine, shift in (("mujoco", 0.1), ("pybullet", 0.0)):
+        folders = fabricate_gaits(tmp_path / engine, engine, shift)
+        out = [tmp_path / engine / "gait_runs.parquet", tmp_path / engine / "contacts.parquet"]
+        numbers = tmp_path / engine / "gaits.parquet"
+        report_gaits.main(
+            ["--runs", *map(str, folders), "--summary-out", *map(str, out)]
+            + ["--parquet", str(numbers)]
+        )
+        assert set(pd.read_parquet(numbers)["engine"]) == {engine}
+        summaries += ["--summary-in", *map(str, out)]
+    tex, figures = tmp_path / "gaits.tex", tmp_path / "figures"
+    report_gaits.main([*summaries, "--table", str(tex), "--figures", str(figures)])
+    stems = {p.stem for p in figures.iterdir()}
+    assert len(stems) == 16 and {s.split("_")[1] for s in stems} == {"pybullet", "mujoco"}
+
+    body = tex.read_text().split(r"\midrule", 1)[1].split(r"\bottomrule")[0].splitlines()
+    headings = [i for i, line in enumerate(body) if line.startswith(r"\multicolumn")]
+    assert [body[i] for i in headings] == [
+        r"\multicolumn{7}{l}{\textbf{PyBullet}} \\",  # the reference first
+        r"\multicolumn{7}{l}{\textbf{MuJoCo}} \\",
+    ]
+    frame, _ = report_gaits.read_summaries(
+        [summaries[i + 1 : i + 3] for i in range(0, len(summaries), 3)]
+    )
+    for engine, start in zip(("pybullet", "mujoco"), headings, strict=True):
+        row = body[start + 1].removesuffix(r" \\").split(" & ")
+        runs = frame[
+            (frame.engine == engine)
+            & (frame.strategy == "decentralized")
+            & (frame.ablate == "none")
+        ]
+        index = runs["tripod_index"]
+        assert row[:2] == ["all legs working", f"${index.mean():.2f} \\pm {index.std(ddof=1):.2f}$"]
+    caption = tex.read_text().split(r"\caption{")[1]
+    assert "Engine pybullet and mujoco (one block of rows each)" in caption
+
+    with pytest.raises(SystemExit):  # the same summary twice
+        report_gaits.main([*summaries[:3], *summaries[:3], "--table", str(tex)])
+    assert "repeats runs read before" in capsys.readouterr().err

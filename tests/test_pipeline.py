@@ -1,8 +1,9 @@
-"""The whole pipeline with the real engine at smoke scale: every figure, both tables, every
-recording; and a pipeline interrupted like a user's Ctrl-C, started again with the same command.
+"""The whole pipeline with the real physics at smoke scale: every figure, both tables, every
+recording; a pipeline interrupted like a user's Ctrl-C, started again with the same command; and
+the same smoke pipeline under MuJoCo (``engine=mujoco``).
 
-Slow: the smoke sweep is 42 runs of ``python -m hexapod_ga`` and 42 replays on 2 cores, and the
-second test runs most of it again.
+Slow: the smoke sweep is 42 runs of ``python -m hexapod_ga`` and 42 replays on 2 cores, the
+interrupted one runs most of it again, and the MuJoCo one runs it in the other engine.
 """
 
 from __future__ import annotations
@@ -27,6 +28,15 @@ from hexapod_ga.report import labels
 
 pytestmark = pytest.mark.slow
 COMMAND = ("--cores", "2", "--config", "scale=smoke", "--", "reports/figures")
+MUJOCO_COMMAND = (
+    "--cores",
+    "2",
+    "--config",
+    "scale=smoke",
+    "engine=mujoco",
+    "--",
+    "reports/figures",
+)
 TIMEOUT = 3600  # s, for one pipeline
 RERUN = Path(SNAKEMAKE).with_name("rerun")
 
@@ -40,25 +50,29 @@ def smoke_pipeline(tmp_path_factory):
     return workdir
 
 
-def run_folders(workdir: Path) -> list[Path]:
-    return sorted(p.parent for p in workdir.glob("data/runs/smoke/*/*/*/manifest.json"))
+def run_folders(workdir: Path, engine: str = "pybullet") -> list[Path]:
+    return sorted(p.parent for p in workdir.glob(f"data/runs/{engine}/smoke/*/*/*/manifest.json"))
 
 
-def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipeline, tmp_path):
-    figures = smoke_pipeline / "reports" / "figures"
-    for stem in expected_figure_stems():
+def check_figures_and_table(workdir: Path, engine: str, tmp_path: Path) -> None:
+    """The figures of one engine's smoke pipeline, and a table of its summary that compiles."""
+    figures = workdir / "reports" / "figures"
+    # one engine: its own folder and the footfall diagrams, no comparison
+    assert sorted(p.name for p in figures.iterdir()) == sorted([engine, "gaits"])
+    for stem in expected_figure_stems(engine):
         pdf = figures / f"{stem}.pdf"
         assert pdf.read_bytes().startswith(b"%PDF"), stem
         assert pdf_pages(pdf) >= 1, stem
         with Image.open(figures / f"{stem}.png") as png:
             png.verify()
 
-    tex = smoke_pipeline / "reports" / "results.tex"
+    tex = workdir / "reports" / "results.tex"
     compiled = compile_latex(tex, tmp_path)
     assert compiled.returncode == 0, compiled.stdout[-3000:]
+    assert f"Engine {engine}, scale smoke" in tex.read_text()
 
-    finals = pd.read_parquet(smoke_pipeline / "data" / "summary" / "smoke" / "finals.parquet")
-    assert len(finals) == 42
+    finals = pd.read_parquet(workdir / "data" / "summary" / engine / "smoke" / "finals.parquet")
+    assert len(finals) == 42 and set(finals["engine"]) == {engine}
     rows = table_rows(tex.read_text())
     grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
     for ablate in labels.CONDITIONS:
@@ -68,6 +82,10 @@ def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipe
             values = grouped.get_group((ablate, strategy))
             assert match and match["mean"] == f"{values.mean():.2f}", cells[2 * i]
             assert match["sd"] == f"{values.std(ddof=1):.2f}", cells[2 * i]
+
+
+def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipeline, tmp_path):
+    check_figures_and_table(smoke_pipeline, "pybullet", tmp_path)
 
     again = snakemake("-n", *COMMAND, cwd=smoke_pipeline)
     assert "Nothing to be done" in again.stdout + again.stderr
@@ -90,12 +108,13 @@ def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeli
         gait = json.loads((run / records.GAIT_JSON).read_text())
         best = json.loads((run / records.BEST).read_text())
         assert gait["fitness"] == best["fitness"], run
-    footfalls = sorted((smoke_pipeline / "reports" / "figures" / "gaits").glob("footfall_*.png"))
-    assert len(footfalls) == 42
+    gaits = smoke_pipeline / "reports" / "figures" / "gaits"
+    assert len(sorted(gaits.glob("footfall_pybullet_smoke_*.png"))) == 42
     gaits_tex = smoke_pipeline / "reports" / "gaits.tex"
     assert compile_latex(gaits_tex, tmp_path).returncode == 0
-    gaits = pd.read_parquet(smoke_pipeline / "data" / "summary" / "smoke" / "gaits.parquet")
-    assert set(gaits["strategy"]) == set(labels.STRATEGIES)
+    numbers = smoke_pipeline / "data" / "summary" / "pybullet" / "smoke" / "gaits.parquet"
+    gaits = pd.read_parquet(numbers)
+    assert set(gaits["strategy"]) == set(labels.STRATEGIES) and set(gaits["engine"]) == {"pybullet"}
 
 
 def incomplete_outputs(workdir: Path) -> set[str]:
@@ -168,10 +187,40 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
         ).read_bytes(), run
     tex = (tmp_path / "reports" / "results.tex").read_bytes()
     assert tex == (smoke_pipeline / "reports" / "results.tex").read_bytes()
-    finals = pd.read_parquet(tmp_path / "data" / "summary" / "smoke" / "finals.parquet")
-    expected = pd.read_parquet(smoke_pipeline / "data" / "summary" / "smoke" / "finals.parquet")
+    finals = pd.read_parquet(tmp_path / "data/summary/pybullet/smoke/finals.parquet")
+    expected = pd.read_parquet(smoke_pipeline / "data/summary/pybullet/smoke/finals.parquet")
     pd.testing.assert_frame_equal(
         finals.drop(columns="run"),
         expected.drop(columns="run"),
     )
     shutil.rmtree(tmp_path / "data" / "runs")  # 42 runs' parquets: free the disk early
+
+
+# -- the same under MuJoCo ---------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def mujoco_pipeline(tmp_path_factory):
+    """`snakemake --cores 2 reports/figures --config scale=smoke engine=mujoco` in an empty
+    folder."""
+    workdir = tmp_path_factory.mktemp("smoke-mujoco")
+    out = snakemake(*MUJOCO_COMMAND, cwd=workdir, timeout=TIMEOUT)
+    assert out.returncode == 0, out.stderr[-5000:]
+    return workdir
+
+
+def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline, tmp_path):
+    check_figures_and_table(mujoco_pipeline, "mujoco", tmp_path)
+    assert not (mujoco_pipeline / "data" / "runs" / "pybullet").exists()
+    runs = run_folders(mujoco_pipeline, "mujoco")
+    assert len(runs) == 42
+    for run in runs:
+        manifest = records.read_json(run / records.MANIFEST)
+        assert manifest["config"]["sim"]["engine"] == "mujoco", run
+        assert "engine=mujoco" in (run / "evolve.log").read_text().splitlines()[0], run
+        # replayed in MuJoCo: the logged best fitness again, bit for bit
+        gait = json.loads((run / records.GAIT_JSON).read_text())
+        assert gait["run"]["engine"] == "mujoco" and gait["fitness_matches"] is True, run
+    gaits = mujoco_pipeline / "reports" / "figures" / "gaits"
+    assert len(sorted(gaits.glob("footfall_mujoco_smoke_*.png"))) == 42
+    gaits_tex = mujoco_pipeline / "reports" / "gaits.tex"
+    assert "Engine mujoco" in gaits_tex.read_text()
+    assert compile_latex(gaits_tex, tmp_path).returncode == 0

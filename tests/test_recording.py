@@ -16,9 +16,11 @@ import rerun as rr
 from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
 
-from hexapod_ga import recording, records, replay, robot
+from hexapod_ga import evaluation, recording, records, replay, robot
+from hexapod_ga.config import Engine
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.evaluation import GaitEvaluator
+from hexapod_ga.report import testing
 
 pytestmark = pytest.mark.slow
 RERUN = Path(sys.executable).with_name("rerun")
@@ -94,6 +96,7 @@ def test_replay_reproduces_the_logged_best_fitness_bit_for_bit(replayed):
     assert np.float64(gait["fitness"]).tobytes() == np.float64(best["fitness"]).tobytes()
     assert gait["fitness_matches"] is True
     assert gait["run"] == {
+        "engine": "pybullet",
         "scale": "smoke",
         "strategy": "decentralized",
         "ablate": "none",
@@ -119,6 +122,33 @@ def test_replay_writes_the_contacts_and_the_gait_measures(replayed):
         [gait.loc[0, f"duty_factor_{leg}"] for leg in robot.LEG_NAMES],
         contacts[list(robot.LEG_NAMES)].mean().to_numpy(),
     )
+
+
+class SimulatorOpened(Exception):
+    """Raised by a stand-in for hexapod_ga.sim.open_simulator, with the settings it got."""
+
+
+@pytest.mark.parametrize("engine", ["mujoco", "pybullet", None])
+def test_replay_simulates_with_the_runs_own_engine(tmp_path, monkeypatch, engine):
+    """The replay rebuilds the settings from the run's manifest, the engine among them; a
+    manifest from before runs named their engine (None) is PyBullet's."""
+    run = testing.fabricate_run(
+        tmp_path / "run", "coev", "2", 0, budget=600, engine=engine or "pybullet"
+    )
+    if engine is None:
+        manifest = records.read_json(run / records.MANIFEST)
+        del manifest["config"]["sim"]["engine"]
+        records.atomic_write_json(run / records.MANIFEST, manifest)
+
+    def open_simulator(sim, urdf_path=robot.URDF_PATH):
+        raise SimulatorOpened(sim)
+
+    monkeypatch.setattr(evaluation, "open_simulator", open_simulator)
+    with pytest.raises(SimulatorOpened) as opened:
+        replay.replay(run)
+    sim = opened.value.args[0]
+    assert sim.engine == Engine(engine or "pybullet")
+    assert sim.window == records.read_json(run / records.MANIFEST)["config"]["sim"]["window"]
 
 
 def test_a_replay_that_does_not_match_fails_and_writes_nothing(smoke_run, tmp_path, capsys):

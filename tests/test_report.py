@@ -1,4 +1,5 @@
-"""The report on synthetic run folders: aggregation, statistics, figures and the results table."""
+"""The report on synthetic run folders: aggregation, statistics, figures and the results table,
+for one engine and for two side by side."""
 
 from __future__ import annotations
 
@@ -21,23 +22,25 @@ SEEDS = (0, 1, 2)
 BUDGET = 600  # decentralized, centralized and coev end at 600; coev with a leg disabled at 500
 WINDOW = 5.0
 SCALE = "demo"
+ENGINE = "pybullet"
 LATEX_PACKAGES = "texlive-latex-base texlive-latex-recommended"
 
 
-def run_dir(root: Path, strategy: str, ablate: str, seed: int) -> Path:
-    return root / "runs" / SCALE / strategy / f"ablate-{ablate}" / f"seed-{seed}"
+def run_dir(root: Path, strategy: str, ablate: str, seed: int, engine: str = ENGINE) -> Path:
+    return root / "runs" / engine / SCALE / strategy / f"ablate-{ablate}" / f"seed-{seed}"
 
 
-def fabricate_sweep(root: Path) -> list[Path]:
+def fabricate_sweep(root: Path, engine: str = ENGINE) -> list[Path]:
     return [
         testing.fabricate_run(
-            run_dir(root, strategy, ablate, seed),
+            run_dir(root, strategy, ablate, seed, engine),
             strategy,
             ablate,
             seed,
             scale=SCALE,
             budget=BUDGET,
             window=WINDOW,
+            engine=engine,
         )
         for strategy in labels.STRATEGIES
         for ablate in labels.CONDITIONS
@@ -51,16 +54,17 @@ def sweep(tmp_path_factory) -> list[Path]:
     return fabricate_sweep(tmp_path_factory.mktemp("sweep"))
 
 
-@pytest.fixture(scope="module")
-def summary_files(sweep, tmp_path_factory) -> dict[str, Path]:
-    """The summary written by the aggregation's command line."""
-    out = tmp_path_factory.mktemp("summary")
+def write_summary(runs: list[Path], out: Path, engine: str = ENGINE) -> dict[str, Path]:
+    """The summary of one engine's runs, written by the aggregation's command line."""
+    out.mkdir(parents=True, exist_ok=True)
     paths = {
         name: out / f"{name}.{ext}"
         for name, ext in (("curves", "parquet"), ("finals", "parquet"), ("meta", "json"))
     }
     aggregate.main(
         [
+            "--engine",
+            engine,
             "--scale",
             SCALE,
             "--curves",
@@ -69,27 +73,38 @@ def summary_files(sweep, tmp_path_factory) -> dict[str, Path]:
             str(paths["finals"]),
             "--meta",
             str(paths["meta"]),
-            *map(str, sweep),
+            *map(str, runs),
         ]
     )
     return paths
 
 
 @pytest.fixture(scope="module")
-def summary(summary_files):
+def summary_files(sweep, tmp_path_factory) -> dict[str, Path]:
+    """The summary written by the aggregation's command line."""
+    return write_summary(sweep, tmp_path_factory.mktemp("summary"))
+
+
+def read_summary(files: dict[str, Path]) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     return (
-        pd.read_parquet(summary_files["curves"]),
-        pd.read_parquet(summary_files["finals"]),
-        json.loads(summary_files["meta"].read_text()),
+        pd.read_parquet(files["curves"]),
+        pd.read_parquet(files["finals"]),
+        json.loads(files["meta"].read_text()),
     )
 
 
-def summary_args(summary_files, out: Path) -> list[str]:
-    """The command line the report steps share: the three summary files and an output."""
+@pytest.fixture(scope="module")
+def summary(summary_files):
+    return read_summary(summary_files)
+
+
+def summary_args(out: Path, *summaries: dict[str, Path]) -> list[str]:
+    """The command line the report steps share: the summary files of each engine (one
+    ``--curves``, ``--finals``, ``--meta`` list each) and an output."""
     return [
-        *("--curves", str(summary_files["curves"])),
-        *("--finals", str(summary_files["finals"])),
-        *("--meta", str(summary_files["meta"])),
+        *("--curves", *(str(files["curves"]) for files in summaries)),
+        *("--finals", *(str(files["finals"]) for files in summaries)),
+        *("--meta", *(str(files["meta"]) for files in summaries)),
         *("--out", str(out)),
     ]
 
@@ -97,14 +112,14 @@ def summary_args(summary_files, out: Path) -> list[str]:
 @pytest.fixture(scope="module")
 def figure_dir(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("figures") / "figures"
-    figures.main(summary_args(summary_files, out))
+    figures.main(summary_args(out, summary_files))
     return out
 
 
 @pytest.fixture(scope="module")
 def results_tex(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("table") / "results.tex"
-    table.main(summary_args(summary_files, out))
+    table.main(summary_args(out, summary_files))
     return out
 
 
@@ -142,7 +157,9 @@ def test_finals_name_each_run_folder_and_meta_lists_every_run(summary, sweep):
     assert meta["strategies"] == list(labels.STRATEGIES)
     assert meta["conditions"] == list(labels.CONDITIONS)
     assert (meta["budget"], meta["window"], meta["scale"]) == (BUDGET, WINDOW, SCALE)
+    assert meta["engine"] == ENGINE
     assert len(meta["runs"]) == 63
+    assert {r["engine"] for r in meta["runs"]} == {ENGINE}
     assert {r["status"] for r in meta["runs"]} == {"complete"}
     assert all(r["git_commit"] == "0" * 40 for r in meta["runs"])
 
@@ -194,11 +211,35 @@ def test_aggregation_refuses_runs_of_another_scale(tmp_path):
         aggregate.aggregate(runs, "paper")
 
 
+def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
+    pybullet = testing.fabricate_run(tmp_path / "a", "coev", "2", 0, budget=600)
+    mujoco = testing.fabricate_run(tmp_path / "b", "coev", "2", 1, budget=600, engine="mujoco")
+    with pytest.raises(aggregate.AggregationError, match="of engine 'pybullet', not 'mujoco'"):
+        aggregate.aggregate([pybullet], "smoke", "mujoco")
+    with pytest.raises(aggregate.AggregationError, match="disagree on engine"):
+        aggregate.aggregate([pybullet, mujoco], "smoke", "mujoco")
+    summary = aggregate.aggregate([mujoco], "smoke", "mujoco")
+    assert set(summary.finals["engine"]) == set(summary.curves["engine"]) == {"mujoco"}
+    assert summary.meta["engine"] == "mujoco"
+
+
+def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):
+    run = testing.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
+    manifest = records.read_json(run / records.MANIFEST)
+    del manifest["config"]["sim"]["engine"]
+    records.atomic_write_json(run / records.MANIFEST, manifest)
+    summary = aggregate.aggregate([run], "smoke", "pybullet")
+    assert summary.meta["engine"] == "pybullet"
+    assert summary.finals["engine"].tolist() == ["pybullet"]
+
+
 def test_aggregation_command_line_exits_with_the_reason(tmp_path, capsys):
     run = testing.fabricate_run(tmp_path / "a", "coev", "none", 0, budget=600, status="failed")
     with pytest.raises(SystemExit) as stop:
         aggregate.main(
             [
+                "--engine",
+                "pybullet",
                 "--scale",
                 "smoke",
                 "--curves",
@@ -289,13 +330,21 @@ def test_generations_to_fraction_finds_the_first_crossing():
 
 
 # -- figures ----------------------------------------------------------------------------------
-def expected_figure_stems() -> list[str]:
+def expected_figure_stems(engine: str = ENGINE) -> list[str]:
+    """One engine's figures, as paths in reports/figures/ without the suffix."""
     stems = [
         f"{kind}_ablate-{ablate}"
         for ablate in labels.CONDITIONS
         for kind in ("mean-fitness", "max-fitness")
     ]
-    return [*stems, "summary-grid", "final-best"]
+    return [f"{engine}/{stem}" for stem in [*stems, "summary-grid", "final-best"]]
+
+
+COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
+
+
+def figure_files(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
 
 
 def pdf_pages(path: Path) -> int:
@@ -308,7 +357,8 @@ def pdf_pages(path: Path) -> int:
 def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
     stems = expected_figure_stems()
     assert len(stems) == 16  # 7 conditions x (mean, max), the grid, the final best
-    assert sorted(p.name for p in figure_dir.iterdir()) == sorted(
+    # one engine: its folder only, no comparison
+    assert figure_files(figure_dir) == sorted(
         f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png")
     )
     for stem in stems:
@@ -323,18 +373,20 @@ def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
 def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
     curves, finals, meta = summary
     meta = dict(meta, conditions=["2"])
-    figures.write_figures(curves, finals, meta, tmp_path)
+    figures.write_figures([(curves, finals, meta)], tmp_path)
     for name in ("max-fitness_ablate-2.pdf", "max-fitness_ablate-2.png"):
-        assert (tmp_path / name).read_bytes() == (figure_dir / name).read_bytes()
+        assert (tmp_path / ENGINE / name).read_bytes() == (figure_dir / ENGINE / name).read_bytes()
 
 
 def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     curves, _, meta = summary
     fig = figures.condition_figure(curves, "2", "fitness_max", meta)
     ax = fig.axes[0]
-    assert ax.get_title() == f"Maximum fitness over time ({robot.leg_label(2)} disabled)"
+    assert ax.get_title() == (
+        f"Maximum fitness over time in PyBullet ({robot.leg_label(2)} disabled)"
+    )
     footer = " ".join(t.get_text() for t in fig.texts)
-    assert "scale demo" in footer and "3 seeds" in footer
+    assert "engine pybullet, scale demo" in footer and "3 seeds" in footer
     assert "budget 600 evaluations" in footer and "window 5 s" in footer
     figures.plt.close(fig)
 
@@ -431,7 +483,7 @@ def test_table_caption_states_scale_seeds_budget_window_and_the_90_percent_rule(
     tex = results_tex.read_text()
     caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)
     for words in (
-        "Scale demo",
+        "Engine pybullet, scale demo",
         "3 seeds (0--2)",
         "budget 600 evaluations",
         "window 5 s",
@@ -447,7 +499,7 @@ def test_table_caption_states_scale_seeds_budget_window_and_the_90_percent_rule(
 def test_table_without_coev_has_no_test_columns(summary):
     curves, finals, meta = summary
     meta = dict(meta, strategies=["decentralized", "centralized"])
-    tex = table.to_latex(table.results(curves, finals, meta), meta)
+    tex = table.to_latex([(table.results(curves, finals, meta), meta)])
     assert "Mann" not in tex and r"A_{12}" not in tex
     assert r"\begin{tabular}{lrrrr}" in tex
 
@@ -474,3 +526,156 @@ def test_results_tex_compiles_with_pdflatex_in_a_minimal_document(results_tex, t
     assert out.returncode == 0, out.stdout[-3000:]
     assert (tmp_path / "doc.pdf").read_bytes().startswith(b"%PDF")
     assert "Overfull \\hbox" not in out.stdout
+
+
+def test_one_engines_table_has_no_engine_blocks(results_tex):
+    tex = results_tex.read_text()
+    assert r"\textbf{PyBullet}" not in tex and "MuJoCo" not in tex
+    assert len(table_rows(tex)) == len(labels.CONDITIONS)
+
+
+# -- two engines, side by side ----------------------------------------------------------------
+ENGINES = ("pybullet", "mujoco")
+
+
+@pytest.fixture(scope="module")
+def engine_summaries(sweep, tmp_path_factory) -> dict[str, dict[str, Path]]:
+    """The summaries of the same sweep under both engines (the 63 PyBullet runs above and 63
+    made-up MuJoCo runs), each written by the aggregation's command line."""
+    root = tmp_path_factory.mktemp("engines")
+    runs = {"pybullet": sweep, "mujoco": fabricate_sweep(root, "mujoco")}
+    return {
+        engine: write_summary(runs[engine], root / "summary" / engine / SCALE, engine)
+        for engine in ENGINES
+    }
+
+
+@pytest.fixture(scope="module")
+def engines_figure_dir(engine_summaries, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("engines-figures") / "figures"
+    # MuJoCo's summary first: the report puts PyBullet, the reference, first all the same
+    figures.main(summary_args(out, engine_summaries["mujoco"], engine_summaries["pybullet"]))
+    return out
+
+
+@pytest.fixture(scope="module")
+def engines_tex(engine_summaries, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("engines-table") / "results.tex"
+    table.main(summary_args(out, engine_summaries["mujoco"], engine_summaries["pybullet"]))
+    return out
+
+
+def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
+    """The rows of a table with one block per engine, by the engine's name in its heading."""
+    body = tex.split(r"\midrule", 1)[1].split(r"\bottomrule")[0]
+    blocks: dict[str, dict[str, list[str]]] = {}
+    for line in body.strip().splitlines():
+        heading = re.match(r"\\multicolumn\{\d+\}\{l\}\{\\textbf\{(\w+)\}", line)
+        if heading:
+            rows = blocks.setdefault(heading[1], {})
+        elif line != r"\midrule":
+            cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
+            rows[cells[0]] = cells[1:]
+    return blocks
+
+
+def test_two_engines_get_their_figures_each_and_the_comparison_side_by_side(engines_figure_dir):
+    stems = [*expected_figure_stems("pybullet"), *expected_figure_stems("mujoco")]
+    stems += COMPARISON_STEMS
+    assert figure_files(engines_figure_dir) == sorted(
+        f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png")
+    )
+    for stem in COMPARISON_STEMS:
+        assert pdf_pages(engines_figure_dir / f"{stem}.pdf") == 1
+        with Image.open(engines_figure_dir / f"{stem}.png") as png:
+            png.verify()
+            assert png.size[0] > png.size[1]  # side by side: wider than tall
+
+
+def test_comparison_of_final_best_has_one_panel_per_engine_with_its_own_numbers(
+    engine_summaries,
+):
+    summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
+    fig = figures.engines_final_best_figure(summaries)
+    panels = [ax for ax in fig.axes if ax.get_title()]
+    assert [ax.get_title().split(":")[0] for ax in panels] == ["PyBullet", "MuJoCo"]
+    for ax, (_, finals, meta) in zip(panels, summaries, strict=True):
+        assert f"after {meta['common_evaluations']:,} evaluations" in ax.get_title()
+        # the dots of a panel are that engine's runs, one per run
+        dots = np.concatenate([c.get_offsets()[:, 1] for c in ax.collections])
+        np.testing.assert_allclose(np.sort(dots), np.sort(finals["best_fitness_common"]))
+    footer = [t.get_text() for t in fig.texts][-1].splitlines()
+    assert [line.split(",")[0] for line in footer] == ["engine pybullet", "engine mujoco"]
+    figures.plt.close(fig)
+
+
+def test_comparison_of_max_fitness_has_one_row_per_engine_and_column_per_condition(
+    engine_summaries,
+):
+    summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
+    fig = figures.engines_max_fitness_figure(summaries)
+    axes = np.array(fig.axes).reshape(len(ENGINES), len(labels.CONDITIONS))
+    assert axes[0, 0].get_ylabel().startswith("PyBullet")
+    assert axes[1, 0].get_ylabel().startswith("MuJoCo")
+    assert [ax.get_title() for ax in axes[0]] == [
+        labels.condition_label(a) for a in labels.CONDITIONS
+    ]
+    for row, (curves, _, _) in enumerate(summaries):
+        ax = axes[row, labels.CONDITIONS.index("3")]
+        line = next(ln for ln in ax.lines if ln.get_label().startswith("decentralized"))
+        rows = curves[(curves["strategy"] == "decentralized") & (curves["ablate"] == "3")]
+        np.testing.assert_allclose(
+            line.get_ydata(), rows.groupby("evaluations")["fitness_max"].mean().to_numpy()
+        )
+    figures.plt.close(fig)
+
+
+def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
+    engines_tex, engine_summaries
+):
+    blocks = table_blocks(engines_tex.read_text())
+    assert list(blocks) == ["PyBullet", "MuJoCo"]
+    for engine, name in zip(ENGINES, blocks, strict=True):
+        _, finals, _ = read_summary(engine_summaries[engine])
+        grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
+        rows = blocks[name]
+        assert list(rows) == [labels.condition_label(a) for a in labels.CONDITIONS]
+        for ablate in labels.CONDITIONS:
+            for i, strategy in enumerate(labels.STRATEGIES):
+                match = CELL.fullmatch(rows[labels.condition_label(ablate)][2 * i])
+                values = grouped.get_group((ablate, strategy))
+                assert match and match["mean"] == f"{values.mean():.2f}"
+                assert match["sd"] == f"{values.std(ddof=1):.2f}"
+    # the made-up engines differ, so a block holding the other engine's numbers would fail above
+    assert blocks["PyBullet"] != blocks["MuJoCo"]
+
+
+def test_two_engines_table_caption_names_both_and_compiles(engines_tex, tmp_path):
+    tex = engines_tex.read_text()
+    caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)
+    for words in (
+        "under PyBullet and MuJoCo",
+        "Engine pybullet, scale demo",
+        "Engine mujoco, scale demo",
+        "conditions of each engine",
+    ):
+        assert words in caption, words
+    out = compile_latex(engines_tex, tmp_path)
+    assert out.returncode == 0, out.stdout[-3000:]
+    assert "Overfull \\hbox" not in out.stdout
+
+
+@pytest.mark.parametrize("module", [figures, table])
+def test_report_command_lines_refuse_summaries_that_do_not_pair_up(
+    module, engine_summaries, tmp_path, capsys
+):
+    pybullet, mujoco = engine_summaries["pybullet"], engine_summaries["mujoco"]
+    short = summary_args(tmp_path / "out", pybullet, mujoco)
+    short.remove(str(mujoco["meta"]))
+    with pytest.raises(SystemExit):
+        module.main(short)
+    assert "one curves, finals and meta file per engine: got 2, 2 and 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        module.main(summary_args(tmp_path / "out", pybullet, pybullet))
+    assert "two summaries of one engine" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

@@ -3,7 +3,8 @@
     python -m hexapod_ga.replay RUN_DIR [--open] [--no-check]
 
 Reads ``manifest.json`` (the run's resolved config) and ``best.json`` (the best genome and its
-fitness), simulates the genome once more with the run's own settings (``record=True``) and checks
+fitness), simulates the genome once more with the run's own settings, its engine
+(``sim.engine``) included (``record=True``), and checks
 that the replayed fitness equals the logged one bit for bit (JSON round-trips floats exactly); if
 it does not, nothing is written and the command exits with status 1 (``--no-check`` writes
 anyway and says so). Then it writes, atomically, into the run folder:
@@ -15,8 +16,8 @@ file                   what
                        angles, foot contacts, the run's fitness curve, a blueprint
 ``gait.json``          the gait's measures (``hexapod_ga.gaits``), the run it belongs to and
                        the fitness check (NaN written as null)
-``gait.parquet``       the same as one row: ``scale, strategy, ablate, seed, fitness``, then
-                       ``GaitMeasures.to_row()`` columns
+``gait.parquet``       the same as one row: ``engine, scale, strategy, ablate, seed,
+                       fitness``, then ``GaitMeasures.to_row()`` columns
 ``contacts.parquet``   the W x 6 foot contacts: ``step``, ``time`` (s, end of the step), one
                        bool column per leg (``RP`` ... ``LA``)
 =====================  ======================================================================
@@ -40,7 +41,7 @@ import pandas as pd
 
 from hexapod_ga import gaits, records, robot
 from hexapod_ga.cli_config import run_config_from_dict
-from hexapod_ga.config import RunConfig
+from hexapod_ga.config import Engine, RunConfig
 from hexapod_ga.evaluation import GaitEvaluator
 from hexapod_ga.recording import RecordingInfo, write_recording
 from hexapod_ga.run import evaluation_settings, parse_ablate
@@ -81,10 +82,16 @@ class Replay:
     def disabled(self) -> int | None:
         return parse_ablate(self.config.ablate)
 
+    @property
+    def engine(self) -> str:
+        """The physics engine that simulated the run, and so the replay."""
+        return Engine(self.config.sim.engine).value
+
     def identity(self) -> dict[str, Any]:
-        """scale, strategy, ablate, seed: the run's wildcards."""
+        """engine, scale, strategy, ablate, seed: the run's wildcards."""
         cfg = self.config
         return {
+            "engine": self.engine,
             "scale": cfg.scale,
             "strategy": cfg.strategy.name,
             "ablate": str(cfg.ablate),
@@ -93,7 +100,12 @@ class Replay:
 
 
 def replay(run_dir: Path | str) -> Replay:
-    """Re-simulate the best gait of a complete run folder with its own settings, with traces."""
+    """Re-simulate the best gait of a complete run folder with its own settings, with traces.
+
+    The settings, the engine among them, are rebuilt from the manifest's resolved config (a
+    manifest from before runs named their engine gets the default, PyBullet, the only engine
+    then).
+    """
     run_dir = Path(run_dir)
     for name in (records.MANIFEST, records.BEST):
         if not (run_dir / name).is_file():
@@ -157,7 +169,10 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
     """Write the recording, the gait's measures and its contacts into the run folder."""
     run_dir = Path(run_dir)
     ident = result.identity()
-    title = f"{ident['scale']} {ident['strategy']} ablate-{ident['ablate']} seed-{ident['seed']}"
+    title = (
+        f"{ident['engine']} {ident['scale']} {ident['strategy']} ablate-{ident['ablate']} "
+        f"seed-{ident['seed']}"
+    )
     generations_path = run_dir / records.GENERATIONS
     generations = pd.read_parquet(generations_path) if generations_path.is_file() else None
     paths = {
@@ -209,7 +224,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         message = (
             f"replayed fitness {fitness!r} differs from best.json's {logged!r} "
-            f"(by {fitness - logged:.3g} m): this code, model or PyBullet "
+            f"(by {fitness - logged:.3g} m): this code, model or {result.engine} "
             "does not reproduce the run"
         )
         if not args.no_check:

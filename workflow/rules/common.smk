@@ -5,9 +5,43 @@ import math
 import os
 import sys
 
+import yaml
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-validate(config, os.path.join(workflow.basedir, "workflow", "schemas", "sweep.schema.yaml"))
+SWEEP_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "sweep.schema.yaml")
+with open(SWEEP_SCHEMA) as schema_file:
+    # The engines a sweep may name (hexapod_ga.config.Engine): the schema's list, kept once.
+    ENGINE_CHOICES = tuple(yaml.safe_load(schema_file)["$defs"]["engine"]["enum"])
+
+
+def engine_list(value):
+    """`engine` as a list of names: one name, or a list of distinct ones, each allowed.
+
+    Raises one line naming the key, the value and what is allowed, before the schema's longer
+    report (which, for a name-or-list, could only say "not valid under any of the given schemas").
+    """
+    names = [value] if isinstance(value, str) else value
+    if (
+        not isinstance(names, list)
+        or not names
+        or len(set(names)) != len(names)
+        or any(name not in ENGINE_CHOICES for name in names)
+    ):
+        shown = f"[{','.join(map(str, value))}]" if isinstance(value, list) else value
+        raise WorkflowError(
+            f"engine={'' if shown is None else shown} is not allowed: "
+            f"{' or '.join(ENGINE_CHOICES)}, or a list of distinct ones "
+            f"such as engine=[{','.join(ENGINE_CHOICES)}]"
+        )
+    return names
+
+
+config["engine"] = engine_list(config.get("engine"))
+validate(config, SWEEP_SCHEMA)
+# The engines of the sweep in one order (PyBullet, the reference, first), however they were
+# listed: the report draws and tabulates them in this order.
+ENGINES = [name for name in ENGINE_CHOICES if name in config["engine"]]
 
 # Rules run `python -m ...`: make `python` the interpreter that runs Snakemake (the project's
 # environment), whether or not that environment is activated in the calling shell. With
@@ -16,14 +50,16 @@ os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable), os.envi
 
 
 wildcard_constraints:
+    engine="|".join(ENGINE_CHOICES),
     scale="smoke|demo|paper",
     strategy="decentralized|coev|centralized",
     ablate="none|[0-5]",
     seed=r"\d+",
 
 
-# A run's folder is fixed by its wildcards; the engine's default `out` is the same path.
-RUN_DIR = "data/runs/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
+# A run's folder is fixed by its wildcards; the default `out` of `python -m hexapod_ga` is the
+# same path (hexapod_ga.config.RunConfig.out), so runs of the two engines live side by side.
+RUN_DIR = "data/runs/{engine}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
 # What a complete run leaves (hexapod_ga.records), as `evolve`'s declared outputs. Not declared:
 # the checkpoint, so that it survives an interrupted job and the rerun resumes from it; and
 # manifest.json, which exists from the run's start (status "running"), so that a killed job
@@ -41,26 +77,34 @@ REPLAY_FILES = {
     "gait": "gait.parquet",
     "contacts": "contacts.parquet",
 }
+# One summary per engine and scale; the tables and figures read those of the configured engines.
 SUMMARY = {
-    "curves": "data/summary/{scale}/curves.parquet",
-    "finals": "data/summary/{scale}/finals.parquet",
-    "meta": "data/summary/{scale}/meta.json",
+    "curves": "data/summary/{engine}/{scale}/curves.parquet",
+    "finals": "data/summary/{engine}/{scale}/finals.parquet",
+    "meta": "data/summary/{engine}/{scale}/meta.json",
 }
 GAITS_SUMMARY = {
-    "gaits_runs": "data/summary/{scale}/gait_runs.parquet",
-    "gaits_contacts": "data/summary/{scale}/contacts.parquet",
+    "gaits_runs": "data/summary/{engine}/{scale}/gait_runs.parquet",
+    "gaits_contacts": "data/summary/{engine}/{scale}/contacts.parquet",
 }
+# The gaits table's numbers, per condition and strategy (written with the gaits summary).
+GAITS_PARQUET = "data/summary/{engine}/{scale}/gaits.parquet"
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
-GAITS_PARQUET = "data/summary/{scale}/gaits.parquet"
 LOGS = "data/logs"
 
-# Core-minutes one run needs at each scale, with room to spare (conf/scale/*.yaml: smoke 1500
-# evaluations of 0.32 s, under a minute; demo 600 of 4.16 s, about a minute; paper 150,000 of 20 s
-# at ~0.5 core-s each, ~21 h). A cluster job asks for these divided by its threads, and more on
-# each retry.
-RUN_CORE_MINUTES = {"smoke": 10, "demo": 30, "paper": 2 * 21 * 60}
+# Core-minutes one run needs, by engine and scale, with room to spare. A cluster job asks for
+# these divided by its threads, and more on each retry. PyBullet (conf/scale/*.yaml): smoke 1500
+# evaluations of 0.32 s, under a minute; demo 600 of 4.16 s, about a minute; paper 150,000 of
+# 20 s at ~0.5 core-s each, ~21 h.
+PYBULLET_CORE_MINUTES = {"smoke": 10, "demo": 30, "paper": 2 * 21 * 60}
+RUN_CORE_MINUTES = {
+    "pybullet": PYBULLET_CORE_MINUTES,
+    # Not measured yet: PyBullet's figures, an upper bound (MuJoCo is expected to be faster).
+    # To be replaced by measured values.
+    "mujoco": dict(PYBULLET_CORE_MINUTES),
+}
 
 
 def seeds(scale):
@@ -68,10 +112,11 @@ def seeds(scale):
     return list(range(config["seeds"][scale]))
 
 
-def run_dirs(scale):
-    """Every run folder of the sweep at a scale."""
+def run_dirs(engine, scale):
+    """Every run folder of the sweep with an engine at a scale."""
     return expand(
         RUN_DIR,
+        engine=engine,
         scale=scale,
         strategy=config["strategies"],
         ablate=config["conditions"],
@@ -80,8 +125,8 @@ def run_dirs(scale):
 
 
 def runs_of_scale(wildcards):
-    """Input of `aggregate`: the four files of every run at the wildcard's scale, by kind."""
-    folders = run_dirs(wildcards.scale)
+    """Input of `aggregate`: the files of every run of the wildcards' engine and scale, by kind."""
+    folders = run_dirs(wildcards.engine, wildcards.scale)
     return {kind: [f"{d}/{name}" for d in folders] for kind, name in RUN_FILES.items()}
 
 
@@ -96,8 +141,9 @@ def run_dir_of_output(wildcards, output):
 
 
 def replays_of_scale(wildcards):
-    """Input of `gaits_summary`: every run's gait row and contacts at the wildcard's scale."""
-    folders = run_dirs(wildcards.scale)
+    """Input of `gaits_summary`: every run's gait row and contacts of the wildcards' engine and
+    scale."""
+    folders = run_dirs(wildcards.engine, wildcards.scale)
     return {
         "gait": [f"{d}/{REPLAY_FILES['gait']}" for d in folders],
         "contacts": [f"{d}/{REPLAY_FILES['contacts']}" for d in folders],
@@ -110,14 +156,30 @@ def replay_dirs_of_input(wildcards, input):
     return [os.path.dirname(path) for path in input.gait]
 
 
+def configured(paths):
+    """For each name, the list of its paths at the configured scale, one per configured engine
+    (in ENGINES' order). The report's inputs: changing `engine` changes them, so Snakemake
+    rebuilds the report (its "input" rerun trigger)."""
+    return {
+        name: [path.format(engine=engine, scale=config["scale"]) for engine in ENGINES]
+        for name, path in paths.items()
+    }
+
+
 def gaits_summary(wildcards):
-    """The gaits summary files of the configured scale, by name."""
-    return {name: path.format(scale=config["scale"]) for name, path in GAITS_SUMMARY.items()}
+    """The gaits summary files of the configured engines and scale, by name."""
+    return configured(GAITS_SUMMARY)
 
 
 def summary(wildcards):
-    """The summary files of the configured scale, by name."""
-    return {name: path.format(scale=config["scale"]) for name, path in SUMMARY.items()}
+    """The summary files of the configured engines and scale, by name."""
+    return configured(SUMMARY)
+
+
+def gaits_summary_args(wildcards, input):
+    """`--summary-in GAITS CONTACTS` for each engine's gaits summary in the input."""
+    pairs = zip(input.gaits_runs, input.gaits_contacts, strict=True)
+    return " ".join(f"--summary-in {runs} {contacts}" for runs, contacts in pairs)
 
 
 def figures_input(wildcards):
@@ -135,7 +197,8 @@ def figures_input(wildcards):
 
 def evolve_runtime(wildcards, threads, attempt):
     """Minutes of wall time a cluster job asks for (SLURM's --time)."""
-    return attempt * max(10, math.ceil(RUN_CORE_MINUTES[wildcards.scale] / threads))
+    minutes = RUN_CORE_MINUTES[wildcards.engine][wildcards.scale]
+    return attempt * max(10, math.ceil(minutes / threads))
 
 
 def evolve_mem_mb(wildcards, threads, attempt):

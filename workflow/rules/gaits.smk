@@ -1,12 +1,14 @@
-# The gaits step: replay every run's best gait with traces, then summarise the gaits of a scale.
+# The gaits step: replay every run's best gait with traces (in the run's own engine), then
+# summarise the gaits of an engine and scale.
 # run folder -> replay -> best.rrd, gait.parquet, contacts.parquet -> gaits_summary
-#   -> data/summary/{scale}/gait_runs.parquet + contacts.parquet -> gaits_table, figures
+#   -> data/summary/{engine}/{scale}/gait_runs.parquet, contacts.parquet, gaits.parquet
+#   -> gaits_table (every configured engine), figures
 
 
 rule replay:
     """Re-simulate a run's best gait with traces: its rerun recording and gait measures.
 
-    Fails if the replayed fitness is not the logged best fitness, bit for bit.
+    The replay rebuilds the run's settings, its engine included, from its manifest. Fails if the replayed fitness is not the logged best fitness, bit for bit.
     """
     input:
         best=f"{RUN_DIR}/{RUN_FILES['best']}",
@@ -17,7 +19,7 @@ rule replay:
         gait=f"{RUN_DIR}/{REPLAY_FILES['gait']}",
         contacts=f"{RUN_DIR}/{REPLAY_FILES['contacts']}",
     log:
-        f"{LOGS}/replay/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
+        f"{LOGS}/replay/{{engine}}/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
     params:
         run=run_dir_of_output,
     resources:
@@ -30,35 +32,38 @@ rule replay:
 
 
 rule gaits_summary:
-    """Every run's gait measures and foot contacts at a scale, read once."""
+    """Every run's gait measures and foot contacts of an engine and scale, read once; and the
+    gaits table's numbers per condition and strategy (mean +- s.d. over seeds)."""
     input:
         unpack(replays_of_scale),
     output:
         gaits_runs=GAITS_SUMMARY["gaits_runs"],
         gaits_contacts=GAITS_SUMMARY["gaits_contacts"],
+        parquet=GAITS_PARQUET,
     log:
-        f"{LOGS}/gaits_summary/{{scale}}.log",
+        f"{LOGS}/gaits_summary/{{engine}}/{{scale}}.log",
     params:
         runs=replay_dirs_of_input,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.gaits --runs {params.runs}"
-        " --summary-out {output.gaits_runs} {output.gaits_contacts} > {log} 2>&1"
+        " --summary-out {output.gaits_runs} {output.gaits_contacts}"
+        " --parquet {output.parquet} > {log} 2>&1"
 
 
 rule gaits_table:
     """reports/gaits.tex: duty factor, stride frequency and tripod index per strategy and
-    condition (mean +- s.d. over seeds), and the same numbers in data/summary/{scale}/."""
+    condition (mean +- s.d. over seeds), for every configured engine."""
     input:
         unpack(gaits_summary),
     output:
-        table=report(GAITS_TABLE, caption="../report/gaits.rst", category="Gaits"),
-        parquet=GAITS_PARQUET.format(scale=config["scale"]),
+        report(GAITS_TABLE, caption="../report/gaits.rst", category="Gaits"),
     log:
         f"{LOGS}/gaits_table.log",
+    params:
+        summaries=gaits_summary_args,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.gaits --summary-in {input.gaits_runs} {input.gaits_contacts}"
-        " --table {output.table} --parquet {output.parquet} > {log} 2>&1"
+        "python -m hexapod_ga.report.gaits {params.summaries} --table {output} > {log} 2>&1"

@@ -1,5 +1,6 @@
-# From run folders to the report: aggregate -> table -> figures.
-# The figures and the table read only the summary that `aggregate` writes.
+# From run folders to the report: aggregate (per engine and scale) -> table -> figures.
+# The figures and the table read only the summaries that `aggregate` writes, one per configured
+# engine; with two engines they also compare them side by side.
 
 
 # Small, quick jobs: on a cluster they run where Snakemake runs, not in the queue.
@@ -12,7 +13,7 @@ localrules:
 
 
 rule aggregate:
-    """Read every run of a scale once into data/summary/{scale}/."""
+    """Read every run of an engine and scale once into data/summary/{engine}/{scale}/."""
     input:
         unpack(runs_of_scale),
     output:
@@ -20,19 +21,21 @@ rule aggregate:
         finals=SUMMARY["finals"],
         meta=SUMMARY["meta"],
     log:
-        f"{LOGS}/aggregate/{{scale}}.log",
+        f"{LOGS}/aggregate/{{engine}}/{{scale}}.log",
     params:
         runs=run_dirs_of_input,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.aggregate --scale {wildcards.scale}"
+        "python -m hexapod_ga.report.aggregate --engine {wildcards.engine}"
+        " --scale {wildcards.scale}"
         " --curves {output.curves} --finals {output.finals} --meta {output.meta}"
         " {params.runs} > {log} 2>&1"
 
 
 rule table:
-    """reports/results.tex: final best fitness per condition and strategy, tests, convergence."""
+    """reports/results.tex: final best fitness per condition and strategy, tests, convergence;
+    one block of rows per configured engine."""
     input:
         unpack(summary),
     output:
@@ -47,8 +50,10 @@ rule table:
 
 
 rule figures:
-    """reports/figures/: fitness over time per condition, the grid, final best per seed, and
-    the footfall diagram of every run's best gait in reports/figures/gaits/."""
+    """reports/figures/: per engine (reports/figures/{engine}/) fitness over time per
+    condition, the grid, final best per seed; with two engines, the comparison side by side
+    (reports/figures/engines-*); and the footfall diagram of every run's best gait in
+    reports/figures/gaits/."""
     input:
         unpack(figures_input),
     output:
@@ -60,11 +65,12 @@ rule figures:
         ),
     log:
         f"{LOGS}/figures.log",
+    params:
+        gaits=gaits_summary_args,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "(python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output}"
-        " && python -m hexapod_ga.report.gaits"
-        " --summary-in {input.gaits_runs} {input.gaits_contacts} --figures {output}/gaits)"
+        " && python -m hexapod_ga.report.gaits {params.gaits} --figures {output}/gaits)"
         " > {log} 2>&1"

@@ -4,7 +4,21 @@ description: >
   The sweep axes of the Snakemake workflow (conf/sweep.yaml). Only which runs to make; every
   algorithm and simulation parameter belongs to Hydra's conf/.
 type: object
+$defs:
+  engine:
+    description: a physics engine, a Hydra `sim.engine=` choice (hexapod_ga.config.Engine)
+    type: string
+    enum: [pybullet, mujoco]
 properties:
+  engine:
+    description: >
+      the physics engine(s) of the runs: in conf/sweep.yaml or --config one name
+      (engine=mujoco) or a list (engine=[pybullet,mujoco]); common.smk makes one name a list
+      of one before validating. Each engine's runs and summaries have folders of their own.
+    type: array
+    items: {$ref: "#/$defs/engine"}
+    minItems: 1
+    uniqueItems: true
   scale:
     description: the Hydra scale of every run (conf/scale/<scale>.yaml)
     type: string
@@ -35,5 +49,5 @@ properties:
       paper: {type: integer, minimum: 1}
     required: [smoke, demo, paper]
     additionalProperties: false
-required: [scale, strategies, conditions, seeds]
+required: [engine, scale, strategies, conditions, seeds]
 additionalProperties: false

@@ -6,11 +6,16 @@ Each step is a module with a command line that a Snakemake rule calls
 =================  ==========================================================================
 module             what
 =================  ==========================================================================
-``aggregate``      every run folder of a scale, read once, into ``data/summary/{scale}/``
-``figures``        ``reports/figures/``: fitness over time per condition, grid, final best
-``table``          ``reports/results.tex``: final best per condition and strategy, tests
+``aggregate``      every run folder of an engine and scale, read once, into
+                   ``data/summary/{engine}/{scale}/``
+``figures``        ``reports/figures/``: fitness over time per condition, grid, final best, per
+                   engine; two engines side by side
+``table``          ``reports/results.tex``: final best per condition and strategy, tests (a block
+                   of rows per engine)
+``gaits``          footfall diagrams, ``reports/gaits.tex``
 ``stats``          confidence bands, Mann-Whitney U, Holm, Vargha-Delaney A12, convergence
-``labels``         names, order and colours of strategies and conditions
-``testing``        synthetic run folders and a stand-in engine for tests
+``labels``         names, order and colours of engines, strategies and conditions
+``output``         figures as PDF and PNG, booktabs tables, written atomically
+``testing``        synthetic run folders for tests
 =================  ==========================================================================
 """

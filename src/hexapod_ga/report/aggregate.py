@@ -1,33 +1,38 @@
-"""Aggregation: every run folder of one scale, read once, into ``data/summary/{scale}/``.
+"""Aggregation: every run folder of one engine and scale, read once, into
+``data/summary/{engine}/{scale}/``.
 
 =====================  ===================================================================
 output                 one row per / what
 =====================  ===================================================================
-``curves.parquet``     (strategy, ablate, seed, effective_generation): ``evaluations`` (so far),
+``curves.parquet``     (engine, strategy, ablate, seed, effective_generation): ``evaluations``
+                       (so far),
                        ``fitness_mean``, ``fitness_max`` (best of that effective generation),
                        ``best_so_far``; fitness in metres
 ``finals.parquet``     run: ``best_fitness_common`` (best fitness among the first
                        ``common_evaluations`` evaluations), ``best_fitness`` (the run's own
                        final best), ``evaluations`` (done), ``generations`` (effective),
                        ``run`` (its folder)
-``meta.json``          scale, seeds, strategies, conditions, budget, window, physics and
+``meta.json``          engine, scale, seeds, strategies, conditions, budget, window, physics and
                        control step, ``common_evaluations``, and every run with its status and
                        git commit
 =====================  ===================================================================
 
-The common evaluation count is the largest number of evaluations that every run of the scale
-reached: strategies spend their budget in whole generations of different sizes (50, 300, or 250
-with a leg disabled), so their runs can end at different counts, and final values are compared
-there.
+The common evaluation count is the largest number of evaluations that every run of the engine
+and scale reached: strategies spend their budget in whole generations of different sizes (50,
+300, or 250 with a leg disabled), so their runs can end at different counts, and final values
+are compared there.
 
 Only the columns needed are read from ``evaluations.parquet`` (it holds 150,000 rows of 60
 columns per run at paper scale). Aggregation refuses runs that are not complete, and runs that
-disagree on the scale, the budget or the simulation's window and steps.
+disagree on the engine, the scale, the budget or the simulation's window and steps: the two
+engines' runs are summarised apart, and compared only in the figures and tables.
 
 Command line (what the Snakemake rule ``aggregate`` calls)::
 
-    python -m hexapod_ga.report.aggregate --scale demo --curves data/summary/demo/curves.parquet \\
-        --finals data/summary/demo/finals.parquet --meta data/summary/demo/meta.json RUN_DIR...
+    python -m hexapod_ga.report.aggregate --engine pybullet --scale demo \\
+        --curves data/summary/pybullet/demo/curves.parquet \\
+        --finals data/summary/pybullet/demo/finals.parquet \\
+        --meta data/summary/pybullet/demo/meta.json RUN_DIR...
 """
 
 from __future__ import annotations
@@ -44,10 +49,10 @@ import pandas as pd
 import pyarrow.parquet as pq
 
 from hexapod_ga import records
-from hexapod_ga.config import EFFECTIVE_GENERATION
+from hexapod_ga.config import EFFECTIVE_GENERATION, Engine
 from hexapod_ga.report import labels
 
-KEYS = ["strategy", "ablate", "seed"]
+KEYS = ["engine", "strategy", "ablate", "seed"]
 CURVE_COLUMNS = [
     "effective_generation",
     "evaluations",
@@ -57,12 +62,16 @@ CURVE_COLUMNS = [
 ]
 # The settings all runs of one scale must share for their numbers to be comparable.
 SHARED_SETTINGS = {
+    "engine": ("sim", "engine"),
     "scale": ("scale",),
     "budget": ("budget",),
     "window": ("sim", "window"),
     "physics_step": ("sim", "physics_step"),
     "control_step": ("sim", "control_step"),
 }
+# A manifest written before runs named their engine is PyBullet's, the only engine then (as
+# `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes it).
+MANIFEST_DEFAULTS = {("sim", "engine"): Engine.pybullet.value}
 
 
 class AggregationError(RuntimeError):
@@ -82,9 +91,10 @@ class RunFolder:
         return self.manifest.get("config", {})
 
     @property
-    def key(self) -> tuple[str, str, int]:
-        """(strategy, ablate, seed), from the manifest's resolved config."""
+    def key(self) -> tuple[str, str, str, int]:
+        """(engine, strategy, ablate, seed), from the manifest's resolved config."""
         return (
+            str(_lookup(self, ("sim", "engine"))),
             str(_lookup(self, ("strategy", "name"))),
             str(_lookup(self, ("ablate",))),
             int(_lookup(self, ("seed",))),
@@ -110,15 +120,17 @@ def open_run(path: Path) -> RunFolder:
     return RunFolder(path=path, manifest=manifest, evaluations=n)
 
 
-def check_runs(runs: Sequence[RunFolder], scale: str) -> dict[str, Any]:
+def check_runs(
+    runs: Sequence[RunFolder], scale: str, engine: str = Engine.pybullet.value
+) -> dict[str, Any]:
     """Refuse runs that are unfinished, duplicated, or disagree on a shared setting.
 
     Returns:
-        The shared settings (``scale``, ``budget``, ``window``, ``physics_step``,
+        The shared settings (``engine``, ``scale``, ``budget``, ``window``, ``physics_step``,
         ``control_step``) the runs agree on.
     """
     if not runs:
-        raise AggregationError(f"no run folders given for scale {scale!r}")
+        raise AggregationError(f"no run folders given for engine {engine!r}, scale {scale!r}")
     unfinished = [
         f"{run.path} (status {run.manifest.get('status')!r})"
         for run in runs
@@ -129,7 +141,7 @@ def check_runs(runs: Sequence[RunFolder], scale: str) -> dict[str, Any]:
             f"{len(unfinished)} run(s) are not complete; finish them (rerun the workflow, which "
             "resumes them) before aggregating:\n  " + "\n  ".join(unfinished)
         )
-    seen: dict[tuple[str, str, int], Path] = {}
+    seen: dict[tuple[str, str, str, int], Path] = {}
     for run in runs:
         if run.key in seen:
             raise AggregationError(f"{run.path} and {seen[run.key]} are the same run {run.key}")
@@ -147,16 +159,17 @@ def check_runs(runs: Sequence[RunFolder], scale: str) -> dict[str, Any]:
             )
             raise AggregationError(f"the runs disagree on {name}:\n  {listing}")
         shared[name] = next(iter(values))
-    if shared["scale"] != scale:
-        raise AggregationError(
-            f"the runs are of scale {shared['scale']!r}, not {scale!r} as asked "
-            f"(e.g. {runs[0].path})"
-        )
+    for name, asked in (("engine", engine), ("scale", scale)):
+        if shared[name] != asked:
+            raise AggregationError(
+                f"the runs are of {name} {shared[name]!r}, not {asked!r} as asked "
+                f"(e.g. {runs[0].path})"
+            )
     return shared
 
 
 def summarise_run(
-    key: tuple[str, str, int],
+    key: tuple[str, str, str, int],
     generations: pd.DataFrame,
     evaluations: pd.DataFrame,
     common_evaluations: int,
@@ -164,7 +177,7 @@ def summarise_run(
     """One run's curve and final numbers from its logs.
 
     Args:
-        key: (strategy, ablate, seed).
+        key: (engine, strategy, ablate, seed).
         generations: ``generations.parquet`` with at least :data:`CURVE_COLUMNS`.
         evaluations: ``evaluations.parquet`` with at least ``evaluation`` and ``fitness``.
         common_evaluations: the evaluation count every run of the scale reached.
@@ -189,13 +202,10 @@ def summarise_run(
             f"evaluations but evaluations.parquet holds {n}"
         )
     curve = curve.astype({"effective_generation": "int64", "evaluations": "int64"})
-    curve.insert(0, "seed", np.int64(key[2]))
-    curve.insert(0, "ablate", key[1])
-    curve.insert(0, "strategy", key[0])
+    for i, (name, value) in enumerate(zip(KEYS, key, strict=True)):
+        curve.insert(i, name, np.int64(value) if name == "seed" else value)
     final = {
-        "strategy": key[0],
-        "ablate": key[1],
-        "seed": key[2],
+        **dict(zip(KEYS, key, strict=True)),
         "best_fitness_common": float(fitness[:common_evaluations].max()),
         "best_fitness": float(fitness.max()),
         "evaluations": n,
@@ -204,10 +214,10 @@ def summarise_run(
     return curve.reset_index(drop=True), final
 
 
-def aggregate(run_dirs: Sequence[Path], scale: str) -> Summary:
+def aggregate(run_dirs: Sequence[Path], scale: str, engine: str = Engine.pybullet.value) -> Summary:
     """Read every run folder once and summarise them (see the module's docstring)."""
     runs = [open_run(Path(p)) for p in run_dirs]
-    shared = check_runs(runs, scale)
+    shared = check_runs(runs, scale, engine)
     common = min(run.evaluations for run in runs)
     if common == 0:
         empty = [str(run.path) for run in runs if run.evaluations == 0]
@@ -255,16 +265,44 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
     records.atomic_write_json(Path(meta), summary.meta)
 
 
+def read_summaries(
+    curves: Sequence[Path], finals: Sequence[Path], metas: Sequence[Path]
+) -> list[tuple[pd.DataFrame, pd.DataFrame, dict]]:
+    """Each engine's ``(curves, finals, meta)``, in :data:`labels.ENGINES` order.
+
+    Raises:
+        ValueError: the three lists differ in length, or two summaries are of one engine.
+    """
+    if not len(curves) == len(finals) == len(metas):
+        raise ValueError(
+            f"one curves, finals and meta file per engine: got {len(curves)}, {len(finals)} "
+            f"and {len(metas)}"
+        )
+    summaries = [
+        (pd.read_parquet(c), pd.read_parquet(f), records.read_json(m))
+        for c, f, m in zip(curves, finals, metas, strict=True)
+    ]
+    engines = [meta["engine"] for _, _, meta in summaries]
+    if len(set(engines)) != len(engines):
+        raise ValueError(f"two summaries of one engine: {', '.join(map(str, metas))}")
+    order = labels.ordered(engines, labels.ENGINES)
+    return sorted(summaries, key=lambda summary: order.index(summary[2]["engine"]))
+
+
 def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:
     value: Any = run.config
     for k in keys:
         if not isinstance(value, dict) or k not in value:
+            if keys in MANIFEST_DEFAULTS:
+                return MANIFEST_DEFAULTS[keys]
             raise AggregationError(f"{run.path}: manifest config has no {'.'.join(keys)}")
         value = value[k]
     return value
 
 
 def _sort_frame_key(column: pd.Series) -> pd.Series:
+    if column.name == "engine":
+        return column.map(_rank(labels.ENGINES))
     if column.name == "strategy":
         return column.map(_rank(labels.STRATEGIES))
     if column.name == "ablate":
@@ -287,17 +325,18 @@ def _sorted_runs(runs: Sequence[RunFolder]) -> list[RunFolder]:
     return sorted(
         runs,
         key=lambda r: (
-            strategies.get(r.key[0], len(strategies)),
-            conditions.get(r.key[1], len(conditions)),
-            r.key[2],
+            strategies.get(r.key[1], len(strategies)),
+            conditions.get(r.key[2], len(conditions)),
+            r.key[3],
         ),
     )
 
 
 def _run_record(run: RunFolder) -> dict[str, Any]:
     git = run.manifest.get("git") or {}
-    strategy, ablate, seed = run.key
+    engine, strategy, ablate, seed = run.key
     return {
+        "engine": engine,
         "strategy": strategy,
         "ablate": ablate,
         "seed": seed,
@@ -316,6 +355,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.aggregate", description=__doc__.split("\n\n")[0]
     )
+    parser.add_argument(
+        "--engine", required=True, choices=labels.ENGINES, help="the runs' physics engine"
+    )
     parser.add_argument("--scale", required=True, help="smoke, demo or paper")
     parser.add_argument("--curves", required=True, type=Path, help="curves.parquet to write")
     parser.add_argument("--finals", required=True, type=Path, help="finals.parquet to write")
@@ -323,12 +365,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("runs", nargs="+", type=Path, help="run folders")
     args = parser.parse_args(argv)
     try:
-        summary = aggregate(args.runs, args.scale)
+        summary = aggregate(args.runs, args.scale, args.engine)
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
     write_summary(summary, args.curves, args.finals, args.meta)
     print(
-        f"aggregated {len(summary.finals)} runs of scale {args.scale}: common evaluation count "
+        f"aggregated {len(summary.finals)} runs of engine {args.engine}, scale {args.scale}: "
+        "common evaluation count "
         f"{summary.meta['common_evaluations']}"
     )
 

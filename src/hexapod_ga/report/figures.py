@@ -1,7 +1,9 @@
-"""Figures from the summary (``data/summary/{scale}/``) only; each as PDF and PNG.
+"""Figures from the summaries (``data/summary/{engine}/{scale}/``) only; each as PDF and PNG.
+
+For each engine, in the output folder's ``{engine}/``:
 
 =========================================  ================================================
-file (in the output folder)                what
+file                                       what
 =========================================  ================================================
 ``mean-fitness_ablate-{ablate}.{pdf,png}``  mean fitness of each effective generation, one
                                             line per strategy: mean over seeds and its 95 %
@@ -14,15 +16,25 @@ file (in the output folder)                what
                                             condition and strategy, one dot per seed
 =========================================  ================================================
 
+With two engines, the paper's comparison under both, side by side, in the output folder itself:
+
+=========================================  ================================================
+``engines-final-best.{pdf,png}``            ``final-best`` of each engine, one panel column
+                                            per engine (each its own y axis)
+``engines-max-fitness.{pdf,png}``           maximum fitness over time: one row per engine,
+                                            one column per condition
+=========================================  ================================================
+
 ``ablate`` is ``none`` or the disabled leg's index. The x axis is effective generations
 (evaluations / 50) so that strategies with generations of different sizes line up. Every figure
-states its scale, seeds, budget and window.
+states its engine, scale, seeds, budget and window.
 
-Command line (what the Snakemake rule ``figures`` calls)::
+Command line (what the Snakemake rule ``figures`` calls); ``--curves``, ``--finals`` and
+``--meta`` take one file per engine, in the same order::
 
-    python -m hexapod_ga.report.figures --curves data/summary/demo/curves.parquet \\
-        --finals data/summary/demo/finals.parquet --meta data/summary/demo/meta.json \\
-        --out reports/figures
+    python -m hexapod_ga.report.figures --curves data/summary/pybullet/demo/curves.parquet \\
+        --finals data/summary/pybullet/demo/finals.parquet \\
+        --meta data/summary/pybullet/demo/meta.json --out reports/figures
 """
 
 from __future__ import annotations
@@ -41,8 +53,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from hexapod_ga import records  # noqa: E402
-from hexapod_ga.report import labels, output, stats  # noqa: E402
+from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
 
 
 class Metric(NamedTuple):
@@ -68,7 +79,11 @@ METRICS: dict[str, Metric] = {  # by curve column
 }
 XLABEL = "effective generation (50 evaluations)"
 CONFIDENCE = 0.95
+COMPARISON_PREFIX = "engines-"  # the side-by-side figures of two engines
 # No dates in the files: the same summary gives the same bytes.
+
+# One engine's summary: curves.parquet, finals.parquet, meta.json.
+Summary = tuple[pd.DataFrame, pd.DataFrame, dict]
 
 
 def seed_matrix(
@@ -112,7 +127,10 @@ def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict)
     """The paper's figure for one condition: mean or maximum fitness over time."""
     fig, ax = plt.subplots(figsize=(8.0, 4.0), layout="constrained")
     draw_curves(ax, curves, ablate, column, meta)
-    ax.set_title(f"{METRICS[column].title} ({labels.condition_label(ablate)})")
+    ax.set_title(
+        f"{METRICS[column].title} in {labels.engine_label(meta['engine'])} "
+        f"({labels.condition_label(ablate)})"
+    )
     # beside the axes, not on them: the bands of 2 seeds fill most of the plot
     ax.legend(
         title=f"strategy; mean and\n{CONFIDENCE:.0%} CI over seeds",
@@ -154,13 +172,12 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
     return fig
 
 
-def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
-    """Best fitness at the common evaluation count: one dot per seed, per condition and strategy."""
+def draw_final_best(ax: plt.Axes, finals: pd.DataFrame, meta: dict, legend: bool = True) -> None:
+    """One dot per seed and a bar at the mean, per condition and strategy, on one axes."""
     frame = finals.assign(condition=finals["ablate"].map(labels.condition_label))
     order = [labels.condition_label(a) for a in meta["conditions"]]
     strategies = meta["strategies"]
     palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
-    fig, ax = plt.subplots(figsize=(1.3 * len(order) + 2.0, 4.2), layout="constrained")
     sns.stripplot(
         data=frame,
         x="condition",
@@ -172,6 +189,7 @@ def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
         dodge=True,
         jitter=0.15,
         size=5,
+        legend=legend,
         ax=ax,
     )
     sns.pointplot(
@@ -192,13 +210,94 @@ def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
     )
     ax.set_xlabel("")
     ax.set_ylabel("best fitness (m)")
-    ax.set_title(
-        f"Best fitness after {meta['common_evaluations']:,} evaluations "
-        f"({meta['common_generations']} effective generations); bar: mean over seeds"
-    )
     ax.tick_params(axis="x", labelrotation=20)
-    ax.legend(title="strategy (one dot per seed)")
+    if legend:
+        ax.legend(title="strategy (one dot per seed)")
+
+
+def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
+    """Best fitness at the common evaluation count: one dot per seed, per condition and strategy."""
+    n_conditions = len(meta["conditions"])
+    fig, ax = plt.subplots(figsize=(1.3 * n_conditions + 2.0, 4.2), layout="constrained")
+    draw_final_best(ax, finals, meta)
+    ax.set_title(
+        f"{labels.engine_label(meta['engine'])}: best fitness after "
+        f"{meta['common_evaluations']:,} evaluations ({meta['common_generations']} effective "
+        "generations); bar: mean over seeds"
+    )
     _footer(fig, meta)
+    return fig
+
+
+def engines_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
+    """``final-best`` of each engine side by side: one panel column per engine.
+
+    Each panel has its own y axis: the engines need not walk the robot equally far, and the
+    comparison is of the strategies' order within each engine.
+    """
+    n_conditions = max(len(meta["conditions"]) for _, _, meta in summaries)
+    fig, axes = plt.subplots(
+        1,
+        len(summaries),
+        figsize=(len(summaries) * (1.1 * n_conditions + 1.2), 4.6),
+        squeeze=False,
+        layout="constrained",
+    )
+    for ax, (_, finals, meta) in zip(axes[0], summaries, strict=True):
+        draw_final_best(ax, finals, meta, legend=False)
+        ax.set_title(
+            f"{labels.engine_label(meta['engine'])}: after {meta['common_evaluations']:,} "
+            f"evaluations ({meta['common_generations']} effective generations)",
+            fontsize="medium",
+        )
+    strategies = labels.ordered(
+        [s for _, _, meta in summaries for s in meta["strategies"]], labels.STRATEGIES
+    )
+    fig.legend(
+        handles=[_dot(labels.STRATEGY_COLOURS.get(s, "grey"), s) for s in strategies],
+        loc="outside upper center",
+        ncols=len(strategies),
+        title="Best fitness per condition and strategy: one dot per seed, bar at the mean",
+    )
+    _footer(fig, *(meta for _, _, meta in summaries))
+    return fig
+
+
+def engines_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
+    """Maximum fitness over time under each engine: one row per engine, one column per
+    condition (each row its own y axis)."""
+    conditions = labels.ordered(
+        [a for _, _, meta in summaries for a in meta["conditions"]], labels.CONDITIONS
+    )
+    fig, axes = plt.subplots(
+        len(summaries),
+        len(conditions),
+        figsize=(2.6 * len(conditions), 2.8 * len(summaries) + 0.8),
+        sharex=True,
+        sharey="row",
+        squeeze=False,
+        layout="constrained",
+    )
+    column = "fitness_max"
+    for row, (curves, _, meta) in enumerate(summaries):
+        for col, ablate in enumerate(conditions):
+            ax = axes[row, col]
+            draw_curves(ax, curves, ablate, column, meta)
+            ax.set_title(labels.condition_label(ablate) if row == 0 else "", fontsize="medium")
+            ax.set_xlabel(XLABEL if row == len(summaries) - 1 else "")
+            engine = labels.engine_label(meta["engine"])
+            ax.set_ylabel(f"{engine}\n{METRICS[column].short}" if col == 0 else "")
+    handles, names = axes[0, 0].get_legend_handles_labels()
+    fig.legend(
+        handles,
+        [name.split(" (n=")[0] for name in names],
+        loc="outside upper center",
+        ncols=len(names),
+        title=(
+            f"{METRICS[column].title} under each engine: mean and {CONFIDENCE:.0%} t-CI over seeds"
+        ),
+    )
+    _footer(fig, *(meta for _, _, meta in summaries))
     return fig
 
 
@@ -216,39 +315,69 @@ def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[s
     return figures
 
 
-def write_figures(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict, out: Path) -> list[Path]:
-    """Draw every figure into ``out`` (each file written atomically); return the files."""
+def comparison_set(summaries: Sequence[Summary]) -> dict[str, Any]:
+    """The side-by-side figures of two or more engines, by file stem (none for one engine)."""
+    if len(summaries) < 2:
+        return {}
+    return {
+        f"{COMPARISON_PREFIX}final-best": (engines_final_best_figure, (summaries,)),
+        f"{COMPARISON_PREFIX}max-fitness": (engines_max_fitness_figure, (summaries,)),
+    }
+
+
+def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
+    """Draw every figure (each file written atomically); return the files.
+
+    Args:
+        summaries: each engine's ``(curves, finals, meta)``, in the order shown.
+        out: the folder: each engine's figures go to ``out/{engine}/``, the comparison of two
+            engines to ``out`` itself.
+    """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    sets = [
+        (out / meta["engine"], figure_set(curves, finals, meta))
+        for curves, finals, meta in summaries
+    ]
+    sets.append((out, comparison_set(summaries)))
     written = []
     with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
-        for stem, (draw, args) in figure_set(curves, finals, meta).items():
-            fig = draw(*args)
-            written += output.save_figure(fig, out, stem)
+        for folder, figures in sets:
+            folder.mkdir(parents=True, exist_ok=True)
+            for stem, (draw, args) in figures.items():
+                fig = draw(*args)
+                written += output.save_figure(fig, folder, stem)
     return written
 
 
-def _footer(fig: plt.Figure, meta: dict) -> None:
-    fig.get_layout_engine().set(rect=(0, 0.05, 1, 0.95))
-    fig.text(0.5, 0.01, labels.provenance(meta), ha="center", va="bottom", fontsize="small")
+def _dot(colour: str, label: str) -> plt.Line2D:
+    return plt.Line2D([], [], color=colour, marker="o", linestyle="none", label=label)
+
+
+def _footer(fig: plt.Figure, *metas: dict) -> None:
+    """The provenance of each engine's summary, one line each, below the axes."""
+    lines = [labels.provenance(meta) for meta in metas]
+    # 5 % of the height for one line, and ~0.17 in for each further line of small text
+    bottom = 0.05 + 0.17 * (len(lines) - 1) / fig.get_size_inches()[1]
+    fig.get_layout_engine().set(rect=(0, bottom, 1, 1 - bottom))
+    fig.text(0.5, 0.01, "\n".join(lines), ha="center", va="bottom", fontsize="small")
 
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.figures", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("--curves", required=True, type=Path)
-    parser.add_argument("--finals", required=True, type=Path)
-    parser.add_argument("--meta", required=True, type=Path)
+    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per engine")
+    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per engine")
+    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per engine")
     parser.add_argument("--out", required=True, type=Path, help="folder to draw into")
     args = parser.parse_args(argv)
-    written = write_figures(
-        pd.read_parquet(args.curves),
-        pd.read_parquet(args.finals),
-        records.read_json(args.meta),
-        args.out,
-    )
-    print(f"wrote {len(written)} files to {args.out}")
+    try:
+        summaries = aggregate.read_summaries(args.curves, args.finals, args.meta)
+    except ValueError as error:
+        parser.error(str(error))
+    written = write_figures(summaries, args.out)
+    engines = ", ".join(meta["engine"] for _, _, meta in summaries)
+    print(f"wrote {len(written)} files to {args.out} ({engines})")
 
 
 if __name__ == "__main__":

@@ -1,34 +1,37 @@
 """Gaits of the runs' best gaits: footfall diagrams, ``gaits.tex`` and ``gaits.parquet``.
 
 Reads only what ``python -m hexapod_ga.replay`` leaves in each run folder: ``gait.parquet`` (the
-run's wildcards and its gait's measures, ``hexapod_ga.gaits``) and ``contacts.parquet`` (its foot
-contacts per control step); nothing is simulated here.
+run's wildcards, engine first, and its gait's measures, ``hexapod_ga.gaits``) and
+``contacts.parquet`` (its foot contacts per control step); nothing is simulated here. Runs of
+several engines may be read together: the table then has one block of rows per engine.
 
 ========================================================  ======================================
 output                                                    what
 ========================================================  ======================================
-``{figures}/footfall_{scale}_{strategy}_ablate-{ablate}    per run: legs (``robot.leg_label``)
-_seed-{seed}.{pdf,png}``                                  down, time across, a bar while the foot
+``{figures}/footfall_{engine}_{scale}_{strategy}_ablate-  per run: legs (``robot.leg_label``)
+{ablate}_seed-{seed}.{pdf,png}``                          down, time across, a bar while the foot
                                                           is on the ground, coloured by tripod;
                                                           the disabled leg hatched and labelled
-``--table`` (``gaits.tex``)                               booktabs: one row per condition, per
-                                                          strategy the tripod index, mean duty
-                                                          factor and stride frequency, mean
-                                                          +- s.d. over seeds
+``--table`` (``gaits.tex``)                               booktabs: one row per condition (per
+                                                          engine), per strategy the tripod
+                                                          index, mean duty factor and stride
+                                                          frequency, mean +- s.d. over seeds
 ``--parquet`` (``gaits.parquet``)                         the table's numbers: one row per
-                                                          condition and strategy, ``{measure}_
-                                                          mean``, ``_sd`` (ddof 1), ``_n``
+                                                          engine, condition and strategy,
+                                                          ``{measure}_mean``, ``_sd`` (ddof 1),
+                                                          ``_n``
 ========================================================  ======================================
 
 Command line (for a Snakemake rule)::
 
-    python -m hexapod_ga.report.gaits --runs data/runs/demo/*/ablate-*/seed-* \\
+    python -m hexapod_ga.report.gaits --runs data/runs/pybullet/demo/*/ablate-*/seed-* \\
         --figures reports/figures/gaits --table reports/gaits.tex \\
-        --parquet data/summary/demo/gaits.parquet
+        --parquet data/summary/pybullet/demo/gaits.parquet
 
-``--runs-file FILE`` reads the run folders from a file instead, one a line. ``--figures`` and
-``--table``/``--parquet`` may be given apart, so that the figures job and a table rule each call
-only their part.
+``--runs-file FILE`` reads the run folders from a file instead, one a line; ``--summary-in GAITS
+CONTACTS``, once per engine, reads gaits summaries written by ``--summary-out``. ``--figures``,
+``--table`` and ``--parquet`` may be given apart, so that the figures job and the table and
+summary rules each call only their part.
 """
 
 from __future__ import annotations
@@ -59,27 +62,40 @@ MEASURES: tuple[tuple[str, str, str, bool], ...] = (
     ("stride_frequency", r"$f_s$", "{:.2f}", False),
 )
 DISABLED_COLOUR = "#949494"
+# gait.parquet written before replays named their engine is PyBullet's, the only engine then.
+DEFAULT_ENGINE = "pybullet"
 
 
 # -- reading ------------------------------------------------------------------------------
 def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
     """Every run's gait row (one frame) and contacts (by run key ``footfall_...`` stem)."""
-    rows, contacts = [], {}
+    rows: list[pd.DataFrame] = []
+    contacts: dict[str, pd.DataFrame] = {}
     for run_dir in map(Path, run_dirs):
         for name in (GAIT, CONTACTS):
             if not (run_dir / name).is_file():
                 raise FileNotFoundError(
                     f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
                 )
-        row = pd.read_parquet(run_dir / GAIT)
+        row = _with_engine(pd.read_parquet(run_dir / GAIT))
         row["run_dir"] = str(run_dir)
+        stem = footfall_stem(row.iloc[0])
+        if stem in contacts:
+            same = next(str(r.loc[0, "run_dir"]) for r in rows if footfall_stem(r.iloc[0]) == stem)
+            raise ValueError(f"{run_dir} and {same} are the same run ({stem})")
         rows.append(row)
-        contacts[footfall_stem(row.iloc[0])] = pd.read_parquet(run_dir / CONTACTS)
+        contacts[stem] = pd.read_parquet(run_dir / CONTACTS)
     if not rows:
         raise ValueError("no run folders given")
     frame = pd.concat(rows, ignore_index=True)
     frame["ablate"] = frame["ablate"].astype(str)
     return frame, contacts
+
+
+def _with_engine(frame: pd.DataFrame) -> pd.DataFrame:
+    if "engine" not in frame:
+        frame.insert(0, "engine", DEFAULT_ENGINE)
+    return frame
 
 
 def write_summary(
@@ -97,7 +113,7 @@ def read_summary(
     gaits_path: Path | str, contacts_path: Path | str
 ) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
     """What ``write_summary`` wrote, as ``read_runs`` returns it."""
-    frame = pd.read_parquet(gaits_path)
+    frame = _with_engine(pd.read_parquet(gaits_path))
     frame["ablate"] = frame["ablate"].astype(str)
     long = pd.read_parquet(contacts_path)
     contacts = {
@@ -107,9 +123,29 @@ def read_summary(
     return frame, contacts
 
 
+def read_summaries(
+    pairs: Sequence[Sequence[Path | str]],
+) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """Several gaits summaries (e.g. one per engine), as one: ``(GAITS, CONTACTS)`` pairs."""
+    frames, contacts = [], {}
+    for gaits_path, contacts_path in pairs:
+        frame, more = read_summary(gaits_path, contacts_path)
+        repeated = sorted(set(contacts) & set(more))
+        if repeated:
+            raise ValueError(f"{gaits_path} repeats runs read before, e.g. {repeated[0]}")
+        frames.append(frame)
+        contacts.update(more)
+    if not frames:
+        raise ValueError("no gaits summaries given")
+    return pd.concat(frames, ignore_index=True), contacts
+
+
 def footfall_stem(row: pd.Series) -> str:
-    """``footfall_demo_coev_ablate-2_seed-0``."""
-    return f"footfall_{row['scale']}_{row['strategy']}_ablate-{row['ablate']}_seed-{row['seed']}"
+    """``footfall_pybullet_demo_coev_ablate-2_seed-0``."""
+    return (
+        f"footfall_{row['engine']}_{row['scale']}_{row['strategy']}_ablate-{row['ablate']}"
+        f"_seed-{row['seed']}"
+    )
 
 
 def contact_matrix(contacts: pd.DataFrame) -> np.ndarray:
@@ -157,7 +193,8 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     index = row["tripod_index"]
     index_text = f"tripod index {index:.2f}" if np.isfinite(index) else "tripod index -- (short)"
     fig.suptitle(
-        f"{row['scale']}, {row['strategy']}, {labels.condition_label(row['ablate'])}, seed "
+        f"{labels.engine_label(row['engine'])}, {row['scale']}, {row['strategy']}, "
+        f"{labels.condition_label(row['ablate'])}, seed "
         f"{row['seed']}: fitness {row['fitness']:.2f} m, {index_text}, duty factor "
         f"{row['mean_duty_factor']:.2f}",
         fontsize="medium",
@@ -183,28 +220,32 @@ def write_footfall_figures(
 
 # -- the table ----------------------------------------------------------------------------
 def summary(frame: pd.DataFrame) -> pd.DataFrame:
-    """One row per condition and strategy (canonical order): ``{measure}_mean/_sd/_n``.
+    """One row per engine, condition and strategy (canonical order): ``{measure}_mean/_sd/_n``.
 
     Means and s.d. (ddof 1) over the seeds whose value is finite; ``_n`` counts them.
     """
     rows = []
-    for ablate in labels.ordered(frame["ablate"], labels.CONDITIONS):
-        for strategy in labels.ordered(frame["strategy"], labels.STRATEGIES):
-            runs = frame[(frame["ablate"] == ablate) & (frame["strategy"] == strategy)]
-            if runs.empty:
-                continue
-            row: dict[str, object] = {
-                "ablate": ablate,
-                "strategy": strategy,
-                "seeds": int(runs["seed"].nunique()),
-            }
-            for column, *_ in MEASURES:
-                values = runs[column].to_numpy(dtype=float)
-                values = values[np.isfinite(values)]
-                row[f"{column}_mean"] = values.mean() if values.size else np.nan
-                row[f"{column}_sd"] = values.std(ddof=1) if values.size > 1 else np.nan
-                row[f"{column}_n"] = int(values.size)
-            rows.append(row)
+    for engine in labels.ordered(frame["engine"], labels.ENGINES):
+        of_engine = frame[frame["engine"] == engine]
+        for ablate in labels.ordered(of_engine["ablate"], labels.CONDITIONS):
+            for strategy in labels.ordered(of_engine["strategy"], labels.STRATEGIES):
+                chosen = (of_engine["ablate"] == ablate) & (of_engine["strategy"] == strategy)
+                runs = of_engine[chosen]
+                if runs.empty:
+                    continue
+                row: dict[str, object] = {
+                    "engine": engine,
+                    "ablate": ablate,
+                    "strategy": strategy,
+                    "seeds": int(runs["seed"].nunique()),
+                }
+                for column, *_ in MEASURES:
+                    values = runs[column].to_numpy(dtype=float)
+                    values = values[np.isfinite(values)]
+                    row[f"{column}_mean"] = values.mean() if values.size else np.nan
+                    row[f"{column}_sd"] = values.std(ddof=1) if values.size > 1 else np.nan
+                    row[f"{column}_n"] = int(values.size)
+                rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -224,19 +265,27 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
     head1 = [""] + [rf"\multicolumn{{{k}}}{{c}}{{{s}}}" for s in strategies]
     rules = [rf"\cmidrule(lr){{{2 + k * i}-{1 + k * (i + 1)}}}" for i in range(len(strategies))]
     head2 = ["condition"] + [header for _, header, *_ in MEASURES] * len(strategies)
+    engines = labels.ordered(table["engine"], labels.ENGINES)
     body = []
-    for ablate in labels.ordered(table["ablate"], labels.CONDITIONS):
-        cells = [labels.condition_label(ablate)]
-        for strategy in strategies:
-            match = table[(table["ablate"] == ablate) & (table["strategy"] == strategy)]
-            for column, _, fmt, with_sd in MEASURES:
-                if match.empty:
-                    cells.append("--")
-                    continue
-                r = match.iloc[0]
-                sd = r[f"{column}_sd"] if with_sd else np.nan
-                cells.append(_cell(r[f"{column}_mean"], sd, fmt))
-        body.append(" & ".join(cells) + r" \\")
+    for i, engine in enumerate(engines):
+        of_engine = table[table["engine"] == engine]
+        if len(engines) > 1:
+            body += [r"\midrule"] if i else []
+            heading = rf"\textbf{{{labels.engine_label(engine)}}}"
+            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
+        for ablate in labels.ordered(of_engine["ablate"], labels.CONDITIONS):
+            cells = [labels.condition_label(ablate)]
+            for strategy in strategies:
+                chosen = (of_engine["ablate"] == ablate) & (of_engine["strategy"] == strategy)
+                match = of_engine[chosen]
+                for column, _, fmt, with_sd in MEASURES:
+                    if match.empty:
+                        cells.append("--")
+                        continue
+                    r = match.iloc[0]
+                    sd = r[f"{column}_sd"] if with_sd else np.nan
+                    cells.append(_cell(r[f"{column}_mean"], sd, fmt))
+            body.append(" & ".join(cells) + r" \\")
     return output.booktabs_table(
         caption=_caption(frame),
         label="tab:gaits",
@@ -250,6 +299,8 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
 
 
 def _caption(frame: pd.DataFrame) -> str:
+    engines = labels.ordered(frame["engine"], labels.ENGINES)
+    blocks = " (one block of rows each)" if len(engines) > 1 else ""
     scales = ", ".join(sorted(frame["scale"].astype(str).unique()))
     seeds = labels.seeds_text(sorted(int(s) for s in frame["seed"].unique()))
     windows = ", ".join(f"{w:g}" for w in sorted(frame["duration"].unique()))
@@ -261,19 +312,22 @@ def _caption(frame: pd.DataFrame) -> str:
         "window a working foot is on the ground) and the stride frequency $f_s$ (Hz, from "
         "touchdown intervals; -- if no leg stepped twice), both means over seeds. A disabled "
         "leg is left out. "
-        f"Scale {scales}, {seeds.replace('-', '--')}, window {windows} s. Definitions: "
-        "docs/gaits.md."
+        f"Engine {' and '.join(engines)}{blocks}, scale {scales}, {seeds.replace('-', '--')}, "
+        f"window {windows} s. Definitions: docs/gaits.md."
     )
 
 
-def write_table(frame: pd.DataFrame, tex: Path | str, parquet: Path | str) -> pd.DataFrame:
-    """Write ``gaits.tex`` and ``gaits.parquet`` (atomic); return the table's frame."""
+def write_table(
+    frame: pd.DataFrame, tex: Path | str | None = None, parquet: Path | str | None = None
+) -> pd.DataFrame:
+    """Write ``gaits.tex`` and/or ``gaits.parquet`` (atomic); return the table's frame."""
     table = summary(frame)
-    tex, parquet = Path(tex), Path(parquet)
-    for path in (tex, parquet):
-        path.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(tex, to_latex(table, frame).encode())
-    records.atomic_write_parquet(parquet, table)
+    if tex is not None:
+        Path(tex).parent.mkdir(parents=True, exist_ok=True)
+        records.atomic_write_bytes(Path(tex), to_latex(table, frame).encode())
+    if parquet is not None:
+        Path(parquet).parent.mkdir(parents=True, exist_ok=True)
+        records.atomic_write_parquet(Path(parquet), table)
     return table
 
 
@@ -287,9 +341,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     source.add_argument(
         "--summary-in",
         nargs=2,
+        action="append",
         type=Path,
         metavar=("GAITS", "CONTACTS"),
-        help="read a gaits summary written by --summary-out instead of run folders",
+        help="read a gaits summary written by --summary-out instead of run folders (once per "
+        "engine)",
     )
     parser.add_argument(
         "--summary-out",
@@ -299,31 +355,33 @@ def main(argv: Sequence[str] | None = None) -> None:
         help="write the gaits summary: one row per run, and all runs' contacts",
     )
     parser.add_argument("--figures", type=Path, help="folder for the footfall diagrams")
-    parser.add_argument("--table", type=Path, help="gaits.tex to write (needs --parquet)")
-    parser.add_argument("--parquet", type=Path, help="gaits.parquet to write (needs --table)")
+    parser.add_argument("--table", type=Path, help="gaits.tex to write")
+    parser.add_argument("--parquet", type=Path, help="gaits.parquet (the table's numbers) to write")
     args = parser.parse_args(argv)
-    if args.figures is None and args.table is None and args.summary_out is None:
-        parser.error("nothing to do: give --summary-out, --figures, or --table and --parquet")
-    if (args.table is None) != (args.parquet is None):
-        parser.error("--table and --parquet go together (the same numbers)")
-    if args.summary_in is not None:
-        frame, contacts = read_summary(*args.summary_in)
-    else:
-        if args.runs_file is not None:
-            lines = args.runs_file.read_text().splitlines()
-            run_dirs = [Path(line.strip()) for line in lines if line.strip()]
+    if not any((args.figures, args.table, args.parquet, args.summary_out)):
+        parser.error("nothing to do: give --summary-out, --figures, --table or --parquet")
+    try:
+        if args.summary_in is not None:
+            frame, contacts = read_summaries(args.summary_in)
         else:
-            run_dirs = args.runs
-        frame, contacts = read_runs(run_dirs)
+            if args.runs_file is not None:
+                lines = args.runs_file.read_text().splitlines()
+                run_dirs = [Path(line.strip()) for line in lines if line.strip()]
+            else:
+                run_dirs = args.runs
+            frame, contacts = read_runs(run_dirs)
+    except ValueError as error:
+        parser.error(str(error))
     if args.summary_out is not None:
         write_summary(frame, contacts, *args.summary_out)
         print(f"wrote {args.summary_out[0]} and {args.summary_out[1]} ({len(frame)} runs)")
     if args.figures is not None:
         figures = write_footfall_figures(frame, contacts, args.figures)
         print(f"wrote {len(figures)} footfall files in {args.figures}")
-    if args.table is not None:
+    if args.table is not None or args.parquet is not None:
         write_table(frame, args.table, args.parquet)
-        print(f"wrote {args.table} and {args.parquet}")
+        written = " and ".join(str(p) for p in (args.table, args.parquet) if p is not None)
+        print(f"wrote {written}")
 
 
 if __name__ == "__main__":

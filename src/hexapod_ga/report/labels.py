@@ -1,7 +1,8 @@
-"""Names, order and colours of strategies and conditions in every figure and table.
+"""Names, order and colours of engines, strategies and conditions in every figure and table.
 
 A condition is the ``ablate`` value of a run: ``"none"`` or the index of the disabled leg as a
-string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.robot.leg_label` only.
+string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.robot.leg_label` only. Engines
+are ``hexapod_ga.config.Engine`` values, PyBullet (the reference) first.
 """
 
 from __future__ import annotations
@@ -10,7 +11,10 @@ from collections.abc import Iterable
 from typing import Any
 
 from hexapod_ga import robot
+from hexapod_ga.config import Engine
 
+ENGINES: tuple[str, ...] = tuple(engine.value for engine in Engine)
+ENGINE_NAMES: dict[str, str] = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}
 STRATEGIES: tuple[str, ...] = ("decentralized", "coev", "centralized")
 CONDITIONS: tuple[str, ...] = ("none", *(str(leg) for leg in range(robot.N_LEGS)))
 
@@ -25,6 +29,11 @@ STRATEGY_DESCRIPTIONS: dict[str, str] = {
     "coev": "cooperative coevolution",
     "centralized": "centralized GA (whole-gait genomes)",
 }
+
+
+def engine_label(engine: str) -> str:
+    """``"PyBullet"`` or ``"MuJoCo"``: the engine as its makers write it."""
+    return ENGINE_NAMES.get(engine, engine)
 
 
 def condition_label(ablate: str) -> str:
@@ -52,8 +61,8 @@ def seeds_text(seeds: list[int]) -> str:
 
 
 def provenance(meta: dict[str, Any]) -> str:
-    """The line every figure and the table carry: scale, seeds, budget, window."""
+    """The line every figure and the table carry: engine, scale, seeds, budget, window."""
     return (
-        f"scale {meta['scale']}, {seeds_text(meta['seeds'])}, "
+        f"engine {meta['engine']}, scale {meta['scale']}, {seeds_text(meta['seeds'])}, "
         f"budget {meta['budget']:,} evaluations per run, window {meta['window']:g} s"
     )

@@ -1,20 +1,26 @@
-"""The results table, ``reports/results.tex``, from the summary only.
+"""The results table, ``reports/results.tex``, from the summaries only (one per engine).
 
-One row per condition (all legs working, leg 0..5 disabled). For each strategy: the best
-fitness at the common evaluation count, mean +- s.d. over seeds (the best mean of the row in
-bold), and its convergence speed ``g90``: the effective generations until the mean best-so-far
-curve over seeds reaches 90 % of its value at the common evaluation count. For decentralized
-against coev: the two-sided Mann-Whitney U p-value, Holm-corrected across the conditions, and
-the Vargha-Delaney A12 (the probability that a decentralized run beats a coev run).
+One row per condition (all legs working, leg 0..5 disabled); with two engines, one block of
+such rows per engine (PyBullet first), each headed by the engine's name and its common
+evaluation count, so that the paper's comparison reads down the same columns under both. For
+each strategy: the best fitness at the common evaluation count, mean +- s.d. over seeds (the
+best mean of the row in bold), and its convergence speed ``g90``: the effective generations
+until the mean best-so-far curve over seeds reaches 90 % of its value at the common evaluation
+count. For decentralized against coev: the two-sided Mann-Whitney U p-value, Holm-corrected
+across the conditions, and the Vargha-Delaney A12 (the probability that a decentralized run
+beats a coev run). Each engine's numbers come from its own runs only: its own common count, its
+own Holm family.
 
-The numbers are computed by :func:`results` (a data frame, tested against ``finals.parquet``)
-and typeset by :func:`to_latex` (booktabs; nothing else needed in the preamble).
+The numbers are computed by :func:`results` (a data frame per engine, tested against
+``finals.parquet``) and typeset by :func:`to_latex` (booktabs; nothing else needed in the
+preamble).
 
-Command line (what the Snakemake rule ``table`` calls)::
+Command line (what the Snakemake rule ``table`` calls); ``--curves``, ``--finals`` and
+``--meta`` take one file per engine, in the same order::
 
-    python -m hexapod_ga.report.table --curves data/summary/demo/curves.parquet \\
-        --finals data/summary/demo/finals.parquet --meta data/summary/demo/meta.json \\
-        --out reports/results.tex
+    python -m hexapod_ga.report.table --curves data/summary/pybullet/demo/curves.parquet \\
+        --finals data/summary/pybullet/demo/finals.parquet \\
+        --meta data/summary/pybullet/demo/meta.json --out reports/results.tex
 """
 
 from __future__ import annotations
@@ -27,26 +33,28 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import records
-from hexapod_ga.report import labels, output, stats
+from hexapod_ga.report import aggregate, labels, output, stats
 
 CONVERGENCE_FRACTION = 0.9
 COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
 
 
 def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
-    """The table's numbers, one row per condition of ``meta["conditions"]``.
+    """The table's numbers of one engine's summary, one row per condition of
+    ``meta["conditions"]``.
 
-    Columns, for each strategy ``s`` of ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd``
-    (``ddof=1``), ``{s}_n`` of ``best_fitness_common``; ``{s}_g90`` (effective generations).
-    Then ``p`` (two-sided Mann-Whitney U, decentralized vs coev), ``p_holm`` (Holm over the
-    conditions) and ``a12``; NaN where a strategy or a test is missing.
+    Columns: ``engine`` and ``ablate``; for each strategy ``s`` of ``meta["strategies"]``:
+    ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n`` of ``best_fitness_common``; ``{s}_g90``
+    (effective generations). Then ``p`` (two-sided Mann-Whitney U, decentralized vs coev),
+    ``p_holm`` (Holm over the conditions) and ``a12``; NaN where a strategy or a test is
+    missing.
     """
     conditions, strategies = meta["conditions"], meta["strategies"]
     common = meta["common_evaluations"]
     per_generation = meta["effective_generation"]
     rows = []
     for ablate in conditions:
-        row: dict[str, float | str] = {"ablate": ablate}
+        row: dict[str, float | str] = {"engine": meta["engine"], "ablate": ablate}
         for strategy in strategies:
             values = _sample(finals, strategy, ablate)
             row[f"{strategy}_mean"] = values.mean() if values.size else np.nan
@@ -72,9 +80,18 @@ def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFr
     return table
 
 
-def to_latex(table: pd.DataFrame, meta: dict) -> str:
-    """The table as a booktabs ``table`` environment (see the module's docstring)."""
-    strategies = meta["strategies"]
+def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
+    """The table as a booktabs ``table`` environment (see the module's docstring).
+
+    Args:
+        parts: for each engine, in the order shown, its :func:`results` and its ``meta.json``.
+    """
+    if not parts:
+        raise ValueError("no summaries to tabulate")
+    metas = [meta for _, meta in parts]
+    strategies = labels.ordered(
+        [s for meta in metas for s in meta["strategies"]], labels.STRATEGIES
+    )
     compare = all(s in strategies for s in COMPARED)
     columns = "l" + "rr" * len(strategies) + ("rr" if compare else "")
     head1 = [""] + [rf"\multicolumn{{2}}{{c}}{{{s}}}" for s in strategies]
@@ -89,20 +106,15 @@ def to_latex(table: pd.DataFrame, meta: dict) -> str:
         rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
 
     body = []
-    for _, row in table.iterrows():
-        means = {s: _fixed(row[f"{s}_mean"]) for s in strategies}
-        shown = [float(m) for m in means.values() if m is not None]
-        best = max(shown) if shown else None
-        cells = [labels.condition_label(row["ablate"])]
-        for s in strategies:
-            cells.append(_mean_sd(means[s], row[f"{s}_sd"], bold=means[s] == _fixed(best)))
-            cells.append(_generations(row[f"{s}_g90"]))
-        if compare:
-            cells += [_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
-        body.append(" & ".join(cells) + r" \\")
+    for i, (table, meta) in enumerate(parts):
+        if len(parts) > 1:
+            body += [r"\midrule"] if i else []
+            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{_engine_heading(meta)}}} \\")
+        for _, row in table.iterrows():
+            body.append(" & ".join(_row_cells(row, strategies, compare)) + r" \\")
 
     return output.booktabs_table(
-        caption=_caption(meta, len(table)),
+        caption=_caption(metas, max(len(table) for table, _ in parts)),
         label="tab:results",
         tabcolsep="3pt",
         columns=columns,
@@ -113,24 +125,64 @@ def to_latex(table: pd.DataFrame, meta: dict) -> str:
     )
 
 
-def _caption(meta: dict, n_conditions: int) -> str:
-    common = meta["common_evaluations"]
-    text = (
-        f"Best fitness (m) after {common:,} evaluations ({meta['common_generations']} effective "
-        "generations of 50), the largest count all runs reached: mean $\\pm$ s.d. over seeds, the "
-        "best of each row in bold. $g_{90}$: effective generations until the mean best-so-far "
-        "curve over seeds of that strategy and condition reaches 90\\,\\% of its value at that "
-        "count."
+def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
+    """One condition's cells: its label, then per strategy fitness and g90, then the test."""
+    means = {s: _fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
+    shown = [float(m) for m in means.values() if m is not None]
+    best = max(shown) if shown else None
+    cells = [labels.condition_label(row["ablate"])]
+    for s in strategies:
+        sd = row.get(f"{s}_sd", np.nan)
+        cells.append(_mean_sd(means[s], sd, bold=means[s] is not None and means[s] == _fixed(best)))
+        cells.append(_generations(row.get(f"{s}_g90", np.nan)))
+    if compare:
+        cells += [_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
+    return cells
+
+
+def _engine_heading(meta: dict) -> str:
+    """``\\textbf{MuJoCo}: after 1,500 evaluations (30 effective generations)``."""
+    return (
+        rf"\textbf{{{labels.engine_label(meta['engine'])}}}: after "
+        f"{meta['common_evaluations']:,} evaluations ({meta['common_generations']} effective "
+        "generations)"
     )
-    if all(s in meta["strategies"] for s in COMPARED):
+
+
+def _caption(metas: Sequence[dict], n_conditions: int) -> str:
+    if len(metas) == 1:
+        (meta,) = metas
+        common = meta["common_evaluations"]
+        text = (
+            f"Best fitness (m) after {common:,} evaluations ({meta['common_generations']} "
+            "effective generations of 50), the largest count all runs reached: mean $\\pm$ s.d. "
+            "over seeds, the best of each row in bold. $g_{90}$: effective generations until the "
+            "mean best-so-far curve over seeds of that strategy and condition reaches "
+            "90\\,\\% of its value at that count."
+        )
+        family = f"the {n_conditions} conditions"
+    else:
+        names = " and ".join(labels.engine_label(meta["engine"]) for meta in metas)
+        text = (
+            f"The same sweep under {names}, one block of rows each. Best fitness (m) after the "
+            "largest evaluation count all runs of the engine reached (in its heading): mean "
+            "$\\pm$ s.d. over seeds, the best of each row in bold. $g_{90}$: effective "
+            "generations until the mean best-so-far curve over seeds of that engine, strategy "
+            "and condition reaches 90\\,\\% of its value at that count."
+        )
+        family = f"the {n_conditions} conditions of each engine"
+    strategies = {s for meta in metas for s in meta["strategies"]}
+    if all(s in strategies for s in COMPARED):
         text += (
             f" $p_\\mathrm{{Holm}}$: two-sided Mann--Whitney U test of {COMPARED[0]} against "
-            f"{COMPARED[1]}, Holm-corrected across the {n_conditions} conditions; $A_{{12}}$: "
+            f"{COMPARED[1]}, Holm-corrected across {family}; $A_{{12}}$: "
             f"Vargha--Delaney effect size, the probability that a {COMPARED[0]} run beats a "
             f"{COMPARED[1]} run."
         )
-    provenance = labels.provenance(meta).replace("-", "--")
-    return f"{text} {provenance[0].upper()}{provenance[1:]}."
+    for meta in metas:
+        provenance = labels.provenance(meta).replace("-", "--")
+        text += f" {provenance[0].upper()}{provenance[1:]}."
+    return text
 
 
 def _sample(finals: pd.DataFrame, strategy: str, ablate: str) -> np.ndarray:
@@ -171,16 +223,20 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.table", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("--curves", required=True, type=Path)
-    parser.add_argument("--finals", required=True, type=Path)
-    parser.add_argument("--meta", required=True, type=Path)
+    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per engine")
+    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per engine")
+    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per engine")
     parser.add_argument("--out", required=True, type=Path, help="results.tex to write")
     args = parser.parse_args(argv)
-    meta = records.read_json(args.meta)
-    table = results(pd.read_parquet(args.curves), pd.read_parquet(args.finals), meta)
+    try:
+        summaries = aggregate.read_summaries(args.curves, args.finals, args.meta)
+    except ValueError as error:
+        parser.error(str(error))
+    parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(args.out, to_latex(table, meta).encode())
-    print(f"wrote {args.out}")
+    records.atomic_write_bytes(args.out, to_latex(parts).encode())
+    engines = ", ".join(meta["engine"] for _, meta in parts)
+    print(f"wrote {args.out} ({engines})")
 
 
 if __name__ == "__main__":
