@@ -22,3 +22,19 @@ def evaluator():
 def random_genomes() -> np.ndarray:
     """20 seeded random genomes, drawn as the GA's initial population is."""
     return random_chromosomes((20, robot.N_LEGS), InitConfig(), np.random.default_rng(7))
+
+
+# The local smoke pipeline (the command of tests/test_pipeline.py's COMMAND), made once a
+# session: tests/test_pipeline.py checks it, tests/test_slurm.py compares a cluster run with it.
+SMOKE_PIPELINE = ("--cores", "2", "--config", "scale=smoke", "--", "reports/figures")
+
+
+@pytest.fixture(scope="session")
+def smoke_pipeline(tmp_path_factory):
+    """`snakemake --cores 2 --config scale=smoke -- reports/figures` in an empty folder."""
+    from test_workflow import snakemake  # the tests' Snakemake helper
+
+    workdir = tmp_path_factory.mktemp("smoke")
+    out = snakemake(*SMOKE_PIPELINE, cwd=workdir, timeout=3600)
+    assert out.returncode == 0, out.stderr[-5000:]
+    return workdir
