@@ -41,13 +41,8 @@ TIMEOUT = 3600  # s, for one pipeline
 RERUN = Path(SNAKEMAKE).with_name("rerun")
 
 
-@pytest.fixture(scope="module")
-def smoke_pipeline(tmp_path_factory):
-    """`snakemake --cores 2 reports/figures --config scale=smoke` in an empty folder."""
-    workdir = tmp_path_factory.mktemp("smoke")
-    out = snakemake(*COMMAND, cwd=workdir, timeout=TIMEOUT)
-    assert out.returncode == 0, out.stderr[-5000:]
-    return workdir
+# smoke_pipeline: the local smoke pipeline made with COMMAND, shared with tests/test_slurm.py
+# (tests/conftest.py).
 
 
 def run_folders(workdir: Path, engine: str = "pybullet") -> list[Path]:
