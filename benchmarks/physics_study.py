@@ -1,12 +1,16 @@
-"""Which physics step and solver iterations to simulate with: cost against fidelity.
+"""Which physics settings to simulate with, per engine: cost against fidelity.
 
-Evaluates a fixed set of gaits (the reference tripod and 20 seeded random genomes) at physics
-steps of 1, 2, 4, 8 and 16 ms (50 solver iterations) and at a few solver-iteration counts, and
-prints for each setting the cost of one 20 s evaluation and how far its fitness values are from
-the 1 ms / 50-iteration ones: Spearman's rank correlation over all gaits and the tripod's relative
-error. The chosen setting is the cheapest whose rho >= 0.95 and whose tripod error <= 5 %.
+Evaluates a fixed set of gaits (the reference tripod and 20 seeded random genomes) for the
+paper's 20 s window under a grid of physics settings of one engine, the first row of which is the
+engine's reference (its finest setting), and prints for each setting the CPU cost of one
+evaluation and how far its fitness values are from the reference's: Spearman's rank correlation
+over all gaits (does the GA see the same ranking?) and the tripod's relative error. For MuJoCo it
+also prints rho against PyBullet at PyBullet's default settings (the project's reference engine).
+The chosen setting is the cheapest whose rho >= 0.95 and whose tripod error <= 5 %, or, where no
+coarser setting meets that, says so and names the cheapest meeting a looser rho >= 0.9.
 
-Run: ``python benchmarks/physics_study.py`` (about 3 minutes on one core).
+Run: ``python benchmarks/physics_study.py [--engine pybullet|mujoco] [--random 20]``
+(PyBullet about 3 minutes on one core, MuJoCo about 1).
 """
 
 from __future__ import annotations
@@ -19,10 +23,10 @@ import numpy as np
 from scipy.stats import spearmanr
 
 from benchmarks.common import benchmark_gaits
-from hexapod_ga.config import SimConfig
+from hexapod_ga.config import Engine, MujocoConfig, MujocoIntegrator, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 
-SETTINGS = [  # (physics step in ms, solver iterations); the first is the reference
+PYBULLET = [  # (physics step in ms, solver iterations); the first is the reference
     (1, 50),
     (2, 50),
     (4, 50),
@@ -34,11 +38,44 @@ SETTINGS = [  # (physics step in ms, solver iterations); the first is the refere
     (16, 20),
     (16, 10),
 ]
-MIN_RHO, MAX_TRIPOD_ERROR = 0.95, 0.05
+# (timestep in ms, integrator, solver iterations, contact time constant in ms); the first is the
+# reference. The contact time constant must be at least twice the timestep.
+MUJOCO = [
+    (1, "implicitfast", 50, 20),
+    (2, "implicitfast", 50, 20),
+    (4, "implicitfast", 50, 20),
+    (8, "implicitfast", 50, 20),
+    (16, "implicitfast", 50, 40),
+    (4, "implicit", 50, 20),
+    (4, "rk4", 50, 20),
+    (4, "euler", 50, 20),
+    (8, "implicitfast", 10, 20),
+    (8, "implicitfast", 3, 20),
+    (4, "implicitfast", 50, 10),
+    (8, "implicitfast", 50, 40),
+]
+MIN_RHO, LOOSE_RHO, MAX_TRIPOD_ERROR = 0.95, 0.9, 0.05
 
 
-def measure(step_ms: int, iterations: int, gaits) -> tuple[np.ndarray, float, float]:
+def pybullet_setting(step_ms: int, iterations: int) -> tuple[str, SimConfig]:
     sim = replace(SimConfig(), physics_step=step_ms / 1000, solver_iterations=iterations)
+    return f"{step_ms} ms, {iterations} iterations", sim
+
+
+def mujoco_setting(step_ms: int, integrator: str, iterations: int, tc_ms: int):
+    mj = replace(
+        MujocoConfig(),
+        timestep=step_ms / 1000,
+        integrator=MujocoIntegrator(integrator),
+        iterations=iterations,
+        contact_timeconst=tc_ms / 1000,
+    )
+    label = f"{step_ms} ms, {integrator}, {iterations} iterations, contact {tc_ms} ms"
+    return label, replace(SimConfig(), engine=Engine.mujoco, mujoco=mj)
+
+
+def measure(sim: SimConfig, gaits) -> tuple[np.ndarray, float, float]:
+    """Fitness of every gait, and wall and CPU seconds per evaluation."""
     with GaitEvaluator(EvaluationSettings(sim=sim)) as evaluator:
         wall, cpu = time.perf_counter(), time.process_time()
         values = np.array([evaluator.fitness(genome) for _, genome in gaits])
@@ -48,48 +85,67 @@ def measure(step_ms: int, iterations: int, gaits) -> tuple[np.ndarray, float, fl
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--engine", choices=[e.value for e in Engine], default="pybullet")
     parser.add_argument("--random", type=int, default=20, help="number of random genomes")
     args = parser.parse_args()
     gaits = benchmark_gaits(args.random)
+    if args.engine == Engine.pybullet:
+        settings = [pybullet_setting(*row) for row in PYBULLET]
+        pybullet = None
+    else:
+        settings = [mujoco_setting(*row) for row in MUJOCO]
+        pybullet, _, _ = measure(SimConfig(), gaits)
+        print(f"  PyBullet at its defaults: tripod {pybullet[0]:.3f} m", flush=True)
     rows = []
     reference = None
-    for step_ms, iterations in SETTINGS:
-        values, wall, cpu = measure(step_ms, iterations, gaits)
+    for label, sim in settings:
+        values, wall, cpu = measure(sim, gaits)
         if reference is None:
             reference = values
         rho = float(spearmanr(values, reference).statistic)
+        rho_pb = float(spearmanr(values, pybullet).statistic) if pybullet is not None else None
         tripod_error = abs(values[0] - reference[0]) / reference[0]
-        rows.append((step_ms, iterations, wall, cpu, rho, tripod_error, values[0], values))
+        rows.append((label, wall, cpu, rho, tripod_error, values, rho_pb))
         print(
-            f"  measured {step_ms:>2} ms x {iterations:>2} iterations: {cpu:.3f} CPU s/evaluation, "
-            f"rho {rho:.3f}, tripod {values[0]:.3f} m",
+            f"  measured {label}: {cpu:.3f} CPU s/evaluation, rho {rho:.3f}, "
+            f"tripod {values[0]:.3f} m",
             flush=True,
         )
-    ok = [r for r in rows if r[4] >= MIN_RHO and r[5] <= MAX_TRIPOD_ERROR]
-    chosen = min(ok, key=lambda r: r[3])
+
+    def meets(row, min_rho):
+        return row[3] >= min_rho and row[4] <= MAX_TRIPOD_ERROR
+
+    coarser = rows[1:]
+    strict = [r for r in coarser if meets(r, MIN_RHO)]
+    chosen = min(strict or [r for r in coarser if meets(r, LOOSE_RHO)] or rows, key=lambda r: r[2])
     print()
     print(
-        f"{len(gaits)} gaits (reference tripod + {args.random} random), 20 s window, 32 ms control"
+        f"{args.engine}: {len(gaits)} gaits (reference tripod + {args.random} random), 20 s "
+        f"window, 32 ms control; fidelity to the first row ({rows[0][0]})"
     )
-    print("step, iterations: the cost of one 20 s evaluation and fidelity to 1 ms / 50 iterations")
     print()
+    extra = " Spearman rho vs PyBullet |" if pybullet is not None else ""
     print(
-        "| physics step | solver iterations | wall s / eval | CPU s / eval | Spearman rho | "
-        "tripod fitness (m) | tripod error | median random (m) | meets both |"
+        "| setting | wall s / eval | CPU s / eval | Spearman rho | tripod fitness (m) | "
+        f"tripod error | median random (m) |{extra} meets rho >= {MIN_RHO} |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
-    for step_ms, it, wall, cpu, rho, err, tripod, values in rows:
-        meets = "yes" if rho >= MIN_RHO and err <= MAX_TRIPOD_ERROR else "no"
-        mark = " **chosen**" if (step_ms, it) == chosen[:2] else ""
+    print("|---|---|---|---|---|---|---|" + ("---|" if pybullet is not None else "") + "---|")
+    for row in rows:
+        label, wall, cpu, rho, err, values, rho_pb = row
+        mark = " **chosen**" if row is chosen else ""
+        pb = f" {rho_pb:.3f} |" if rho_pb is not None else ""
         print(
-            f"| {step_ms} ms | {it} | {wall:.3f} | {cpu:.3f} | {rho:.3f} | {tripod:.3f} | "
-            f"{100 * err:.1f} % | {np.median(values[1:]):.3f} | {meets}{mark} |"
+            f"| {label} | {wall:.3f} | {cpu:.3f} | {rho:.3f} | {values[0]:.3f} | "
+            f"{100 * err:.1f} % | {np.median(values[1:]):.3f} |{pb} "
+            f"{'yes' if meets(row, MIN_RHO) else 'no'}{mark} |"
         )
     print()
-    print(
-        f"chosen: physics_step={chosen[0] / 1000} s, solver_iterations={chosen[1]} "
-        f"(cheapest with rho >= {MIN_RHO} and tripod error <= {100 * MAX_TRIPOD_ERROR:.0f} %)"
+    rule = (
+        f"rho >= {MIN_RHO}"
+        if strict
+        else f"no coarser setting has rho >= {MIN_RHO}; rho >= {LOOSE_RHO}"
     )
+    print(f"chosen: {chosen[0]} (cheapest with {rule} and tripod error <= 5 %)")
 
 
 if __name__ == "__main__":

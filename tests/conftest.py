@@ -6,15 +6,20 @@ import numpy as np
 import pytest
 
 from hexapod_ga import robot
-from hexapod_ga.config import InitConfig
+from hexapod_ga.config import Engine, InitConfig, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 from hexapod_ga.operators import random_chromosomes
 
+ENGINES = [engine.value for engine in Engine]
 
-@pytest.fixture(scope="session")
-def evaluator():
-    """The default simulator (paper window, default physics), all legs working."""
-    with GaitEvaluator(EvaluationSettings()) as ev:
+
+@pytest.fixture(scope="session", params=ENGINES)
+def evaluator(request):
+    """The default simulator of each engine (paper window, default physics), all legs working.
+
+    Every test that takes it runs once per engine: the physical tests hold under both.
+    """
+    with GaitEvaluator(EvaluationSettings(sim=SimConfig(engine=request.param))) as ev:
         yield ev
 
 

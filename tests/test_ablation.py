@@ -4,22 +4,26 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import ENGINES
 
 from hexapod_ga import robot
-from hexapod_ga.config import AblateMode
+from hexapod_ga.config import AblateMode, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 
 pytestmark = pytest.mark.slow
 ONE_DEG = np.deg2rad(1.0)
 
 
-@pytest.fixture(scope="module")
-def evaluators():
+@pytest.fixture(scope="module", params=ENGINES)
+def evaluators(request):
+    """Simulators with one leg disabled, made on demand, for each engine."""
     made = {}
+    sim = SimConfig(engine=request.param)
 
     def get(leg: int, mode: AblateMode) -> GaitEvaluator:
         if (leg, mode) not in made:
-            made[leg, mode] = GaitEvaluator(EvaluationSettings(ablate=leg, ablate_mode=mode))
+            settings = EvaluationSettings(sim=sim, ablate=leg, ablate_mode=mode)
+            made[leg, mode] = GaitEvaluator(settings)
         return made[leg, mode]
 
     yield get

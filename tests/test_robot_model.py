@@ -7,8 +7,8 @@ import subprocess
 import xml.etree.ElementTree as ET
 
 import numpy as np
-import pybullet as p
 import pytest
+from scipy.spatial.transform import Rotation
 
 from hexapod_ga import robot
 
@@ -41,7 +41,7 @@ def test_coxa_joints_sit_at_the_mount_points(evaluator):
     sim = evaluator.simulator
     sim.reset()
     origin, orientation = sim.base_frame()
-    rot = np.asarray(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+    rot = Rotation.from_quat(orientation).as_matrix()
     in_body = (sim.joint_world_positions(0) - origin) @ rot  # world -> body frame
     np.testing.assert_allclose(in_body, robot.COXA_MOUNTS, atol=1e-6)
 
@@ -70,11 +70,10 @@ def test_standing_pose_is_inside_the_papers_ranges():
 def test_positive_coxa_swings_right_legs_forward_and_left_legs_backward(evaluator):
     sim = evaluator.simulator
     sim.reset()
-    joint_rp, joint_lp = sim.joint_ids[0], sim.joint_ids[3 * 3]
     before = sim.joint_world_positions(1)  # femur joints, out along each leg
-    for leg, joint in ((0, joint_rp), (3, joint_lp)):
-        q = robot.STANDING_POSE[leg, 0] + 0.3
-        p.resetJointState(sim.robot, joint, q, physicsClientId=sim.client)
+    pose = robot.STANDING_POSE.copy()
+    pose[[0, 3], 0] += 0.3  # RP and LP coxa
+    sim.set_joint_angles(pose)
     after = sim.joint_world_positions(1)
     sim.reset()
     assert after[0, 0] > before[0, 0] + 0.05  # RP moved forward (+x)

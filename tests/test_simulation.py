@@ -52,11 +52,11 @@ def test_same_genome_twice_in_one_process_is_bit_identical(evaluator, random_gen
 
 SNIPPET = """
 import sys, numpy as np
-from hexapod_ga.config import InitConfig
+from hexapod_ga.config import InitConfig, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 from hexapod_ga.operators import random_chromosomes
 genomes = random_chromosomes((20, 6), InitConfig(), np.random.default_rng(7))
-with GaitEvaluator(EvaluationSettings()) as ev:
+with GaitEvaluator(EvaluationSettings(sim=SimConfig(engine=sys.argv[1]))) as ev:
     print(ev.fitness(genomes[5]).hex())
 """
 
@@ -64,7 +64,12 @@ with GaitEvaluator(EvaluationSettings()) as ev:
 def test_same_genome_in_two_separate_processes_is_bit_identical(evaluator, random_genomes):
     here = evaluator.fitness(random_genomes[5])
     outs = [
-        subprocess.run([sys.executable, "-c", SNIPPET], capture_output=True, text=True, check=True)
+        subprocess.run(
+            [sys.executable, "-c", SNIPPET, evaluator.settings.sim.engine],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         for _ in range(2)
     ]
     values = [float.fromhex(o.stdout.strip().splitlines()[-1]) for o in outs]

@@ -1,13 +1,20 @@
 # @package _global_
-# A laptop's scale: 600 evaluations per run (two coevolution generations; 500 with a leg
-# disabled), a 4.16 s window (130 control steps, 2.08 gait cycles at 0.5 Hz: enough for the gait
-# measures, which need 2) at a 16 ms physics step, so that the whole sweep (42 runs and their
-# replays) finishes in under half an hour on 2 cores from a fresh clone (README, "Scales").
-# The 16 ms step halves the cost of the 8 ms default at a Spearman rho of 0.92 against 1 ms
-# (docs/physics-study.md); the alternative, 8 ms with a ~2 s window, would leave less than one
-# gait cycle per evaluation.
+# A laptop's scale: the whole sweep (42 runs and their replays) in under half an hour on 2 cores
+# from a fresh clone (README, "Scales"). What fits depends on the engine's speed, so the budget and
+# the window are chosen per engine with ${by_engine:${sim.engine},<pybullet>,<mujoco>}:
+# - PyBullet: 600 evaluations (two coevolution generations; 500 with a leg disabled) of a 4.16 s
+#   window (130 control steps, 2.08 gait cycles at 0.5 Hz: enough for the gait measures, which
+#   need 2) at a 16 ms physics step, which halves the cost of the 8 ms default at a Spearman rho
+#   of 0.92 against 1 ms (docs/physics-study.md); 8 ms with a ~2 s window would leave less than
+#   one gait cycle per evaluation.
+# - MuJoCo: the same 600 evaluations of the paper's 20 s window, at an 8 ms timestep with 40 ms
+#   contacts, about 8x cheaper than PyBullet's default at rho 0.84 against MuJoCo's 1 ms
+#   (docs/mujoco.md). The paper's 1500+ evaluations of 20 s per run do not fit half an hour.
 scale: demo
 budget: 600
 sim:
-  window: 4.16
-  physics_step: 0.016
+  window: ${by_engine:${sim.engine},4.16,20.0}
+  physics_step: 0.016   # PyBullet's
+  mujoco:
+    timestep: 0.008
+    contact_timeconst: 0.04

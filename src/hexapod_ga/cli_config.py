@@ -19,7 +19,9 @@ from hexapod_ga.config import (
     CentralizedConfig,
     CoevConfig,
     DecentralizedConfig,
+    Engine,
     RunConfig,
+    SimConfig,
 )
 
 CONF_DIR = robot.REPO_ROOT / "conf"
@@ -34,8 +36,22 @@ class ConfigError(ValueError):
         super().__init__(f"{key}={value} is not allowed: {allowed}")
 
 
+def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
+    """``${by_engine:${sim.engine},A,B}`` in ``conf/``: A under PyBullet, B under MuJoCo.
+
+    A scale that must fit a time (the laptop demo) depends on the engine's speed.
+    """
+    values = {Engine.pybullet: pybullet, Engine.mujoco: mujoco}
+    try:
+        return values[Engine(engine)]
+    except ValueError:
+        allowed = ", ".join(e.value for e in Engine)
+        raise ValueError(f"sim.engine={engine} is not known; allowed: {allowed}") from None
+
+
 def register_configs() -> None:
-    """Store the schemas in Hydra's ConfigStore (idempotent)."""
+    """Store the schemas in Hydra's ConfigStore and the ``by_engine`` resolver (idempotent)."""
+    OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     cs.store(group="strategy", name="decentralized_schema", node=DecentralizedConfig)
@@ -138,6 +154,7 @@ def check_run_config(cfg: RunConfig) -> None:
     _require(sim.settle_steps >= 0, "sim.settle_steps", sim.settle_steps, "an integer >= 0")
     _require(sim.solver_iterations >= 1, "sim.solver_iterations", sim.solver_iterations, ">= 1")
     _require(sim.friction >= 0, "sim.friction", sim.friction, ">= 0")
+    check_mujoco_config(sim)
     _require(cfg.controller.frequency > 0, "controller.frequency", cfg.controller.frequency, "> 0")
     _require(
         cfg.controller.max_step_change_deg > 0,
@@ -158,6 +175,28 @@ def check_run_config(cfg: RunConfig) -> None:
     _require(
         cfg.fitness.height_weight >= 0, "fitness.height_weight", cfg.fitness.height_weight, ">= 0"
     )
+
+
+def check_mujoco_config(sim: SimConfig) -> None:
+    """MuJoCo's own settings (``sim.mujoco``), checked whichever engine runs."""
+    mj = sim.mujoco
+    substeps = sim.control_step / mj.timestep if mj.timestep > 0 else 0
+    _require(
+        mj.timestep > 0 and abs(substeps - round(substeps)) < 1e-9,
+        "sim.mujoco.timestep",
+        mj.timestep,
+        f"> 0 and dividing sim.control_step={sim.control_step} into whole steps",
+    )
+    _require(mj.iterations >= 1, "sim.mujoco.iterations", mj.iterations, ">= 1")
+    _require(
+        mj.contact_timeconst >= 2 * mj.timestep,
+        "sim.mujoco.contact_timeconst",
+        mj.contact_timeconst,
+        f">= 2 x sim.mujoco.timestep = {2 * mj.timestep:g} s (MuJoCo's stable range)",
+    )
+    _require(mj.contact_dampratio > 0, "sim.mujoco.contact_dampratio", mj.contact_dampratio, "> 0")
+    _require(mj.motor_damping > 0, "sim.mujoco.motor_damping", mj.motor_damping, "> 0 N m s/rad")
+    _require(mj.armature >= 0, "sim.mujoco.armature", mj.armature, ">= 0 kg m^2")
 
 
 def check_out_dir(out: str) -> Path:

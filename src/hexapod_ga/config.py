@@ -35,6 +35,13 @@ class MujocoIntegrator(StrEnum):
     rk4 = "rk4"  # fourth-order Runge-Kutta
 
 
+class MujocoCone(StrEnum):
+    """MuJoCo's friction cone (``mjtCone``)."""
+
+    pyramidal = "pyramidal"  # MuJoCo's default
+    elliptic = "elliptic"
+
+
 class AblateMode(StrEnum):
     """What a disabled leg does."""
 
@@ -74,11 +81,12 @@ class Collaborators(StrEnum):
 class MujocoConfig:
     """MuJoCo's own physics settings (``sim.engine=mujoco``); see docs/mujoco.md. Times in s."""
 
-    timestep: float = 0.004  # [study] physics step
+    timestep: float = 0.002  # [study] cheapest step keeping the 1 ms ranking (rho >= 0.95)
     integrator: MujocoIntegrator = MujocoIntegrator.implicitfast  # [study]
     iterations: int = 50  # [study] constraint solver iterations (MuJoCo's default is 100)
-    contact_timeconst: float = 0.01  # [study] solref[0]: contact stiffness as a time constant
+    contact_timeconst: float = 0.02  # [study] solref[0], contact stiffness as a time constant
     contact_dampratio: float = 1.0  # [study] solref[1]: critical damping, MuJoCo's default
+    cone: MujocoCone = MujocoCone.pyramidal  # [study] friction cone
     motor_damping: float = 3000.0  # [study] kv (N m s/rad): how hard the servo holds gain*error
     armature: float = 0.5  # [study] kg m^2 of rotor inertia per joint (PyBullet has none)
 

@@ -101,6 +101,10 @@ class Simulator(ABC):
         """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
 
     @abstractmethod
+    def set_joint_angles(self, angles: np.ndarray) -> None:
+        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+
+    @abstractmethod
     def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """Position of the body frame's origin (the coxa plane) and its orientation (x, y, z, w)."""
 

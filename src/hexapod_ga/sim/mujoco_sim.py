@@ -10,13 +10,16 @@ model                  ``urdf/mantis.urdf`` through MuJoCo's own URDF import (``
 physics                flat plane, gravity ``sim.gravity``, sliding friction ``sim.friction``
                        (condim 3: no torsional or rolling friction, as in PyBullet), robot geoms
                        collide with the floor only (PyBullet's self-collision is off too),
-                       ``sim.mujoco.timestep``, ``integrator``, ``iterations``, contact time
-                       constant ``contact_timeconst`` and damping ratio ``contact_dampratio``
+                       ``sim.mujoco.timestep``, ``integrator``, ``iterations``, ``cone``,
+                       contact time constant ``contact_timeconst`` and damping ratio
+                       ``contact_dampratio``
 motors                 the Webots law as a joint servo: torque = kv (gain x error - velocity),
                        with kv = ``sim.mujoco.motor_damping`` large enough that the joint
                        velocity follows gain x error within a few milliseconds, clipped to the
-                       plan's torque limits (``actuator_forcerange``); the implicit integrators
-                       treat the kv term implicitly, which keeps a stiff servo stable
+                       plan's torque limits (``actuator_forcerange``), kv scaled with a joint's
+                       limit over its rated torque (a locked leg's brake is stiffer, a limp
+                       joint slack); ``implicitfast`` treats the kv term implicitly, which
+                       keeps a stiff servo stable; ``sim.mujoco.armature`` of rotor inertia
 =====================  =====================================================================
 
 Why a copy of the settled ``MjData``: MuJoCo's state is its ``MjData``, and ``mj_copyData`` from
@@ -37,7 +40,7 @@ import mujoco
 import numpy as np
 
 from hexapod_ga import robot
-from hexapod_ga.config import MujocoIntegrator, SimConfig
+from hexapod_ga.config import MujocoCone, MujocoIntegrator, SimConfig
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.sim.base import Rollout, Simulator, Traces, check_substeps
 
@@ -50,6 +53,12 @@ _INTEGRATORS = {
     MujocoIntegrator.implicitfast: mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
     MujocoIntegrator.implicit: mujoco.mjtIntegrator.mjINT_IMPLICIT,
     MujocoIntegrator.rk4: mujoco.mjtIntegrator.mjINT_RK4,
+}
+
+
+_CONES = {
+    MujocoCone.pyramidal: mujoco.mjtCone.mjCONE_PYRAMIDAL,
+    MujocoCone.elliptic: mujoco.mjtCone.mjCONE_ELLIPTIC,
 }
 
 
@@ -68,6 +77,7 @@ def build_model(sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> mujo
     spec.option.timestep = mj.timestep
     spec.option.integrator = _INTEGRATORS[MujocoIntegrator(mj.integrator)]
     spec.option.iterations = mj.iterations
+    spec.option.cone = _CONES[MujocoCone(mj.cone)]
     spec.option.gravity = [0.0, 0.0, -sim.gravity]
 
     contact = dict(
@@ -187,6 +197,12 @@ class MujocoSimulator(Simulator):
         ]
         return self.data.xanchor[joints].copy()
 
+    def set_joint_angles(self, angles: np.ndarray) -> None:
+        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+        self.data.qpos[self.qpos] = np.asarray(angles).reshape(-1)
+        self.data.qvel[self.qvel] = 0.0
+        mujoco.mj_kinematics(self.model, self.data)
+
     def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """Position of the body frame's origin (the coxa plane) and its orientation, now."""
         mujoco.mj_kinematics(self.model, self.data)
@@ -210,10 +226,24 @@ class MujocoSimulator(Simulator):
         self.reset()
         return self._play(plan, record)
 
+    def _set_motors(self, max_torque: np.ndarray) -> None:
+        """Torque limits of a plan; each servo's gains scale with its joint's limit.
+
+        A locked leg's brake (``robot.LOCKED_TORQUE_FACTOR`` times the rated torque) is that
+        much stiffer too, so that it holds its pose under load as PyBullet's brake does; a limp
+        joint (limit 0) gets no torque at all.
+        """
+        m, kv, gain = self.model, self.sim.mujoco.motor_damping, self.sim.motor_gain
+        scale = max_torque / self.rated_torque
+        m.actuator_forcerange[:, 0] = -max_torque
+        m.actuator_forcerange[:, 1] = max_torque
+        m.actuator_gainprm[:, 0] = kv * gain * scale
+        m.actuator_biasprm[:, 1] = -kv * gain * scale
+        m.actuator_biasprm[:, 2] = -kv * scale
+
     def _play(self, plan: MotorPlan, record: bool) -> Rollout:
         m, d = self.model, self.data
-        m.actuator_forcerange[:, 0] = -plan.max_torque
-        m.actuator_forcerange[:, 1] = plan.max_torque
+        self._set_motors(plan.max_torque)
         n_window = len(plan.targets) - plan.settle_steps
         gps = np.empty((n_window + 1, 3))
         recorder = _Recorder(self, n_window) if record else None
@@ -231,8 +261,7 @@ class MujocoSimulator(Simulator):
                 gps[w + 1] = d.xipos[body]
                 if recorder is not None and w >= 0:
                     recorder.sample(w, target)
-        m.actuator_forcerange[:, 0] = -self.rated_torque
-        m.actuator_forcerange[:, 1] = self.rated_torque
+        self._set_motors(self.rated_torque)
         return Rollout(gps=gps, traces=recorder.finish() if recorder else None)
 
     def close(self) -> None:

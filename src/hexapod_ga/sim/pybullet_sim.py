@@ -153,6 +153,11 @@ class PyBulletSimulator(Simulator):
         )
         return np.asarray([s[4] for s in states])
 
+    def set_joint_angles(self, angles: np.ndarray) -> None:
+        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+        for j, q in zip(self.joint_ids, np.asarray(angles).reshape(-1), strict=True):
+            p.resetJointState(self.robot, j, float(q), 0.0, physicsClientId=self.client)
+
     def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """Position of the body frame's origin (the coxa plane) and its orientation, now."""
         cid = self.client
