@@ -9,6 +9,7 @@ Then it looks for the cause of what disagrees:
 - sensitivity: how much each engine's fitness moves when every gait's first phase is nudged by
   1e-7 rad (a chaotic gait's distance is not a property of the gait, and no engine can agree
   with another better than each agrees with itself);
+- the velocity cap: how often Webots' 10 rad/s cap on the commanded velocity would bind;
 - variants: MuJoCo with one setting changed at a time (the motor law's stiffness, rotor inertia,
   the contact model, friction), each with its rho against PyBullet, to see which part of the
   model the disagreement comes from.
@@ -47,6 +48,18 @@ def evaluate(sim: SimConfig, gaits: list[np.ndarray]) -> tuple[np.ndarray, float
         start = time.process_time()
         values = np.array([evaluator.fitness(genome) for genome in gaits])
         return values, (time.process_time() - start) / len(gaits)
+
+
+def over_velocity_cap(sim: SimConfig, gaits: list[np.ndarray]) -> float:
+    """Fraction of (control step, joint) samples whose commanded velocity passes the cap."""
+    over, total = 0, 0
+    with GaitEvaluator(EvaluationSettings(sim=sim)) as evaluator:
+        for genome in gaits:
+            traces = evaluator.rollout(genome, record=True)[1].traces
+            speed = sim.motor_gain * np.abs(traces.commanded - traces.measured)
+            over += int((speed > sim.max_velocity).sum())
+            total += speed.size
+    return over / total
 
 
 def nudged(gaits: list[np.ndarray]) -> list[np.ndarray]:
@@ -108,6 +121,15 @@ def main() -> None:
             f"| {label} | {rho(again, values):.3f} | {np.median(change):.4f} | "
             f"{int((change > 0.1).sum())} of {len(gaits)} |"
         )
+
+    print()
+    print(
+        "Webots' velocity cap: joint-steps where the commanded velocity, gain x error, passes "
+        f"{SimConfig().max_velocity:g} rad/s (MuJoCo does not clip it; PyBullet caps the joint)"
+    )
+    print()
+    for label, sim in (("PyBullet", SimConfig()), ("MuJoCo", MUJOCO)):
+        print(f"- {label}: {100 * over_velocity_cap(sim, gaits):.3f} % of joint-steps")
 
     if args.no_variants:
         return
