@@ -101,9 +101,10 @@ LOGS = "data/logs"
 PYBULLET_CORE_MINUTES = {"smoke": 10, "demo": 30, "paper": 2 * 21 * 60}
 RUN_CORE_MINUTES = {
     "pybullet": PYBULLET_CORE_MINUTES,
-    # Not measured yet: PyBullet's figures, an upper bound (MuJoCo is expected to be faster).
-    # To be replaced by measured values.
-    "mujoco": dict(PYBULLET_CORE_MINUTES),
+    # MuJoCo (benchmarks/engine_throughput.py): 0.32 core-s per 20 s evaluation at its defaults
+    # (2 ms), 0.10 at the demo's 8 ms: smoke and demo well under 10 minutes; paper 150,000 x 0.32
+    # core-s, ~13.4 h, doubled for room.
+    "mujoco": {"smoke": 10, "demo": 10, "paper": 2 * 14 * 60},
 }
 
 
