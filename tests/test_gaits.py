@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from hexapod_ga import gaits, records, replay, robot
+from hexapod_ga.config import Engine
 from hexapod_ga.report import gaits as report_gaits
 
 DT, F = 0.032, 0.5
@@ -203,13 +204,14 @@ def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F):
 
 @pytest.mark.slow
 def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
-    reference_tripod, tmp_path
+    reference_tripod, evaluator, tmp_path
 ):
     fitness, rollout = reference_tripod
     run = tmp_path / "run"
     run.mkdir()
+    engine = Engine(evaluator.settings.sim.engine).value  # the session's evaluator, per engine
     identity = {
-        "engine": "pybullet",
+        "engine": engine,
         "scale": "paper",
         "strategy": "decentralized",
         "ablate": "none",
@@ -222,7 +224,7 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
     records.atomic_write_parquet(run / replay.CONTACTS, replay.contacts_frame(rollout.traces))
 
     frame, contacts = report_gaits.read_runs([run])
-    stem = "footfall_pybullet_paper_decentralized_ablate-none_seed-0"
+    stem = f"footfall_{engine}_paper_decentralized_ablate-none_seed-0"
     bars = report_gaits.footfall_bars(contacts[stem], float(frame.loc[0, "control_step"]))
     # rasterise the bars the diagram draws, at 10 ms
     t = np.arange(0, 20.0, 0.01)

@@ -52,8 +52,10 @@ def run_folders(workdir: Path, engine: str = "pybullet") -> list[Path]:
 def check_figures_and_table(workdir: Path, engine: str, tmp_path: Path) -> None:
     """The figures of one engine's smoke pipeline, and a table of its summary that compiles."""
     figures = workdir / "reports" / "figures"
-    # one engine: its own folder and the footfall diagrams, no comparison
-    assert sorted(p.name for p in figures.iterdir()) == sorted([engine, "gaits"])
+    # one engine: its own folder and the footfall diagrams, no comparison (Snakemake's
+    # .snakemake_timestamp of the directory output aside)
+    shown = sorted(p.name for p in figures.iterdir() if not p.name.startswith("."))
+    assert shown == sorted([engine, "gaits"])
     for stem in expected_figure_stems(engine):
         pdf = figures / f"{stem}.pdf"
         assert pdf.read_bytes().startswith(b"%PDF"), stem

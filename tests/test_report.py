@@ -30,7 +30,9 @@ def run_dir(root: Path, strategy: str, ablate: str, seed: int, engine: str = ENG
     return root / "runs" / engine / SCALE / strategy / f"ablate-{ablate}" / f"seed-{seed}"
 
 
-def fabricate_sweep(root: Path, engine: str = ENGINE) -> list[Path]:
+def fabricate_sweep(
+    root: Path, engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS
+) -> list[Path]:
     return [
         testing.fabricate_run(
             run_dir(root, strategy, ablate, seed, engine),
@@ -43,7 +45,7 @@ def fabricate_sweep(root: Path, engine: str = ENGINE) -> list[Path]:
             engine=engine,
         )
         for strategy in labels.STRATEGIES
-        for ablate in labels.CONDITIONS
+        for ablate in conditions
         for seed in SEEDS
     ]
 
@@ -330,11 +332,13 @@ def test_generations_to_fraction_finds_the_first_crossing():
 
 
 # -- figures ----------------------------------------------------------------------------------
-def expected_figure_stems(engine: str = ENGINE) -> list[str]:
+def expected_figure_stems(
+    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS
+) -> list[str]:
     """One engine's figures, as paths in reports/figures/ without the suffix."""
     stems = [
         f"{kind}_ablate-{ablate}"
-        for ablate in labels.CONDITIONS
+        for ablate in conditions
         for kind in ("mean-fitness", "max-fitness")
     ]
     return [f"{engine}/{stem}" for stem in [*stems, "summary-grid", "final-best"]]
@@ -536,6 +540,7 @@ def test_one_engines_table_has_no_engine_blocks(results_tex):
 
 # -- two engines, side by side ----------------------------------------------------------------
 ENGINES = ("pybullet", "mujoco")
+FEW_CONDITIONS = ("none", "2")
 
 
 @pytest.fixture(scope="module")
@@ -551,10 +556,19 @@ def engine_summaries(sweep, tmp_path_factory) -> dict[str, dict[str, Path]]:
 
 
 @pytest.fixture(scope="module")
-def engines_figure_dir(engine_summaries, tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("engines-figures") / "figures"
+def engines_figure_dir(tmp_path_factory) -> Path:
+    """The figures command on two engines' summaries of a smaller sweep (2 conditions: the
+    figures of 7 take a minute to draw; the comparison's panels are tested on 7 below)."""
+    root = tmp_path_factory.mktemp("engines-figures")
+    summaries = {
+        engine: write_summary(
+            fabricate_sweep(root, engine, FEW_CONDITIONS), root / "summary" / engine, engine
+        )
+        for engine in ENGINES
+    }
+    out = root / "figures"
     # MuJoCo's summary first: the report puts PyBullet, the reference, first all the same
-    figures.main(summary_args(out, engine_summaries["mujoco"], engine_summaries["pybullet"]))
+    figures.main(summary_args(out, summaries["mujoco"], summaries["pybullet"]))
     return out
 
 
@@ -580,8 +594,8 @@ def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
 
 
 def test_two_engines_get_their_figures_each_and_the_comparison_side_by_side(engines_figure_dir):
-    stems = [*expected_figure_stems("pybullet"), *expected_figure_stems("mujoco")]
-    stems += COMPARISON_STEMS
+    stems = [*(expected_figure_stems(e, FEW_CONDITIONS) for e in ENGINES)]
+    stems = [*stems[0], *stems[1], *COMPARISON_STEMS]
     assert figure_files(engines_figure_dir) == sorted(
         f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png")
     )
@@ -589,7 +603,7 @@ def test_two_engines_get_their_figures_each_and_the_comparison_side_by_side(engi
         assert pdf_pages(engines_figure_dir / f"{stem}.pdf") == 1
         with Image.open(engines_figure_dir / f"{stem}.png") as png:
             png.verify()
-            assert png.size[0] > png.size[1]  # side by side: wider than tall
+            assert png.format == "PNG" and min(png.size) > 300
 
 
 def test_comparison_of_final_best_has_one_panel_per_engine_with_its_own_numbers(

@@ -16,6 +16,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from hexapod_ga import records, robot
+from hexapod_ga.cli_config import register_configs
 from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, SimConfig
 from hexapod_ga.report import labels
 
@@ -23,9 +24,14 @@ _LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, mad
 _ENGINE_LEVEL = {"pybullet": 1.0, "mujoco": 0.8}  # made up, so that the engines' numbers differ
 
 
-def scale_settings(scale: str) -> dict[str, float]:
-    """Budget, window and physics step of a Hydra scale (``conf/scale/{scale}.yaml``)."""
-    settings = OmegaConf.load(robot.REPO_ROOT / "conf" / "scale" / f"{scale}.yaml")
+def scale_settings(scale: str, engine: str = Engine.pybullet.value) -> dict[str, float]:
+    """Budget, window and physics step of a Hydra scale (``conf/scale/{scale}.yaml``) under an
+    engine (a scale may choose them by engine, with ``${by_engine:...}``)."""
+    register_configs()  # the resolvers conf/ uses
+    settings = OmegaConf.merge(
+        {"sim": {"engine": engine}},
+        OmegaConf.load(robot.REPO_ROOT / "conf" / "scale" / f"{scale}.yaml"),
+    )
     sim = settings.get("sim", {})
     return {
         "budget": int(settings.budget),
@@ -166,7 +172,7 @@ def fabricate_run(
     **manifest_fields: Any,
 ) -> Path:
     """Write a complete synthetic run folder at ``out`` and return it."""
-    settings = scale_settings(scale)
+    settings = scale_settings(scale, engine)
     budget = int(settings["budget"] if budget is None else budget)
     window = float(settings["window"] if window is None else window)
     manifest_fields.setdefault("physics_step", settings["physics_step"])
