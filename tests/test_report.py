@@ -223,6 +223,10 @@ def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
     summary = aggregate.aggregate([mujoco], "smoke", "mujoco")
     assert set(summary.finals["engine"]) == set(summary.curves["engine"]) == {"mujoco"}
     assert summary.meta["engine"] == "mujoco"
+    # a MuJoCo run's physics step is MuJoCo's own, not PyBullet's sim.physics_step
+    manifest = records.read_json(mujoco / records.MANIFEST)
+    assert summary.meta["physics_step"] == manifest["config"]["sim"]["mujoco"]["timestep"]
+    assert summary.meta["physics_step"] != manifest["config"]["sim"]["physics_step"]
 
 
 def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):

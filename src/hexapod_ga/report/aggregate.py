@@ -69,6 +69,7 @@ SHARED_SETTINGS = {
     "physics_step": ("sim", "physics_step"),
     "control_step": ("sim", "control_step"),
 }
+MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
 # A manifest written before runs named their engine is PyBullet's, the only engine then (as
 # `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes it).
 MANIFEST_DEFAULTS = {("sim", "engine"): Engine.pybullet.value}
@@ -147,18 +148,9 @@ def check_runs(
             raise AggregationError(f"{run.path} and {seen[run.key]} are the same run {run.key}")
         seen[run.key] = run.path
 
-    shared: dict[str, Any] = {}
-    for name, keys in SHARED_SETTINGS.items():
-        values: dict[Any, list[Path]] = {}
-        for run in runs:
-            values.setdefault(_lookup(run, keys), []).append(run.path)
-        if len(values) > 1:
-            listing = "\n  ".join(
-                f"{name} = {value!r}: {len(paths)} run(s), e.g. {paths[0]}"
-                for value, paths in values.items()
-            )
-            raise AggregationError(f"the runs disagree on {name}:\n  {listing}")
-        shared[name] = next(iter(values))
+    shared = {name: _shared_value(runs, name, keys) for name, keys in SHARED_SETTINGS.items()}
+    if shared["engine"] == Engine.mujoco:  # MuJoCo's own step, not PyBullet's sim.physics_step
+        shared["physics_step"] = _shared_value(runs, "physics_step", MUJOCO_STEP)
     for name, asked in (("engine", engine), ("scale", scale)):
         if shared[name] != asked:
             raise AggregationError(
@@ -287,6 +279,20 @@ def read_summaries(
         raise ValueError(f"two summaries of one engine: {', '.join(map(str, metas))}")
     order = labels.ordered(engines, labels.ENGINES)
     return sorted(summaries, key=lambda summary: order.index(summary[2]["engine"]))
+
+
+def _shared_value(runs: list[RunFolder], name: str, keys: tuple[str, ...]) -> Any:
+    """The one value of a setting that all runs share; AggregationError if they disagree."""
+    values: dict[Any, list[Path]] = {}
+    for run in runs:
+        values.setdefault(_lookup(run, keys), []).append(run.path)
+    if len(values) > 1:
+        listing = "\n  ".join(
+            f"{name} = {value!r}: {len(paths)} run(s), e.g. {paths[0]}"
+            for value, paths in values.items()
+        )
+        raise AggregationError(f"the runs disagree on {name}:\n  {listing}")
+    return next(iter(values))
 
 
 def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:

@@ -17,7 +17,7 @@ from omegaconf import OmegaConf
 
 from hexapod_ga import records, robot
 from hexapod_ga.cli_config import register_configs
-from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, SimConfig
+from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, MujocoConfig, SimConfig
 from hexapod_ga.report import labels
 
 _LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, made up
@@ -151,6 +151,7 @@ def manifest(
                 "window": float(window),
                 "physics_step": physics_step,
                 "control_step": 0.032,
+                "mujoco": {"timestep": MujocoConfig.timestep},
             },
         },
         "git": {"commit": "0" * 40, "dirty": False},
