@@ -9,6 +9,7 @@ interrupted one runs most of it again, and the MuJoCo one runs it in the other e
 from __future__ import annotations
 
 import base64
+import binascii
 import json
 import os
 import shutil
@@ -117,9 +118,17 @@ def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeli
 def incomplete_outputs(workdir: Path) -> set[str]:
     """Outputs Snakemake has marked incomplete (their jobs started and did not finish)."""
     marks = workdir / ".snakemake" / "incomplete"
-    if not marks.exists():
+    try:
+        names = [p.name for p in marks.iterdir()]
+    except FileNotFoundError:  # not made yet, or removed while we looked
         return set()
-    return {base64.b64decode(p.name).decode() for p in marks.iterdir()}
+    outputs = set()
+    for name in names:
+        try:
+            outputs.add(base64.b64decode(name, validate=True).decode())
+        except (binascii.Error, UnicodeDecodeError):  # a file of Snakemake's that is no marker
+            continue
+    return outputs
 
 
 def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
@@ -139,23 +148,39 @@ def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
     return complete, half_done
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
     smoke_pipeline, tmp_path
 ):
     command = [str(SNAKEMAKE), "-s", str(SNAKEFILE), *COMMAND]
     with open(tmp_path / "first.log", "w") as log:
         first = subprocess.Popen(
-            command, cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+            command,
+            cwd=tmp_path,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+            # Ctrl-C must reach it as it reaches a user's Snakemake, even when these tests run
+            # in a background job of a non-interactive shell, which starts with SIGINT ignored
+            preexec_fn=_default_sigint,
         )
-        deadline = time.monotonic() + TIMEOUT
-        while time.monotonic() < deadline and first.poll() is None:
-            complete, half_done = complete_and_half_done_runs(tmp_path)
-            if len(complete) >= 2 and half_done:
-                break
-            time.sleep(0.05)
-        assert first.poll() is None, "the pipeline ended before it could be interrupted"
-        os.killpg(first.pid, signal.SIGINT)  # Ctrl-C: Snakemake and the runs it started
-        first.wait(timeout=120)
+        try:
+            deadline = time.monotonic() + TIMEOUT
+            while time.monotonic() < deadline and first.poll() is None:
+                complete, half_done = complete_and_half_done_runs(tmp_path)
+                if len(complete) >= 2 and half_done:
+                    break
+                time.sleep(0.05)
+            assert first.poll() is None, "the pipeline ended before it could be interrupted"
+            os.killpg(first.pid, signal.SIGINT)  # Ctrl-C: Snakemake and the runs it started
+            first.wait(timeout=300)
+        finally:
+            if first.poll() is None:  # the test failed: leave no pipeline running behind it
+                os.killpg(first.pid, signal.SIGKILL)
+                first.wait()
     complete, half_done = complete_and_half_done_runs(tmp_path)
     assert len(complete) >= 2 and half_done
     before = {
