@@ -9,8 +9,8 @@
 #   one gait cycle per evaluation.
 # - MuJoCo: the same 600 evaluations of the paper's 20 s window, at an 8 ms timestep with 40 ms
 #   contacts, about 8x cheaper than PyBullet's default at rho 0.84 against MuJoCo's 1 ms
-#   (docs/mujoco.md). Measured, this sweep takes about 40 min on 2 cores, over the half hour
-#   (README, "Measured figures"); a window of about 13 s would fit.
+#   (docs/mujoco.md). Measured, this sweep takes about 32-34 min on 2 cores, just over the half hour
+#   (README, "Measured figures"); a window of about 17 s would fit.
 scale: demo
 budget: 600
 sim:
