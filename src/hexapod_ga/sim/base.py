@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hexapod_ga import robot
 from hexapod_ga.controller import MotorPlan
 
 
@@ -128,3 +129,31 @@ def check_substeps(key: str, physics_step: float, control_step: float) -> int:
             "number of steps"
         )
     return int(round(substeps))
+
+
+class TraceBuffer:
+    """The arrays of one rollout's ``Traces``, filled step by step by an engine's recorder."""
+
+    def __init__(self, n: int, n_links: int, control_step: float) -> None:
+        self.control_step = control_step
+        self.commanded = np.empty((n, robot.N_JOINTS))
+        self.measured = np.empty((n, robot.N_JOINTS))
+        self.base_position = np.empty((n, 3))
+        self.base_orientation = np.empty((n, 4))
+        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
+        self.link_position = np.empty((n, n_links, 3))
+        self.link_orientation = np.empty((n, n_links, 4))
+
+    def finish(self) -> Traces:
+        n = self.commanded.shape[0]
+        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
+        return Traces(
+            time=(np.arange(n) + 1) * self.control_step,
+            commanded=self.commanded.reshape(shape),
+            measured=self.measured.reshape(shape),
+            base_position=self.base_position,
+            base_orientation=self.base_orientation,
+            foot_contact=self.foot_contact,
+            link_position=self.link_position,
+            link_orientation=self.link_orientation,
+        )

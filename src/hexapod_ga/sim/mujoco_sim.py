@@ -42,7 +42,7 @@ import numpy as np
 from hexapod_ga import robot
 from hexapod_ga.config import MujocoCone, MujocoIntegrator, SimConfig
 from hexapod_ga.controller import MotorPlan
-from hexapod_ga.sim.base import Rollout, Simulator, Traces, check_substeps
+from hexapod_ga.sim.base import Rollout, Simulator, TraceBuffer, check_substeps
 
 BODY = "body"  # the URDF's root link
 FLOOR = "floor"
@@ -273,19 +273,12 @@ def _xyzw(wxyz: np.ndarray) -> np.ndarray:
     return np.asarray([wxyz[1], wxyz[2], wxyz[3], wxyz[0]])
 
 
-class _Recorder:
+class _Recorder(TraceBuffer):
     """Collects the traces of one rollout (only used when traces are asked for)."""
 
     def __init__(self, sim: MujocoSimulator, n: int) -> None:
+        super().__init__(n, len(sim.links), sim.sim.control_step)
         self.sim = sim
-        n_links = len(sim.links)
-        self.commanded = np.empty((n, robot.N_JOINTS))
-        self.measured = np.empty((n, robot.N_JOINTS))
-        self.base_position = np.empty((n, 3))
-        self.base_orientation = np.empty((n, 4))
-        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
-        self.link_position = np.empty((n, n_links, 3))
-        self.link_orientation = np.empty((n, n_links, 4))
 
     def sample(self, w: int, target: np.ndarray) -> None:
         sim, d = self.sim, self.sim.data
@@ -304,17 +297,3 @@ class _Recorder:
                     self.foot_contact[w, leg] = True
         self.link_position[w] = d.xpos[sim.links]
         self.link_orientation[w] = d.xquat[sim.links][:, [1, 2, 3, 0]]
-
-    def finish(self) -> Traces:
-        n = self.commanded.shape[0]
-        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
-        return Traces(
-            time=(np.arange(n) + 1) * self.sim.sim.control_step,
-            commanded=self.commanded.reshape(shape),
-            measured=self.measured.reshape(shape),
-            base_position=self.base_position,
-            base_orientation=self.base_orientation,
-            foot_contact=self.foot_contact,
-            link_position=self.link_position,
-            link_orientation=self.link_orientation,
-        )

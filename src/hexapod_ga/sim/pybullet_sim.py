@@ -29,7 +29,7 @@ from hexapod_ga import robot
 from hexapod_ga.config import SimConfig
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.sim._quiet import import_pybullet
-from hexapod_ga.sim.base import Rollout, Simulator, Traces, check_substeps
+from hexapod_ga.sim.base import Rollout, Simulator, TraceBuffer, check_substeps
 
 p = import_pybullet()
 import pybullet_data  # noqa: E402  (after pybullet, whose banner import_pybullet silences)
@@ -225,19 +225,12 @@ class PyBulletSimulator(Simulator):
             p.disconnect(self.client)
 
 
-class _Recorder:
+class _Recorder(TraceBuffer):
     """Collects the traces of one rollout (only used when traces are asked for)."""
 
     def __init__(self, sim: Simulator, n: int) -> None:
+        super().__init__(n, len(sim.link_names), sim.sim.control_step)
         self.sim = sim
-        n_links = len(sim.link_names)
-        self.commanded = np.empty((n, robot.N_JOINTS))
-        self.measured = np.empty((n, robot.N_JOINTS))
-        self.base_position = np.empty((n, 3))
-        self.base_orientation = np.empty((n, 4))
-        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
-        self.link_position = np.empty((n, n_links, 3))
-        self.link_orientation = np.empty((n, n_links, 4))
 
     def sample(self, w: int, target: list[float]) -> None:
         sim, cid, body = self.sim, self.sim.client, self.sim.robot
@@ -260,17 +253,3 @@ class _Recorder:
         for i, ls in enumerate(links):
             self.link_position[w, i] = ls[4]
             self.link_orientation[w, i] = ls[5]
-
-    def finish(self) -> Traces:
-        n = self.commanded.shape[0]
-        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
-        return Traces(
-            time=(np.arange(n) + 1) * self.sim.sim.control_step,
-            commanded=self.commanded.reshape(shape),
-            measured=self.measured.reshape(shape),
-            base_position=self.base_position,
-            base_orientation=self.base_orientation,
-            foot_contact=self.foot_contact,
-            link_position=self.link_position,
-            link_orientation=self.link_orientation,
-        )
