@@ -4,6 +4,7 @@
 defaults:
   - run_schema
   - strategy: decentralized
+  - fitness: paper
   - scale: demo
   - _self_
 

@@ -20,12 +20,13 @@ from hexapod_ga.config import (
     CoevConfig,
     DecentralizedConfig,
     Engine,
+    FitnessConfig,
     RunConfig,
     SimConfig,
 )
 
 CONF_DIR = robot.REPO_ROOT / "conf"
-GROUPS = ("strategy", "scale")
+GROUPS = ("strategy", "fitness", "scale")
 
 
 class ConfigError(ValueError):
@@ -57,6 +58,7 @@ def register_configs() -> None:
     cs.store(group="strategy", name="decentralized_schema", node=DecentralizedConfig)
     cs.store(group="strategy", name="coev_schema", node=CoevConfig)
     cs.store(group="strategy", name="centralized_schema", node=CentralizedConfig)
+    cs.store(group="fitness", name="fitness_schema", node=FitnessConfig)
 
 
 def group_options(group: str) -> list[str]:
@@ -174,6 +176,19 @@ def check_run_config(cfg: RunConfig) -> None:
     _require(ga.mutation.size >= 0, "ga.mutation.size", ga.mutation.size, ">= 0 rad")
     _require(
         cfg.fitness.height_weight >= 0, "fitness.height_weight", cfg.fitness.height_weight, ">= 0"
+    )
+    fall = cfg.fitness.fall
+    _require(
+        0 < fall.tilt_limit_deg <= 90,
+        "fitness.fall.tilt_limit_deg",
+        fall.tilt_limit_deg,
+        "an angle in (0, 90] degrees",
+    )
+    _require(
+        fall.max_flight_time is None or fall.max_flight_time > 0,
+        "fitness.fall.max_flight_time",
+        fall.max_flight_time,
+        "null (no limit) or > 0 seconds",
     )
 
 

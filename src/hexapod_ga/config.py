@@ -57,6 +57,13 @@ class DistanceKind(StrEnum):
     forward = "forward"  # displacement along +x only (the paper also says "on the X-axis")
 
 
+class FitnessName(StrEnum):
+    """Which fitness scores a gait (``hexapod_ga.fitness``); the run folder's path carries it."""
+
+    paper = "paper"  # [paper] the largest distance from the start over the whole window
+    walking = "walking"  # [choice] the paper's distance up to the first fall (docs/walking.md)
+
+
 class MutationKind(StrEnum):
     """Which mutation operator makes children (``hexapod_ga.operators``).
 
@@ -116,9 +123,32 @@ class ControllerConfig:
 
 
 @dataclass
+class FallConfig:
+    """What ends an evaluation under the walking fitness: the robot has fallen (docs/walking.md).
+
+    Checked at the end of every control step of the window.
+    """
+
+    tilt_limit_deg: float = 45.0  # [study] the body's up axis this far from the vertical
+    body_contact: bool = True  # [choice] any link other than a foot touching the ground
+    max_flight_time: float | None = (
+        None  # [study] s with all six feet off the ground; None: no limit
+    )
+
+
+@dataclass
 class FitnessConfig:
+    """The fitness group (``conf/fitness/``): ``fitness=paper`` (default) or ``fitness=walking``."""
+
+    name: FitnessName = FitnessName.paper
     distance: DistanceKind = DistanceKind.euclidean  # [paper]
     height_weight: float = 0.0  # [paper] 0; the authors' code used 0.2 x mean body height
+    fall: FallConfig = field(default_factory=FallConfig)  # used by the walking fitness only
+
+    @property
+    def stops_at_fall(self) -> bool:
+        """Whether an evaluation ends at the first control step where the robot has fallen."""
+        return FitnessName(self.name) is FitnessName.walking
 
 
 @dataclass
@@ -178,7 +208,10 @@ class RunConfig:
     ablate_mode: AblateMode = AblateMode.locked
     seed: int = 0
     workers: int = 1
-    out: str = "data/runs/${sim.engine}/${scale}/${strategy.name}/ablate-${ablate}/seed-${seed}"
+    out: str = (
+        "data/runs/${sim.engine}/${fitness.name}/${scale}/${strategy.name}/ablate-${ablate}"
+        "/seed-${seed}"
+    )
     progress: bool = True
     sim: SimConfig = field(default_factory=SimConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)

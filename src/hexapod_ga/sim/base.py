@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 
@@ -55,17 +56,71 @@ class Traces:
     link_orientation: np.ndarray
 
 
+class Ending(StrEnum):
+    """Why an evaluation ended. Logged per evaluation (``evaluations.parquet``'s ``ended``)."""
+
+    window = "window"  # the whole window was simulated
+    tilt = "tilt"  # fell: the body's up axis tilted past the limit (StopRule.tilt_limit_deg)
+    contact = "contact"  # fell: a link other than a foot touched the ground
+    flight = "flight"  # all six feet off the ground for longer than the limit
+    unstable = "unstable"  # the simulation blew up: the evaluation is failed, not scored
+
+    @property
+    def fell(self) -> bool:
+        return self in (Ending.tilt, Ending.contact, Ending.flight)
+
+    @property
+    def code(self) -> int:
+        """A small integer for binary logs (the journal): the member's position."""
+        return _ENDING_ORDER.index(self)
+
+    @classmethod
+    def from_code(cls, code: int) -> Ending:
+        return _ENDING_ORDER[int(code)]
+
+
+_ENDING_ORDER = tuple(Ending)
+
+
+@dataclass(frozen=True)
+class StopRule:
+    """When an engine stops an evaluation early, checked at the end of every window step.
+
+    The engine always stops a simulation that blows up (``Ending.unstable``). With a rule it
+    also stops at the first fall.
+
+    Attributes:
+        tilt_limit_deg: a fall when the body's up axis is further than this from the vertical.
+        body_contact: a fall when any link other than a foot touches the ground.
+        max_flight_steps: a fall after more than this many consecutive control steps with no
+            foot on the ground; None: no limit.
+    """
+
+    tilt_limit_deg: float = 90.0
+    body_contact: bool = True
+    max_flight_steps: int | None = None
+
+
 @dataclass(frozen=True)
 class Rollout:
     """What one evaluation returns.
 
     Attributes:
-        gps: (W+1, 3) body centre of mass (m): row 0 at the window's start, row k after step k.
-        traces: the full per-step record, only when asked for.
+        gps: (S+1, 3) body centre of mass (m): row 0 at the window's start, row k after step k,
+            for the S = ``end_step`` window steps that were simulated (all W of them unless the
+            evaluation stopped early).
+        traces: the full per-step record (S steps), only when asked for.
+        ending: why the evaluation ended.
+        end_step: window steps simulated (the step at whose end the evaluation stopped).
+        detail: what ended it, for people: the tilt, the link that touched the ground, or what
+            blew up; empty when the whole window ran.
     """
 
     gps: np.ndarray
     traces: Traces | None = None
+    ending: Ending = Ending.window
+    end_step: int = -1
+    detail: str = ""
 
 
 class Simulator(ABC):
