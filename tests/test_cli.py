@@ -26,6 +26,9 @@ EXPECTED_COLUMNS = [
     "strategy",
     "ablate",
     "seed",
+    "ended",
+    "end_step",
+    "reused",
 ]
 
 
@@ -48,12 +51,13 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         "seed=0",
         "budget=1500",
         "engine=pybullet",
+        "fitness=paper",
         "workers=1",
-        "out=data/runs/pybullet/smoke/",
+        "out=data/runs/pybullet/paper/smoke/",
     )
     for word in words:
         assert word in first
-    run_dir = tmp_path / "data/runs/pybullet/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
+    run_dir = tmp_path / "data/runs/pybullet/paper/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
     assert f"outputs in {run_dir.relative_to(tmp_path)}" in out.stdout
     evaluations = pd.read_parquet(run_dir / records.EVALUATIONS)
     assert list(evaluations.columns) == EXPECTED_COLUMNS

@@ -78,7 +78,8 @@ def describe(cfg: RunConfig) -> str:
         f"scale={cfg.scale} budget={cfg.budget} evaluations ({generations} generations x "
         f"{per_generation} = {generations * per_generation}, "
         f"{generations * per_generation // EFFECTIVE_GENERATION} effective generations) "
-        f"engine={cfg.sim.engine} window={cfg.sim.window:g} s workers={cfg.workers} out={cfg.out}"
+        f"engine={cfg.sim.engine} fitness={cfg.fitness.name} window={cfg.sim.window:g} s "
+        f"workers={cfg.workers} out={cfg.out}"
     )
 
 

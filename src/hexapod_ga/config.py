@@ -213,6 +213,7 @@ class RunConfig:
         "/seed-${seed}"
     )
     progress: bool = True
+    reuse: bool = True  # [choice] a gait bit-identical to one already simulated gets its fitness
     sim: SimConfig = field(default_factory=SimConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     fitness: FitnessConfig = field(default_factory=FitnessConfig)

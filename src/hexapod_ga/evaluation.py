@@ -1,12 +1,19 @@
 """One evaluation: genome -> motor plan (controller) -> rollout (simulator) -> fitness.
 
 This is the function everything else stands on: simulate one gait of the Mantis for the window
-(20 s by default) and return its fitness. ``GaitEvaluator.fitness`` is the plain, fast path;
-``GaitEvaluator.rollout(..., record=True)`` also returns the per-step traces for replays.
+(20 s by default) and return its fitness. ``GaitEvaluator.evaluate`` is the plain, fast path
+(fitness, and why and when the evaluation ended); ``GaitEvaluator.rollout(..., record=True)``
+also returns the per-step traces for replays.
+
+Under the walking fitness the simulator stops at the first fall (``StopRule`` from
+``fitness.fall``) and the fitness is the paper's distance up to there. Under either fitness a
+simulation that blows up is stopped and failed: its fitness is ``FAILED_FITNESS`` and its
+ending ``unstable``, never a distance.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -15,8 +22,10 @@ import numpy as np
 from hexapod_ga import robot
 from hexapod_ga.config import AblateMode, ControllerConfig, FitnessConfig, SimConfig
 from hexapod_ga.controller import MotorPlan, motor_plan
+from hexapod_ga.fitness import FAILED_FITNESS
 from hexapod_ga.fitness import fitness as fitness_of
 from hexapod_ga.sim import Rollout, open_simulator
+from hexapod_ga.sim.base import Ending, StopRule
 
 
 def validate_genome(genome: np.ndarray) -> np.ndarray:
@@ -74,6 +83,39 @@ class EvaluationSettings:
         """Control steps in the evaluation window (625 for 20 s of 32 ms)."""
         return int(round(self.sim.window / self.sim.control_step))
 
+    @property
+    def stop_rule(self) -> StopRule | None:
+        """When the simulator ends an evaluation at a fall: under the walking fitness only."""
+        if not self.fitness.stops_at_fall:
+            return None
+        fall = self.fitness.fall
+        flight = fall.max_flight_time
+        return StopRule(
+            tilt_limit_deg=fall.tilt_limit_deg,
+            body_contact=fall.body_contact,
+            # more than this many whole steps in the air is a fall
+            max_flight_steps=None
+            if flight is None
+            else math.floor(flight / self.sim.control_step + 1e-9),
+        )
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The outcome of one evaluation.
+
+    Attributes:
+        fitness: m; ``FAILED_FITNESS`` for an unstable simulation.
+        ending: why it ended (``Ending``).
+        end_step: window steps simulated.
+        detail: what ended it, for people ("" when the window ran to its end).
+    """
+
+    fitness: float
+    ending: Ending
+    end_step: int
+    detail: str = ""
+
 
 class GaitEvaluator:
     """Simulates gaits of the Mantis and scores them; holds one simulator for its lifetime.
@@ -101,8 +143,15 @@ class GaitEvaluator:
 
     def rollout(self, genome: np.ndarray, record: bool = False) -> tuple[float, Rollout]:
         """Fitness and rollout of one gait; ``record=True`` adds the per-step traces."""
-        result = self.simulator.run(self.plan(genome), record=record)
+        result = self.simulator.run(self.plan(genome), record=record, stop=self.settings.stop_rule)
+        if result.ending is Ending.unstable:
+            return FAILED_FITNESS, result
         return fitness_of(result.gps, self.settings.fitness), result
+
+    def evaluate(self, genome: np.ndarray) -> Evaluation:
+        """Fitness of one gait, and why and when its evaluation ended."""
+        fitness, result = self.rollout(genome)
+        return Evaluation(fitness, result.ending, result.end_step, result.detail)
 
     def fitness(self, genome: np.ndarray) -> float:
         """Fitness (m) of one gait."""

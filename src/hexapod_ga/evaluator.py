@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from hexapod_ga import robot
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.evaluation import Evaluation, EvaluationSettings, GaitEvaluator
 
 _worker_evaluator: GaitEvaluator | None = None
 
@@ -25,9 +25,9 @@ def _start_worker(settings: EvaluationSettings, urdf_path: str) -> None:
     _worker_evaluator = GaitEvaluator(settings, urdf_path)
 
 
-def _evaluate_in_worker(genome: np.ndarray) -> float:
+def _evaluate_in_worker(genome: np.ndarray) -> Evaluation:
     assert _worker_evaluator is not None, "worker not started"
-    return _worker_evaluator.fitness(genome)
+    return _worker_evaluator.evaluate(genome)
 
 
 class Evaluator:
@@ -57,21 +57,21 @@ class Evaluator:
             ctx = mp.get_context("spawn")
             self._pool = ctx.Pool(workers, _start_worker, (settings, str(urdf_path)))
 
-    def evaluate(self, genomes: np.ndarray) -> np.ndarray:
-        """Fitness of each gait.
+    def evaluate(self, genomes: np.ndarray) -> list[Evaluation]:
+        """Simulate and score each gait.
 
         Args:
             genomes: (n, 6, 3, 3) gaits.
 
         Returns:
-            (n,) fitness (m), in the order of ``genomes``.
+            n evaluations (fitness in m, and how each ended), in the order of ``genomes``.
         """
         genomes = np.asarray(genomes, dtype=float)
         if self._local is not None:
-            return np.array([self._local.fitness(g) for g in genomes], dtype=float)
+            return [self._local.evaluate(g) for g in genomes]
         # chunks of one: evaluations take ~0.1-0.5 s, the round trip ~0.1 ms; small chunks
         # balance the load best.
-        return np.array(self._pool.map(_evaluate_in_worker, list(genomes), chunksize=1))
+        return self._pool.map(_evaluate_in_worker, list(genomes), chunksize=1)
 
     def close(self) -> None:
         if self._local is not None:

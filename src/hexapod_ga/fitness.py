@@ -11,6 +11,11 @@ import numpy as np
 
 from hexapod_ga.config import DistanceKind, FitnessConfig
 
+# The fitness of an evaluation whose simulation blew up: the lowest a distance can be, so that
+# roulette selection never picks it (``hexapod_ga.operators.roulette``); the evaluation is marked
+# ``unstable`` in the logs, so it is never mistaken for a gait that stood still.
+FAILED_FITNESS = 0.0
+
 
 def max_horizontal_distance(gps: np.ndarray) -> float:
     """Largest horizontal Euclidean distance (m) from the window's start, over the window.
@@ -33,7 +38,11 @@ def mean_height(gps: np.ndarray) -> float:
 
 
 def fitness(gps: np.ndarray, cfg: FitnessConfig) -> float:
-    """The fitness of one evaluation (m): distance term + ``height_weight`` x mean height."""
+    """The fitness of one evaluation (m): distance term + ``height_weight`` x mean height.
+
+    ``gps`` holds the steps that were simulated: under the walking fitness the evaluation stops
+    at the first fall, so this is the paper's distance up to the fall.
+    """
     if cfg.distance is DistanceKind.euclidean:
         value = max_horizontal_distance(gps)
     else:

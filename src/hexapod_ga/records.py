@@ -62,6 +62,9 @@ JOURNAL_DTYPE = np.dtype(
         ("scored_leg", "<i8"),
         ("fitness", "<f8"),
         ("genome", "<f8", (robot.GENOME_SIZE,)),
+        ("ending", "<i1"),  # hexapod_ga.sim.Ending.code
+        ("end_step", "<i4"),  # window steps simulated
+        ("reused", "?"),  # the fitness of an earlier, bit-identical gait of the run, not simulated
     ]
 )
 PACKAGES = (
@@ -166,8 +169,16 @@ class Journal:
 
 
 def journal_records(
-    first_evaluation: int, generation: int, scored_leg: np.ndarray, fitness, genomes
+    first_evaluation: int,
+    generation: int,
+    scored_leg: np.ndarray,
+    fitness,
+    genomes,
+    ending,
+    end_step,
+    reused,
 ) -> np.ndarray:
+    """One batch's journal records; ``ending`` as ``Ending.code`` integers."""
     n = len(fitness)
     rec = np.empty(n, dtype=JOURNAL_DTYPE)
     rec["evaluation"] = np.arange(first_evaluation, first_evaluation + n)
@@ -175,13 +186,24 @@ def journal_records(
     rec["scored_leg"] = scored_leg
     rec["fitness"] = fitness
     rec["genome"] = np.asarray(genomes).reshape(n, robot.GENOME_SIZE)
+    rec["ending"] = ending
+    rec["end_step"] = end_step
+    rec["reused"] = reused
     return rec
 
 
 def evaluations_frame(
     records: np.ndarray, strategy: str, ablate: str, seed: int, effective_generation: int
 ) -> pd.DataFrame:
-    """The ``evaluations.parquet`` table from journal records."""
+    """The ``evaluations.parquet`` table from journal records.
+
+    The columns of earlier versions come first, unchanged; then ``ended`` (why the evaluation
+    ended: ``hexapod_ga.sim.Ending``), ``end_step`` (window steps simulated) and ``reused``
+    (True: the gait is bit-identical to an earlier one of the run, whose fitness it was given
+    without a new simulation; it still counts against the budget).
+    """
+    from hexapod_ga.sim.base import Ending
+
     columns: dict[str, Any] = {
         "evaluation": records["evaluation"],
         "generation": records["generation"],
@@ -196,6 +218,10 @@ def evaluations_frame(
     frame["strategy"] = strategy
     frame["ablate"] = ablate
     frame["seed"] = np.int64(seed)
+    names = np.array([ending.value for ending in Ending])
+    frame["ended"] = names[records["ending"].astype(np.int64)]
+    frame["end_step"] = records["end_step"].astype(np.int64)
+    frame["reused"] = records["reused"].astype(bool)
     return frame
 
 

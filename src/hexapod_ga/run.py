@@ -6,6 +6,12 @@ multiple of 1500 is met exactly by all three strategies, with or without a disab
 every batch the run appends the batch's evaluations to the journal and saves a checkpoint; the
 same command on a folder with a checkpoint resumes from it and finishes with outputs bit-identical
 to those of a run never interrupted (``generations.parquet``'s ``wall_time`` aside).
+
+Exact reuse (``reuse=true``, the default): a gait whose 54 numbers are bit-identical to one the run
+has already simulated is given that evaluation's fitness and ending instead of a new simulation
+(an evaluation is deterministic, so the number is the same); it still counts against the budget,
+as in the paper, and ``evaluations.parquet`` marks it (``reused``). The memo is rebuilt from the
+journal on resume.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ from hexapod_ga import records, robot
 from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig
 from hexapod_ga.evaluation import EvaluationSettings
 from hexapod_ga.evaluator import Evaluator
+from hexapod_ga.sim.base import Ending
 from hexapod_ga.strategies import make_strategy
 
 log = logging.getLogger("hexapod_ga")
@@ -72,6 +79,73 @@ class RunState:
 def _seeded_rng(seed: int) -> np.random.Generator:
     # one stream for the strategy; SeedSequence keeps room for more streams later
     return np.random.default_rng(np.random.SeedSequence(seed))
+
+
+@dataclass
+class BatchResult:
+    """A batch's evaluations, in the batch's order: (n,) arrays."""
+
+    fitness: np.ndarray
+    ending: np.ndarray  # Ending.code
+    end_step: np.ndarray
+    reused: np.ndarray
+    detail: list[str]
+
+
+class GaitMemo:
+    """The evaluations of a run by the exact bytes of their genomes (54 float64 numbers)."""
+
+    def __init__(self) -> None:
+        self._known: dict[bytes, tuple[float, int, int]] = {}
+
+    def __len__(self) -> int:
+        return len(self._known)
+
+    def add_records(self, records_: np.ndarray) -> None:
+        """Learn the evaluations of journal records (on resume)."""
+        for rec in records_:
+            self._known.setdefault(
+                rec["genome"].tobytes(),
+                (float(rec["fitness"]), int(rec["ending"]), int(rec["end_step"])),
+            )
+
+    def evaluate(self, evaluator: Evaluator, genomes: np.ndarray) -> BatchResult:
+        """Simulate the gaits not seen before (each once), and take the rest from the memo."""
+        genomes = np.ascontiguousarray(genomes, dtype=np.float64)
+        keys = [g.tobytes() for g in genomes]
+        first: dict[bytes, int] = {}
+        for i, key in enumerate(keys):
+            if key not in self._known and key not in first:
+                first[key] = i
+        simulated = evaluator.evaluate(genomes[list(first.values())]) if first else []
+        details: dict[bytes, str] = {}
+        for key, result in zip(first, simulated, strict=True):
+            self._known[key] = (result.fitness, result.ending.code, result.end_step)
+            details[key] = result.detail
+        known = [self._known[key] for key in keys]
+        return BatchResult(
+            fitness=np.array([k[0] for k in known], dtype=float),
+            ending=np.array([k[1] for k in known], dtype=np.int8),
+            end_step=np.array([k[2] for k in known], dtype=np.int32),
+            reused=np.array([first.get(key) != i for i, key in enumerate(keys)]),
+            detail=[
+                details.get(key, "") if first.get(key) == i else "" for i, key in enumerate(keys)
+            ],
+        )
+
+
+def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | None) -> BatchResult:
+    """A batch's evaluations: through the memo, or every gait simulated (``reuse=false``)."""
+    if memo is not None:
+        return memo.evaluate(evaluator, genomes)
+    results = evaluator.evaluate(genomes)
+    return BatchResult(
+        fitness=np.array([r.fitness for r in results], dtype=float),
+        ending=np.array([r.ending.code for r in results], dtype=np.int8),
+        end_step=np.array([r.end_step for r in results], dtype=np.int32),
+        reused=np.zeros(len(results), dtype=bool),
+        detail=[r.detail for r in results],
+    )
 
 
 class Progress:
@@ -160,6 +234,7 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         state: RunState = saved["state"]
         strategy.restore(state.strategy)
         journal.truncate(state.evaluations)
+        resumed_records = journal.read() if cfg.reuse else None
         manifest = records.read_json(manifest_path) if manifest_path.exists() else None
         if manifest is None:
             manifest = records.new_manifest(resolved_config)
@@ -168,24 +243,29 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     else:
         state = RunState(strategy=strategy.state())
         journal.truncate(0)
+        resumed_records = None
         manifest = records.new_manifest(resolved_config)
     manifest["status"] = "running"
     records.atomic_write_json(manifest_path, manifest)
 
+    memo = GaitMemo() if cfg.reuse else None
+    if memo is not None and resumed_records is not None:
+        memo.add_records(resumed_records)
     session_start = time.monotonic()
     progress = Progress(total, state.evaluations, cfg.progress)
     try:
         with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
             while strategy.generation < n_generations:
                 batch = strategy.ask()
-                fitness = evaluator.evaluate(batch.genomes)
-                strategy.tell(fitness)
-                _record_batch(state, batch, fitness, journal, session_start)
+                result = evaluate_batch(evaluator, batch.genomes, memo)
+                _report_unstable(run_dir, state.evaluations, result)
+                strategy.tell(result.fitness)
+                _record_batch(state, batch, result, journal, session_start)
                 state.strategy = strategy.state()
                 records.atomic_write_pickle(
                     checkpoint_path, {"config": resolved_config, "state": state}
                 )
-                progress.update(state.evaluations, len(fitness), state.best_fitness)
+                progress.update(state.evaluations, len(result.fitness), state.best_fitness)
     except BaseException as exc:
         progress.close()
         interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
@@ -211,10 +291,33 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     return run_dir
 
 
-def _record_batch(state: RunState, batch, fitness: np.ndarray, journal, session_start) -> None:
+def _report_unstable(run_dir: Path, first: int, result: BatchResult) -> None:
+    """A log line for each simulation that blew up (failed, fitness 0), naming the run."""
+    unstable = Ending.unstable.code
+    for i in np.flatnonzero((result.ending == unstable) & ~result.reused):
+        log.warning(
+            "%s: evaluation %d blew up (%s); failed with fitness %g, not scored",
+            run_dir,
+            first + int(i),
+            result.detail[i],
+            result.fitness[i],
+        )
+
+
+def _record_batch(state: RunState, batch, result: BatchResult, journal, session_start) -> None:
     first = state.evaluations
+    fitness = result.fitness
     journal.append(
-        records.journal_records(first, batch.generation, batch.scored_leg, fitness, batch.genomes)
+        records.journal_records(
+            first,
+            batch.generation,
+            batch.scored_leg,
+            fitness,
+            batch.genomes,
+            result.ending,
+            result.end_step,
+            result.reused,
+        )
     )
     best = int(np.argmax(fitness))
     if fitness[best] > state.best_fitness:
@@ -224,8 +327,11 @@ def _record_batch(state: RunState, batch, fitness: np.ndarray, journal, session_
         state.best_generation = batch.generation
     wall = state.wall_time + (time.monotonic() - session_start)
     running_best = state.generation_rows[-1]["best_so_far"] if state.generation_rows else -np.inf
+    fell = np.isin(result.ending, [e.code for e in Ending if e.fell])
+    unstable = result.ending == Ending.unstable.code
     for start in range(0, len(fitness), EFFECTIVE_GENERATION):
-        chunk = fitness[start : start + EFFECTIVE_GENERATION]
+        part = slice(start, start + EFFECTIVE_GENERATION)
+        chunk = fitness[part]
         running_best = max(running_best, float(chunk.max()))
         done = first + start + len(chunk)
         state.generation_rows.append(
@@ -239,6 +345,9 @@ def _record_batch(state: RunState, batch, fitness: np.ndarray, journal, session_
                 "fitness_std": float(chunk.std(ddof=0)),
                 "best_so_far": running_best,
                 "wall_time": wall,
+                "fell": int(fell[part].sum()),
+                "unstable": int(unstable[part].sum()),
+                "reused": int(result.reused[part].sum()),
             }
         )
     state.evaluations = first + len(fitness)

@@ -21,6 +21,7 @@ determinism            the same plan gives bit-identical results, whatever ran b
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -133,15 +134,17 @@ class Simulator(ABC):
     link_names: tuple[str, ...]
 
     @abstractmethod
-    def run(self, plan: MotorPlan, record: bool = False) -> Rollout:
+    def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
         """Play a motor plan from the standing state.
 
         Args:
             plan: targets for settling + window steps and torque limits.
             record: also return the per-step traces.
+            stop: end the evaluation at the first fall (None: only a blow-up ends it early).
 
         Returns:
-            The GPS trace of the window, and the traces if asked for.
+            The GPS trace of the window up to where it ended, why it ended, and the traces if
+            asked for.
         """
 
     @abstractmethod
@@ -186,6 +189,97 @@ def check_substeps(key: str, physics_step: float, control_step: float) -> int:
     return int(round(substeps))
 
 
+# A body faster than this has blown up: the fastest evolved gaits throw the 236 kg body at up to
+# 4.9 m/s (shared/reference/walking-notes.md); 50 m/s is ten times that, far from any walk.
+MAX_BODY_SPEED = 50.0  # m/s
+
+
+class EndCheck:
+    """Decides, after each window step, whether an evaluation ends there, and why.
+
+    Both engines use it: they hand it what they read anyway (the GPS trace, the body's up axis)
+    and, only when a rule needs them, the links touching the ground. A simulation that blows up
+    (a state that is not finite, an engine's own instability warning, or a body moving faster
+    than ``MAX_BODY_SPEED``) always ends the evaluation; falls end it only under a ``StopRule``.
+
+    Args:
+        stop: the fall rule, or None (only blow-ups end an evaluation early).
+        control_step: s per control step.
+        link_names: the engine's link names, indexed as its contact reports index them.
+        feet: the link indices of the six feet.
+    """
+
+    def __init__(
+        self,
+        stop: StopRule | None,
+        control_step: float,
+        link_names: tuple[str, ...],
+        feet: tuple[int, ...],
+    ) -> None:
+        self.stop = stop
+        self.link_names = link_names
+        self.feet = frozenset(feet)
+        self.max_step = MAX_BODY_SPEED * control_step  # m per control step
+        self.min_up = None if stop is None else float(np.cos(np.deg2rad(stop.tilt_limit_deg)))
+        self.needs_contacts = stop is not None and (
+            stop.body_contact or stop.max_flight_steps is not None
+        )
+        self.flight_steps = 0
+
+    def unstable(self, w: int, gps: np.ndarray, warned: str = "") -> str:
+        """What blew up at window step ``w`` (``gps`` rows 0..w+1 filled), or "" if nothing did.
+
+        Args:
+            w: the window step just done.
+            gps: the GPS trace so far.
+            warned: the engine's own instability warning, if it raised one this step.
+        """
+        if warned:
+            return warned
+        here = gps[w + 1]
+        if not np.isfinite(here).all():
+            return "the body's position is not finite"
+        jump = float(np.sqrt(np.sum((here - gps[w]) ** 2)))
+        if jump > self.max_step:
+            return f"the body moved {jump:.3g} m in one control step (over {MAX_BODY_SPEED:g} m/s)"
+        return ""
+
+    def fall(self, up_z: float, touching: Callable[[], Iterable[int]]) -> tuple[Ending, str] | None:
+        """Whether the robot has fallen after this step, by the stop rule; None if it stands.
+
+        Args:
+            up_z: the vertical component of the body's up axis (cos of the tilt).
+            touching: gives the link indices in contact with the ground (asked only if needed).
+        """
+        if self.stop is None:
+            return None
+        if up_z < self.min_up:
+            tilt = float(np.degrees(np.arccos(np.clip(up_z, -1.0, 1.0))))
+            return Ending.tilt, f"tilted {tilt:.1f} deg (limit {self.stop.tilt_limit_deg:g})"
+        if not self.needs_contacts:
+            return None
+        links = set(touching())
+        if self.stop.body_contact:
+            others = sorted(links - self.feet)
+            if others:
+                names = ", ".join(self._name(link) for link in others)
+                return Ending.contact, f"{names} touched the ground"
+        if self.stop.max_flight_steps is not None:
+            self.flight_steps = 0 if links & self.feet else self.flight_steps + 1
+            if self.flight_steps > self.stop.max_flight_steps:
+                return Ending.flight, f"no foot on the ground for {self.flight_steps} steps"
+        return None
+
+    def _name(self, link: int) -> str:
+        return "body" if link < 0 else self.link_names[link]
+
+
+def up_axis_z(quaternion_xyzw) -> float:
+    """The vertical component of a frame's z axis, from its (x, y, z, w) orientation."""
+    x, y = quaternion_xyzw[0], quaternion_xyzw[1]
+    return 1.0 - 2.0 * (x * x + y * y)
+
+
 class TraceBuffer:
     """The arrays of one rollout's ``Traces``, filled step by step by an engine's recorder."""
 
@@ -199,16 +293,17 @@ class TraceBuffer:
         self.link_position = np.empty((n, n_links, 3))
         self.link_orientation = np.empty((n, n_links, 4))
 
-    def finish(self) -> Traces:
-        n = self.commanded.shape[0]
+    def finish(self, n: int | None = None) -> Traces:
+        """The traces of the first ``n`` steps (all by default): those that were simulated."""
+        n = self.commanded.shape[0] if n is None else n
         shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
         return Traces(
             time=(np.arange(n) + 1) * self.control_step,
-            commanded=self.commanded.reshape(shape),
-            measured=self.measured.reshape(shape),
-            base_position=self.base_position,
-            base_orientation=self.base_orientation,
-            foot_contact=self.foot_contact,
-            link_position=self.link_position,
-            link_orientation=self.link_orientation,
+            commanded=self.commanded[:n].reshape(shape),
+            measured=self.measured[:n].reshape(shape),
+            base_position=self.base_position[:n],
+            base_orientation=self.base_orientation[:n],
+            foot_contact=self.foot_contact[:n],
+            link_position=self.link_position[:n],
+            link_orientation=self.link_orientation[:n],
         )

@@ -42,7 +42,15 @@ import numpy as np
 from hexapod_ga import robot
 from hexapod_ga.config import MujocoCone, MujocoIntegrator, SimConfig
 from hexapod_ga.controller import MotorPlan
-from hexapod_ga.sim.base import Rollout, Simulator, TraceBuffer, check_substeps
+from hexapod_ga.sim.base import (
+    EndCheck,
+    Ending,
+    Rollout,
+    Simulator,
+    StopRule,
+    TraceBuffer,
+    check_substeps,
+)
 
 BODY = "body"  # the URDF's root link
 FLOOR = "floor"
@@ -55,6 +63,13 @@ _INTEGRATORS = {
     MujocoIntegrator.rk4: mujoco.mjtIntegrator.mjINT_RK4,
 }
 
+
+# MuJoCo's warnings that it found a bad state (and reset the data to carry on).
+_INSTABILITY_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
 
 _CONES = {
     MujocoCone.pyramidal: mujoco.mjtCone.mjCONE_PYRAMIDAL,
@@ -157,6 +172,10 @@ class MujocoSimulator(Simulator):
         self.links = np.array([b for b in range(m.nbody) if b not in (0, self.body)])
         self.link_names: tuple[str, ...] = tuple(m.body(b).name for b in self.links)
         self.feet = np.array([m.body(f"{name}_foot_link").id for name in robot.LEG_NAMES])
+        # A body's index among the links (as contact checks name them); the root body is -1.
+        self._link_of_body = {int(b): i for i, b in enumerate(self.links)}
+        self._link_of_body[self.body] = -1
+        self._foot_links = [self._link_of_body[int(f)] for f in self.feet]
         self.floor = m.geom(FLOOR).id
         self._foot_geoms = {
             int(g): leg
@@ -213,18 +232,34 @@ class MujocoSimulator(Simulator):
         """Back to the saved standing state."""
         mujoco.mj_copyData(self.data, self.model, self.state)
 
-    def run(self, plan: MotorPlan, record: bool = False) -> Rollout:
+    def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
         """Play a motor plan from the standing state.
 
         Args:
             plan: targets for settling + window steps and torque limits.
             record: also return the per-step traces.
+            stop: end the evaluation at the first fall (None: only a blow-up ends it early).
 
         Returns:
-            The GPS trace of the window, and the traces if asked for.
+            The GPS trace of the window up to where it ended, why it ended, and the traces if
+            asked for.
         """
         self.reset()
-        return self._play(plan, record)
+        return self._play(plan, record, stop)
+
+    def _touching(self) -> list[int]:
+        """Indices (into ``self.links``, -1 for the body) of links touching the floor now."""
+        d, n = self.data, self.data.ncon
+        if n == 0:
+            return []
+        geoms = d.contact.geom[:n]
+        touching = (d.contact.dist[:n] <= 0.0) & (geoms == self.floor).any(axis=1)
+        other = np.where(geoms[:, 0] == self.floor, geoms[:, 1], geoms[:, 0])[touching]
+        return [self._link_of_body[b] for b in self.model.geom_bodyid[other]]
+
+    def _warnings(self) -> int:
+        """How many times MuJoCo has warned of an unstable simulation in this data."""
+        return sum(int(self.data.warning[w].number) for w in _INSTABILITY_WARNINGS)
 
     def _set_motors(self, max_torque: np.ndarray) -> None:
         """Torque limits of a plan; each servo's gains scale with its joint's limit.
@@ -241,12 +276,15 @@ class MujocoSimulator(Simulator):
         m.actuator_biasprm[:, 1] = -kv * gain * scale
         m.actuator_biasprm[:, 2] = -kv * scale
 
-    def _play(self, plan: MotorPlan, record: bool) -> Rollout:
+    def _play(self, plan: MotorPlan, record: bool, stop: StopRule | None = None) -> Rollout:
         m, d = self.model, self.data
         self._set_motors(plan.max_torque)
         n_window = len(plan.targets) - plan.settle_steps
         gps = np.empty((n_window + 1, 3))
         recorder = _Recorder(self, n_window) if record else None
+        check = EndCheck(stop, self.sim.control_step, self.link_names, tuple(self._foot_links))
+        ending, detail, end = Ending.window, "", n_window
+        warnings = self._warnings()
         step, substeps, body = mujoco.mj_step, self.substeps, self.body
         if plan.settle_steps == 0:
             mujoco.mj_kinematics(m, d)
@@ -259,10 +297,34 @@ class MujocoSimulator(Simulator):
                 # mj_step leaves the poses of the last step's start: bring them to its end.
                 mujoco.mj_kinematics(m, d)
                 gps[w + 1] = d.xipos[body]
-                if recorder is not None and w >= 0:
-                    recorder.sample(w, target)
+                if w >= 0:
+                    if recorder is not None:
+                        recorder.sample(w, target)
+                    # MuJoCo resets its state when it finds a bad acceleration and carries on:
+                    # its warning counter is the only trace of that.
+                    now = self._warnings()
+                    warned = f"MuJoCo reported an unstable simulation ({self._warning_names()})"
+                    blown = check.unstable(w, gps, warned if now > warnings else "")
+                    if blown:
+                        ending, detail, end = Ending.unstable, blown, w + 1
+                        break
+                    fell = check.fall(float(d.xmat[body, 8]), self._touching)
+                    if fell is not None:
+                        (ending, detail), end = fell, w + 1
+                        break
         self._set_motors(self.rated_torque)
-        return Rollout(gps=gps, traces=recorder.finish() if recorder else None)
+        return Rollout(
+            gps=gps[: end + 1],
+            traces=recorder.finish(end) if recorder else None,
+            ending=ending,
+            end_step=end,
+            detail=detail,
+        )
+
+    def _warning_names(self) -> str:
+        return ", ".join(
+            mujoco.mjtWarning(w).name for w in _INSTABILITY_WARNINGS if self.data.warning[w].number
+        )
 
     def close(self) -> None:
         """Nothing to free: MuJoCo's model and data are ordinary Python objects."""

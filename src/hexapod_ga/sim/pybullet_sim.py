@@ -29,7 +29,16 @@ from hexapod_ga import robot
 from hexapod_ga.config import SimConfig
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.sim._quiet import import_pybullet
-from hexapod_ga.sim.base import Rollout, Simulator, TraceBuffer, check_substeps
+from hexapod_ga.sim.base import (
+    EndCheck,
+    Ending,
+    Rollout,
+    Simulator,
+    StopRule,
+    TraceBuffer,
+    check_substeps,
+    up_axis_z,
+)
 
 p = import_pybullet()
 import pybullet_data  # noqa: E402  (after pybullet, whose banner import_pybullet silences)
@@ -171,20 +180,27 @@ class PyBulletSimulator(Simulator):
         """Back to the saved standing state."""
         p.restoreState(stateId=self.state, physicsClientId=self.client)
 
-    def run(self, plan: MotorPlan, record: bool = False) -> Rollout:
+    def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
         """Play a motor plan from the standing state.
 
         Args:
             plan: targets for settling + window steps and torque limits.
             record: also return the per-step traces (costs extra PyBullet queries).
+            stop: end the evaluation at the first fall (None: only a blow-up ends it early).
 
         Returns:
-            The GPS trace of the window, and the traces if asked for.
+            The GPS trace of the window up to where it ended, why it ended, and the traces if
+            asked for.
         """
         self.reset()
-        return self._play(plan, record)
+        return self._play(plan, record, stop)
 
-    def _play(self, plan: MotorPlan, record: bool) -> Rollout:
+    def _touching(self) -> list[int]:
+        """Link indices of the robot in contact with the ground now (-1: the body)."""
+        points = p.getContactPoints(self.robot, self.plane, physicsClientId=self.client)
+        return [point[3] for point in points]
+
+    def _play(self, plan: MotorPlan, record: bool, stop: StopRule | None = None) -> Rollout:
         cid, body = self.client, self.robot
         targets = plan.targets.tolist()  # lists are cheaper to hand to PyBullet than arrays
         forces = plan.max_torque.tolist()
@@ -198,6 +214,8 @@ class PyBulletSimulator(Simulator):
             self.substeps,
         )
         recorder = _Recorder(self, n_window) if record else None
+        check = EndCheck(stop, self.sim.control_step, self.link_names, tuple(self.foot_links))
+        ending, detail, end = Ending.window, "", n_window
         if plan.settle_steps == 0:
             gps[0] = get_base(body, physicsClientId=cid)[0]
         for k, target in enumerate(targets):
@@ -215,10 +233,26 @@ class PyBulletSimulator(Simulator):
                 step(physicsClientId=cid)
             w = k - plan.settle_steps  # the window step just done; -1 is the last settling step
             if w >= -1:
-                gps[w + 1] = get_base(body, physicsClientId=cid)[0]
-                if recorder is not None and w >= 0:
-                    recorder.sample(w, target)
-        return Rollout(gps=gps, traces=recorder.finish() if recorder else None)
+                position, orientation = get_base(body, physicsClientId=cid)
+                gps[w + 1] = position
+                if w >= 0:
+                    if recorder is not None:
+                        recorder.sample(w, target)
+                    blown = check.unstable(w, gps)
+                    if blown:
+                        ending, detail, end = Ending.unstable, blown, w + 1
+                        break
+                    fell = check.fall(up_axis_z(orientation), self._touching)
+                    if fell is not None:
+                        (ending, detail), end = fell, w + 1
+                        break
+        return Rollout(
+            gps=gps[: end + 1],
+            traces=recorder.finish(end) if recorder else None,
+            ending=ending,
+            end_step=end,
+            detail=detail,
+        )
 
     def close(self) -> None:
         if p.isConnected(self.client):
