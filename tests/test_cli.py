@@ -150,6 +150,19 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
         ),
         ("scale=huge", "scale=huge is not allowed: one of demo, paper, smoke"),
         ("ablate=6", "ablate=6 is not allowed: none or a leg index 0-5"),
+        ("fitness=running", "fitness=running is not allowed: one of paper, walking"),
+        (
+            "fitness.fall.tilt_limit_deg=0",
+            "fitness.fall.tilt_limit_deg=0.0 is not allowed: an angle in (0, 90] degrees",
+        ),
+        (
+            "fitness.fall.tilt_limit_deg=91",
+            "fitness.fall.tilt_limit_deg=91.0 is not allowed: an angle in (0, 90] degrees",
+        ),
+        (
+            "fitness.fall.max_flight_time=-1",
+            "fitness.fall.max_flight_time=-1.0 is not allowed: null (no limit) or > 0 seconds",
+        ),
         ("seed=-1", "seed=-1 is not allowed: an integer >= 0"),
         ("workers=0", "workers=0 is not allowed: an integer >= 1"),
         ("budget=0", "budget=0 is not allowed: a positive number of evaluations"),

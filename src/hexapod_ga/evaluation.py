@@ -14,7 +14,7 @@ ending ``unstable``, never a distance.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -141,12 +141,21 @@ class GaitEvaluator:
             ablate_mode=s.ablate_mode,
         )
 
-    def rollout(self, genome: np.ndarray, record: bool = False) -> tuple[float, Rollout]:
-        """Fitness and rollout of one gait; ``record=True`` adds the per-step traces."""
-        result = self.simulator.run(self.plan(genome), record=record, stop=self.settings.stop_rule)
+    def rollout(
+        self, genome: np.ndarray, record: bool = False, fitness: FitnessConfig | None = None
+    ) -> tuple[float, Rollout]:
+        """Fitness and rollout of one gait.
+
+        Args:
+            genome: (6, 3, 3) gait.
+            record: also return the per-step traces.
+            fitness: score by this fitness instead of the settings' own (the same simulator).
+        """
+        settings = self.settings if fitness is None else replace(self.settings, fitness=fitness)
+        result = self.simulator.run(self.plan(genome), record=record, stop=settings.stop_rule)
         if result.ending is Ending.unstable:
             return FAILED_FITNESS, result
-        return fitness_of(result.gps, self.settings.fitness), result
+        return fitness_of(result.gps, settings.fitness), result
 
     def evaluate(self, genome: np.ndarray) -> Evaluation:
         """Fitness of one gait, and why and when its evaluation ended."""

@@ -27,6 +27,12 @@ entity                                 what
 ``/contacts/{LEG}``                    ``Scalars`` 0/1 per step: foot on the ground
 ``/footfall/leg{i}_{LEG}``             ``StateChange`` stance/swing at each change (the viewer's
                                        state timeline shows it as a footfall diagram)
+``/body/tilt``, ``/body/tilt_limit``    ``Scalars``, deg per step: the body's up axis from the
+                                       vertical, and the walking fitness's fall limit
+``/ending``                            ``TextLog`` at the last simulated step: why the
+                                       evaluation ended (the window's end, or the fall: tilt,
+                                       the link that touched the ground, flight, a blow-up)
+``/world/end``                         ``Points3D``: where the body was when it ended early
 ``/fitness/{mean,max,best_so_far}``    ``Scalars`` on ``generation``: the run's fitness curve
                                        from ``generations.parquet``
 ``/fitness_bars/{max,mean}``           the same as static ``BarChart`` s (a time series shows
@@ -50,8 +56,9 @@ import rerun.blueprint as rrb
 from scipy.spatial.transform import Rotation
 
 from hexapod_ga import records, robot
-from hexapod_ga.gaits import TRIPOD_COLOURS, TRIPOD_OF_LEG
+from hexapod_ga.gaits import TRIPOD_COLOURS, TRIPOD_OF_LEG, tilt_deg
 from hexapod_ga.sim import Rollout
+from hexapod_ga.sim.base import Ending
 
 APPLICATION_ID = "hexapod_ga"
 SIM_TIME = "sim_time"
@@ -72,11 +79,15 @@ class RecordingInfo:
         title: a line naming the run, e.g. ``"smoke decentralized ablate-none seed-0"``.
         fitness: the gait's fitness (m).
         disabled: the disabled leg, or None.
+        tilt_limit_deg: the fall limit drawn beside the body's tilt, or None.
+        ending_note: appended to the 3D view's name, e.g. ", fell (tilt) at 1.25 s".
     """
 
     title: str
     fitness: float
     disabled: int | None = None
+    tilt_limit_deg: float | None = None
+    ending_note: str = ""
 
 
 def _rgb(hex_colour: str) -> tuple[int, int, int]:
@@ -135,7 +146,7 @@ def blueprint(info: RecordingInfo) -> rrb.Blueprint:
         for leg in range(robot.N_LEGS)
     ]
     view_3d = rrb.Spatial3DView(
-        name=f"Mantis: {info.title}, fitness {info.fitness:.3f} m",
+        name=f"Mantis: {info.title}, fitness {info.fitness:.3f} m" + info.ending_note,
         origin="/",
         contents=["+ /**", f"- /{ROBOT}/collision_geometries/**"],
         eye_controls=rrb.EyeControls3D(
@@ -148,6 +159,8 @@ def blueprint(info: RecordingInfo) -> rrb.Blueprint:
     contacts = rrb.Tabs(
         rrb.StateTimelineView(name="footfall (stance in tripod colours)", origin="/footfall"),
         rrb.TimeSeriesView(name="foot contact (0/1)", origin="/contacts"),
+        rrb.TimeSeriesView(name="body tilt (deg) and the fall limit", origin="/body"),
+        rrb.TextLogView(name="how the evaluation ended", origin="/ending"),
         active_tab=0,
     )
     # A time series follows the active timeline (sim_time here), so the fitness curve is also
@@ -299,6 +312,39 @@ def log_gait(
             indexes=[rr.TimeColumn(SIM_TIME, duration=traces.time[changes])],
             columns=rr.StateChange.columns(state=np.where(x[changes], "stance", "swing").tolist()),
         )
+
+    # The body's tilt, and why and where the evaluation ended.
+    tilt = tilt_deg(traces.base_orientation)
+    rec.log("body/tilt", rr.SeriesLines(colors=[(80, 80, 80)], names=["tilt"]), static=True)
+    rec.send_columns("body/tilt", indexes=[times], columns=rr.Scalars.columns(scalars=tilt))
+    if info.tilt_limit_deg is not None and n:
+        rec.log(
+            "body/tilt_limit",
+            rr.SeriesLines(colors=[(200, 30, 30)], names=["fall limit"]),
+            static=True,
+        )
+        rec.send_columns(
+            "body/tilt_limit",
+            indexes=[times],
+            columns=rr.Scalars.columns(scalars=np.full(n, info.tilt_limit_deg)),
+        )
+    end_time = float(traces.time[-1]) if n else 0.0
+    if rollout.ending is Ending.window:
+        text, level = f"the window ran to its end ({end_time:.2f} s)", rr.TextLogLevel.INFO
+    else:
+        what = "blew up" if rollout.ending is Ending.unstable else f"fell ({rollout.ending})"
+        text = f"ended at {end_time:.2f} s: {what}: {rollout.detail}"
+        level = rr.TextLogLevel.WARN
+        rec.log(
+            "world/end",
+            rr.Points3D(
+                [path[-1]], radii=0.12, colors=[(230, 120, 0)], labels=[f"{rollout.ending}"]
+            ),
+            static=True,
+        )
+    rec.set_time(SIM_TIME, duration=end_time)
+    rec.log("ending", rr.TextLog(text, level=level))
+    rec.reset_time()
 
     # The run's fitness curve.
     if generations is not None and len(generations):

@@ -32,7 +32,7 @@ import math
 import subprocess
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -41,11 +41,12 @@ import pandas as pd
 
 from hexapod_ga import gaits, records, robot
 from hexapod_ga.cli_config import run_config_from_dict
-from hexapod_ga.config import Engine, RunConfig
+from hexapod_ga.config import Engine, FitnessName, RunConfig
 from hexapod_ga.evaluation import GaitEvaluator
 from hexapod_ga.recording import RecordingInfo, write_recording
 from hexapod_ga.run import evaluation_settings, parse_ablate
 from hexapod_ga.sim import Rollout, Traces
+from hexapod_ga.sim.base import Ending
 
 RECORDING, GAIT_JSON = records.RECORDING, records.GAIT_JSON
 GAIT_PARQUET, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
@@ -65,6 +66,7 @@ class Replay:
         fitness: the replayed fitness.
         rollout: the replayed rollout, with traces.
         measures: the gait's measures.
+        body: flight, tilt and whether (and why) it fell.
     """
 
     config: RunConfig
@@ -72,6 +74,7 @@ class Replay:
     fitness: float
     rollout: Rollout
     measures: gaits.GaitMeasures
+    body: gaits.BodyMeasures
 
     @property
     def matches(self) -> bool:
@@ -88,10 +91,11 @@ class Replay:
         return Engine(self.config.sim.engine).value
 
     def identity(self) -> dict[str, Any]:
-        """engine, scale, strategy, ablate, seed: the run's wildcards."""
+        """engine, fitness, scale, strategy, ablate, seed: the run's wildcards."""
         cfg = self.config
         return {
             "engine": self.engine,
+            "fitness": FitnessName(cfg.fitness.name).value,
             "scale": cfg.scale,
             "strategy": cfg.strategy.name,
             "ablate": str(cfg.ablate),
@@ -117,13 +121,26 @@ def replay(run_dir: Path | str) -> Replay:
     genome = np.asarray(best["genome"], dtype=float)
     with GaitEvaluator(settings) as evaluator:
         fitness, rollout = evaluator.rollout(genome, record=True)
+        fall = rollout
+        if settings.stop_rule is None:  # the paper's fitness: would the gait fall?
+            walking = replace(cfg.fitness, name=FitnessName.walking)
+            fall = evaluator.rollout(genome, fitness=walking)[1]
     measures = gaits.analyse_gait(
         rollout.traces.foot_contact,
         settings.sim.control_step,
         settings.controller.frequency,
         disabled=settings.ablate,
     )
-    return Replay(cfg, float(best["fitness"]), float(fitness), rollout, measures)
+    fell = fall.ending.fell
+    body = gaits.BodyMeasures(
+        airborne_fraction=gaits.airborne_fraction(rollout.traces.foot_contact),
+        max_tilt_deg=float(gaits.tilt_deg(rollout.traces.base_orientation).max()),
+        ended=rollout.ending.value,
+        fell=fell,
+        fall_time=fall.end_step * settings.sim.control_step if fell else float("nan"),
+        fall_reason=fall.detail if fell else "",
+    )
+    return Replay(cfg, float(best["fitness"]), float(fitness), rollout, measures, body)
 
 
 def contacts_frame(traces: Traces) -> pd.DataFrame:
@@ -153,16 +170,29 @@ def gait_record(result: Replay) -> dict[str, Any]:
         "tripods": [[robot.LEG_NAMES[leg] for leg in tripod] for tripod in gaits.TRIPODS],
         "definitions": "docs/gaits.md",
         "measures": {k: _json_safe(v) for k, v in result.measures.to_row().items()},
+        "body": {k: _json_safe(v) for k, v in result.body.to_row().items()},
     }
 
 
 def gait_frame(
-    identity: dict[str, Any], fitness: float, measures: gaits.GaitMeasures
+    identity: dict[str, Any],
+    fitness: float,
+    measures: gaits.GaitMeasures,
+    body: gaits.BodyMeasures,
 ) -> pd.DataFrame:
-    """The ``gait.parquet`` row: the run's wildcards, the fitness, then the measures."""
-    frame = pd.DataFrame([{**identity, "fitness": float(fitness), **measures.to_row()}])
+    """The ``gait.parquet`` row: the run's wildcards, the fitness, the measures, the body's."""
+    row = {**identity, "fitness": float(fitness), **measures.to_row(), **body.to_row()}
+    frame = pd.DataFrame([row])
     frame["seed"] = frame["seed"].astype(np.int64)
     return frame
+
+
+def ending_note(rollout: Rollout, control_step: float) -> str:
+    """ ", fell (tilt) at 1.25 s" for an evaluation that ended early; "" otherwise."""
+    if rollout.ending is Ending.window:
+        return ""
+    what = "blew up" if rollout.ending is Ending.unstable else f"fell ({rollout.ending})"
+    return f", {what} at {rollout.end_step * control_step:.2f} s"
 
 
 def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
@@ -170,8 +200,8 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
     run_dir = Path(run_dir)
     ident = result.identity()
     title = (
-        f"{ident['engine']} {ident['scale']} {ident['strategy']} ablate-{ident['ablate']} "
-        f"seed-{ident['seed']}"
+        f"{ident['engine']} {ident['fitness']} {ident['scale']} {ident['strategy']} "
+        f"ablate-{ident['ablate']} seed-{ident['seed']}"
     )
     generations_path = run_dir / records.GENERATIONS
     generations = pd.read_parquet(generations_path) if generations_path.is_file() else None
@@ -184,12 +214,18 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
     write_recording(
         paths["recording"],
         result.rollout,
-        RecordingInfo(title=title, fitness=result.fitness, disabled=result.disabled),
+        RecordingInfo(
+            title=title,
+            fitness=result.fitness,
+            disabled=result.disabled,
+            tilt_limit_deg=result.config.fitness.fall.tilt_limit_deg,
+            ending_note=ending_note(result.rollout, result.config.sim.control_step),
+        ),
         generations,
     )
     records.atomic_write_json(paths["gait_json"], gait_record(result))
     records.atomic_write_parquet(
-        paths["gait_parquet"], gait_frame(ident, result.fitness, result.measures)
+        paths["gait_parquet"], gait_frame(ident, result.fitness, result.measures, result.body)
     )
     records.atomic_write_parquet(paths["contacts"], contacts_frame(result.rollout.traces))
     return paths
@@ -233,9 +269,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"warning: {message}; writing anyway (--no-check)", file=sys.stderr)
     paths = write_outputs(args.run_dir, result)
     m = result.measures
+    b = result.body
     print(
         f"gait: tripod index {m.tripod_index:.3f}, mean duty factor {m.mean_duty_factor:.3f}, "
-        f"stride frequency {m.gait_stride_frequency:.3f} Hz over {m.duration:g} s"
+        f"stride frequency {m.gait_stride_frequency:.3f} Hz over {m.duration:g} s; "
+        f"all feet in the air {b.airborne_fraction:.0%} of the time, largest tilt "
+        f"{b.max_tilt_deg:.0f} deg; "
+        + (f"fell at {b.fall_time:.2f} s ({b.fall_reason})" if b.fell else "did not fall")
     )
     for path in paths.values():
         print(f"wrote {path}")

@@ -71,6 +71,20 @@ _INSTABILITY_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQPOS,
 )
 
+
+def _note_warning(message: str) -> None:
+    """MuJoCo's warning handler: keep the message for the evaluation's detail, print nothing.
+
+    Without it MuJoCo prints every warning (two per physics step once a state has gone bad) to
+    the run's log; the evaluation that blew up gets one log line from the run loop instead.
+    """
+    global _last_warning
+    _last_warning = message.strip()
+
+
+_last_warning = ""
+mujoco.set_mju_user_warning(_note_warning)
+
 _CONES = {
     MujocoCone.pyramidal: mujoco.mjtCone.mjCONE_PYRAMIDAL,
     MujocoCone.elliptic: mujoco.mjtCone.mjCONE_ELLIPTIC,
@@ -303,7 +317,10 @@ class MujocoSimulator(Simulator):
                     # MuJoCo resets its state when it finds a bad acceleration and carries on:
                     # its warning counter is the only trace of that.
                     now = self._warnings()
-                    warned = f"MuJoCo reported an unstable simulation ({self._warning_names()})"
+                    warned = (
+                        f"MuJoCo reported an unstable simulation ({self._warning_names()}: "
+                        f"{_last_warning})"
+                    )
                     blown = check.unstable(w, gps, warned if now > warnings else "")
                     if blown:
                         ending, detail, end = Ending.unstable, blown, w + 1
