@@ -149,8 +149,8 @@ ABSURD = {
 @pytest.fixture(params=sorted(ABSURD))
 def blown_evaluator(request, monkeypatch):
     """An evaluator of each engine whose every plan is absurd (and the message it should give)."""
-    from hexapod_ga.evaluation import EvaluationSettings
     from hexapod_ga.config import SimConfig
+    from hexapod_ga.evaluation import EvaluationSettings
 
     sim_changes, torque, said = ABSURD[request.param]
     sim = dataclasses.replace(SimConfig(engine=request.param, window=1.28), **sim_changes)
