@@ -1,4 +1,8 @@
-"""Shared pieces of the benchmark scripts: the fixed set of gaits they all evaluate."""
+"""Shared pieces of the benchmark scripts: the fixed set of gaits they all evaluate.
+
+The benchmarks are scripts (``python benchmarks/NAME.py``), not a package: Python puts a script's
+own folder first on ``sys.path``, so they import this module as ``common`` from any directory.
+"""
 
 from __future__ import annotations
 

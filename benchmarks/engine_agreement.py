@@ -24,9 +24,9 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from common import benchmark_gaits
 from scipy.stats import spearmanr
 
-from benchmarks.common import benchmark_gaits
 from hexapod_ga import robot
 from hexapod_ga.config import Engine, MujocoCone, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
@@ -76,7 +76,9 @@ def rho(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--random", type=int, default=50, help="number of random genomes")
     parser.add_argument("--no-variants", action="store_true", help="skip the MuJoCo variants")
     args = parser.parse_args()

@@ -16,8 +16,8 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from common import benchmark_gaits
 
-from benchmarks.common import benchmark_gaits
 from hexapod_ga.cli_config import compose_config, to_run_config
 from hexapod_ga.config import Engine, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
@@ -39,7 +39,9 @@ def engines() -> dict[str, SimConfig]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--gaits", type=int, default=10, help="gaits per round")
     parser.add_argument("--repeats", type=int, default=5, help="rounds")
     args = parser.parse_args()

@@ -38,7 +38,9 @@ def _independent(settings, genomes, start, done) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--window", type=float, default=5.0, help="evaluation window (s)")
     parser.add_argument("--batch", type=int, default=50, help="gaits per batch (a generation)")

@@ -20,9 +20,9 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from common import benchmark_gaits
 from scipy.stats import spearmanr
 
-from benchmarks.common import benchmark_gaits
 from hexapod_ga.config import Engine, MujocoConfig, MujocoIntegrator, SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 
@@ -84,7 +84,9 @@ def measure(sim: SimConfig, gaits) -> tuple[np.ndarray, float, float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--engine", choices=[e.value for e in Engine], default="pybullet")
     parser.add_argument("--random", type=int, default=20, help="number of random genomes")
     args = parser.parse_args()

@@ -5,7 +5,8 @@ step, fitness) against a bare loop over the same URDF and world (the same simula
 same ``restoreState``, the same number of ``stepSimulation`` calls, one
 ``setJointMotorControlArray`` per control step with the same targets, nothing else). The two are
 measured interleaved, gait by gait, in one process, so that machine noise hits both alike; the
-ratio is what the project adds.
+ratio is what the project adds. Prints wall and CPU seconds per evaluation and evaluations per
+core-second of each loop, as a markdown table, and the ratio project / bare.
 
 Run: ``python benchmarks/throughput.py [--repeats 3] [sim.window overrides as --window S]``.
 """
@@ -17,8 +18,8 @@ import time
 from dataclasses import replace
 
 import pybullet as p
+from common import benchmark_gaits
 
-from benchmarks.common import benchmark_gaits
 from hexapod_ga.config import SimConfig
 from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 
@@ -44,9 +45,11 @@ def bare_loop(evaluator: GaitEvaluator, targets: list[list[float]], forces: list
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--random", type=int, default=10)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--repeats", type=int, default=3, help="rounds over the gaits")
+    parser.add_argument("--random", type=int, default=10, help="random gaits besides the tripod")
     parser.add_argument("--window", type=float, default=20.0, help="evaluation window (s)")
     args = parser.parse_args()
     sim = replace(SimConfig(), window=args.window)

@@ -1,0 +1,52 @@
+"""The benchmark scripts run as the README shows them: ``python benchmarks/NAME.py``.
+
+Only ``--help`` is run here (the benchmarks themselves take minutes and print figures; they are not
+timed tests): it proves that the script starts, its imports resolve from any working directory,
+and it says what it measures.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from hexapod_ga import robot
+
+BENCHMARKS = robot.REPO_ROOT / "benchmarks"
+# common.py holds what the scripts share; it is imported by them, not run
+SCRIPTS = sorted(p for p in BENCHMARKS.glob("*.py") if p.name != "common.py")
+
+
+def test_there_are_benchmark_scripts():
+    assert {p.name for p in SCRIPTS} >= {"throughput.py", "parallel.py", "physics_study.py"}
+
+
+def help_of(script, cwd) -> subprocess.CompletedProcess:
+    path = script.relative_to(robot.REPO_ROOT) if cwd == robot.REPO_ROOT else script
+    return subprocess.run(
+        [sys.executable, str(path), "--help"],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=[p.stem for p in SCRIPTS])
+def test_benchmark_script_answers_help_from_the_repo_root(script):
+    out = help_of(script, robot.REPO_ROOT)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith(f"usage: {script.name} [-h]")
+    # the description: the script docstring's first line, saying what it measures
+    first_line = script.read_text().split('"""')[1].splitlines()[0]
+    assert first_line in out.stdout
+    assert "Prints" in out.stdout or "prints" in out.stdout
+
+
+def test_a_benchmark_script_runs_from_another_directory(tmp_path):
+    # `from common import ...` must not depend on the working directory
+    out = help_of(BENCHMARKS / "throughput.py", tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("usage: throughput.py [-h]")
