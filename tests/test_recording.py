@@ -8,6 +8,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
+import fabricate
 import numpy as np
 import pandas as pd
 import pybullet as p
@@ -20,7 +21,6 @@ from hexapod_ga import evaluation, recording, records, replay, robot
 from hexapod_ga.config import Engine
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.evaluation import GaitEvaluator
-from hexapod_ga.report import testing
 
 pytestmark = pytest.mark.slow
 RERUN = Path(sys.executable).with_name("rerun")
@@ -132,7 +132,7 @@ class SimulatorOpened(Exception):
 def test_replay_simulates_with_the_runs_own_engine(tmp_path, monkeypatch, engine):
     """The replay rebuilds the settings from the run's manifest, the engine among them; a
     manifest from before runs named their engine (None) is PyBullet's."""
-    run = testing.fabricate_run(
+    run = fabricate.fabricate_run(
         tmp_path / "run", "coev", "2", 0, budget=600, engine=engine or "pybullet"
     )
     if engine is None:

@@ -9,6 +9,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import fabricate
 import numpy as np
 import pandas as pd
 import pytest
@@ -16,7 +17,7 @@ from PIL import Image
 from scipy import stats as scipy_stats
 
 from hexapod_ga import records, robot
-from hexapod_ga.report import aggregate, figures, labels, stats, table, testing
+from hexapod_ga.report import aggregate, figures, labels, stats, table
 
 SEEDS = (0, 1, 2)
 BUDGET = 600  # decentralized, centralized and coev end at 600; coev with a leg disabled at 500
@@ -34,7 +35,7 @@ def fabricate_sweep(
     root: Path, engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS
 ) -> list[Path]:
     return [
-        testing.fabricate_run(
+        fabricate.fabricate_run(
             run_dir(root, strategy, ablate, seed, engine),
             strategy,
             ablate,
@@ -185,7 +186,7 @@ def test_aggregation_reads_each_log_once_and_only_the_columns_it_needs(sweep, mo
 
 def test_aggregation_refuses_a_run_that_is_not_complete(tmp_path):
     runs = [
-        testing.fabricate_run(tmp_path / f"s{seed}", "coev", "none", seed, budget=600)
+        fabricate.fabricate_run(tmp_path / f"s{seed}", "coev", "none", seed, budget=600)
         for seed in range(2)
     ]
     manifest = records.read_json(runs[1] / records.MANIFEST)
@@ -199,23 +200,23 @@ def test_aggregation_refuses_a_run_that_is_not_complete(tmp_path):
 @pytest.mark.parametrize(("field", "value"), [("budget", 900), ("window", 2.0)])
 def test_aggregation_refuses_runs_that_disagree_on_budget_or_window(tmp_path, field, value):
     runs = [
-        testing.fabricate_run(tmp_path / "a", "decentralized", "none", 0, budget=600, window=1.0)
+        fabricate.fabricate_run(tmp_path / "a", "decentralized", "none", 0, budget=600, window=1.0)
     ]
     other = {"budget": 600, "window": 1.0, field: value}
-    runs.append(testing.fabricate_run(tmp_path / "b", "decentralized", "none", 1, **other))
+    runs.append(fabricate.fabricate_run(tmp_path / "b", "decentralized", "none", 1, **other))
     with pytest.raises(aggregate.AggregationError, match=f"disagree on {field}"):
         aggregate.aggregate(runs, "smoke")
 
 
 def test_aggregation_refuses_runs_of_another_scale(tmp_path):
-    runs = [testing.fabricate_run(tmp_path / "a", "coev", "2", 0, scale="smoke", budget=600)]
+    runs = [fabricate.fabricate_run(tmp_path / "a", "coev", "2", 0, scale="smoke", budget=600)]
     with pytest.raises(aggregate.AggregationError, match="not 'paper'"):
         aggregate.aggregate(runs, "paper")
 
 
 def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
-    pybullet = testing.fabricate_run(tmp_path / "a", "coev", "2", 0, budget=600)
-    mujoco = testing.fabricate_run(tmp_path / "b", "coev", "2", 1, budget=600, engine="mujoco")
+    pybullet = fabricate.fabricate_run(tmp_path / "a", "coev", "2", 0, budget=600)
+    mujoco = fabricate.fabricate_run(tmp_path / "b", "coev", "2", 1, budget=600, engine="mujoco")
     with pytest.raises(aggregate.AggregationError, match="of engine 'pybullet', not 'mujoco'"):
         aggregate.aggregate([pybullet], "smoke", "mujoco")
     with pytest.raises(aggregate.AggregationError, match="disagree on engine"):
@@ -230,7 +231,7 @@ def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
 
 
 def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):
-    run = testing.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
+    run = fabricate.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
     manifest = records.read_json(run / records.MANIFEST)
     del manifest["config"]["sim"]["engine"]
     records.atomic_write_json(run / records.MANIFEST, manifest)
@@ -240,7 +241,7 @@ def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):
 
 
 def test_aggregation_command_line_exits_with_the_reason(tmp_path, capsys):
-    run = testing.fabricate_run(tmp_path / "a", "coev", "none", 0, budget=600, status="failed")
+    run = fabricate.fabricate_run(tmp_path / "a", "coev", "none", 0, budget=600, status="failed")
     with pytest.raises(SystemExit) as stop:
         aggregate.main(
             [

@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import fabricate
 import pandas as pd
 import pytest
 import yaml
@@ -17,7 +18,7 @@ from test_report import CELL, compile_latex, table_blocks
 
 from hexapod_ga import robot
 from hexapod_ga.config import Engine
-from hexapod_ga.report import labels, testing
+from hexapod_ga.report import labels
 
 REPO = robot.REPO_ROOT
 SNAKEFILE = REPO / "Snakefile"
@@ -210,7 +211,7 @@ def test_report_of_two_engines_and_its_rebuild_when_the_engines_change(tmp_path)
             for ablate in ("none", "2"):
                 for seed in (0, 1):
                     folder = f"data/runs/{engine}/smoke/{strategy}/ablate-{ablate}/seed-{seed}"
-                    testing.fabricate_run(
+                    fabricate.fabricate_run(
                         tmp_path / folder, strategy, ablate, seed, scale="smoke", engine=engine
                     )
     both = (*SMALL_SWEEP, "engine=[pybullet,mujoco]")

@@ -16,6 +16,5 @@ module             what
 ``stats``          confidence bands, Mann-Whitney U, Holm, Vargha-Delaney A12, convergence
 ``labels``         names, order and colours of engines, strategies and conditions
 ``output``         figures as PDF and PNG, booktabs tables, written atomically
-``testing``        synthetic run folders for tests
 =================  ==========================================================================
 """

@@ -1,4 +1,6 @@
-"""Synthetic run folders for the report's and the workflow's tests; no simulation.
+"""Synthetic run folders for the report's, the recording's and the workflow's tests; no simulation.
+
+A test helper, kept under ``tests/`` so that it does not ship in the package.
 
 :func:`fabricate_run` writes a complete run folder that follows the engine's contract (the
 columns of ``evaluations.parquet`` and ``generations.parquet``, ``best.json``, ``manifest.json``)
