@@ -18,3 +18,19 @@ def evolve(*overrides: str, cwd: Path, check: bool = True, **kw) -> subprocess.C
     if check and out.returncode != 0:
         raise AssertionError(f"exit {out.returncode}\n{out.stdout}\n{out.stderr}")
     return out
+
+
+def start(*overrides: str, cwd: Path) -> subprocess.Popen:
+    """``python -m hexapod_ga`` in the background, its output captured (``communicate()``)."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "hexapod_ga", "progress=false", *overrides],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def error_lines(stderr: str) -> list[str]:
+    """stderr without PyBullet's banner (printed when it is imported)."""
+    return [line for line in stderr.splitlines() if "pybullet build time" not in line]

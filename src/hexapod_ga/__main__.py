@@ -7,7 +7,8 @@ Examples::
     python -m hexapod_ga --cfg job                       # print the composed config
 
 The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config``. A wrong key or
-value gets one line naming the key, the value and what is allowed, and exit code 2.
+value gets one line naming the key, the value and what is allowed, and exit code 2; so does a
+run folder that another process is running, or whose checkpoint or journal is damaged.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import sys
 import hydra
 from omegaconf import DictConfig
 
-from hexapod_ga import robot
+from hexapod_ga import records, robot
 from hexapod_ga.cli_config import (
     CONF_DIR,
     ConfigError,
@@ -57,7 +58,7 @@ HYDRA_FLAGS = {
 }
 
 
-def _fail(error: ConfigError) -> None:
+def _fail(error: ConfigError | records.RunFolderBusy | records.DamagedRunFile) -> None:
     print(f"hexapod_ga: error: {error}", file=sys.stderr)
     sys.exit(USAGE_ERROR)
 
@@ -109,7 +110,10 @@ def _evolve(cfg: DictConfig) -> None:
     except ConfigError as error:
         _fail(error)
     log.info(describe(run_cfg))
-    run_dir = run(run_cfg, run_cfg.out, resolved)
+    try:
+        run_dir = run(run_cfg, run_cfg.out, resolved)
+    except (records.RunFolderBusy, records.DamagedRunFile) as error:
+        _fail(error)
     log.info(
         "hexapod_ga: outputs in %s/ (evaluations.parquet, generations.parquet, best.json, "
         "manifest.json)",
@@ -121,8 +125,10 @@ def main() -> None:
     argv = sys.argv[1:]
     if not HYDRA_FLAGS.intersection(argv):
         try:
-            _checked(compose_config(argv))
-        except ConfigError as error:
+            run_cfg, _ = _checked(compose_config(argv))
+            # before Hydra writes .hydra/ and evolve.log into a folder another process may own
+            records.RunFolderLock.hold(run_cfg.out)
+        except (ConfigError, records.RunFolderBusy) as error:
             _fail(error)
     _evolve()
 

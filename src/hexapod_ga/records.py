@@ -8,8 +8,11 @@ file                        what
 ``best.json``               the best gait found: genome, fitness, where it was found
 ``manifest.json``           resolved config, git commit and dirtiness, lock hash, versions,
                             host, times, status (running, complete, failed)
-``checkpoint.pkl``          the run's state after its last generation (while running)
+``checkpoint.pkl``          the run's state after its last generation (while running): a
+                            header (magic, length, sha256) and the pickle
 ``evaluations.journal``     evaluations so far, fixed-size binary records (while running)
+``.lock``                   the pid of the process that runs (or last ran) the folder; a run
+                            holds an exclusive ``flock`` on it for its lifetime
 ``.hydra/``                 Hydra's record of how the run was composed
 =========================  ==================================================================
 
@@ -17,12 +20,18 @@ Every file is written atomically (a temporary file in the same folder, flushed, 
 renamed over the target), so a crash never leaves a half file. The one exception by design is the
 journal, which is append-only: the checkpoint records how many of its records are committed, and
 a resumed run truncates whatever a crash left beyond that, so a torn last record is harmless.
+
+A file damaged from outside (cut short, overwritten, not what hexapod_ga wrote) raises
+``DamagedRunFile``, which names the file, what is wrong and what to do, before anything is read
+from it into the run. A folder another live process runs raises ``RunFolderBusy``.
 """
 
 from __future__ import annotations
 
 import contextlib
 import datetime as dt
+import errno
+import fcntl
 import hashlib
 import importlib.metadata
 import json
@@ -49,6 +58,7 @@ BEST = "best.json"
 MANIFEST = "manifest.json"
 CHECKPOINT = "checkpoint.pkl"
 JOURNAL = "evaluations.journal"
+LOCK = ".lock"
 # written by `python -m hexapod_ga.replay` (hexapod_ga.replay)
 RECORDING = "best.rrd"
 GAIT_JSON = "gait.json"
@@ -83,6 +93,97 @@ PACKAGES = (
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
+# What to do about a damaged file of a run in progress: the checkpoint and the journal go together
+_START_AGAIN = "remove it and {other} to start the run again"
+REMEDIES = {
+    CHECKPOINT: _START_AGAIN.format(other=JOURNAL) + ", or restore it from a backup",
+    JOURNAL: _START_AGAIN.format(other=CHECKPOINT),
+}
+
+
+class DamagedRunFile(ValueError):
+    """A file of a run folder that is cut short or is not what hexapod_ga wrote.
+
+    Args:
+        path: the file.
+        problem: what is wrong with it, e.g. ``"cut short: 1200 of 2400 bytes"``.
+        remedy: what the user can do, e.g. ``"remove it and ... to start the run again"``.
+    """
+
+    def __init__(self, path: Path, problem: str, remedy: str | None = None) -> None:
+        self.path, self.problem = Path(path), problem
+        self.remedy = remedy or REMEDIES.get(self.path.name, "restore it from a backup")
+        super().__init__(f"{path} is damaged ({problem}); {self.remedy}")
+
+
+class RunFolderBusy(RuntimeError):
+    """Another live process holds the run folder's lock."""
+
+    def __init__(self, run_dir: Path, pid: int | None) -> None:
+        self.run_dir, self.pid = Path(run_dir), pid
+        holder = f"pid {pid}" if pid is not None else "pid unknown"
+        super().__init__(
+            f"{run_dir} is being run by another process ({holder}); "
+            "wait for it or choose another out="
+        )
+
+
+# -- one process per run folder -----------------------------------------------------------
+class RunFolderLock:
+    """An exclusive ``flock`` on ``.lock`` in a run folder, held until released or the process ends.
+
+    The kernel drops the lock when the process dies, however it dies, so a lock file left by a
+    killed run never blocks its resume: only a live holder does. The file stays in the folder
+    after the run (removing it would let a process that opened it just before lock a file no
+    longer in the folder, beside one that locks a new file); what it holds is the pid of the last
+    holder, for the message of a second process. Workers (spawned) do not inherit it.
+
+    Use :meth:`hold`: within one process, holding a folder again is a no-op, so that the command
+    line can take the lock before Hydra writes into the folder and the run loop take it again.
+    """
+
+    _held: dict[Path, RunFolderLock] = {}
+
+    def __init__(self, run_dir: Path) -> None:
+        self.run_dir = Path(run_dir)
+        self.path = self.run_dir / LOCK
+        self._fd: int | None = None
+
+    @classmethod
+    def hold(cls, run_dir: Path) -> RunFolderLock:
+        """Lock ``run_dir`` (made if missing) for this process, or raise ``RunFolderBusy``."""
+        key = Path(run_dir).resolve()
+        if key not in cls._held:
+            lock = cls(run_dir)
+            lock._acquire()
+            cls._held[key] = lock
+        return cls._held[key]
+
+    def _acquire(self) -> None:
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as exc:
+            try:
+                if exc.errno not in (errno.EWOULDBLOCK, errno.EAGAIN):
+                    raise
+                text = os.pread(fd, 32, 0).decode("ascii", "replace").strip()
+            finally:
+                os.close(fd)
+            # the holder may not have written its pid yet
+            raise RunFolderBusy(self.run_dir, int(text) if text.isdigit() else None) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        self._fd = fd
+
+    def release(self) -> None:
+        """Let another process run the folder (the file stays)."""
+        if self._fd is not None:
+            os.close(self._fd)  # closing the only descriptor drops the flock
+            self._fd = None
+        self._held.pop(self.run_dir.resolve(), None)
+
 
 # -- atomic writes ------------------------------------------------------------------------
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -114,13 +215,50 @@ def atomic_write_parquet(path: Path, frame: pd.DataFrame) -> None:
     atomic_write_bytes(path, sink.getvalue().to_pybytes())
 
 
+# A pickle file of the project (the checkpoint) starts with this magic, the payload's length
+# (8 bytes, little-endian) and its sha256 (32 bytes): a file cut short or not written by
+# hexapod_ga is told apart before a byte of it is unpickled.
+PICKLE_MAGIC = b"hexapod_ga pickle 1\n"
+_PICKLE_HEADER = len(PICKLE_MAGIC) + 8 + 32
+
+
 def atomic_write_pickle(path: Path, obj: Any) -> None:
-    atomic_write_bytes(path, pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL))
+    """Pickle ``obj`` to ``path`` atomically, behind a header that lets ``read_pickle`` check it."""
+    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    header = PICKLE_MAGIC + len(payload).to_bytes(8, "little") + hashlib.sha256(payload).digest()
+    atomic_write_bytes(path, header + payload)
 
 
 def read_pickle(path: Path) -> Any:
-    with open(path, "rb") as f:
-        return pickle.load(f)
+    """What ``atomic_write_pickle`` wrote to ``path``; ``DamagedRunFile`` if it is not intact."""
+    data = Path(path).read_bytes()
+    if data.startswith(PICKLE_MAGIC):
+        if len(data) < _PICKLE_HEADER:
+            raise DamagedRunFile(path, f"cut short: {len(data)} bytes, less than its header")
+        length = int.from_bytes(data[len(PICKLE_MAGIC) : len(PICKLE_MAGIC) + 8], "little")
+        payload = data[_PICKLE_HEADER:]
+        if len(payload) != length:
+            raise DamagedRunFile(
+                path, f"{len(payload)} bytes of data where its header says {length}: cut short"
+            )
+        if hashlib.sha256(payload).digest() != data[_PICKLE_HEADER - 32 : _PICKLE_HEADER]:
+            raise DamagedRunFile(path, "its data do not match its sha256: altered")
+    elif data[:1] == b"\x80" and data[-1:] == pickle.STOP:
+        payload = data  # a bare pickle, as hexapod_ga wrote checkpoints before the header
+    else:
+        raise DamagedRunFile(path, "not a file hexapod_ga wrote, or a truncated pickle")
+    try:
+        return pickle.loads(payload)
+    except Exception as exc:  # a bare pickle's only check: whether it loads at all
+        raise DamagedRunFile(path, f"cannot be unpickled: {type(exc).__name__}") from None
+
+
+def read_checkpoint(path: Path) -> dict[str, Any]:
+    """A run's checkpoint: ``{"config": ..., "state": RunState}``; ``DamagedRunFile`` if not."""
+    saved = read_pickle(path)
+    if not (isinstance(saved, dict) and {"config", "state"} <= saved.keys()):
+        raise DamagedRunFile(path, "not a checkpoint of hexapod_ga: no config and state in it")
+    return saved
 
 
 def check_writable(folder: Path) -> None:
@@ -140,15 +278,32 @@ class Journal:
         self.path = Path(path)
 
     def truncate(self, n_records: int) -> None:
-        """Keep the first ``n_records`` (creating the file if needed), drop anything after."""
+        """Keep the first ``n_records`` (creating the file if needed), drop anything after.
+
+        Raises:
+            DamagedRunFile: the journal is missing, holds fewer records than ``n_records`` (the
+                checkpoint's count), or its first ``n_records`` are not evaluations 0 .. n-1.
+        """
         if not self.path.exists():
             if n_records:
-                raise FileNotFoundError(f"{self.path} is missing but the checkpoint needs it")
+                raise DamagedRunFile(
+                    self.path, f"missing, and {CHECKPOINT} counts {n_records} evaluations in it"
+                )
             self.path.touch()
             return
         size = self.path.stat().st_size
         if size < n_records * JOURNAL_DTYPE.itemsize:
-            raise ValueError(f"{self.path} holds fewer records than the checkpoint says")
+            raise DamagedRunFile(
+                self.path,
+                f"cut short: {size // JOURNAL_DTYPE.itemsize} whole records where {CHECKPOINT} "
+                f"counts {n_records}",
+            )
+        committed = np.fromfile(self.path, dtype=JOURNAL_DTYPE, count=n_records)
+        if not np.array_equal(committed["evaluation"], np.arange(n_records)):
+            raise DamagedRunFile(
+                self.path, f"its records are not the evaluations 0-{n_records - 1} in order"
+            )
+        # whatever a crash left beyond the checkpoint's count was never committed: drop it
         os.truncate(self.path, n_records * JOURNAL_DTYPE.itemsize)
 
     def append(self, records: np.ndarray) -> None:

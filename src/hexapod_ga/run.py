@@ -125,9 +125,15 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
 
     Returns:
         The run folder.
+
+    Raises:
+        records.RunFolderBusy: another process runs the folder.
+        records.DamagedRunFile: the checkpoint or the journal is damaged.
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
+    # one process per run folder, until this one ends; records.RunFolderBusy if another runs it
+    records.RunFolderLock.hold(run_dir)
     manifest_path = run_dir / records.MANIFEST
     checkpoint_path = run_dir / records.CHECKPOINT
     outputs = [records.EVALUATIONS, records.GENERATIONS, records.BEST, records.MANIFEST]
@@ -151,7 +157,7 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     journal = records.Journal(run_dir / records.JOURNAL)
 
     if checkpoint_path.exists():
-        saved = records.read_pickle(checkpoint_path)
+        saved = records.read_checkpoint(checkpoint_path)  # records.DamagedRunFile if damaged
         if saved["config"] != resolved_config:
             raise RuntimeError(
                 f"{run_dir} holds a checkpoint of a run with another configuration; "

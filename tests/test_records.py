@@ -1,0 +1,116 @@
+"""The run folder's writer (hexapod_ga.records): checked pickles, the journal, the folder lock."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hexapod_ga import records
+
+STATE = {"config": {"seed": 3}, "state": np.arange(100.0)}
+
+
+@pytest.fixture
+def checkpoint(tmp_path):
+    path = tmp_path / records.CHECKPOINT
+    records.atomic_write_pickle(path, STATE)
+    return path
+
+
+def test_a_checkpoint_reads_back_what_was_written(checkpoint):
+    saved = records.read_checkpoint(checkpoint)
+    assert saved["config"] == STATE["config"]
+    np.testing.assert_array_equal(saved["state"], STATE["state"])
+
+
+@pytest.mark.parametrize(
+    ("damage", "problem"),
+    [
+        (lambda data: data[: len(data) // 2], "where its header says"),
+        (lambda data: data[:30], "less than its header"),
+        (lambda data: data[:-9] + bytes([data[-9] ^ 1]) + data[-8:], "do not match its sha256"),
+        (lambda data: b"\x00" * len(data), "not a file hexapod_ga wrote"),
+        (lambda data: b"", "not a file hexapod_ga wrote"),
+        (lambda data: pickle.dumps(STATE)[:-40], "not a file hexapod_ga wrote"),  # bare, cut
+        (lambda data: pickle.dumps([1, 2]), "no config and state in it"),
+    ],
+    ids=["cut-in-half", "header-only", "one-bit-flipped", "zeros", "empty", "bare-cut", "other"],
+)
+def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, damage, problem):
+    checkpoint.write_bytes(damage(checkpoint.read_bytes()))
+    with pytest.raises(records.DamagedRunFile) as caught:
+        records.read_checkpoint(checkpoint)
+    assert caught.value.path == checkpoint
+    message = str(caught.value)
+    assert message.startswith(f"{checkpoint} is damaged (")
+    assert problem in message
+    assert message.endswith(
+        "remove it and evaluations.journal to start the run again, or restore it from a backup"
+    )
+
+
+def journal_with(path, n: int) -> records.Journal:
+    journal = records.Journal(path)
+    journal.truncate(0)
+    genomes = np.zeros((n, 6, 3, 3))
+    journal.append(records.journal_records(0, 0, np.full(n, -1), np.arange(n) * 0.5, genomes))
+    return journal
+
+
+def test_a_journal_longer_than_the_checkpoint_is_cut_to_its_count(tmp_path):
+    journal = journal_with(tmp_path / records.JOURNAL, 10)
+    with open(journal.path, "ab") as f:
+        f.write(b"torn")  # a crash in the middle of a record
+    journal.truncate(7)
+    assert journal.read()["evaluation"].tolist() == list(range(7))
+
+
+def test_a_journal_shorter_than_the_checkpoint_or_missing_is_damaged(tmp_path):
+    journal = journal_with(tmp_path / records.JOURNAL, 10)
+    size = journal.path.stat().st_size
+    with pytest.raises(records.DamagedRunFile, match=r"cut short: 10 whole records where"):
+        journal.truncate(11)
+    assert journal.path.stat().st_size == size  # left as it was, for the user to look at
+    journal.remove()
+    with pytest.raises(records.DamagedRunFile, match=r"missing, and checkpoint.pkl counts 5"):
+        journal.truncate(5)
+
+
+def test_a_journal_whose_records_are_out_of_order_is_damaged(tmp_path):
+    journal = journal_with(tmp_path / records.JOURNAL, 10)
+    data = bytearray(journal.path.read_bytes())
+    data[: records.JOURNAL_DTYPE.itemsize] = b"\xff" * records.JOURNAL_DTYPE.itemsize
+    journal.path.write_bytes(bytes(data))
+    with pytest.raises(records.DamagedRunFile, match=r"not the evaluations 0-9 in order") as e:
+        journal.truncate(10)
+    assert str(e.value).endswith("remove it and checkpoint.pkl to start the run again")
+
+
+HOLD = "from hexapod_ga import records; records.RunFolderLock.hold({!r}); print('held')"
+
+
+def hold_in_another_process(folder) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", HOLD.format(str(folder))], capture_output=True, text=True
+    )
+
+
+def test_a_folder_is_held_by_one_process_until_it_lets_go(tmp_path):
+    folder = tmp_path / "run"
+    lock = records.RunFolderLock.hold(folder)
+    try:
+        assert records.RunFolderLock.hold(folder) is lock  # again in this process: a no-op
+        assert (folder / records.LOCK).read_text() == f"{os.getpid()}\n"
+        other = hold_in_another_process(folder)
+        assert other.returncode != 0
+        assert f"RunFolderBusy: {folder} is being run by another process (pid {os.getpid()})" in (
+            other.stderr
+        )
+    finally:
+        lock.release()
+    assert hold_in_another_process(folder).stdout == "held\n"
