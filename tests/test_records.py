@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import pickle
 import subprocess
@@ -114,3 +115,16 @@ def test_a_folder_is_held_by_one_process_until_it_lets_go(tmp_path):
     finally:
         lock.release()
     assert hold_in_another_process(folder).stdout == "held\n"
+
+
+def test_a_file_system_without_locks_runs_unguarded_and_says_so(tmp_path, monkeypatch, caplog):
+    # Lustre mounted without flock answers ENOSYS: refusing would stop every run on it
+    def no_flock(fd, operation):
+        raise OSError(errno.ENOSYS, "Function not implemented")
+
+    monkeypatch.setattr(records.fcntl, "flock", no_flock)
+    lock = records.RunFolderLock.hold(tmp_path / "run")
+    try:
+        assert "not guarding against a second process" in caplog.text
+    finally:
+        lock.release()

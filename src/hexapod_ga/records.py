@@ -35,6 +35,7 @@ import fcntl
 import hashlib
 import importlib.metadata
 import json
+import logging
 import os
 import pickle
 import platform
@@ -51,6 +52,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from hexapod_ga import robot
+
+log = logging.getLogger("hexapod_ga")
 
 EVALUATIONS = "evaluations.parquet"
 GENERATIONS = "generations.parquet"
@@ -129,6 +132,9 @@ class RunFolderBusy(RuntimeError):
 
 
 # -- one process per run folder -----------------------------------------------------------
+_NO_LOCKS = {errno.ENOLCK, errno.ENOSYS, errno.EOPNOTSUPP}
+
+
 class RunFolderLock:
     """An exclusive ``flock`` on ``.lock`` in a run folder, held until released or the process ends.
 
@@ -165,6 +171,17 @@ class RunFolderLock:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
+            if exc.errno in _NO_LOCKS:
+                # a cluster file system mounted without flock support (Lustre without -o flock):
+                # refusing would stop every run there, so run as before, unguarded, and say so
+                log.warning(
+                    "%s: cannot lock %s (%s); not guarding against a second process",
+                    self.run_dir,
+                    self.path,
+                    exc.strerror,
+                )
+                self._fd = fd
+                return
             try:
                 if exc.errno not in (errno.EWOULDBLOCK, errno.EAGAIN):
                     raise
