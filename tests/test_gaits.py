@@ -370,6 +370,7 @@ def test_a_run_folder_that_was_not_replayed_is_named(tmp_path):
         report_gaits.read_runs([tmp_path])
 
 
+@pytest.mark.slow  # the gaits command on two engines, footfall diagrams and all: ~15 s
 def test_gaits_of_two_engines_get_a_block_each_and_footfalls_named_by_engine(tmp_path, capsys):
     summaries = []
     for engine, shift in (("mujoco", 0.1), ("pybullet", 0.0)):

@@ -363,6 +363,7 @@ def pdf_pages(path: Path) -> int:
     return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
 
 
+@pytest.mark.slow  # draws every figure of the sweep: 5-20 s
 def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
     stems = expected_figure_stems()
     assert len(stems) == 16  # 7 conditions x (mean, max), the grid, the final best
@@ -379,6 +380,7 @@ def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
             assert png.format == "PNG" and png.size[0] > 300
 
 
+@pytest.mark.slow  # draws every figure of the sweep: 5-20 s
 def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
     curves, finals, meta = summary
     meta = dict(meta, conditions=["2"])
@@ -598,6 +600,7 @@ def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
     return blocks
 
 
+@pytest.mark.slow  # draws every figure of the sweep: 5-20 s
 def test_two_engines_get_their_figures_each_and_the_comparison_side_by_side(engines_figure_dir):
     stems = [*(expected_figure_stems(e, FEW_CONDITIONS) for e in ENGINES)]
     stems = [*stems[0], *stems[1], *COMPARISON_STEMS]

@@ -202,6 +202,7 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
 SMALL_SWEEP = ("scale=smoke", "strategies=[decentralized,coev]", "conditions=[none,2]")
 
 
+@pytest.mark.slow  # Snakemake's report jobs on two engines, and pdflatex: ~13 s
 def test_report_of_two_engines_and_its_rebuild_when_the_engines_change(tmp_path):
     """Made-up complete runs of both engines in their workflow folders (2 strategies x 2
     conditions x 2 seeds each): Snakemake summarises each engine and tabulates both; the table
