@@ -6,7 +6,7 @@
 #   .ci/slurm-cluster.sh stop DIR    # cancel its jobs, stop its daemons (by their pid files)
 #
 # Ports: SLURMCTLD_PORT (6817) and SLURMD_PORT (6818). Needs root (slurmd runs jobs as their
-# user) and Debian's slurmctld, slurmd, slurm-client and munge (.ci/run installs them).
+# user) and Debian's slurmctld, slurmd, slurm-client and munge (.ci/system-packages.sh).
 # Exit status 3: this machine cannot run the cluster (the reason is the last line of stderr).
 #
 # The node is this host with its CPUs and memory (`slurmd -C`), one default partition, munge
