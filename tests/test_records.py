@@ -58,8 +58,10 @@ def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, d
 def journal_with(path, n: int) -> records.Journal:
     journal = records.Journal(path)
     journal.truncate(0)
-    genomes = np.zeros((n, 6, 3, 3))
-    journal.append(records.journal_records(0, 0, np.full(n, -1), np.arange(n) * 0.5, genomes))
+    rows = np.zeros(n, dtype=records.JOURNAL_DTYPE)  # only the evaluation numbers matter here
+    rows["evaluation"] = np.arange(n)
+    rows["fitness"] = np.arange(n) * 0.5
+    journal.append(rows)
     return journal
 
 
