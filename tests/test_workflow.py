@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import fabricate
 import pandas as pd
 import pytest
 import yaml
@@ -17,7 +18,7 @@ from test_report import CELL, compile_latex, table_blocks
 
 from hexapod_ga import robot
 from hexapod_ga.config import Engine
-from hexapod_ga.report import labels, testing
+from hexapod_ga.report import labels
 
 REPO = robot.REPO_ROOT
 SNAKEFILE = REPO / "Snakefile"
@@ -201,6 +202,7 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
 SMALL_SWEEP = ("scale=smoke", "strategies=[decentralized,coev]", "conditions=[none,2]")
 
 
+@pytest.mark.slow  # Snakemake's report jobs on two engines, and pdflatex: ~13 s
 def test_report_of_two_engines_and_its_rebuild_when_the_engines_change(tmp_path):
     """Made-up complete runs of both engines in their workflow folders (2 strategies x 2
     conditions x 2 seeds each): Snakemake summarises each engine and tabulates both; the table
@@ -210,7 +212,7 @@ def test_report_of_two_engines_and_its_rebuild_when_the_engines_change(tmp_path)
             for ablate in ("none", "2"):
                 for seed in (0, 1):
                     folder = f"data/runs/{engine}/smoke/{strategy}/ablate-{ablate}/seed-{seed}"
-                    testing.fabricate_run(
+                    fabricate.fabricate_run(
                         tmp_path / folder, strategy, ablate, seed, scale="smoke", engine=engine
                     )
     both = (*SMALL_SWEEP, "engine=[pybullet,mujoco]")
