@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -98,3 +100,48 @@ def test_recorded_trace_keeps_the_controllers_promises(evaluator, random_genomes
     _, rollout = evaluator.rollout(robot.reference_tripod_genome(), record=True)
     tr = rollout.traces
     assert np.rad2deg(np.abs(tr.measured - tr.commanded)).max() < 10.0
+
+
+@pytest.mark.parametrize("mode", list(AblateMode))
+def test_a_failed_leg_alone_is_the_same_plan_as_that_leg_disabled(mode, random_genomes):
+    genome = random_genomes[2]
+    failed = plan(genome, failed=((2, mode),))
+    disabled = plan(genome, ablate=2, ablate_mode=mode)
+    np.testing.assert_array_equal(failed.targets, disabled.targets)
+    np.testing.assert_array_equal(failed.max_torque, disabled.max_torque)
+
+
+def test_a_failed_leg_on_top_of_the_disabled_one_keeps_each_legs_own_mode(random_genomes):
+    a, b = random_genomes[0].copy(), random_genomes[0].copy()
+    b[[1, 4]] = random_genomes[1][[1, 4]]  # the genes of both disabled legs differ
+    kw = dict(ablate=4, ablate_mode=AblateMode.locked, failed=((1, AblateMode.limp),))
+    pa, pb = plan(a, **kw), plan(b, **kw)
+    np.testing.assert_array_equal(pa.targets, pb.targets)
+    last = pa.targets.reshape(-1, 6, 3)[-1]
+    np.testing.assert_allclose(last[[1, 4]], robot.STANDING_POSE[[1, 4]])
+    torque = pa.max_torque.reshape(6, 3)
+    rated = np.tile(robot.JOINT_MAX_TORQUE, (6, 1))
+    assert np.all(torque[1] == 0)  # limp
+    np.testing.assert_array_equal(torque[4], robot.LOCKED_TORQUE_FACTOR * rated[4])  # locked
+    np.testing.assert_array_equal(torque[[0, 2, 3, 5]], rated[[0, 2, 3, 5]])
+    # the working legs follow their genes as with leg 4 alone disabled
+    alone = plan(a, ablate=4).targets.reshape(-1, 6, 3)
+    np.testing.assert_array_equal(
+        pa.targets.reshape(-1, 6, 3)[:, [0, 2, 3, 5]], alone[:, [0, 2, 3, 5]]
+    )
+
+
+@pytest.mark.parametrize(
+    ("failed", "said"),
+    [
+        (((4, "limp"),), "other than the disabled leg (ablate=4)"),
+        (((1, "limp"), (1, "locked")), "once"),
+        (((6, "limp"),), "failed leg=6 is not allowed"),
+        (((True, "limp"),), "failed leg=True is not allowed"),
+        (((1, "broken"),), "failed mode='broken' is not known; allowed: locked, limp, lifted"),
+        ((1,), "failed=1 is not a (leg, mode) pair"),
+    ],
+)
+def test_a_bad_failed_leg_is_refused_naming_what_is_allowed(failed, said, random_genomes):
+    with pytest.raises(ValueError, match=re.escape(said)):
+        plan(random_genomes[0], ablate=4, failed=failed)

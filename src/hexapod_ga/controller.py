@@ -5,7 +5,9 @@ For each of the 18 joints, ``theta(t) = A * sin(2*pi*f*t + phi) + O`` with one s
 ranges, ``robot.JOINT_LOWER``/``JOINT_UPPER``) and then to within ``max_step_change_deg`` (5 deg)
 of the command of the step before. A disabled leg ignores its genes: it holds the standing pose
 (``locked``, its joints braked: ``robot.LOCKED_TORQUE_FACTOR`` times the motor torque), the lifted
-pose (``lifted``), or gets no motor torque at all (``limp``).
+pose (``lifted``), or gets no motor torque at all (``limp``). Besides the leg disabled during
+evolution (``ablate``), more legs can be failed, each in its own mode (``failed``): the
+post-evolution robustness tests (``hexapod_ga.robustness``) fail a leg of an evolved gait.
 
 The commands are pure feed-forward (they do not depend on the measured angles), so the whole
 sequence is computed before the simulation starts, vectorised over joints.
@@ -78,6 +80,52 @@ def rate_limit(desired: np.ndarray, start: np.ndarray, max_change: float) -> np.
     return out
 
 
+def check_failed_legs(
+    failed: tuple[tuple[int, AblateMode | str], ...], ablate: int | None = None
+) -> tuple[tuple[int, AblateMode], ...]:
+    """Check legs failed on top of the disabled one; return them with their modes as enums.
+
+    Args:
+        failed: ``(leg, mode)`` pairs, leg 0-5, each leg at most once.
+        ablate: the leg disabled during evolution (None: none), which cannot fail again.
+
+    Raises:
+        ValueError: naming the pair that is not allowed and what is.
+    """
+    checked: list[tuple[int, AblateMode]] = []
+    seen = set() if ablate is None else {ablate}
+    for pair in failed:
+        try:
+            leg, mode = pair
+        except (TypeError, ValueError):
+            raise ValueError(f"failed={pair!r} is not a (leg, mode) pair") from None
+        if isinstance(leg, bool) or not isinstance(leg, int | np.integer):
+            raise ValueError(f"failed leg={leg!r} is not allowed: a leg index 0-5")
+        if not 0 <= leg < robot.N_LEGS or int(leg) in seen:
+            raise ValueError(
+                f"failed leg={leg} is not allowed: a leg index 0-5, once, other than the "
+                f"disabled leg (ablate={ablate})"
+            )
+        try:
+            mode = AblateMode(mode)
+        except ValueError:
+            allowed = ", ".join(m.value for m in AblateMode)
+            raise ValueError(f"failed mode={mode!r} is not known; allowed: {allowed}") from None
+        seen.add(int(leg))
+        checked.append((int(leg), mode))
+    return tuple(checked)
+
+
+def _disable(desired: np.ndarray, max_torque: np.ndarray, leg: int, mode: AblateMode) -> None:
+    """Make one leg ignore its genes, in place: (T, 6, 3) commands and (6, 3) torque limits."""
+    pose = robot.LIFTED_POSE if mode is AblateMode.lifted else robot.STANDING_POSE
+    desired[:, leg, :] = pose[leg]
+    if mode is AblateMode.limp:
+        max_torque[leg, :] = 0.0
+    elif mode is AblateMode.locked:
+        max_torque[leg, :] *= robot.LOCKED_TORQUE_FACTOR
+
+
 def motor_plan(
     genome: np.ndarray,
     *,
@@ -87,6 +135,7 @@ def motor_plan(
     window_steps: int,
     ablate: int | None = None,
     ablate_mode: AblateMode = AblateMode.locked,
+    failed: tuple[tuple[int, AblateMode], ...] = (),
 ) -> MotorPlan:
     """The commands of one evaluation.
 
@@ -98,6 +147,8 @@ def motor_plan(
         window_steps: control steps in the evaluation window (625 for 20 s).
         ablate: the disabled leg (0-5) or None.
         ablate_mode: what the disabled leg does.
+        failed: more disabled legs, ``(leg, mode)`` each, on top of ``ablate`` (checked by
+            :func:`check_failed_legs`).
 
     Returns:
         The motor plan; its targets stay inside the joint ranges and change by at most the rate
@@ -108,12 +159,9 @@ def motor_plan(
     desired = np.concatenate([np.repeat(desired[:1], settle_steps, axis=0), desired], axis=0)
     max_torque = np.tile(robot.JOINT_MAX_TORQUE, (robot.N_LEGS, 1))
     if ablate is not None:
-        pose = robot.LIFTED_POSE if ablate_mode is AblateMode.lifted else robot.STANDING_POSE
-        desired[:, ablate, :] = pose[ablate]
-        if ablate_mode is AblateMode.limp:
-            max_torque[ablate, :] = 0.0
-        elif ablate_mode is AblateMode.locked:
-            max_torque[ablate, :] *= robot.LOCKED_TORQUE_FACTOR
+        _disable(desired, max_torque, ablate, ablate_mode)
+    for leg, mode in check_failed_legs(failed, ablate):
+        _disable(desired, max_torque, leg, mode)
     desired = np.clip(desired, robot.JOINT_LOWER, robot.JOINT_UPPER)
     targets = rate_limit(
         desired.reshape(desired.shape[0], robot.N_JOINTS),

@@ -63,6 +63,8 @@ class EvaluationSettings:
     fitness: FitnessConfig = field(default_factory=FitnessConfig)
     ablate: int | None = None
     ablate_mode: AblateMode = AblateMode.locked
+    # legs failed on top of `ablate`, (leg, mode) each: the robustness tests' failed legs
+    failed: tuple[tuple[int, AblateMode], ...] = ()
 
     def __post_init__(self) -> None:
         ablate, mode = validate_ablation(self.ablate, self.ablate_mode)
@@ -97,6 +99,7 @@ class GaitEvaluator:
             window_steps=s.window_steps,
             ablate=s.ablate,
             ablate_mode=s.ablate_mode,
+            failed=s.failed,
         )
 
     def rollout(self, genome: np.ndarray, record: bool = False) -> tuple[float, Rollout]:
