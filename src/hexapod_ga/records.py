@@ -11,6 +11,8 @@ file                        what
 ``checkpoint.pkl``          the run's state after its last generation (while running)
 ``evaluations.journal``     evaluations so far, fixed-size binary records (while running)
 ``.hydra/``                 Hydra's record of how the run was composed
+``robustness.parquet``      the best gait re-simulated under changed conditions, one row per
+                            test (``python -m hexapod_ga.robustness``)
 =========================  ==================================================================
 
 Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
@@ -54,6 +56,8 @@ RECORDING = "best.rrd"
 GAIT_JSON = "gait.json"
 GAIT_PARQUET = "gait.parquet"
 CONTACTS = "contacts.parquet"
+# written by `python -m hexapod_ga.robustness` (hexapod_ga.robustness)
+ROBUSTNESS = "robustness.parquet"
 
 JOURNAL_DTYPE = np.dtype(
     [

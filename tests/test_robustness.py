@@ -1,0 +1,245 @@
+"""The post-evolution test of a best gait: its tests and their settings, their fitness (a direct
+evaluation's, bit for bit), its command line, and its bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hexapod_ga import records, robot, robustness
+from hexapod_ga.cli_config import compose_config, to_run_config
+from hexapod_ga.config import AblateMode, Engine, MujocoConfig, SimConfig
+from hexapod_ga.evaluation import GaitEvaluator
+from hexapod_ga.run import evaluation_settings
+
+LEGS = robot.LEG_NAMES
+
+
+def run_config(*overrides: str):
+    """A run's typed and resolved config, as `python -m hexapod_ga` composes it."""
+    return to_run_config(compose_config(["progress=false", *overrides]))
+
+
+def settings_of(*overrides: str):
+    return evaluation_settings(run_config(*overrides)[0])
+
+
+def by_name(tests) -> dict[str, robustness.RobustnessTest]:
+    return {test.name: test for test in tests}
+
+
+# -- the tests and their settings -------------------------------------------------------------
+def test_a_run_with_all_legs_working_gets_17_tests_in_four_families_and_its_own():
+    tests = robustness.robustness_tests(settings_of("scale=demo"))
+    names = [test.name for test in tests]
+    assert names == [
+        "own",
+        "physics-1ms",
+        "engine-mujoco",
+        *(f"fail-{leg}-{mode}" for leg in LEGS for mode in ("locked", "limp")),
+        "friction-0.7",
+        "friction-1.3",
+    ]
+    families = [test.family for test in tests]
+    assert families.count("leg failed") == 12 and families.count("friction") == 2
+    assert set(families) == {"own settings", *robustness.FAMILIES}
+
+
+def test_only_the_named_setting_changes():
+    own = settings_of("scale=demo")
+    tests = by_name(robustness.robustness_tests(own))
+    assert tests["own"].settings == own
+    assert tests["physics-1ms"].settings == dataclasses.replace(
+        own, sim=dataclasses.replace(own.sim, physics_step=0.001)
+    )
+    assert tests["physics-1ms"].setting == "sim.physics_step=0.001"
+    assert tests["fail-RM-limp"].settings == dataclasses.replace(
+        own, failed=((1, AblateMode.limp),)
+    )
+    assert tests["fail-RM-limp"].setting == "failed=RM:limp"
+    for mu in (0.7, 1.3):
+        test = tests[f"friction-{mu:g}"]
+        assert test.settings == dataclasses.replace(
+            own, sim=dataclasses.replace(own.sim, friction=mu)
+        )
+        assert test.setting == f"sim.friction={mu:g}"
+
+
+def test_a_run_with_a_disabled_leg_keeps_it_disabled_in_its_mode_and_fails_each_other_leg():
+    own = settings_of("scale=demo", "ablate=2", "ablate_mode=limp")
+    tests = [t for t in robustness.robustness_tests(own) if t.family == "leg failed"]
+    assert [t.name for t in tests] == [
+        f"fail-{leg}-{mode}" for leg in LEGS if leg != "RA" for mode in ("locked", "limp")
+    ]
+    for test in tests:
+        assert (test.settings.ablate, test.settings.ablate_mode) == (2, AblateMode.limp)
+        ((leg, mode),) = test.settings.failed
+        assert test.name == f"fail-{LEGS[leg]}-{mode.value}"
+    assert len(robustness.robustness_tests(own)) == 15
+
+
+def test_the_finer_step_of_a_mujoco_run_is_mujocos_own_timestep():
+    own = settings_of("scale=demo", "sim.engine=mujoco")
+    test = by_name(robustness.robustness_tests(own))["physics-1ms"]
+    assert test.setting == "sim.mujoco.timestep=0.001"
+    assert test.settings.sim.mujoco == dataclasses.replace(own.sim.mujoco, timestep=0.001)
+    assert test.settings.sim.physics_step == own.sim.physics_step
+
+
+@pytest.mark.parametrize(("engine", "other"), [("pybullet", "mujoco"), ("mujoco", "pybullet")])
+def test_the_other_engine_runs_at_its_defaults_with_the_runs_window_steps_and_friction(
+    engine, other
+):
+    own = settings_of("scale=demo", f"sim.engine={engine}", "sim.friction=0.9")
+    test = by_name(robustness.robustness_tests(own))[f"engine-{other}"]
+    assert test.family == "other engine" and test.setting == f"sim.engine={other}"
+    sim = test.settings.sim
+    assert sim == SimConfig(
+        engine=Engine(other),
+        window=own.sim.window,
+        control_step=own.sim.control_step,
+        settle_steps=own.sim.settle_steps,
+        friction=0.9,
+    )
+    assert sim.mujoco == MujocoConfig()  # the demo's 8 ms / 40 ms contacts are not kept
+    assert test.settings.fitness == own.fitness and test.settings.ablate == own.ablate
+
+
+def test_every_test_uses_the_runs_own_fitness():
+    own = settings_of("scale=smoke", "fitness=walking")
+    assert all(t.settings.fitness == own.fitness for t in robustness.robustness_tests(own))
+
+
+def test_fraction_kept_is_the_ratio_and_nan_without_a_positive_own_fitness():
+    assert robustness.fraction_kept(1.5, 2.0) == 0.75
+    assert np.isnan(robustness.fraction_kept(1.0, 0.0))
+
+
+# -- the fitness of a test is a direct evaluation's ------------------------------------------
+@pytest.mark.parametrize("engine", [e.value for e in Engine])
+def test_each_tests_fitness_equals_a_direct_evaluation_bit_for_bit(engine, random_genomes):
+    """At the smoke scale (0.32 s window), a run with leg 2 disabled: every family."""
+    own = settings_of("scale=smoke", f"sim.engine={engine}", "ablate=2")
+    tests = robustness.robustness_tests(own)
+    genome = random_genomes[3]
+    got = robustness.evaluate_tests(genome, tests)
+    for test, fitness in zip(tests, got, strict=True):
+        with GaitEvaluator(test.settings) as evaluator:
+            direct = evaluator.fitness(genome)
+        assert np.float64(fitness).tobytes() == np.float64(direct).tobytes(), test.name
+    # the tests do change the gait's fitness
+    assert len(set(got)) > len(tests) // 2
+
+
+# -- the command line on a run folder ---------------------------------------------------------
+def make_run_folder(folder: Path, genome: np.ndarray, *overrides: str) -> Path:
+    """A complete run folder as far as the test needs: manifest (resolved config) and best.json
+    whose fitness is the genome's under the run's settings."""
+    cfg, resolved = run_config(*overrides)
+    with GaitEvaluator(evaluation_settings(cfg)) as evaluator:
+        fitness = evaluator.fitness(genome)
+    folder.mkdir(parents=True)
+    records.atomic_write_json(folder / records.MANIFEST, {"status": "complete", "config": resolved})
+    records.atomic_write_json(
+        folder / records.BEST, {"fitness": fitness, "genome": genome.tolist()}
+    )
+    return folder
+
+
+@pytest.fixture(scope="module")
+def tested_run(tmp_path_factory, random_genomes) -> Path:
+    folder = tmp_path_factory.mktemp("run") / "run"
+    make_run_folder(folder, random_genomes[5], "scale=smoke", "strategy=coev", "ablate=4", "seed=3")
+    assert robustness.main([str(folder)]) == 0
+    return folder
+
+
+def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, random_genomes):
+    frame = pd.read_parquet(tested_run / records.ROBUSTNESS)
+    assert list(frame.columns) == list(robustness.COLUMNS)
+    assert len(frame) == 15
+    ident = frame[list(robustness.IDENTITY)].drop_duplicates().to_dict("records")
+    assert ident == [
+        {
+            "engine": "pybullet",
+            "fitness_name": "paper",
+            "scale": "smoke",
+            "strategy": "coev",
+            "ablate": "4",
+            "seed": 3,
+        }
+    ]
+    best = records.read_json(tested_run / records.BEST)
+    assert (frame["own_fitness"] == best["fitness"]).all()
+    own = frame[frame["test"] == "own"].iloc[0]
+    assert own["fitness"] == best["fitness"] and own["fraction_kept"] == 1.0
+    np.testing.assert_array_equal(frame["fraction_kept"], frame["fitness"] / best["fitness"])
+    settings = settings_of("scale=smoke", "strategy=coev", "ablate=4", "seed=3")
+    direct = robustness.evaluate_tests(random_genomes[5], robustness.robustness_tests(settings))
+    np.testing.assert_array_equal(frame["fitness"], direct)
+
+
+def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, tmp_path):
+    first = (tested_run / records.ROBUSTNESS).read_bytes()
+    assert robustness.main([str(tested_run)]) == 0
+    assert (tested_run / records.ROBUSTNESS).read_bytes() == first
+    assert not [p for p in tested_run.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
+    robustness.main([str(tested_run)])
+    out = capsys.readouterr().out
+    assert len(re.findall(r"^\[\d+/15\] ", out, re.M)) == 15
+    assert "fail-RM-limp" in out and "wrote " in out
+
+
+def _bad(tmp_path: Path, case: str) -> Path:
+    folder = tmp_path / "run"
+    if case == "missing":
+        return folder
+    folder.mkdir()
+    if case == "no best":
+        records.atomic_write_json(folder / records.MANIFEST, {"status": "complete", "config": {}})
+    elif case == "running":
+        records.atomic_write_json(folder / records.MANIFEST, {"status": "running", "config": {}})
+        records.atomic_write_json(folder / records.BEST, {"fitness": 1.0, "genome": []})
+    elif case == "bad genome":
+        _, resolved = run_config("scale=smoke")
+        records.atomic_write_json(
+            folder / records.MANIFEST, {"status": "complete", "config": resolved}
+        )
+        records.atomic_write_json(folder / records.BEST, {"fitness": 1.0, "genome": [[0.0]]})
+    return folder
+
+
+@pytest.mark.parametrize(
+    ("case", "reason"),
+    [
+        ("missing", "no such folder"),
+        ("no best", "it has no best.json"),
+        ("running", "its manifest's status is 'running', not 'complete'"),
+        ("bad genome", "its manifest or best.json cannot be read (genome has shape (1, 1)"),
+    ],
+)
+def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, case, reason):
+    folder = _bad(tmp_path, case)
+    with pytest.raises(SystemExit) as exit_:
+        robustness.main([str(folder)])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith(f"python -m hexapod_ga.robustness: error: RUN_DIR={folder} ")
+    assert f"is not allowed: a complete run folder ({reason}" in err
+    assert not (folder / records.ROBUSTNESS).exists()
+
+
+def test_a_usage_mistake_is_one_line_and_exit_2(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        robustness.main(["a", "b"])
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err.count("\n") == 1
