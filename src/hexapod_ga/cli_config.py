@@ -11,7 +11,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from hydra.core.config_store import ConfigStore
 from omegaconf import DictConfig, OmegaConf
 
 from hexapod_ga import robot
@@ -52,6 +51,10 @@ def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
 
 def register_configs() -> None:
     """Store the schemas in Hydra's ConfigStore and the ``by_engine`` resolver (idempotent)."""
+    # imported here: the commands that only rebuild a run's config (replay, robustness) spend
+    # no 0.3 s on importing Hydra
+    from hydra.core.config_store import ConfigStore
+
     OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
