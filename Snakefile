@@ -18,6 +18,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/evolve.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/gaits.smk"
+include: "workflow/rules/robustness.smk"
 
 
 rule all:
@@ -26,3 +27,4 @@ rule all:
         FIGURES,
         TABLE,
         GAITS_TABLE,
+        ROBUSTNESS_TABLE,

@@ -56,10 +56,13 @@ def test_paper_dry_run_plans_210_evolve_jobs_and_the_report(tmp_path):
     assert planned_jobs(out.stdout) == {
         "evolve": 210,
         "replay": 210,
+        "robustness": 210,
         "aggregate": 1,
         "gaits_summary": 1,
+        "robustness_summary": 1,
         "table": 1,
         "gaits_table": 1,
+        "robustness_table": 1,
         "figures": 1,
         "all": 1,
     }

@@ -1,6 +1,7 @@
 # Helpers of the workflow: the sweep, the paths of run folders and summaries, job resources.
 # Rules call these by name (no lambdas in rules). See docs/pipeline.md.
 
+import hashlib
 import math
 import os
 import sys
@@ -77,6 +78,8 @@ REPLAY_FILES = {
     "gait": "gait.parquet",
     "contacts": "contacts.parquet",
 }
+# What `python -m hexapod_ga.robustness` adds to a complete run's folder (hexapod_ga.records).
+ROBUSTNESS_FILE = "robustness.parquet"
 # One summary per engine and scale; the tables and figures read those of the configured engines.
 SUMMARY = {
     "curves": "data/summary/{engine}/{scale}/curves.parquet",
@@ -87,11 +90,16 @@ GAITS_SUMMARY = {
     "gaits_runs": "data/summary/{engine}/{scale}/gait_runs.parquet",
     "gaits_contacts": "data/summary/{engine}/{scale}/contacts.parquet",
 }
+ROBUSTNESS_SUMMARY = {
+    "robustness_runs": "data/summary/{engine}/{scale}/robustness.parquet",
+    "robustness_meta": "data/summary/{engine}/{scale}/robustness.json",
+}
 # The gaits table's numbers, per condition and strategy (written with the gaits summary).
 GAITS_PARQUET = "data/summary/{engine}/{scale}/gaits.parquet"
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
+ROBUSTNESS_TABLE = "reports/robustness.tex"
 LOGS = "data/logs"
 
 # Core-minutes one run needs, by engine and scale, with room to spare. A cluster job asks for
@@ -106,6 +114,38 @@ RUN_CORE_MINUTES = {
     # core-s, ~13.4 h, doubled for room.
     "mujoco": {"smoke": 10, "demo": 10, "paper": 2 * 14 * 60},
 }
+
+
+# The source files that decide a robustness test's result, relative to the repository: the tests
+# (robustness.py), one evaluation (evaluation, controller, fitness, the engines in sim/), the
+# defaults the other-engine test takes (config.py) and the robot (robot.py, the URDF).
+ROBUSTNESS_SOURCES = [
+    *(
+        f"src/hexapod_ga/{name}.py"
+        for name in ("robustness", "evaluation", "controller", "fitness", "config", "robot")
+    ),
+    "urdf/mantis.urdf",
+    *sorted(
+        f"src/hexapod_ga/sim/{name}"
+        for name in os.listdir(os.path.join(workflow.basedir, "src", "hexapod_ga", "sim"))
+        if name.endswith(".py")
+    ),
+]
+
+
+def source_hash(paths):
+    """SHA-256 of the named files (relative to the repository), names and contents in order."""
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.encode() + b"\0")
+        with open(os.path.join(workflow.basedir, path), "rb") as source:
+            digest.update(hashlib.sha256(source.read()).digest())
+    return digest.hexdigest()
+
+
+# A `params:` value of the robustness rule: when that code changes, Snakemake's params rerun
+# trigger tests every best gait again; nothing else (a shell rule's code is not tracked).
+ROBUSTNESS_CODE = source_hash(ROBUSTNESS_SOURCES)
 
 
 def seeds(scale):
@@ -157,6 +197,17 @@ def replay_dirs_of_input(wildcards, input):
     return [os.path.dirname(path) for path in input.gait]
 
 
+def robustness_of_scale(wildcards):
+    """Input of `robustness_summary`: every run's tests of the wildcards' engine and scale."""
+    folders = run_dirs(wildcards.engine, wildcards.scale)
+    return {"robustness": [f"{d}/{ROBUSTNESS_FILE}" for d in folders]}
+
+
+def robustness_dirs_of_input(wildcards, input):
+    """The run folders behind `robustness_summary`'s input."""
+    return [os.path.dirname(path) for path in input.robustness]
+
+
 def configured(paths):
     """For each name, the list of its paths at the configured scale, one per configured engine
     (in ENGINES' order). The report's inputs: changing `engine` changes them, so Snakemake
@@ -177,6 +228,17 @@ def summary(wildcards):
     return configured(SUMMARY)
 
 
+def robustness_summary(wildcards):
+    """The robustness summary files of the configured engines and scale, by name."""
+    return configured(ROBUSTNESS_SUMMARY)
+
+
+def robustness_summary_args(wildcards, input):
+    """`--summary-in TESTS META` for each engine's robustness summary in the input."""
+    pairs = zip(input.robustness_runs, input.robustness_meta, strict=True)
+    return " ".join(f"--summary-in {runs} {meta}" for runs, meta in pairs)
+
+
 def gaits_summary_args(wildcards, input):
     """`--summary-in GAITS CONTACTS` for each engine's gaits summary in the input."""
     pairs = zip(input.gaits_runs, input.gaits_contacts, strict=True)
@@ -184,15 +246,18 @@ def gaits_summary_args(wildcards, input):
 
 
 def figures_input(wildcards):
-    """Input of `figures`: the fitness and gaits summaries; and both tables, so that the main
-    command, `snakemake --cores 2 reports/figures`, builds them too. reports/figures/ is one
-    directory output, so the footfall diagrams (reports/figures/gaits/) are drawn by this job.
+    """Input of `figures`: the fitness, gaits and robustness summaries; and the tables, so that
+    the main command, `snakemake --cores 2 reports/figures`, builds them too. reports/figures/
+    is one directory output, so the footfall diagrams (reports/figures/gaits/) and the
+    robustness figures (reports/figures/{engine}/robustness.*) are drawn by this job.
     """
     return {
         **summary(wildcards),
         **gaits_summary(wildcards),
+        **robustness_summary(wildcards),
         "table": TABLE,
         "gaits_table": GAITS_TABLE,
+        "robustness_table": ROBUSTNESS_TABLE,
     }
 
 

@@ -52,8 +52,9 @@ rule table:
 rule figures:
     """reports/figures/: per engine (reports/figures/{engine}/) fitness over time per
     condition, the grid, final best per seed; with two engines, the comparison side by side
-    (reports/figures/engines-*); and the footfall diagram of every run's best gait in
-    reports/figures/gaits/."""
+    (reports/figures/engines-*); the footfall diagram of every run's best gait in
+    reports/figures/gaits/; and the fraction of its fitness every best gait keeps in the
+    robustness tests, per engine (reports/figures/{engine}/robustness.*)."""
     input:
         unpack(figures_input),
     output:
@@ -67,10 +68,12 @@ rule figures:
         f"{LOGS}/figures.log",
     params:
         gaits=gaits_summary_args,
+        robustness=robustness_summary_args,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "(python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output}"
-        " && python -m hexapod_ga.report.gaits {params.gaits} --figures {output}/gaits)"
+        " && python -m hexapod_ga.report.gaits {params.gaits} --figures {output}/gaits"
+        " && python -m hexapod_ga.report.robustness {params.robustness} --figures {output})"
         " > {log} 2>&1"

@@ -1,0 +1,431 @@
+"""How much of its fitness a best gait keeps after evolution: summary, figure, ``robustness.tex``.
+
+Reads what ``python -m hexapod_ga.robustness`` leaves in each run folder (``robustness.parquet``:
+one row per test of the run's best gait, ``hexapod_ga.robustness``) and the run's manifest;
+nothing is simulated here. The summary step reads every run of an engine and scale once; the
+figure and the table read only the summaries.
+
+==================================  ==========================================================
+output                              what
+==================================  ==========================================================
+``--summary-out PARQUET META``      every run's test rows (``robustness.parquet``, canonical
+                                    order: strategy, condition, seed, the tests' order) and
+                                    ``robustness.json``: engine, scale, fitness, seeds,
+                                    strategies, conditions, budget, window, steps, how many
+                                    runs reproduced best.json's fitness under their own
+                                    settings, every run with its git commit
+``--figures DIR``                   ``DIR/{engine}/robustness.{pdf,png}``: the fraction of its
+                                    fitness each run's best gait keeps, per test family
+                                    (x), strategies side by side, one dot per seed, one panel
+                                    per condition
+``--table FILE`` (``robustness.      booktabs: one row per test family (a block per engine),
+tex``)                              per strategy the median over its runs of the fraction
+                                    kept; decentralized vs coev: Mann-Whitney U p-value
+                                    (Holm-corrected over the families) and Vargha-Delaney A12
+==================================  ==========================================================
+
+A run's value for a family (:func:`run_fractions`) is the median fraction kept over the family's
+tests in that run: the one test of ``finer step`` and ``other engine``; the median of the two
+frictions (their mean); for ``leg failed``, the median over every failed leg in both modes (12
+tests, 10 with a leg already disabled). The table pools the runs of a strategy over all
+conditions and seeds: one value per run, so that ``n`` is conditions x seeds.
+
+Command lines (what the Snakemake rules call)::
+
+    python -m hexapod_ga.report.robustness --engine pybullet --scale demo \\
+        --summary-out data/summary/pybullet/demo/robustness.parquet \\
+        data/summary/pybullet/demo/robustness.json RUN_DIR...
+    python -m hexapod_ga.report.robustness --summary-in PARQUET META [--summary-in ...] \\
+        [--table reports/robustness.tex] [--figures reports/figures]
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import seaborn as sns  # noqa: E402
+
+from hexapod_ga import records  # noqa: E402
+from hexapod_ga import robustness as tests  # noqa: E402
+from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
+from hexapod_ga.report.table import COMPARED  # noqa: E402
+
+RUN_KEYS = ["engine", "strategy", "ablate", "seed"]
+FIGURE_STEM = "robustness"
+FAMILY_LABELS = {
+    tests.FINER_STEP: "finer step\n(1 ms)",
+    tests.OTHER_ENGINE: "other engine",
+    tests.LEG_FAILED: "a leg failed\n(median of legs)",
+    tests.FRICTION: "friction\n(0.7, 1.3)",
+}
+
+# One engine's summary: the test rows and robustness.json.
+Summary = tuple[pd.DataFrame, dict]
+
+
+# -- the summary: every run read once -----------------------------------------------------
+def summarise(run_dirs: Sequence[Path], scale: str, engine: str) -> Summary:
+    """Every run's ``robustness.parquet`` and manifest, read once.
+
+    Raises:
+        aggregate.AggregationError: a run is incomplete, untested, or disagrees with the others
+            on a shared setting (``aggregate.check_runs``), or its tests name another run.
+    """
+    runs = [aggregate.open_run(Path(p)) for p in run_dirs]
+    shared = aggregate.check_runs(runs, scale, engine)
+    frames = []
+    for run in runs:
+        path = run.path / records.ROBUSTNESS
+        if not path.is_file():
+            raise aggregate.AggregationError(
+                f"{path} is missing: run `python -m hexapod_ga.robustness {run.path}`"
+            )
+        frame = pd.read_parquet(path)
+        keys = set(zip(*(frame[k] for k in RUN_KEYS), strict=True))
+        if keys != {run.key}:
+            raise aggregate.AggregationError(
+                f"{path} holds the tests of {sorted(keys)}, not of its run {run.key}"
+            )
+        frames.append(frame)
+    rows = pd.concat(frames, ignore_index=True)
+    order = {name: i for i, name in enumerate(dict.fromkeys(rows["test"]))}
+    rows = rows.assign(_test=rows["test"].map(order))
+    rows = rows.sort_values(
+        [*RUN_KEYS, "_test"], key=aggregate._sort_frame_key, kind="stable"
+    ).drop(columns="_test")
+    rows = rows.reset_index(drop=True)
+    own = rows[rows["family"] == tests.OWN]
+    reproduced = own["fitness"].to_numpy() == own["own_fitness"].to_numpy()
+    meta = {
+        **shared,
+        "fitness": sorted(set(rows["fitness_name"])),
+        "strategies": labels.ordered(rows["strategy"], labels.STRATEGIES),
+        "conditions": labels.ordered(rows["ablate"], labels.CONDITIONS),
+        "seeds": sorted(int(s) for s in rows["seed"].unique()),
+        "families": list(tests.FAMILIES),
+        "tests": list(order),
+        "runs_tested": len(runs),
+        "runs_reproduced": int(reproduced.sum()),
+        "runs": [aggregate._run_record(run) for run in aggregate._sorted_runs(runs)],
+    }
+    return rows, meta
+
+
+def write_summary(summary: Summary, parquet: Path, meta: Path) -> None:
+    rows, info = summary
+    for path in (parquet, meta):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_parquet(Path(parquet), rows)
+    records.atomic_write_json(Path(meta), info)
+
+
+def read_summaries(pairs: Sequence[tuple[Path, Path]]) -> list[Summary]:
+    """Each engine's summary, in :data:`labels.ENGINES` order; ValueError for two of one engine."""
+    summaries = [(pd.read_parquet(p), records.read_json(m)) for p, m in pairs]
+    engines = [meta["engine"] for _, meta in summaries]
+    if len(set(engines)) != len(engines):
+        raise ValueError(f"two robustness summaries of one engine: {engines}")
+    order = labels.ordered(engines, labels.ENGINES)
+    return sorted(summaries, key=lambda summary: order.index(summary[1]["engine"]))
+
+
+# -- the numbers --------------------------------------------------------------------------
+def run_fractions(rows: pd.DataFrame) -> pd.DataFrame:
+    """One row per run and test family: the median fraction kept over the family's tests.
+
+    Args:
+        rows: test rows (``robustness.parquet`` of one or more runs).
+
+    Returns:
+        Columns ``engine, strategy, ablate, seed, family, fraction_kept, tests`` (how many tests
+        the median is over), families in :data:`hexapod_ga.robustness.FAMILIES` order; the
+        ``own settings`` row is left out.
+    """
+    tested = rows[rows["family"].isin(tests.FAMILIES)]
+    grouped = tested.groupby([*RUN_KEYS, "family"], sort=False)["fraction_kept"]
+    frame = grouped.agg(fraction_kept="median", tests="size").reset_index()
+    rank = {family: i for i, family in enumerate(tests.FAMILIES)}
+    frame = frame.assign(_family=frame["family"].map(rank))
+    frame = frame.sort_values([*RUN_KEYS, "_family"], key=aggregate._sort_frame_key, kind="stable")
+    return frame.drop(columns="_family").reset_index(drop=True)
+
+
+def results(rows: pd.DataFrame, meta: dict) -> pd.DataFrame:
+    """The table's numbers of one engine: one row per test family.
+
+    Columns: ``engine``, ``family``; per strategy ``s``: ``{s}_median`` (over its runs of every
+    condition and seed) and ``{s}_n`` (runs); ``p`` (two-sided Mann-Whitney U of decentralized
+    against coev, their runs' values), ``p_holm`` (Holm over the families), ``a12``.
+    """
+    fractions = run_fractions(rows)
+    table_rows = []
+    for family in tests.FAMILIES:
+        row: dict[str, Any] = {"engine": meta["engine"], "family": family}
+        for strategy in meta["strategies"]:
+            values = _sample(fractions, strategy, family)
+            row[f"{strategy}_median"] = float(np.median(values)) if values.size else np.nan
+            row[f"{strategy}_n"] = values.size
+        a, b = (_sample(fractions, s, family) for s in COMPARED)
+        row["p"] = stats.mann_whitney_u(a, b)[1]
+        row["a12"] = stats.vargha_delaney_a12(a, b)
+        table_rows.append(row)
+    table = pd.DataFrame(table_rows)
+    table["p_holm"] = stats.holm(table["p"].to_numpy())
+    return table
+
+
+def _sample(fractions: pd.DataFrame, strategy: str, family: str) -> np.ndarray:
+    chosen = (fractions["strategy"] == strategy) & (fractions["family"] == family)
+    values = fractions.loc[chosen, "fraction_kept"].to_numpy(dtype=float)
+    return values[np.isfinite(values)]
+
+
+# -- the table ----------------------------------------------------------------------------
+def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
+    """``robustness.tex``: a booktabs table, one block of rows per engine if more than one.
+
+    Args:
+        parts: for each engine, its :func:`results` and its ``robustness.json``.
+    """
+    if not parts:
+        raise ValueError("no robustness summaries to tabulate")
+    metas = [meta for _, meta in parts]
+    strategies = labels.ordered(
+        [s for meta in metas for s in meta["strategies"]], labels.STRATEGIES
+    )
+    compare = all(s in strategies for s in COMPARED)
+    columns = "l" + "r" * len(strategies) + ("rr" if compare else "")
+    head1 = [""] + [rf"\multicolumn{{1}}{{c}}{{{s}}}" for s in strategies]
+    head2 = ["test family"] + ["kept"] * len(strategies)
+    rules = [rf"\cmidrule(lr){{{2 + i}-{2 + i}}}" for i in range(len(strategies))]
+    if compare:
+        first = 2 + len(strategies)
+        pair = rf"\begin{{tabular}}{{@{{}}c@{{}}}}{COMPARED[0]}\\vs {COMPARED[1]}\end{{tabular}}"
+        head1.append(rf"\multicolumn{{2}}{{c}}{{{pair}}}")
+        head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
+        rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
+    body = []
+    for i, (table, meta) in enumerate(parts):
+        if len(parts) > 1:
+            body += [r"\midrule"] if i else []
+            heading = rf"\textbf{{{labels.engine_label(meta['engine'])}}}"
+            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
+        for _, row in table.iterrows():
+            body.append(" & ".join(_row_cells(row, strategies, compare)) + r" \\")
+    return output.booktabs_table(
+        caption=_caption(parts, compare),
+        label="tab:robustness",
+        tabcolsep="4pt",
+        columns=columns,
+        head1=head1,
+        rules=rules,
+        head2=head2,
+        body=body,
+    )
+
+
+def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
+    medians = {s: _fixed(row.get(f"{s}_median", np.nan)) for s in strategies}
+    shown = [float(m) for m in medians.values() if m is not None]
+    best = _fixed(max(shown)) if shown else None
+    cells = [row["family"]]
+    for s in strategies:
+        m = medians[s]
+        cells.append("--" if m is None else (rf"$\mathbf{{{m}}}$" if m == best else f"${m}$"))
+    if compare:
+        p = row["p_holm"]
+        p_text = "--" if not np.isfinite(p) else ("$<0.001$" if p < 0.001 else f"{p:.3f}")
+        cells += [p_text, _fixed(row["a12"]) or "--"]
+    return cells
+
+
+def _caption(parts: Sequence[tuple[pd.DataFrame, dict]], compare: bool) -> str:
+    text = (
+        "Fraction of its own fitness each run's best gait keeps when simulated again after "
+        "evolution with one thing changed: the physics step of the settings studies' "
+        "reference (1\\,ms, same engine), the other engine at its default settings, a leg "
+        "failed (each working leg in turn, locked and limp; the run's disabled leg stays "
+        "disabled), or the ground friction (0.7 and 1.3 instead of 1.0). A run's value for a "
+        "family is the median over the family's tests; each cell is the median over the "
+        "strategy's runs of every condition and seed (the best of each row in bold)."
+    )
+    if compare:
+        text += (
+            f" $p_\\mathrm{{Holm}}$: two-sided Mann--Whitney U test of {COMPARED[0]} against "
+            f"{COMPARED[1]} on those run values, Holm-corrected across the "
+            f"{len(tests.FAMILIES)} families; $A_{{12}}$: Vargha--Delaney effect size, the "
+            f"probability that a {COMPARED[0]} gait keeps more than a {COMPARED[1]} gait."
+        )
+    for table, meta in parts:
+        n = ", ".join(
+            f"{s} {int(table[f'{s}_n'].max())}" for s in meta["strategies"] if f"{s}_n" in table
+        )
+        provenance = labels.provenance(meta).replace("-", "--")
+        text += (
+            f" {provenance[0].upper()}{provenance[1:]}, fitness {', '.join(meta['fitness'])}; "
+            f"runs per strategy: {n}; {meta['runs_reproduced']} of {meta['runs_tested']} runs "
+            "reproduced their fitness under their own settings bit for bit."
+        )
+    return text
+
+
+def _fixed(value: float | None) -> str | None:
+    if value is None or not np.isfinite(value):
+        return None
+    return f"{value:.2f}"
+
+
+# -- the figure ---------------------------------------------------------------------------
+def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
+    """Fraction kept per test family, strategies side by side, one dot per seed, one panel per
+    condition; a bar at the median over seeds, a dashed line at 1 (all kept)."""
+    fractions = run_fractions(rows)
+    fractions = fractions.assign(family_label=fractions["family"].map(FAMILY_LABELS))
+    conditions = meta["conditions"]
+    strategies = meta["strategies"]
+    palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
+    order = [FAMILY_LABELS[f] for f in tests.FAMILIES]
+    n_cols = min(len(conditions), 4)
+    n_rows = -(-len(conditions) // n_cols)
+    fig, axes = plt.subplots(
+        n_rows,
+        n_cols,
+        figsize=(3.4 * n_cols, 3.0 * n_rows + 0.9),
+        sharey=True,
+        squeeze=False,
+        layout="constrained",
+    )
+    for ax, ablate in zip(axes.flat, conditions, strict=False):
+        one = fractions[fractions["ablate"] == ablate]
+        common = dict(
+            data=one,
+            x="family_label",
+            y="fraction_kept",
+            hue="strategy",
+            order=order,
+            hue_order=strategies,
+            palette=palette,
+            legend=False,
+            ax=ax,
+        )
+        sns.stripplot(**common, dodge=True, jitter=0.12, size=4)
+        sns.pointplot(
+            **common,
+            dodge=0.8 - 0.8 / max(len(strategies), 1),
+            estimator="median",
+            errorbar=None,
+            markers="_",
+            markersize=14,
+            linestyle="none",
+        )
+        ax.axhline(1.0, color="grey", lw=0.8, ls="--", zorder=0)
+        ax.set_title(labels.condition_label(ablate), fontsize="medium")
+        ax.set_xlabel("")
+        ax.set_ylabel("fraction of own fitness kept")
+        ax.tick_params(axis="x", labelsize="x-small")
+    for ax in list(axes.flat)[len(conditions) :]:
+        ax.set_visible(False)
+    fig.legend(
+        handles=[
+            plt.Line2D([], [], color=palette[s], marker="o", linestyle="none", label=s)
+            for s in strategies
+        ],
+        loc="outside upper center",
+        ncols=len(strategies),
+        title=(
+            f"{labels.engine_label(meta['engine'])}: each run's best gait tested after "
+            "evolution\none dot per seed (a leg failed: median over the failed legs), bar at "
+            "the median over seeds"
+        ),
+    )
+    fig.text(
+        0.5,
+        0.005,
+        labels.provenance(meta) + f", fitness {', '.join(meta['fitness'])}",
+        ha="center",
+        va="bottom",
+        fontsize="small",
+    )
+    fig.get_layout_engine().set(rect=(0, 0.04, 1, 0.96))
+    return fig
+
+
+def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
+    """``out/{engine}/robustness.{pdf,png}`` for each engine's summary."""
+    written = []
+    with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
+        for rows, meta in summaries:
+            folder = Path(out) / meta["engine"]
+            folder.mkdir(parents=True, exist_ok=True)
+            written += output.save_figure(robustness_figure(rows, meta), folder, FIGURE_STEM)
+    return written
+
+
+def write_table(summaries: Sequence[Summary], out: Path) -> None:
+    parts = [(results(rows, meta), meta) for rows, meta in summaries]
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_bytes(Path(out), to_latex(parts).encode())
+
+
+# -- command line -------------------------------------------------------------------------
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.report.robustness", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("runs", nargs="*", type=Path, help="run folders to summarise")
+    parser.add_argument("--engine", choices=labels.ENGINES, help="the runs' engine")
+    parser.add_argument("--scale", help="the runs' scale")
+    parser.add_argument("--summary-out", nargs=2, type=Path, metavar=("PARQUET", "META"))
+    parser.add_argument(
+        "--summary-in",
+        nargs=2,
+        type=Path,
+        action="append",
+        default=[],
+        metavar=("PARQUET", "META"),
+        help="a summary to draw or tabulate, once per engine",
+    )
+    parser.add_argument("--figures", type=Path, help="folder to draw into ({engine}/robustness.*)")
+    parser.add_argument("--table", type=Path, help="robustness.tex to write")
+    args = parser.parse_args(argv)
+    if args.runs:
+        if not (args.summary_out and args.engine and args.scale):
+            parser.error("run folders need --engine, --scale and --summary-out PARQUET META")
+        try:
+            summary = summarise(args.runs, args.scale, args.engine)
+        except aggregate.AggregationError as error:
+            parser.exit(1, f"robustness summary: {error}\n")
+        write_summary(summary, *args.summary_out)
+        print(
+            f"summarised the tests of {summary[1]['runs_tested']} runs into {args.summary_out[0]}"
+        )
+    if not (args.figures or args.table):
+        if not args.runs:
+            parser.error("nothing to do: give run folders, or --summary-in with --figures/--table")
+        return
+    if not args.summary_in:
+        parser.error("--figures and --table need --summary-in PARQUET META")
+    try:
+        summaries = read_summaries(args.summary_in)
+    except ValueError as error:
+        parser.error(str(error))
+    if args.table:
+        write_table(summaries, args.table)
+        print(f"wrote {args.table}")
+    if args.figures:
+        written = write_figures(summaries, args.figures)
+        print(f"wrote {len(written)} files to {args.figures}")
+
+
+if __name__ == "__main__":
+    main()

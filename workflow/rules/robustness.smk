@@ -1,0 +1,72 @@
+# The robustness step: test every run's best gait after its evolution (a 1 ms physics step, the
+# other engine, each leg failed, other ground friction), then summarise an engine and scale.
+# run folder (best.json) -> robustness -> robustness.parquet -> robustness_summary
+#   -> data/summary/{engine}/{scale}/robustness.parquet, robustness.json
+#   -> robustness_table (every configured engine), figures (reports/figures/{engine}/robustness.*)
+
+
+localrules:
+    robustness_summary,
+    robustness_table,
+
+
+rule robustness:
+    """Re-simulate a run's best gait under each changed condition (hexapod_ga.robustness).
+
+    Runs again when best.json changes (input) or the code that decides the result does
+    (params.code, a hash of those sources); the settings come from the run's manifest, which
+    the run writes before best.json.
+    """
+    input:
+        best=f"{RUN_DIR}/{RUN_FILES['best']}",
+    output:
+        robustness=f"{RUN_DIR}/{ROBUSTNESS_FILE}",
+    log:
+        f"{LOGS}/robustness/{{engine}}/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
+    params:
+        run=run_dir_of_output,
+        code=ROBUSTNESS_CODE,
+    resources:
+        runtime=10,
+        mem_mb=1024,
+    conda:
+        "../envs/hexapod_ga.yaml"
+    shell:
+        "python -m hexapod_ga.robustness {params.run} > {log} 2>&1"
+
+
+rule robustness_summary:
+    """Every run's robustness tests of an engine and scale, read once."""
+    input:
+        unpack(robustness_of_scale),
+    output:
+        robustness_runs=ROBUSTNESS_SUMMARY["robustness_runs"],
+        robustness_meta=ROBUSTNESS_SUMMARY["robustness_meta"],
+    log:
+        f"{LOGS}/robustness_summary/{{engine}}/{{scale}}.log",
+    params:
+        runs=robustness_dirs_of_input,
+    conda:
+        "../envs/hexapod_ga.yaml"
+    shell:
+        "python -m hexapod_ga.report.robustness --engine {wildcards.engine}"
+        " --scale {wildcards.scale}"
+        " --summary-out {output.robustness_runs} {output.robustness_meta}"
+        " {params.runs} > {log} 2>&1"
+
+
+rule robustness_table:
+    """reports/robustness.tex: the median fraction kept per strategy and test family,
+    decentralized vs coev (Mann-Whitney U, Holm-corrected; A12); a block per engine."""
+    input:
+        unpack(robustness_summary),
+    output:
+        report(ROBUSTNESS_TABLE, caption="../report/robustness.rst", category="Robustness"),
+    log:
+        f"{LOGS}/robustness_table.log",
+    params:
+        summaries=robustness_summary_args,
+    conda:
+        "../envs/hexapod_ga.yaml"
+    shell:
+        "python -m hexapod_ga.report.robustness {params.summaries} --table {output} > {log} 2>&1"
