@@ -13,6 +13,8 @@ module             what
 ``table``          ``reports/results.tex``: final best per condition and strategy, tests (a block
                    of rows per engine)
 ``gaits``          footfall diagrams, ``reports/gaits.tex``
+``robustness``     every run's robustness tests read once; the fraction kept per test family:
+                   ``reports/figures/{engine}/robustness.*``, ``reports/robustness.tex``
 ``stats``          confidence bands, Mann-Whitney U, Holm, Vargha-Delaney A12, convergence
 ``labels``         names, order and colours of engines, strategies and conditions
 ``output``         figures as PDF and PNG, booktabs tables, written atomically
