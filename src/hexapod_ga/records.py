@@ -14,6 +14,8 @@ file                        what
 ``.lock``                   the pid of the process that runs (or last ran) the folder; a run
                             holds an exclusive ``flock`` on it for its lifetime
 ``.hydra/``                 Hydra's record of how the run was composed
+``robustness.parquet``      the best gait re-simulated under changed conditions, one row per
+                            test (``python -m hexapod_ga.robustness``)
 =========================  ==================================================================
 
 Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
@@ -67,6 +69,8 @@ RECORDING = "best.rrd"
 GAIT_JSON = "gait.json"
 GAIT_PARQUET = "gait.parquet"
 CONTACTS = "contacts.parquet"
+# written by `python -m hexapod_ga.robustness` (hexapod_ga.robustness)
+ROBUSTNESS = "robustness.parquet"
 
 JOURNAL_DTYPE = np.dtype(
     [
