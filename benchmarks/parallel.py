@@ -69,7 +69,7 @@ def main() -> None:
             took, results = {}, {}
             for n, ev in ((1, serial), (args.workers, pool)):
                 t = time.perf_counter()
-                results[n] = ev.evaluate(genomes)
+                results[n] = np.array([e.fitness for e in ev.evaluate(genomes)])
                 took[n] = time.perf_counter() - t
                 seconds[n] += took[n]
             start.wait()

@@ -45,7 +45,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--rounds", type=int, default=1, help="pairs of runs, one after another")
     parser.add_argument("--reference", type=Path, help="a run folder to compare columns with")
-    parser.add_argument("overrides", nargs="*", help=f"run overrides (default: {DEFAULT_OVERRIDES})")
+    parser.add_argument(
+        "overrides", nargs="*", help=f"run overrides (default: {DEFAULT_OVERRIDES})"
+    )
     args = parser.parse_args(argv)
     overrides = args.overrides or DEFAULT_OVERRIDES
     print(f"python -m hexapod_ga {' '.join(overrides)}, reuse=true and reuse=false side by side")

@@ -20,13 +20,11 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # `python benchmarks/walking_cost.py`
+import numpy as np
+from common import benchmark_gaits
 
-import numpy as np  # noqa: E402
-from common import benchmark_gaits  # noqa: E402
-
-from hexapod_ga.config import FitnessConfig, FitnessName, SimConfig  # noqa: E402
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator  # noqa: E402
+from hexapod_ga.config import FitnessConfig, FitnessName, SimConfig
+from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
 
 SCALES = {  # window (s), PyBullet physics step (s): the paper's defaults and the demo's
     "paper": (20.0, 0.008),

@@ -8,6 +8,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import fabricate
 import numpy as np
 import pandas as pd
 import pytest
@@ -17,7 +18,7 @@ from test_workflow import SNAKEMAKE, planned_jobs
 
 from hexapod_ga import records, robot, robustness
 from hexapod_ga.evaluation import EvaluationSettings
-from hexapod_ga.report import aggregate, labels, stats, table, testing
+from hexapod_ga.report import aggregate, labels, stats, table
 from hexapod_ga.report import gaits as report_gaits
 from hexapod_ga.report import robustness as report
 
@@ -61,7 +62,7 @@ def fabricate_sweep(root: Path, engine: str = ENGINE, scale: str = SCALE) -> lis
         for ablate in CONDITIONS:
             for seed in SEEDS:
                 folder = root / engine / scale / strategy / f"ablate-{ablate}" / f"seed-{seed}"
-                run = testing.fabricate_run(folder, strategy, ablate, seed, scale, engine=engine)
+                run = fabricate.fabricate_run(folder, strategy, ablate, seed, scale, engine=engine)
                 # one run whose own settings do not reproduce its fitness
                 reproduced = (strategy, ablate, seed) != ("coev", "2", 1)
                 runs.append(fabricate_tests(run, engine, reproduced))
@@ -108,7 +109,7 @@ def test_summary_holds_every_runs_tests_once_with_its_provenance(summary, sweep)
 
 
 def test_summary_refuses_a_run_that_was_not_tested(tmp_path):
-    run = testing.fabricate_run(tmp_path / "run", "coev", "none", 0, SCALE)
+    run = fabricate.fabricate_run(tmp_path / "run", "coev", "none", 0, SCALE)
     with pytest.raises(aggregate.AggregationError, match="python -m hexapod_ga.robustness"):
         report.summarise([run], SCALE, ENGINE)
 
@@ -291,7 +292,7 @@ def test_workflow_summarises_and_tabulates_the_tests_of_every_run(tmp_path):
         for ablate in ("none", "2"):
             for seed in (0, 1):
                 folder = tmp_path / f"data/runs/{ENGINE}/smoke/{strategy}/ablate-{ablate}"
-                run = testing.fabricate_run(folder / f"seed-{seed}", strategy, ablate, seed)
+                run = fabricate.fabricate_run(folder / f"seed-{seed}", strategy, ablate, seed)
                 fabricate_tests(run)
     snakefile = robot.REPO_ROOT / "Snakefile"
     built = run_snakemake(
@@ -310,7 +311,7 @@ def test_a_tested_run_is_tested_again_only_when_the_code_that_decides_it_changes
     snakefile = copy_workflow(tmp_path / "repo")
     work = tmp_path / "work"
     run = f"data/runs/{ENGINE}/smoke/coev/ablate-2/seed-0"
-    testing.fabricate_run(work / run, "coev", "2", 0, "smoke")
+    fabricate.fabricate_run(work / run, "coev", "2", 0, "smoke")
     target = f"{run}/{records.ROBUSTNESS}"
 
     def planned() -> dict[str, int]:
