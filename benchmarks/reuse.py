@@ -41,7 +41,7 @@ def start(overrides: list[str], reuse: bool, out: Path) -> tuple[subprocess.Pope
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python benchmarks/reuse.py", description=__doc__.split("\n\n")[0]
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--rounds", type=int, default=1, help="pairs of runs, one after another")
     parser.add_argument("--reference", type=Path, help="a run folder to compare columns with")

@@ -47,7 +47,7 @@ def best_gaits(folders: list[Path]) -> list[tuple[str, np.ndarray]]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python benchmarks/walking_cost.py", description=__doc__.split("\n\n")[0]
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--rounds", type=int, default=3, help="rounds over all gaits (3)")
     parser.add_argument("--random", type=int, default=50, help="seeded random genomes (50)")

@@ -186,13 +186,26 @@ def test_a_gait_with_all_legs_in_phase_gets_a_low_index(evaluator):
     assert m.tripod_index < 0.3, m
 
 
+def upright_body(contacts, max_tilt_deg: float = 10.0) -> gaits.BodyMeasures:
+    """The body measures of a gait that ran its whole window upright (for made-up replays)."""
+    return gaits.BodyMeasures(
+        airborne_fraction=gaits.airborne_fraction(contacts),
+        max_tilt_deg=max_tilt_deg,
+        ended="window",
+        fell=False,
+        fall_time=float("nan"),
+        fall_reason="",
+    )
+
+
 def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F):
     """What replay leaves for the report: gait.parquet and contacts.parquet."""
     folder.mkdir(parents=True, exist_ok=True)
     disabled = None if identity["ablate"] == "none" else int(identity["ablate"])
     measures = gaits.analyse_gait(contacts, dt, frequency, disabled=disabled)
     records.atomic_write_parquet(
-        folder / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures)
+        folder / replay.GAIT_PARQUET,
+        replay.gait_frame(identity, fitness, measures, upright_body(contacts)),
     )
     time = (np.arange(len(contacts)) + 1) * dt
     frame = pd.DataFrame({"step": np.arange(len(contacts)), "time": time})
@@ -218,8 +231,9 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
         "seed": 0,
     }
     measures = gaits.analyse_gait(rollout.traces.foot_contact, DT, F)
+    body = upright_body(rollout.traces.foot_contact)
     records.atomic_write_parquet(
-        run / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures)
+        run / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures, body)
     )
     records.atomic_write_parquet(run / replay.CONTACTS, replay.contacts_frame(rollout.traces))
 
