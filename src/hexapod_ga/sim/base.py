@@ -20,6 +20,7 @@ determinism            the same plan gives bit-identical results, whatever ran b
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -219,7 +220,7 @@ class EndCheck:
         self.stop = stop
         self.link_names = link_names
         self.feet = frozenset(feet)
-        self.max_step = MAX_BODY_SPEED * control_step  # m per control step
+        self.max_step_sq = (MAX_BODY_SPEED * control_step) ** 2  # (m per control step)^2
         self.min_up = None if stop is None else float(np.cos(np.deg2rad(stop.tilt_limit_deg)))
         self.needs_contacts = stop is not None and (
             stop.body_contact or stop.max_flight_steps is not None
@@ -229,6 +230,9 @@ class EndCheck:
     def unstable(self, w: int, gps: np.ndarray, warned: str = "") -> str:
         """What blew up at window step ``w`` (``gps`` rows 0..w+1 filled), or "" if nothing did.
 
+        Called every step of every evaluation, so it is written in plain floats (a few hundred
+        nanoseconds), not numpy calls on 3-vectors.
+
         Args:
             w: the window step just done.
             gps: the GPS trace so far.
@@ -236,13 +240,17 @@ class EndCheck:
         """
         if warned:
             return warned
-        here = gps[w + 1]
-        if not np.isfinite(here).all():
+        x, y, z = gps[w + 1].tolist()
+        px, py, pz = gps[w].tolist()
+        jump_sq = (x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2
+        if jump_sq <= self.max_step_sq:  # False for NaN: NaN compares False with everything
+            return ""
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             return "the body's position is not finite"
-        jump = float(np.sqrt(np.sum((here - gps[w]) ** 2)))
-        if jump > self.max_step:
-            return f"the body moved {jump:.3g} m in one control step (over {MAX_BODY_SPEED:g} m/s)"
-        return ""
+        return (
+            f"the body moved {math.sqrt(jump_sq):.3g} m in one control step "
+            f"(over {MAX_BODY_SPEED:g} m/s)"
+        )
 
     def fall(self, up_z: float, touching: Callable[[], Iterable[int]]) -> tuple[Ending, str] | None:
         """Whether the robot has fallen after this step, by the stop rule; None if it stands.

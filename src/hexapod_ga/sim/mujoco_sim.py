@@ -325,6 +325,8 @@ class MujocoSimulator(Simulator):
                     if blown:
                         ending, detail, end = Ending.unstable, blown, w + 1
                         break
+                    if check.stop is None:  # the paper's fitness: nothing else ends it
+                        continue
                     fell = check.fall(float(d.xmat[body, 8]), self._touching)
                     if fell is not None:
                         (ending, detail), end = fell, w + 1

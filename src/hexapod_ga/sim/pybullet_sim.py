@@ -242,6 +242,8 @@ class PyBulletSimulator(Simulator):
                     if blown:
                         ending, detail, end = Ending.unstable, blown, w + 1
                         break
+                    if check.stop is None:  # the paper's fitness: nothing else ends it
+                        continue
                     fell = check.fall(up_axis_z(orientation), self._touching)
                     if fell is not None:
                         (ending, detail), end = fell, w + 1
