@@ -8,6 +8,12 @@
 # each, side by side (data/runs/{engine}/...), and compare them in the report.
 engine: pybullet
 
+# Which fitness scores the runs (Hydra's fitness group, conf/fitness/): paper (the paper's
+# distance over the whole window) or walking (the distance up to the first fall); or a list of
+# both, e.g. `--config 'fitness=[paper,walking]'`, to run the sweep under each, side by side
+# (data/runs/{engine}/{fitness}/...), and compare them in the report.
+fitness: paper
+
 # Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop), paper.
 scale: demo
 

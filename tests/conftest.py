@@ -29,14 +29,28 @@ def random_genomes() -> np.ndarray:
     return random_chromosomes((20, robot.N_LEGS), InitConfig(), np.random.default_rng(7))
 
 
-# The local smoke pipeline (the command of tests/test_pipeline.py's COMMAND), made once a
-# session: tests/test_pipeline.py checks it, tests/test_slurm.py compares a cluster run with it.
-SMOKE_PIPELINE = ("--cores", "2", "--config", "scale=smoke", "--", "reports/figures")
+# The smallest sweep that still makes every kind of output (issue 14): the smoke scale, its 2
+# seeds, all 3 strategies, all legs working and one leg disabled; passed with --config, so that
+# conf/sweep.yaml stays the one sweep file. The pipeline tests run on it.
+SMALL_SWEEP = ("scale=smoke", "conditions=[none,2]")
+# The local smoke pipeline, under both fitnesses (24 runs: the two-fitness report), made once a
+# session: tests/test_pipeline.py checks it and compares the interrupted and cluster pipelines'
+# runs with its runs.
+SMOKE_PIPELINE = (
+    "--cores",
+    "2",
+    "--config",
+    *SMALL_SWEEP,
+    "fitness=[paper,walking]",
+    "--",
+    "reports/figures",
+)
 
 
 @pytest.fixture(scope="session")
 def smoke_pipeline(tmp_path_factory):
-    """`snakemake --cores 2 --config scale=smoke -- reports/figures` in an empty folder."""
+    """`snakemake --cores 2 --config scale=smoke 'conditions=[none,2]'
+    'fitness=[paper,walking]' -- reports/figures` in an empty folder."""
     from test_workflow import snakemake  # the tests' Snakemake helper
 
     workdir = tmp_path_factory.mktemp("smoke")

@@ -186,14 +186,16 @@ def test_a_gait_with_all_legs_in_phase_gets_a_low_index(evaluator):
     assert m.tripod_index < 0.3, m
 
 
-def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F):
-    """What replay leaves for the report: gait.parquet and contacts.parquet."""
+def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F, falls=None):
+    """What replay leaves for the report: gait.parquet and contacts.parquet; with ``falls``
+    (column -> value), the fall measures the replay adds to gait.parquet (made up here)."""
     folder.mkdir(parents=True, exist_ok=True)
     disabled = None if identity["ablate"] == "none" else int(identity["ablate"])
     measures = gaits.analyse_gait(contacts, dt, frequency, disabled=disabled)
-    records.atomic_write_parquet(
-        folder / replay.GAIT_PARQUET, replay.gait_frame(identity, fitness, measures)
-    )
+    frame = replay.gait_frame(identity, fitness, measures)
+    for column, value in (falls or {}).items():
+        frame[column] = value
+    records.atomic_write_parquet(folder / replay.GAIT_PARQUET, frame)
     time = (np.arange(len(contacts)) + 1) * dt
     frame = pd.DataFrame({"step": np.arange(len(contacts)), "time": time})
     for leg, name in enumerate(robot.LEG_NAMES):
@@ -224,7 +226,7 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
     records.atomic_write_parquet(run / replay.CONTACTS, replay.contacts_frame(rollout.traces))
 
     frame, contacts = report_gaits.read_runs([run])
-    stem = f"footfall_{engine}_paper_decentralized_ablate-none_seed-0"
+    stem = f"footfall_{engine}_paper_paper_decentralized_ablate-none_seed-0"  # fitness, scale
     bars = report_gaits.footfall_bars(contacts[stem], float(frame.loc[0, "control_step"]))
     # rasterise the bars the diagram draws, at 10 ms
     t = np.arange(0, 20.0, 0.01)
@@ -242,9 +244,21 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
 
 
 # -- the table ----------------------------------------------------------------------------
-def fabricate_gaits(root, engine="pybullet", shift=0.0):
+def fall_measures(strategy, ablate, seed):
+    """Made-up fall measures of a replay (the columns the replay adds to gait.parquet)."""
+    fell = strategy == "coev" and (ablate == "2" or seed == 1)
+    return {
+        "airborne_fraction": 0.04 * (seed + 1) + (0.1 if strategy == "coev" else 0.0),
+        "max_tilt_deg": 20.0 + 10.0 * seed + (40.0 if fell else 0.0),
+        "fell": fell,
+        "ended": "tilt" if fell else "window",
+    }
+
+
+def fabricate_gaits(root, engine="pybullet", shift=0.0, fitness=None, falls=False):
     """2 strategies x 2 conditions x 2 seeds of synthetic gaits, with a known tripod shift
-    (moved by ``shift`` cycles)."""
+    (moved by ``shift`` cycles); with ``fitness``, each run's manifest names it; with ``falls``,
+    gait.parquet has the fall measures."""
     folders = []
     shifts = {
         ("decentralized", 0): 0.5,
@@ -265,7 +279,11 @@ def fabricate_gaits(root, engine="pybullet", shift=0.0):
                     "seed": seed,
                 }
                 folder = root / "runs" / engine / strategy / f"ablate-{ablate}" / f"seed-{seed}"
-                folders.append(fake_run_folder(folder, identity, 1.0 + seed, contacts))
+                made = fall_measures(strategy, ablate, seed) if falls else None
+                folders.append(fake_run_folder(folder, identity, 1.0 + seed, contacts, falls=made))
+                if fitness is not None:
+                    config = {"config": {"fitness": {"name": fitness}}}
+                    records.atomic_write_json(folder / records.MANIFEST, config)
     return folders
 
 
@@ -348,7 +366,9 @@ def test_gaits_cli_reads_the_run_folders_from_a_list_file(fake_sweep, tmp_path):
     )
     assert len(pd.read_parquet(tmp_path / "t.parquet")) == 1  # one condition, one strategy
     names = sorted(p.name for p in (tmp_path / "f").iterdir())
-    stems = [f"footfall_pybullet_demo_decentralized_ablate-none_seed-{seed}" for seed in (0, 1)]
+    stems = [
+        f"footfall_pybullet_paper_demo_decentralized_ablate-none_seed-{seed}" for seed in (0, 1)
+    ]
     assert names == sorted(f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png"))
 
 
@@ -406,8 +426,103 @@ def test_gaits_of_two_engines_get_a_block_each_and_footfalls_named_by_engine(tmp
         index = runs["tripod_index"]
         assert row[:2] == ["all legs working", f"${index.mean():.2f} \\pm {index.std(ddof=1):.2f}$"]
     caption = tex.read_text().split(r"\caption{")[1]
-    assert "Engine pybullet and mujoco (one block of rows each)" in caption
+    assert "Engine pybullet and mujoco, fitness paper (one block of rows each)" in caption
 
     with pytest.raises(SystemExit):  # the same summary twice
         report_gaits.main([*summaries[:3], *summaries[:3], "--table", str(tex)])
     assert "repeats runs read before" in capsys.readouterr().err
+
+
+# -- fitnesses and falls ----------------------------------------------------------------------
+def test_gaits_of_two_fitnesses_get_a_block_each_and_footfalls_named_by_fitness(tmp_path):
+    """The fitness comes from each run's manifest (gait.parquet's `fitness` is the metres)."""
+    summaries = []
+    for fitness, shift in (("walking", 0.1), ("paper", 0.0)):
+        folders = fabricate_gaits(tmp_path / fitness, shift=shift, fitness=fitness)
+        out = [tmp_path / fitness / "gait_runs.parquet", tmp_path / fitness / "contacts.parquet"]
+        numbers = tmp_path / fitness / "gaits.parquet"
+        report_gaits.main(
+            ["--runs", *map(str, folders), "--summary-out", *map(str, out)]
+            + ["--parquet", str(numbers)]
+        )
+        assert set(pd.read_parquet(numbers)["fitness_name"]) == {fitness}
+        runs = pd.read_parquet(out[0])
+        assert set(runs["fitness_name"]) == {fitness}
+        assert runs["fitness"].dtype == float  # the replayed fitness, untouched
+        summaries += ["--summary-in", *map(str, out)]
+    tex, figures = tmp_path / "gaits.tex", tmp_path / "figures"
+    report_gaits.main([*summaries, "--table", str(tex), "--figures", str(figures)])
+    stems = {p.stem for p in figures.iterdir()}
+    assert len(stems) == 16 and {s.split("_")[2] for s in stems} == {"paper", "walking"}
+    text = tex.read_text()
+    body = text.split(r"\midrule", 1)[1].split(r"\bottomrule")[0].splitlines()
+    assert [line for line in body if line.startswith(r"\multicolumn")] == [
+        r"\multicolumn{7}{l}{\textbf{paper fitness}} \\",  # the paper's first
+        r"\multicolumn{7}{l}{\textbf{walking fitness}} \\",
+    ]
+    assert "fitness paper and walking (one block of rows each)" in text
+    assert r"\textbf{PyBullet" not in text  # one engine: the blocks name the fitness only
+
+
+def test_fall_measures_are_tabulated_per_condition_and_strategy_where_replays_have_them(
+    tmp_path,
+):
+    folders = fabricate_gaits(tmp_path, falls=True)
+    frame, _ = report_gaits.read_runs(folders)
+    tex, numbers = tmp_path / "gaits.tex", tmp_path / "gaits.parquet"
+    table = report_gaits.write_table(frame, tex, numbers)
+    for strategy in ("decentralized", "coev"):
+        for ablate in ("none", "2"):
+            made = [fall_measures(strategy, ablate, seed) for seed in (0, 1)]
+            row = table[(table.strategy == strategy) & (table.ablate == ablate)].iloc[0]
+            airborne = np.mean([m["airborne_fraction"] for m in made])
+            assert row["airborne_fraction_mean"] == pytest.approx(airborne)
+            assert row["max_tilt_deg_mean"] == pytest.approx(
+                np.mean([m["max_tilt_deg"] for m in made])
+            )
+            assert row["fell_mean"] == pytest.approx(np.mean([m["fell"] for m in made]))
+            assert row["fell_n"] == 2
+    text = tex.read_text()
+    # the second tabular: per strategy air, tilt, fell; cells from the made-up replays
+    falls = text.split(r"\par\medskip", 1)[1]
+    assert r"air & tilt ($^\circ$) & fell" in falls
+    rows = {
+        line.split(" & ")[0]: line.removesuffix(r" \\").split(" & ")[1:]
+        for line in falls.split(r"\midrule", 1)[1].split(r"\bottomrule")[0].strip().splitlines()
+    }
+    # decentralized never fell; coev fell with a leg disabled (both seeds), and seed 1 with all
+    assert rows["all legs working"] == ["$0.06$", "$25$", "0/2", "$0.16$", "$45$", "1/2"]
+    assert rows["leg 2 (RA) disabled"] == ["$0.06$", "$25$", "0/2", "$0.16$", "$65$", "2/2"]
+    assert "largest tilt of the body from the vertical" in text
+    compile_dir = tmp_path / "latex"
+    compile_dir.mkdir()
+    (compile_dir / "doc.tex").write_text(
+        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
+        "\\input{gaits.tex}\n\\end{document}\n"
+    )
+    shutil.copy(tex, compile_dir / "gaits.tex")
+    result = subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+        cwd=compile_dir,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert result.returncode == 0, result.stdout[-3000:]
+    assert "Overfull \\hbox" not in result.stdout
+
+
+def test_replays_without_fall_measures_get_no_fall_columns_and_older_ones_dashes(tmp_path):
+    old = fabricate_gaits(tmp_path / "old")
+    frame, _ = report_gaits.read_runs(old)
+    table = report_gaits.write_table(frame, tmp_path / "old.tex")
+    assert "fell_mean" not in table and r"\par\medskip" not in (tmp_path / "old.tex").read_text()
+    # one condition's replays made before the fall measures, the other's after
+    new = fabricate_gaits(tmp_path / "new", falls=True)
+    mixed = [f for f in old if "ablate-none" in str(f)] + [f for f in new if "ablate-2" in str(f)]
+    frame, _ = report_gaits.read_runs(mixed)
+    table = report_gaits.write_table(frame, tmp_path / "mixed.tex")
+    none = table[table.ablate == "none"]
+    assert none["fell_n"].tolist() == [0, 0] and none["fell_mean"].isna().all()
+    falls = (tmp_path / "mixed.tex").read_text().split(r"\par\medskip", 1)[1]
+    assert r"all legs working & -- & -- & -- & -- & -- & -- \\" in falls

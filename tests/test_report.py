@@ -1,5 +1,5 @@
 """The report on synthetic run folders: aggregation, statistics, figures and the results table,
-for one engine and for two side by side."""
+for one setting and for two side by side (two engines, two fitnesses)."""
 
 from __future__ import annotations
 
@@ -23,19 +23,25 @@ BUDGET = 600  # decentralized, centralized and coev end at 600; coev with a leg 
 WINDOW = 5.0
 SCALE = "demo"
 ENGINE = "pybullet"
+FITNESS = "paper"
 LATEX_PACKAGES = "texlive-latex-base texlive-latex-recommended"
 
 
-def run_dir(root: Path, strategy: str, ablate: str, seed: int, engine: str = ENGINE) -> Path:
-    return root / "runs" / engine / SCALE / strategy / f"ablate-{ablate}" / f"seed-{seed}"
+def run_dir(
+    root: Path, strategy: str, ablate: str, seed: int, engine: str = ENGINE, fitness: str = FITNESS
+) -> Path:
+    return root / "runs" / engine / fitness / SCALE / strategy / f"ablate-{ablate}" / f"seed-{seed}"
 
 
 def fabricate_sweep(
-    root: Path, engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS
+    root: Path,
+    engine: str = ENGINE,
+    conditions: tuple[str, ...] = labels.CONDITIONS,
+    fitness: str = FITNESS,
 ) -> list[Path]:
     return [
         testing.fabricate_run(
-            run_dir(root, strategy, ablate, seed, engine),
+            run_dir(root, strategy, ablate, seed, engine, fitness),
             strategy,
             ablate,
             seed,
@@ -43,6 +49,7 @@ def fabricate_sweep(
             budget=BUDGET,
             window=WINDOW,
             engine=engine,
+            fitness=fitness,
         )
         for strategy in labels.STRATEGIES
         for ablate in conditions
@@ -56,8 +63,10 @@ def sweep(tmp_path_factory) -> list[Path]:
     return fabricate_sweep(tmp_path_factory.mktemp("sweep"))
 
 
-def write_summary(runs: list[Path], out: Path, engine: str = ENGINE) -> dict[str, Path]:
-    """The summary of one engine's runs, written by the aggregation's command line."""
+def write_summary(
+    runs: list[Path], out: Path, engine: str = ENGINE, fitness: str = FITNESS
+) -> dict[str, Path]:
+    """The summary of one setting's runs, written by the aggregation's command line."""
     out.mkdir(parents=True, exist_ok=True)
     paths = {
         name: out / f"{name}.{ext}"
@@ -67,6 +76,8 @@ def write_summary(runs: list[Path], out: Path, engine: str = ENGINE) -> dict[str
         [
             "--engine",
             engine,
+            "--fitness",
+            fitness,
             "--scale",
             SCALE,
             "--curves",
@@ -101,7 +112,7 @@ def summary(summary_files):
 
 
 def summary_args(out: Path, *summaries: dict[str, Path]) -> list[str]:
-    """The command line the report steps share: the summary files of each engine (one
+    """The command line the report steps share: the summary files of each setting (one
     ``--curves``, ``--finals``, ``--meta`` list each) and an output."""
     return [
         *("--curves", *(str(files["curves"]) for files in summaries)),
@@ -159,9 +170,11 @@ def test_finals_name_each_run_folder_and_meta_lists_every_run(summary, sweep):
     assert meta["strategies"] == list(labels.STRATEGIES)
     assert meta["conditions"] == list(labels.CONDITIONS)
     assert (meta["budget"], meta["window"], meta["scale"]) == (BUDGET, WINDOW, SCALE)
-    assert meta["engine"] == ENGINE
+    assert (meta["engine"], meta["fitness"]) == (ENGINE, FITNESS)
     assert len(meta["runs"]) == 63
     assert {r["engine"] for r in meta["runs"]} == {ENGINE}
+    assert {r["fitness"] for r in meta["runs"]} == {FITNESS}
+    assert set(finals["fitness"]) == {FITNESS}
     assert {r["status"] for r in meta["runs"]} == {"complete"}
     assert all(r["git_commit"] == "0" * 40 for r in meta["runs"])
 
@@ -229,6 +242,29 @@ def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
     assert summary.meta["physics_step"] != manifest["config"]["sim"]["physics_step"]
 
 
+def test_aggregation_refuses_runs_of_another_fitness_or_of_two(tmp_path):
+    paper = testing.fabricate_run(tmp_path / "a", "coev", "2", 0, budget=600)
+    walking = testing.fabricate_run(tmp_path / "b", "coev", "2", 1, budget=600, fitness="walking")
+    with pytest.raises(aggregate.AggregationError, match="of fitness 'paper', not 'walking'"):
+        aggregate.aggregate([paper], "smoke", "pybullet", "walking")
+    with pytest.raises(aggregate.AggregationError, match="disagree on fitness"):
+        aggregate.aggregate([paper, walking], "smoke", "pybullet", "walking")
+    summary = aggregate.aggregate([walking], "smoke", "pybullet", "walking")
+    assert set(summary.finals["fitness"]) == set(summary.curves["fitness"]) == {"walking"}
+    assert summary.meta["fitness"] == "walking"
+    assert list(summary.finals.columns[:5]) == ["engine", "fitness", "strategy", "ablate", "seed"]
+
+
+def test_a_manifest_from_before_the_fitness_group_is_the_papers_fitness(tmp_path):
+    run = testing.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
+    manifest = records.read_json(run / records.MANIFEST)
+    del manifest["config"]["fitness"]
+    records.atomic_write_json(run / records.MANIFEST, manifest)
+    summary = aggregate.aggregate([run], "smoke", "pybullet", "paper")
+    assert summary.meta["fitness"] == "paper"
+    assert summary.finals["fitness"].tolist() == ["paper"]
+
+
 def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):
     run = testing.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
     manifest = records.read_json(run / records.MANIFEST)
@@ -246,6 +282,8 @@ def test_aggregation_command_line_exits_with_the_reason(tmp_path, capsys):
             [
                 "--engine",
                 "pybullet",
+                "--fitness",
+                "paper",
                 "--scale",
                 "smoke",
                 "--curves",
@@ -337,18 +375,19 @@ def test_generations_to_fraction_finds_the_first_crossing():
 
 # -- figures ----------------------------------------------------------------------------------
 def expected_figure_stems(
-    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS
+    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS, fitness: str = FITNESS
 ) -> list[str]:
-    """One engine's figures, as paths in reports/figures/ without the suffix."""
+    """One setting's figures, as paths in reports/figures/ without the suffix."""
     stems = [
         f"{kind}_ablate-{ablate}"
         for ablate in conditions
         for kind in ("mean-fitness", "max-fitness")
     ]
-    return [f"{engine}/{stem}" for stem in [*stems, "summary-grid", "final-best"]]
+    return [f"{engine}/{fitness}/{stem}" for stem in [*stems, "summary-grid", "final-best"]]
 
 
 COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
+FITNESS_COMPARISON_STEMS = ["fitnesses-final-best", "fitnesses-max-fitness"]
 
 
 def figure_files(folder: Path) -> list[str]:
@@ -383,7 +422,8 @@ def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
     meta = dict(meta, conditions=["2"])
     figures.write_figures([(curves, finals, meta)], tmp_path)
     for name in ("max-fitness_ablate-2.pdf", "max-fitness_ablate-2.png"):
-        assert (tmp_path / ENGINE / name).read_bytes() == (figure_dir / ENGINE / name).read_bytes()
+        here, there = (folder / ENGINE / FITNESS / name for folder in (tmp_path, figure_dir))
+        assert here.read_bytes() == there.read_bytes()
 
 
 def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
@@ -391,10 +431,10 @@ def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     fig = figures.condition_figure(curves, "2", "fitness_max", meta)
     ax = fig.axes[0]
     assert ax.get_title() == (
-        f"Maximum fitness over time in PyBullet ({robot.leg_label(2)} disabled)"
+        f"Maximum fitness over time in PyBullet, paper fitness ({robot.leg_label(2)} disabled)"
     )
     footer = " ".join(t.get_text() for t in fig.texts)
-    assert "engine pybullet, scale demo" in footer and "3 seeds" in footer
+    assert "engine pybullet, fitness paper, scale demo" in footer and "3 seeds" in footer
     assert "budget 600 evaluations" in footer and "window 5 s" in footer
     figures.plt.close(fig)
 
@@ -491,7 +531,7 @@ def test_table_caption_states_scale_seeds_budget_window_and_the_90_percent_rule(
     tex = results_tex.read_text()
     caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)
     for words in (
-        "Engine pybullet, scale demo",
+        "Engine pybullet, fitness paper, scale demo",
         "3 seeds (0--2)",
         "budget 600 evaluations",
         "window 5 s",
@@ -584,11 +624,12 @@ def engines_tex(engine_summaries, tmp_path_factory) -> Path:
 
 
 def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
-    """The rows of a table with one block per engine, by the engine's name in its heading."""
+    """The rows of a table with one block per setting, by its name in its heading (the engine's,
+    the fitness's, or both)."""
     body = tex.split(r"\midrule", 1)[1].split(r"\bottomrule")[0]
     blocks: dict[str, dict[str, list[str]]] = {}
     for line in body.strip().splitlines():
-        heading = re.match(r"\\multicolumn\{\d+\}\{l\}\{\\textbf\{(\w+)\}", line)
+        heading = re.match(r"\\multicolumn\{\d+\}\{l\}\{\\textbf\{([^}]+)\}", line)
         if heading:
             rows = blocks.setdefault(heading[1], {})
         elif line != r"\midrule":
@@ -614,7 +655,7 @@ def test_comparison_of_final_best_has_one_panel_per_engine_with_its_own_numbers(
     engine_summaries,
 ):
     summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
-    fig = figures.engines_final_best_figure(summaries)
+    fig = figures.comparison_final_best_figure(summaries)
     panels = [ax for ax in fig.axes if ax.get_title()]
     assert [ax.get_title().split(":")[0] for ax in panels] == ["PyBullet", "MuJoCo"]
     for ax, (_, finals, meta) in zip(panels, summaries, strict=True):
@@ -631,7 +672,7 @@ def test_comparison_of_max_fitness_has_one_row_per_engine_and_column_per_conditi
     engine_summaries,
 ):
     summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
-    fig = figures.engines_max_fitness_figure(summaries)
+    fig = figures.comparison_max_fitness_figure(summaries)
     axes = np.array(fig.axes).reshape(len(ENGINES), len(labels.CONDITIONS))
     assert axes[0, 0].get_ylabel().startswith("PyBullet")
     assert axes[1, 0].get_ylabel().startswith("MuJoCo")
@@ -673,8 +714,8 @@ def test_two_engines_table_caption_names_both_and_compiles(engines_tex, tmp_path
     caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)
     for words in (
         "under PyBullet and MuJoCo",
-        "Engine pybullet, scale demo",
-        "Engine mujoco, scale demo",
+        "Engine pybullet, fitness paper, scale demo",
+        "Engine mujoco, fitness paper, scale demo",
         "conditions of each engine",
     ):
         assert words in caption, words
@@ -692,8 +733,89 @@ def test_report_command_lines_refuse_summaries_that_do_not_pair_up(
     short.remove(str(mujoco["meta"]))
     with pytest.raises(SystemExit):
         module.main(short)
-    assert "one curves, finals and meta file per engine: got 2, 2 and 1" in capsys.readouterr().err
+    said = capsys.readouterr().err
+    assert (
+        "one curves, finals and meta file per setting (engine and fitness): got 2, 2 and 1" in said
+    )
     with pytest.raises(SystemExit):
         module.main(summary_args(tmp_path / "out", pybullet, pybullet))
-    assert "two summaries of one engine" in capsys.readouterr().err
+    assert "two summaries of one engine and fitness" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+# -- two fitnesses, side by side --------------------------------------------------------------
+FITNESSES = ("paper", "walking")
+
+
+@pytest.fixture(scope="module")
+def fitness_report(tmp_path_factory) -> tuple[Path, Path, dict[str, dict[str, Path]]]:
+    """Figures and table of one engine's sweep under both fitnesses (2 conditions), the walking
+    summary given first; and the summaries."""
+    root = tmp_path_factory.mktemp("fitnesses")
+    summaries = {
+        fitness: write_summary(
+            fabricate_sweep(root, ENGINE, FEW_CONDITIONS, fitness),
+            root / "summary" / ENGINE / fitness,
+            ENGINE,
+            fitness,
+        )
+        for fitness in FITNESSES
+    }
+    out, tex = root / "figures", root / "results.tex"
+    figures.main(summary_args(out, summaries["walking"], summaries["paper"]))
+    table.main(summary_args(tex, summaries["walking"], summaries["paper"]))
+    return out, tex, summaries
+
+
+def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fitness_report):
+    out, _, summaries = fitness_report
+    stems = [
+        stem
+        for fitness in FITNESSES
+        for stem in expected_figure_stems(ENGINE, FEW_CONDITIONS, fitness)
+    ]
+    assert figure_files(out) == sorted(
+        f"{stem}.{fmt}" for stem in [*stems, *FITNESS_COMPARISON_STEMS] for fmt in ("pdf", "png")
+    )
+    for stem in FITNESS_COMPARISON_STEMS:
+        assert pdf_pages(out / f"{stem}.pdf") == 1
+    read = [read_summary(summaries[fitness]) for fitness in FITNESSES]
+    fig = figures.comparison_final_best_figure(read)
+    panels = [ax for ax in fig.axes if ax.get_title()]
+    # one engine: the panels are named by their fitness only, the paper's first
+    assert [ax.get_title().split(":")[0] for ax in panels] == ["paper fitness", "walking fitness"]
+    for ax, (_, finals, _) in zip(panels, read, strict=True):
+        dots = np.concatenate([c.get_offsets()[:, 1] for c in ax.collections])
+        np.testing.assert_allclose(np.sort(dots), np.sort(finals["best_fitness_common"]))
+    footer = [t.get_text() for t in fig.texts][-1].splitlines()
+    assert [line.split(", scale")[0] for line in footer] == [
+        "engine pybullet, fitness paper",
+        "engine pybullet, fitness walking",
+    ]
+    figures.plt.close(fig)
+    fig = figures.comparison_max_fitness_figure(read)
+    rows = np.array(fig.axes).reshape(len(FITNESSES), len(FEW_CONDITIONS))
+    assert [row[0].get_ylabel().split("\n")[0] for row in rows] == [
+        "paper fitness",
+        "walking fitness",
+    ]
+    figures.plt.close(fig)
+
+
+def test_two_fitnesses_table_shows_each_fitnesss_numbers_in_its_own_block(fitness_report):
+    _, tex, summaries = fitness_report
+    text = tex.read_text()
+    blocks = table_blocks(text)
+    assert list(blocks) == ["paper fitness", "walking fitness"]
+    for fitness, name in zip(FITNESSES, blocks, strict=True):
+        _, finals, _ = read_summary(summaries[fitness])
+        grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
+        for ablate in FEW_CONDITIONS:
+            for i, strategy in enumerate(labels.STRATEGIES):
+                match = CELL.fullmatch(blocks[name][labels.condition_label(ablate)][2 * i])
+                values = grouped.get_group((ablate, strategy))
+                assert match and match["mean"] == f"{values.mean():.2f}"
+    assert blocks["paper fitness"] != blocks["walking fitness"]
+    caption = re.search(r"\\caption\{(.*)\}\n\\label", text, re.S).group(1)
+    assert "under paper fitness and walking fitness" in caption
+    assert "Engine pybullet, fitness walking, scale demo" in caption

@@ -1,10 +1,11 @@
 """The Snakemake workflow: lint, the jobs it plans, its profiles, its sweep's schema, and its
-report jobs on made-up runs of two engines.
+report jobs on made-up runs of two engines and two fitnesses.
 
 The whole pipeline, with the real physics, is run by tests/test_pipeline.py."""
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 import sys
@@ -16,7 +17,7 @@ import yaml
 from test_report import CELL, compile_latex, table_blocks
 
 from hexapod_ga import robot
-from hexapod_ga.config import Engine
+from hexapod_ga.config import Engine, FitnessName
 from hexapod_ga.report import labels, testing
 
 REPO = robot.REPO_ROOT
@@ -63,8 +64,9 @@ def test_paper_dry_run_plans_210_evolve_jobs_and_the_report(tmp_path):
         "figures": 1,
         "all": 1,
     }
-    assert "out=data/runs/pybullet/paper/coev/ablate-3/seed-9 >" in out.stdout
-    assert "data/runs/pybullet/paper/coev/ablate-3/seed-9/checkpoint.pkl" not in out.stdout
+    # engine, fitness, scale: the paper's fitness at the paper's scale
+    assert "out=data/runs/pybullet/paper/paper/coev/ablate-3/seed-9 >" in out.stdout
+    assert "data/runs/pybullet/paper/paper/coev/ablate-3/seed-9/checkpoint.pkl" not in out.stdout
 
 
 def test_default_scale_is_demo_with_two_seeds(tmp_path):
@@ -72,9 +74,9 @@ def test_default_scale_is_demo_with_two_seeds(tmp_path):
     assert out.returncode == 0, out.stderr
     assert planned_jobs(out.stdout)["evolve"] == 3 * 7 * 2
     assert "scale=demo" in out.stdout and "seed-2" not in out.stdout
-    # PyBullet, the reference, is the default engine
-    assert out.stdout.count("python -m hexapod_ga sim.engine=pybullet ") == 3 * 7 * 2
-    assert "mujoco" not in out.stdout
+    # PyBullet, the reference, is the default engine, and the paper's fitness the default one
+    assert out.stdout.count("python -m hexapod_ga sim.engine=pybullet fitness=paper ") == 3 * 7 * 2
+    assert "mujoco" not in out.stdout and "walking" not in out.stdout
 
 
 def evolve_commands(output: str) -> list[str]:
@@ -90,11 +92,11 @@ def test_engine_mujoco_plans_mujoco_folders_and_passes_the_engine(tmp_path):
     assert len(commands) == 42 and all("sim.engine=mujoco " in c for c in commands)
     # the folder Snakemake expects is the one the run writes: Hydra's default `out`
     assert (
-        "out=data/runs/mujoco/smoke/coev/ablate-2/seed-1"
-        " > data/logs/evolve/mujoco/smoke/coev/ablate-2/seed-1.log" in out.stdout
+        "out=data/runs/mujoco/paper/smoke/coev/ablate-2/seed-1"
+        " > data/logs/evolve/mujoco/paper/smoke/coev/ablate-2/seed-1.log" in out.stdout
     )
-    assert "--engine mujoco --scale smoke" in out.stdout  # aggregate
-    assert "data/summary/mujoco/smoke/finals.parquet" in out.stdout
+    assert "--engine mujoco --fitness paper --scale smoke" in out.stdout  # aggregate
+    assert "data/summary/mujoco/paper/smoke/finals.parquet" in out.stdout
     assert "pybullet" not in out.stdout
 
 
@@ -112,12 +114,65 @@ def test_two_engines_plan_both_sweeps_and_one_report(tmp_path):
     commands = evolve_commands(out.stdout)
     for engine in ("pybullet", "mujoco"):
         mine = [c for c in commands if f"sim.engine={engine} " in c]
-        assert len(mine) == 42 and all(f"out=data/runs/{engine}/smoke/" in c for c in mine)
+        assert len(mine) == 42 and all(f"out=data/runs/{engine}/paper/smoke/" in c for c in mine)
     # the report reads both summaries, PyBullet's first
     assert (
-        "--meta data/summary/pybullet/smoke/meta.json data/summary/mujoco/smoke/meta.json"
-        in out.stdout
+        "--meta data/summary/pybullet/paper/smoke/meta.json"
+        " data/summary/mujoco/paper/smoke/meta.json" in out.stdout
     )
+
+
+def test_two_fitnesses_plan_both_sweeps_and_one_report(tmp_path):
+    out = snakemake("-n", "-p", "--config", "scale=smoke", "fitness=[walking,paper]", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    jobs = planned_jobs(out.stdout)
+    assert (jobs["evolve"], jobs["replay"], jobs["aggregate"], jobs["gaits_summary"]) == (
+        84,
+        84,
+        2,
+        2,
+    )
+    assert (jobs["table"], jobs["gaits_table"], jobs["figures"]) == (1, 1, 1)
+    commands = evolve_commands(out.stdout)
+    for fitness in ("paper", "walking"):
+        mine = [c for c in commands if f" fitness={fitness} " in c]
+        assert len(mine) == 42, fitness
+        assert all(f"out=data/runs/pybullet/{fitness}/smoke/" in c for c in mine), fitness
+        assert f"--engine pybullet --fitness {fitness} --scale smoke" in out.stdout
+        assert f"data/logs/evolve/pybullet/{fitness}/smoke/coev/ablate-2/seed-1.log" in out.stdout
+    # the report reads both summaries, the paper's fitness first however they were listed
+    assert (
+        "--meta data/summary/pybullet/paper/smoke/meta.json"
+        " data/summary/pybullet/walking/smoke/meta.json" in out.stdout
+    )
+    assert (
+        "--summary-in data/summary/pybullet/paper/smoke/gait_runs.parquet"
+        " data/summary/pybullet/paper/smoke/contacts.parquet"
+        " --summary-in data/summary/pybullet/walking/smoke/gait_runs.parquet" in out.stdout
+    )
+
+
+def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
+    """tests/test_pipeline.py's sweep (conftest.SMOKE_PIPELINE): every strategy, a condition
+    with all legs and one with a leg disabled, the smoke scale's seeds, both fitnesses: 24 runs
+    and replays, both settings' summaries, both tables and the figures."""
+    from conftest import SMOKE_PIPELINE
+
+    out = snakemake("-n", "-p", *SMOKE_PIPELINE, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert planned_jobs(out.stdout) == {
+        "evolve": 24,
+        "replay": 24,
+        "aggregate": 2,
+        "gaits_summary": 2,
+        "table": 1,
+        "gaits_table": 1,
+        "figures": 1,
+    }
+    commands = evolve_commands(out.stdout)
+    for strategy in labels.STRATEGIES:
+        for ablate in ("none", "2"):
+            assert sum(f"strategy={strategy} ablate={ablate} " in c for c in commands) == 4
 
 
 def test_the_hydra_default_run_folder_is_the_workflows(tmp_path):
@@ -127,13 +182,22 @@ def test_the_hydra_default_run_folder_is_the_workflows(tmp_path):
 
     register_configs()
     with initialize_config_dir(str(REPO / "conf"), version_base=None):
-        cfg = compose(
-            "config",
-            ["sim.engine=mujoco", "scale=smoke", "strategy=coev", "ablate=2", "seed=1"],
-        )
-    out = snakemake("-n", "-p", "--config", "scale=smoke", "engine=mujoco", cwd=tmp_path)
-    assert f"out={cfg.out} >" in out.stdout
-    assert cfg.out == "data/runs/mujoco/smoke/coev/ablate-2/seed-1"
+        overrides = ["sim.engine=mujoco", "scale=smoke", "strategy=coev", "ablate=2", "seed=1"]
+        cfg = compose("config", overrides)
+        walking = compose("config", [*overrides, "fitness=walking"])
+    out = snakemake(
+        "-n",
+        "-p",
+        "--config",
+        "scale=smoke",
+        "engine=mujoco",
+        "fitness=[paper,walking]",
+        cwd=tmp_path,
+    )
+    assert out.returncode == 0, out.stderr
+    assert f"out={cfg.out} >" in out.stdout and f"out={walking.out} >" in out.stdout
+    assert cfg.out == "data/runs/mujoco/paper/smoke/coev/ablate-2/seed-1"
+    assert walking.out == "data/runs/mujoco/walking/smoke/coev/ablate-2/seed-1"
 
 
 @pytest.mark.parametrize(
@@ -157,10 +221,33 @@ def test_a_bad_engine_is_one_line_naming_the_key_the_value_and_the_choices(tmp_p
     assert "Job stats" not in said
 
 
-def test_the_sweep_schema_allows_the_engines_the_config_knows():
+@pytest.mark.parametrize(
+    ("value", "shown"),
+    [
+        ("running", "fitness=running"),
+        ("[paper,running]", "fitness=[paper,running]"),
+        ("[walking,walking]", "fitness=[walking,walking]"),
+        ("[]", "fitness=[]"),
+    ],
+)
+def test_a_bad_fitness_is_one_line_naming_the_key_the_value_and_the_choices(tmp_path, value, shown):
+    out = snakemake("-n", "--config", f"fitness={value}", cwd=tmp_path)
+    assert out.returncode != 0
+    said = out.stdout + out.stderr
+    message = (
+        f"{shown} is not allowed: paper or walking, or a list of distinct ones"
+        " such as fitness=[paper,walking]"
+    )
+    assert said.count(message) == 1, said
+    assert "Job stats" not in said
+
+
+def test_the_sweep_schema_allows_the_engines_and_fitnesses_the_config_knows():
     schema = yaml.safe_load((REPO / "workflow" / "schemas" / "sweep.schema.yaml").read_text())
     assert schema["$defs"]["engine"]["enum"] == [engine.value for engine in Engine]
     assert list(labels.ENGINES) == [engine.value for engine in Engine]
+    assert schema["$defs"]["fitness"]["enum"] == [fitness.value for fitness in FitnessName]
+    assert list(labels.FITNESSES) == [fitness.value for fitness in FitnessName]
 
 
 def test_dry_run_with_the_slurm_profile_uses_its_threads_and_resources(tmp_path):
@@ -178,7 +265,7 @@ def test_dry_run_with_the_slurm_profile_uses_its_threads_and_resources(tmp_path)
     assert out.returncode == 0, out.stderr
     assert f"Using profile {SLURM_PROFILE}" in out.stderr
     assert planned_jobs(out.stdout)["evolve"] == 210
-    assert "workers=8 out=data/runs/pybullet/paper/" in out.stdout
+    assert "workers=8 out=data/runs/pybullet/paper/paper/" in out.stdout
     # 2 x 21 core-hours over 8 threads; memory grows with the workers
     assert "runtime=315" in out.stdout and "mem_mb=5120" in out.stdout
 
@@ -201,32 +288,54 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
 SMALL_SWEEP = ("scale=smoke", "strategies=[decentralized,coev]", "conditions=[none,2]")
 
 
-def test_report_of_two_engines_and_its_rebuild_when_the_engines_change(tmp_path):
-    """Made-up complete runs of both engines in their workflow folders (2 strategies x 2
-    conditions x 2 seeds each): Snakemake summarises each engine and tabulates both; the table
-    is rebuilt when the configured engines change, and not otherwise."""
-    for engine in labels.ENGINES:
+def test_report_of_two_engines_and_two_fitnesses_and_its_rebuild_when_they_change(tmp_path):
+    """Made-up complete runs of both engines under both fitnesses in their workflow folders
+    (2 strategies x 2 conditions x 2 seeds each): Snakemake summarises each setting and
+    tabulates all four; the table is rebuilt when the configured engines or fitnesses change,
+    and not otherwise."""
+    settings = [(e, f) for e in labels.ENGINES for f in labels.FITNESSES]
+    for engine, fitness in settings:
         for strategy in ("decentralized", "coev"):
             for ablate in ("none", "2"):
                 for seed in (0, 1):
-                    folder = f"data/runs/{engine}/smoke/{strategy}/ablate-{ablate}/seed-{seed}"
-                    testing.fabricate_run(
-                        tmp_path / folder, strategy, ablate, seed, scale="smoke", engine=engine
+                    folder = (
+                        f"data/runs/{engine}/{fitness}/smoke/{strategy}/ablate-{ablate}/seed-{seed}"
                     )
-    both = (*SMALL_SWEEP, "engine=[pybullet,mujoco]")
-    built = snakemake("--cores", "1", "--config", *both, "--", "reports/results.tex", cwd=tmp_path)
+                    testing.fabricate_run(
+                        tmp_path / folder,
+                        strategy,
+                        ablate,
+                        seed,
+                        scale="smoke",
+                        engine=engine,
+                        fitness=fitness,
+                    )
+    every = (*SMALL_SWEEP, "engine=[pybullet,mujoco]", "fitness=[paper,walking]")
+    built = snakemake("--cores", "1", "--config", *every, "--", "reports/results.tex", cwd=tmp_path)
     assert built.returncode == 0, built.stderr[-3000:]
     assert "rule evolve" not in built.stdout + built.stderr  # the runs are complete
 
     tex = tmp_path / "reports" / "results.tex"
     blocks = table_blocks(tex.read_text())
-    assert list(blocks) == ["PyBullet", "MuJoCo"]
-    for engine, name in zip(labels.ENGINES, blocks, strict=True):
-        finals = pd.read_parquet(tmp_path / f"data/summary/{engine}/smoke/finals.parquet")
-        assert set(finals["engine"]) == {engine} and len(finals) == 8
+    # engine by engine, PyBullet first; within each the paper's fitness first
+    assert list(blocks) == [
+        "PyBullet, paper fitness",
+        "PyBullet, walking fitness",
+        "MuJoCo, paper fitness",
+        "MuJoCo, walking fitness",
+    ]
+    for (engine, fitness), name in zip(settings, blocks, strict=True):
+        finals = pd.read_parquet(tmp_path / f"data/summary/{engine}/{fitness}/smoke/finals.parquet")
+        assert set(finals["engine"]) == {engine} and set(finals["fitness"]) == {fitness}
+        assert len(finals) == 8
+        meta = json.loads(
+            (tmp_path / f"data/summary/{engine}/{fitness}/smoke/meta.json").read_text()
+        )
+        assert (meta["engine"], meta["fitness"]) == (engine, fitness)
+        assert {run["fitness"] for run in meta["runs"]} == {fitness}
         values = finals.query("strategy == 'coev' and ablate == '2'")["best_fitness_common"]
         cell = CELL.fullmatch(blocks[name][labels.condition_label("2")][2])
-        assert cell and cell["mean"] == f"{values.mean():.2f}"
+        assert cell and cell["mean"] == f"{values.mean():.2f}", name
     (tmp_path / "latex").mkdir()
     compiled = compile_latex(tex, tmp_path / "latex")
     assert compiled.returncode == 0, compiled.stdout[-3000:]
@@ -237,7 +346,20 @@ def test_report_of_two_engines_and_its_rebuild_when_the_engines_change(tmp_path)
         said = out.stdout + out.stderr
         return {} if "Nothing to be done" in said else planned_jobs(out.stdout)
 
-    assert planned(*both) == {}
-    # one engine fewer: the same summaries, another table
-    assert planned(*SMALL_SWEEP, "engine=mujoco") == {"table": 1}
-    assert planned(*SMALL_SWEEP, "engine=[mujoco,pybullet]") == {}  # the order does not count
+    assert planned(*every) == {}
+    # one engine or one fitness fewer: the same summaries, another table
+    assert planned(*SMALL_SWEEP, "engine=mujoco", "fitness=[paper,walking]") == {"table": 1}
+    assert planned(*SMALL_SWEEP, "engine=[pybullet,mujoco]", "fitness=walking") == {"table": 1}
+    # the order does not count
+    assert planned(*SMALL_SWEEP, "engine=[mujoco,pybullet]", "fitness=[walking,paper]") == {}
+
+    # one engine, two fitnesses: blocks named by the fitness only, as two engines' by the engine
+    only = (*SMALL_SWEEP, "fitness=[paper,walking]")
+    rebuilt = snakemake(
+        "--cores", "1", "--config", *only, "--", "reports/results.tex", cwd=tmp_path
+    )
+    assert rebuilt.returncode == 0, rebuilt.stderr[-3000:]
+    text = tex.read_text()
+    assert list(table_blocks(text)) == ["paper fitness", "walking fitness"]
+    assert "under paper fitness and walking fitness" in text
+    assert "conditions of each fitness" in text

@@ -11,12 +11,16 @@ from snakemake.utils import validate
 
 SWEEP_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "sweep.schema.yaml")
 with open(SWEEP_SCHEMA) as schema_file:
-    # The engines a sweep may name (hexapod_ga.config.Engine): the schema's list, kept once.
-    ENGINE_CHOICES = tuple(yaml.safe_load(schema_file)["$defs"]["engine"]["enum"])
+    SWEEP_DEFS = yaml.safe_load(schema_file)["$defs"]
+# The engines and fitnesses a sweep may name (hexapod_ga.config.Engine, FitnessName): the
+# schema's lists, kept once.
+ENGINE_CHOICES = tuple(SWEEP_DEFS["engine"]["enum"])
+FITNESS_CHOICES = tuple(SWEEP_DEFS["fitness"]["enum"])
 
 
-def engine_list(value):
-    """`engine` as a list of names: one name, or a list of distinct ones, each allowed.
+def axis_list(key, value, choices):
+    """A name-or-list sweep axis (`engine`, `fitness`) as a list of names: one name, or a list
+    of distinct ones, each allowed.
 
     Raises one line naming the key, the value and what is allowed, before the schema's longer
     report (which, for a name-or-list, could only say "not valid under any of the given schemas").
@@ -26,22 +30,24 @@ def engine_list(value):
         not isinstance(names, list)
         or not names
         or len(set(names)) != len(names)
-        or any(name not in ENGINE_CHOICES for name in names)
+        or any(name not in choices for name in names)
     ):
         shown = f"[{','.join(map(str, value))}]" if isinstance(value, list) else value
         raise WorkflowError(
-            f"engine={'' if shown is None else shown} is not allowed: "
-            f"{' or '.join(ENGINE_CHOICES)}, or a list of distinct ones "
-            f"such as engine=[{','.join(ENGINE_CHOICES)}]"
+            f"{key}={'' if shown is None else shown} is not allowed: "
+            f"{' or '.join(choices)}, or a list of distinct ones "
+            f"such as {key}=[{','.join(choices)}]"
         )
     return names
 
 
-config["engine"] = engine_list(config.get("engine"))
+config["engine"] = axis_list("engine", config.get("engine"), ENGINE_CHOICES)
+config["fitness"] = axis_list("fitness", config.get("fitness"), FITNESS_CHOICES)
 validate(config, SWEEP_SCHEMA)
-# The engines of the sweep in one order (PyBullet, the reference, first), however they were
-# listed: the report draws and tabulates them in this order.
+# The engines and fitnesses of the sweep in one order (PyBullet, the reference, first; the
+# paper's fitness first), however they were listed: the report draws and tabulates them so.
 ENGINES = [name for name in ENGINE_CHOICES if name in config["engine"]]
+FITNESSES = [name for name in FITNESS_CHOICES if name in config["fitness"]]
 
 # Rules run `python -m ...`: make `python` the interpreter that runs Snakemake (the project's
 # environment), whether or not that environment is activated in the calling shell. With
@@ -51,6 +57,7 @@ os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable), os.envi
 
 wildcard_constraints:
     engine="|".join(ENGINE_CHOICES),
+    fitness="|".join(FITNESS_CHOICES),
     scale="smoke|demo|paper",
     strategy="decentralized|coev|centralized",
     ablate="none|[0-5]",
@@ -58,8 +65,12 @@ wildcard_constraints:
 
 
 # A run's folder is fixed by its wildcards; the default `out` of `python -m hexapod_ga` is the
-# same path (hexapod_ga.config.RunConfig.out), so runs of the two engines live side by side.
-RUN_DIR = "data/runs/{engine}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
+# same path (hexapod_ga.config.RunConfig.out), so runs of every engine and fitness live side by
+# side.
+RUN_WILDCARDS = "{engine}/{fitness}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
+RUN_DIR = f"data/runs/{RUN_WILDCARDS}"
+# A setting: the sweep's axes other than strategy, condition and seed. One summary per setting.
+SETTING = "{engine}/{fitness}/{scale}"
 # What a complete run leaves (hexapod_ga.records), as `evolve`'s declared outputs. Not declared:
 # the checkpoint, so that it survives an interrupted job and the rerun resumes from it; and
 # manifest.json, which exists from the run's start (status "running"), so that a killed job
@@ -77,18 +88,19 @@ REPLAY_FILES = {
     "gait": "gait.parquet",
     "contacts": "contacts.parquet",
 }
-# One summary per engine and scale; the tables and figures read those of the configured engines.
+# One summary per setting (engine, fitness, scale); the tables and figures read those of the
+# configured engines and fitnesses.
 SUMMARY = {
-    "curves": "data/summary/{engine}/{scale}/curves.parquet",
-    "finals": "data/summary/{engine}/{scale}/finals.parquet",
-    "meta": "data/summary/{engine}/{scale}/meta.json",
+    "curves": f"data/summary/{SETTING}/curves.parquet",
+    "finals": f"data/summary/{SETTING}/finals.parquet",
+    "meta": f"data/summary/{SETTING}/meta.json",
 }
 GAITS_SUMMARY = {
-    "gaits_runs": "data/summary/{engine}/{scale}/gait_runs.parquet",
-    "gaits_contacts": "data/summary/{engine}/{scale}/contacts.parquet",
+    "gaits_runs": f"data/summary/{SETTING}/gait_runs.parquet",
+    "gaits_contacts": f"data/summary/{SETTING}/contacts.parquet",
 }
 # The gaits table's numbers, per condition and strategy (written with the gaits summary).
-GAITS_PARQUET = "data/summary/{engine}/{scale}/gaits.parquet"
+GAITS_PARQUET = f"data/summary/{SETTING}/gaits.parquet"
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
@@ -113,11 +125,12 @@ def seeds(scale):
     return list(range(config["seeds"][scale]))
 
 
-def run_dirs(engine, scale):
-    """Every run folder of the sweep with an engine at a scale."""
+def run_dirs(engine, fitness, scale):
+    """Every run folder of the sweep with an engine and a fitness at a scale."""
     return expand(
         RUN_DIR,
         engine=engine,
+        fitness=fitness,
         scale=scale,
         strategy=config["strategies"],
         ablate=config["conditions"],
@@ -126,8 +139,8 @@ def run_dirs(engine, scale):
 
 
 def runs_of_scale(wildcards):
-    """Input of `aggregate`: the files of every run of the wildcards' engine and scale, by kind."""
-    folders = run_dirs(wildcards.engine, wildcards.scale)
+    """Input of `aggregate`: the files of every run of the wildcards' setting, by kind."""
+    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale)
     return {kind: [f"{d}/{name}" for d in folders] for kind, name in RUN_FILES.items()}
 
 
@@ -142,9 +155,8 @@ def run_dir_of_output(wildcards, output):
 
 
 def replays_of_scale(wildcards):
-    """Input of `gaits_summary`: every run's gait row and contacts of the wildcards' engine and
-    scale."""
-    folders = run_dirs(wildcards.engine, wildcards.scale)
+    """Input of `gaits_summary`: every run's gait row and contacts of the wildcards' setting."""
+    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale)
     return {
         "gait": [f"{d}/{REPLAY_FILES['gait']}" for d in folders],
         "contacts": [f"{d}/{REPLAY_FILES['contacts']}" for d in folders],
@@ -158,27 +170,32 @@ def replay_dirs_of_input(wildcards, input):
 
 
 def configured(paths):
-    """For each name, the list of its paths at the configured scale, one per configured engine
-    (in ENGINES' order). The report's inputs: changing `engine` changes them, so Snakemake
-    rebuilds the report (its "input" rerun trigger)."""
+    """For each name, the list of its paths at the configured scale, one per configured setting:
+    engine by engine in ENGINES' order, each with the FITNESSES in theirs. The report's inputs:
+    changing `engine` or `fitness` changes them, so Snakemake rebuilds the report (its "input"
+    rerun trigger)."""
     return {
-        name: [path.format(engine=engine, scale=config["scale"]) for engine in ENGINES]
+        name: [
+            path.format(engine=engine, fitness=fitness, scale=config["scale"])
+            for engine in ENGINES
+            for fitness in FITNESSES
+        ]
         for name, path in paths.items()
     }
 
 
 def gaits_summary(wildcards):
-    """The gaits summary files of the configured engines and scale, by name."""
+    """The gaits summary files of the configured settings and scale, by name."""
     return configured(GAITS_SUMMARY)
 
 
 def summary(wildcards):
-    """The summary files of the configured engines and scale, by name."""
+    """The summary files of the configured settings and scale, by name."""
     return configured(SUMMARY)
 
 
 def gaits_summary_args(wildcards, input):
-    """`--summary-in GAITS CONTACTS` for each engine's gaits summary in the input."""
+    """`--summary-in GAITS CONTACTS` for each setting's gaits summary in the input."""
     pairs = zip(input.gaits_runs, input.gaits_contacts, strict=True)
     return " ".join(f"--summary-in {runs} {contacts}" for runs, contacts in pairs)
 

@@ -1,4 +1,5 @@
-# One job per run: engine x strategy x leg-ablation condition x seed at the configured scale.
+# One job per run: engine x fitness x strategy x leg-ablation condition x seed at the configured
+# scale.
 
 
 rule evolve:
@@ -12,7 +13,7 @@ rule evolve:
         generations=f"{RUN_DIR}/{RUN_FILES['generations']}",
         best=f"{RUN_DIR}/{RUN_FILES['best']}",
     log:
-        f"{LOGS}/evolve/{{engine}}/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
+        f"{LOGS}/evolve/{RUN_WILDCARDS}.log",
     params:
         out=run_dir_of_output,
     threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)
@@ -22,7 +23,8 @@ rule evolve:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga sim.engine={wildcards.engine} strategy={wildcards.strategy}"
+        "python -m hexapod_ga sim.engine={wildcards.engine} fitness={wildcards.fitness}"
+        " strategy={wildcards.strategy}"
         " ablate={wildcards.ablate} seed={wildcards.seed} scale={wildcards.scale}"
         " workers={threads} out={params.out}"
         " > {log} 2>&1"

@@ -1,8 +1,8 @@
 # The gaits step: replay every run's best gait with traces (in the run's own engine), then
-# summarise the gaits of an engine and scale.
+# summarise the gaits of a setting (engine, fitness) and scale.
 # run folder -> replay -> best.rrd, gait.parquet, contacts.parquet -> gaits_summary
-#   -> data/summary/{engine}/{scale}/gait_runs.parquet, contacts.parquet, gaits.parquet
-#   -> gaits_table (every configured engine), figures
+#   -> data/summary/{engine}/{fitness}/{scale}/gait_runs.parquet, contacts.parquet, gaits.parquet
+#   -> gaits_table (every configured setting), figures
 
 
 rule replay:
@@ -19,7 +19,7 @@ rule replay:
         gait=f"{RUN_DIR}/{REPLAY_FILES['gait']}",
         contacts=f"{RUN_DIR}/{REPLAY_FILES['contacts']}",
     log:
-        f"{LOGS}/replay/{{engine}}/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
+        f"{LOGS}/replay/{RUN_WILDCARDS}.log",
     params:
         run=run_dir_of_output,
     resources:
@@ -32,7 +32,7 @@ rule replay:
 
 
 rule gaits_summary:
-    """Every run's gait measures and foot contacts of an engine and scale, read once; and the
+    """Every run's gait measures and foot contacts of a setting and scale, read once; and the
     gaits table's numbers per condition and strategy (mean +- s.d. over seeds)."""
     input:
         unpack(replays_of_scale),
@@ -41,7 +41,7 @@ rule gaits_summary:
         gaits_contacts=GAITS_SUMMARY["gaits_contacts"],
         parquet=GAITS_PARQUET,
     log:
-        f"{LOGS}/gaits_summary/{{engine}}/{{scale}}.log",
+        f"{LOGS}/gaits_summary/{SETTING}.log",
     params:
         runs=replay_dirs_of_input,
     conda:
@@ -54,7 +54,8 @@ rule gaits_summary:
 
 rule gaits_table:
     """reports/gaits.tex: duty factor, stride frequency and tripod index per strategy and
-    condition (mean +- s.d. over seeds), for every configured engine."""
+    condition (mean +- s.d. over seeds), and how the best gaits fell, for every configured
+    setting."""
     input:
         unpack(gaits_summary),
     output:

@@ -1,6 +1,6 @@
-# From run folders to the report: aggregate (per engine and scale) -> table -> figures.
-# The figures and the table read only the summaries that `aggregate` writes, one per configured
-# engine; with two engines they also compare them side by side.
+# From run folders to the report: aggregate (per setting: engine, fitness, scale) -> table ->
+# figures. The figures and the table read only the summaries that `aggregate` writes, one per
+# configured setting; with two or more they also compare them side by side.
 
 
 # Small, quick jobs: on a cluster they run where Snakemake runs, not in the queue.
@@ -13,7 +13,8 @@ localrules:
 
 
 rule aggregate:
-    """Read every run of an engine and scale once into data/summary/{engine}/{scale}/."""
+    """Read every run of an engine, fitness and scale once into
+    data/summary/{engine}/{fitness}/{scale}/."""
     input:
         unpack(runs_of_scale),
     output:
@@ -21,21 +22,21 @@ rule aggregate:
         finals=SUMMARY["finals"],
         meta=SUMMARY["meta"],
     log:
-        f"{LOGS}/aggregate/{{engine}}/{{scale}}.log",
+        f"{LOGS}/aggregate/{SETTING}.log",
     params:
         runs=run_dirs_of_input,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.aggregate --engine {wildcards.engine}"
-        " --scale {wildcards.scale}"
+        " --fitness {wildcards.fitness} --scale {wildcards.scale}"
         " --curves {output.curves} --finals {output.finals} --meta {output.meta}"
         " {params.runs} > {log} 2>&1"
 
 
 rule table:
     """reports/results.tex: final best fitness per condition and strategy, tests, convergence;
-    one block of rows per configured engine."""
+    one block of rows per configured setting (engine and fitness)."""
     input:
         unpack(summary),
     output:
@@ -50,10 +51,10 @@ rule table:
 
 
 rule figures:
-    """reports/figures/: per engine (reports/figures/{engine}/) fitness over time per
-    condition, the grid, final best per seed; with two engines, the comparison side by side
-    (reports/figures/engines-*); and the footfall diagram of every run's best gait in
-    reports/figures/gaits/."""
+    """reports/figures/: per setting (reports/figures/{engine}/{fitness}/) fitness over time
+    per condition, the grid, final best per seed; with two settings or more, the comparison side
+    by side (reports/figures/engines-*, fitnesses-*); and the footfall diagram of every run's
+    best gait in reports/figures/gaits/."""
     input:
         unpack(figures_input),
     output:

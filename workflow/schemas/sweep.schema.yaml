@@ -9,6 +9,10 @@ $defs:
     description: a physics engine, a Hydra `sim.engine=` choice (hexapod_ga.config.Engine)
     type: string
     enum: [pybullet, mujoco]
+  fitness:
+    description: a fitness, a Hydra `fitness=` choice (hexapod_ga.config.FitnessName)
+    type: string
+    enum: [paper, walking]
 properties:
   engine:
     description: >
@@ -17,6 +21,15 @@ properties:
       of one before validating. Each engine's runs and summaries have folders of their own.
     type: array
     items: {$ref: "#/$defs/engine"}
+    minItems: 1
+    uniqueItems: true
+  fitness:
+    description: >
+      the fitness(es) that score the runs: in conf/sweep.yaml or --config one name
+      (fitness=walking) or a list (fitness=[paper,walking]); common.smk makes one name a list
+      of one before validating. Each fitness's runs and summaries have folders of their own.
+    type: array
+    items: {$ref: "#/$defs/fitness"}
     minItems: 1
     uniqueItems: true
   scale:
@@ -49,5 +62,5 @@ properties:
       paper: {type: integer, minimum: 1}
     required: [smoke, demo, paper]
     additionalProperties: false
-required: [engine, scale, strategies, conditions, seeds]
+required: [engine, fitness, scale, strategies, conditions, seeds]
 additionalProperties: false

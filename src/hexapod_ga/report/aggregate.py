@@ -1,38 +1,41 @@
-"""Aggregation: every run folder of one engine and scale, read once, into
-``data/summary/{engine}/{scale}/``.
+"""Aggregation: every run folder of one engine, fitness and scale, read once, into
+``data/summary/{engine}/{fitness}/{scale}/``.
 
 =====================  ===================================================================
 output                 one row per / what
 =====================  ===================================================================
-``curves.parquet``     (engine, strategy, ablate, seed, effective_generation): ``evaluations``
-                       (so far),
-                       ``fitness_mean``, ``fitness_max`` (best of that effective generation),
-                       ``best_so_far``; fitness in metres
+``curves.parquet``     (engine, fitness, strategy, ablate, seed, effective_generation):
+                       ``evaluations`` (so far), ``fitness_mean``, ``fitness_max`` (best of
+                       that effective generation), ``best_so_far``; fitness in metres
 ``finals.parquet``     run: ``best_fitness_common`` (best fitness among the first
                        ``common_evaluations`` evaluations), ``best_fitness`` (the run's own
                        final best), ``evaluations`` (done), ``generations`` (effective),
                        ``run`` (its folder)
-``meta.json``          engine, scale, seeds, strategies, conditions, budget, window, physics and
-                       control step, ``common_evaluations``, and every run with its status and
-                       git commit
+``meta.json``          engine, fitness, scale, seeds, strategies, conditions, budget, window,
+                       physics and control step, ``common_evaluations``, and every run with
+                       its status and git commit
 =====================  ===================================================================
 
-The common evaluation count is the largest number of evaluations that every run of the engine
-and scale reached: strategies spend their budget in whole generations of different sizes (50,
-300, or 250 with a leg disabled), so their runs can end at different counts, and final values
-are compared there.
+The common evaluation count is the largest number of evaluations that every run of the engine,
+fitness and scale reached: strategies spend their budget in whole generations of different sizes
+(50, 300, or 250 with a leg disabled), so their runs can end at different counts, and final
+values are compared there.
+
+The fitness column and key (``fitness``) name the sweep's fitness (Hydra's ``fitness.name``:
+``paper`` or ``walking``), as ``engine`` names its engine.
 
 Only the columns needed are read from ``evaluations.parquet`` (it holds 150,000 rows of 60
 columns per run at paper scale). Aggregation refuses runs that are not complete, and runs that
-disagree on the engine, the scale, the budget or the simulation's window and steps: the two
-engines' runs are summarised apart, and compared only in the figures and tables.
+disagree on the engine, the fitness, the scale, the budget or the simulation's window and steps:
+each setting's runs (engine and fitness) are summarised apart, and compared only in the figures
+and tables.
 
 Command line (what the Snakemake rule ``aggregate`` calls)::
 
-    python -m hexapod_ga.report.aggregate --engine pybullet --scale demo \\
-        --curves data/summary/pybullet/demo/curves.parquet \\
-        --finals data/summary/pybullet/demo/finals.parquet \\
-        --meta data/summary/pybullet/demo/meta.json RUN_DIR...
+    python -m hexapod_ga.report.aggregate --engine pybullet --fitness paper --scale demo \\
+        --curves data/summary/pybullet/paper/demo/curves.parquet \\
+        --finals data/summary/pybullet/paper/demo/finals.parquet \\
+        --meta data/summary/pybullet/paper/demo/meta.json RUN_DIR...
 """
 
 from __future__ import annotations
@@ -49,10 +52,10 @@ import pandas as pd
 import pyarrow.parquet as pq
 
 from hexapod_ga import records
-from hexapod_ga.config import EFFECTIVE_GENERATION, Engine
+from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, FitnessName
 from hexapod_ga.report import labels
 
-KEYS = ["engine", "strategy", "ablate", "seed"]
+KEYS = ["engine", "fitness", "strategy", "ablate", "seed"]
 CURVE_COLUMNS = [
     "effective_generation",
     "evaluations",
@@ -63,6 +66,7 @@ CURVE_COLUMNS = [
 # The settings all runs of one scale must share for their numbers to be comparable.
 SHARED_SETTINGS = {
     "engine": ("sim", "engine"),
+    "fitness": ("fitness", "name"),
     "scale": ("scale",),
     "budget": ("budget",),
     "window": ("sim", "window"),
@@ -70,9 +74,13 @@ SHARED_SETTINGS = {
     "control_step": ("sim", "control_step"),
 }
 MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
-# A manifest written before runs named their engine is PyBullet's, the only engine then (as
-# `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes it).
-MANIFEST_DEFAULTS = {("sim", "engine"): Engine.pybullet.value}
+# A manifest written before runs named their engine is PyBullet's, the only engine then; one
+# written before the fitness group is the paper's fitness, the only one then (as
+# `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes them).
+MANIFEST_DEFAULTS = {
+    ("sim", "engine"): Engine.pybullet.value,
+    ("fitness", "name"): FitnessName.paper.value,
+}
 
 
 class AggregationError(RuntimeError):
@@ -92,10 +100,11 @@ class RunFolder:
         return self.manifest.get("config", {})
 
     @property
-    def key(self) -> tuple[str, str, str, int]:
-        """(engine, strategy, ablate, seed), from the manifest's resolved config."""
+    def key(self) -> tuple[str, str, str, str, int]:
+        """(engine, fitness, strategy, ablate, seed), from the manifest's resolved config."""
         return (
             str(_lookup(self, ("sim", "engine"))),
+            str(_lookup(self, ("fitness", "name"))),
             str(_lookup(self, ("strategy", "name"))),
             str(_lookup(self, ("ablate",))),
             int(_lookup(self, ("seed",))),
@@ -122,16 +131,21 @@ def open_run(path: Path) -> RunFolder:
 
 
 def check_runs(
-    runs: Sequence[RunFolder], scale: str, engine: str = Engine.pybullet.value
+    runs: Sequence[RunFolder],
+    scale: str,
+    engine: str = Engine.pybullet.value,
+    fitness: str = FitnessName.paper.value,
 ) -> dict[str, Any]:
     """Refuse runs that are unfinished, duplicated, or disagree on a shared setting.
 
     Returns:
-        The shared settings (``engine``, ``scale``, ``budget``, ``window``, ``physics_step``,
-        ``control_step``) the runs agree on.
+        The shared settings (``engine``, ``fitness``, ``scale``, ``budget``, ``window``,
+        ``physics_step``, ``control_step``) the runs agree on.
     """
     if not runs:
-        raise AggregationError(f"no run folders given for engine {engine!r}, scale {scale!r}")
+        raise AggregationError(
+            f"no run folders given for engine {engine!r}, fitness {fitness!r}, scale {scale!r}"
+        )
     unfinished = [
         f"{run.path} (status {run.manifest.get('status')!r})"
         for run in runs
@@ -142,7 +156,7 @@ def check_runs(
             f"{len(unfinished)} run(s) are not complete; finish them (rerun the workflow, which "
             "resumes them) before aggregating:\n  " + "\n  ".join(unfinished)
         )
-    seen: dict[tuple[str, str, str, int], Path] = {}
+    seen: dict[tuple[str, str, str, str, int], Path] = {}
     for run in runs:
         if run.key in seen:
             raise AggregationError(f"{run.path} and {seen[run.key]} are the same run {run.key}")
@@ -151,7 +165,7 @@ def check_runs(
     shared = {name: _shared_value(runs, name, keys) for name, keys in SHARED_SETTINGS.items()}
     if shared["engine"] == Engine.mujoco:  # MuJoCo's own step, not PyBullet's sim.physics_step
         shared["physics_step"] = _shared_value(runs, "physics_step", MUJOCO_STEP)
-    for name, asked in (("engine", engine), ("scale", scale)):
+    for name, asked in (("engine", engine), ("fitness", fitness), ("scale", scale)):
         if shared[name] != asked:
             raise AggregationError(
                 f"the runs are of {name} {shared[name]!r}, not {asked!r} as asked "
@@ -161,7 +175,7 @@ def check_runs(
 
 
 def summarise_run(
-    key: tuple[str, str, str, int],
+    key: tuple[str, str, str, str, int],
     generations: pd.DataFrame,
     evaluations: pd.DataFrame,
     common_evaluations: int,
@@ -169,7 +183,7 @@ def summarise_run(
     """One run's curve and final numbers from its logs.
 
     Args:
-        key: (engine, strategy, ablate, seed).
+        key: (engine, fitness, strategy, ablate, seed).
         generations: ``generations.parquet`` with at least :data:`CURVE_COLUMNS`.
         evaluations: ``evaluations.parquet`` with at least ``evaluation`` and ``fitness``.
         common_evaluations: the evaluation count every run of the scale reached.
@@ -206,10 +220,15 @@ def summarise_run(
     return curve.reset_index(drop=True), final
 
 
-def aggregate(run_dirs: Sequence[Path], scale: str, engine: str = Engine.pybullet.value) -> Summary:
+def aggregate(
+    run_dirs: Sequence[Path],
+    scale: str,
+    engine: str = Engine.pybullet.value,
+    fitness: str = FitnessName.paper.value,
+) -> Summary:
     """Read every run folder once and summarise them (see the module's docstring)."""
     runs = [open_run(Path(p)) for p in run_dirs]
-    shared = check_runs(runs, scale, engine)
+    shared = check_runs(runs, scale, engine, fitness)
     common = min(run.evaluations for run in runs)
     if common == 0:
         empty = [str(run.path) for run in runs if run.evaluations == 0]
@@ -260,25 +279,26 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
 def read_summaries(
     curves: Sequence[Path], finals: Sequence[Path], metas: Sequence[Path]
 ) -> list[tuple[pd.DataFrame, pd.DataFrame, dict]]:
-    """Each engine's ``(curves, finals, meta)``, in :data:`labels.ENGINES` order.
+    """Each setting's ``(curves, finals, meta)``: engines in :data:`labels.ENGINES` order, and
+    within an engine fitnesses in :data:`labels.FITNESSES` order.
 
     Raises:
-        ValueError: the three lists differ in length, or two summaries are of one engine.
+        ValueError: the three lists differ in length, or two summaries are of one setting
+            (engine and fitness).
     """
     if not len(curves) == len(finals) == len(metas):
         raise ValueError(
-            f"one curves, finals and meta file per engine: got {len(curves)}, {len(finals)} "
-            f"and {len(metas)}"
+            f"one curves, finals and meta file per setting (engine and fitness): got "
+            f"{len(curves)}, {len(finals)} and {len(metas)}"
         )
     summaries = [
         (pd.read_parquet(c), pd.read_parquet(f), records.read_json(m))
         for c, f, m in zip(curves, finals, metas, strict=True)
     ]
-    engines = [meta["engine"] for _, _, meta in summaries]
-    if len(set(engines)) != len(engines):
-        raise ValueError(f"two summaries of one engine: {', '.join(map(str, metas))}")
-    order = labels.ordered(engines, labels.ENGINES)
-    return sorted(summaries, key=lambda summary: order.index(summary[2]["engine"]))
+    settings = [labels.setting(meta) for _, _, meta in summaries]
+    if len(set(settings)) != len(settings):
+        raise ValueError(f"two summaries of one engine and fitness: {', '.join(map(str, metas))}")
+    return sorted(summaries, key=lambda summary: labels.setting_rank(labels.setting(summary[2])))
 
 
 def _shared_value(runs: list[RunFolder], name: str, keys: tuple[str, ...]) -> Any:
@@ -307,8 +327,8 @@ def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:
 
 
 def _sort_frame_key(column: pd.Series) -> pd.Series:
-    if column.name == "engine":
-        return column.map(_rank(labels.ENGINES))
+    if column.name in labels.AXIS_ORDER:
+        return column.map(_rank(labels.AXIS_ORDER[str(column.name)]))
     if column.name == "strategy":
         return column.map(_rank(labels.STRATEGIES))
     if column.name == "ablate":
@@ -331,18 +351,19 @@ def _sorted_runs(runs: Sequence[RunFolder]) -> list[RunFolder]:
     return sorted(
         runs,
         key=lambda r: (
-            strategies.get(r.key[1], len(strategies)),
-            conditions.get(r.key[2], len(conditions)),
-            r.key[3],
+            strategies.get(r.key[2], len(strategies)),
+            conditions.get(r.key[3], len(conditions)),
+            r.key[4],
         ),
     )
 
 
 def _run_record(run: RunFolder) -> dict[str, Any]:
     git = run.manifest.get("git") or {}
-    engine, strategy, ablate, seed = run.key
+    engine, fitness, strategy, ablate, seed = run.key
     return {
         "engine": engine,
+        "fitness": fitness,
         "strategy": strategy,
         "ablate": ablate,
         "seed": seed,
@@ -364,6 +385,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument(
         "--engine", required=True, choices=labels.ENGINES, help="the runs' physics engine"
     )
+    parser.add_argument(
+        "--fitness", required=True, choices=labels.FITNESSES, help="the runs' fitness"
+    )
     parser.add_argument("--scale", required=True, help="smoke, demo or paper")
     parser.add_argument("--curves", required=True, type=Path, help="curves.parquet to write")
     parser.add_argument("--finals", required=True, type=Path, help="finals.parquet to write")
@@ -371,12 +395,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("runs", nargs="+", type=Path, help="run folders")
     args = parser.parse_args(argv)
     try:
-        summary = aggregate(args.runs, args.scale, args.engine)
+        summary = aggregate(args.runs, args.scale, args.engine, args.fitness)
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
     write_summary(summary, args.curves, args.finals, args.meta)
     print(
-        f"aggregated {len(summary.finals)} runs of engine {args.engine}, scale {args.scale}: "
+        f"aggregated {len(summary.finals)} runs of engine {args.engine}, fitness {args.fitness}, "
+        f"scale {args.scale}: "
         "common evaluation count "
         f"{summary.meta['common_evaluations']}"
     )

@@ -1,6 +1,7 @@
-"""Figures from the summaries (``data/summary/{engine}/{scale}/``) only; each as PDF and PNG.
+"""Figures from the summaries (``data/summary/{engine}/{fitness}/{scale}/``) only; each as PDF and
+PNG.
 
-For each engine, in the output folder's ``{engine}/``:
+For each setting (engine and fitness), in the output folder's ``{engine}/{fitness}/``:
 
 =========================================  ================================================
 file                                       what
@@ -16,25 +17,27 @@ file                                       what
                                             condition and strategy, one dot per seed
 =========================================  ================================================
 
-With two engines, the paper's comparison under both, side by side, in the output folder itself:
+With two settings or more, the paper's comparison under each, side by side, in the output folder
+itself, named for the axes on which the settings differ (``engines-``, ``fitnesses-``, or
+``engines-fitnesses-`` when both do):
 
 =========================================  ================================================
-``engines-final-best.{pdf,png}``            ``final-best`` of each engine, one panel column
-                                            per engine (each its own y axis)
-``engines-max-fitness.{pdf,png}``           maximum fitness over time: one row per engine,
+``{axes}-final-best.{pdf,png}``             ``final-best`` of each setting, one panel column
+                                            per setting (each its own y axis)
+``{axes}-max-fitness.{pdf,png}``            maximum fitness over time: one row per setting,
                                             one column per condition
 =========================================  ================================================
 
 ``ablate`` is ``none`` or the disabled leg's index. The x axis is effective generations
 (evaluations / 50) so that strategies with generations of different sizes line up. Every figure
-states its engine, scale, seeds, budget and window.
+states its engine, fitness, scale, seeds, budget and window.
 
 Command line (what the Snakemake rule ``figures`` calls); ``--curves``, ``--finals`` and
-``--meta`` take one file per engine, in the same order::
+``--meta`` take one file per setting, in the same order::
 
-    python -m hexapod_ga.report.figures --curves data/summary/pybullet/demo/curves.parquet \\
-        --finals data/summary/pybullet/demo/finals.parquet \\
-        --meta data/summary/pybullet/demo/meta.json --out reports/figures
+    python -m hexapod_ga.report.figures --curves data/summary/pybullet/paper/demo/curves.parquet \\
+        --finals data/summary/pybullet/paper/demo/finals.parquet \\
+        --meta data/summary/pybullet/paper/demo/meta.json --out reports/figures
 """
 
 from __future__ import annotations
@@ -79,10 +82,10 @@ METRICS: dict[str, Metric] = {  # by curve column
 }
 XLABEL = "effective generation (50 evaluations)"
 CONFIDENCE = 0.95
-COMPARISON_PREFIX = "engines-"  # the side-by-side figures of two engines
+COMPARISON_STEMS = ("final-best", "max-fitness")  # of the side-by-side figures of settings
 # No dates in the files: the same summary gives the same bytes.
 
-# One engine's summary: curves.parquet, finals.parquet, meta.json.
+# One setting's summary: curves.parquet, finals.parquet, meta.json.
 Summary = tuple[pd.DataFrame, pd.DataFrame, dict]
 
 
@@ -128,7 +131,7 @@ def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict)
     fig, ax = plt.subplots(figsize=(8.0, 4.0), layout="constrained")
     draw_curves(ax, curves, ablate, column, meta)
     ax.set_title(
-        f"{METRICS[column].title} in {labels.engine_label(meta['engine'])} "
+        f"{METRICS[column].title} in {labels.setting_label(meta)} "
         f"({labels.condition_label(ablate)})"
     )
     # beside the axes, not on them: the bands of 2 seeds fill most of the plot
@@ -221,7 +224,7 @@ def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
     fig, ax = plt.subplots(figsize=(1.3 * n_conditions + 2.0, 4.2), layout="constrained")
     draw_final_best(ax, finals, meta)
     ax.set_title(
-        f"{labels.engine_label(meta['engine'])}: best fitness after "
+        f"{labels.setting_label(meta)}: best fitness after "
         f"{meta['common_evaluations']:,} evaluations ({meta['common_generations']} effective "
         "generations); bar: mean over seeds"
     )
@@ -229,12 +232,14 @@ def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
     return fig
 
 
-def engines_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
-    """``final-best`` of each engine side by side: one panel column per engine.
+def comparison_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
+    """``final-best`` of each setting side by side: one panel column per setting, titled by what
+    differs between them (the engine, the fitness or both).
 
-    Each panel has its own y axis: the engines need not walk the robot equally far, and the
-    comparison is of the strategies' order within each engine.
+    Each panel has its own y axis: the engines need not walk the robot equally far, nor do the
+    fitnesses score it alike, and the comparison is of the strategies' order within each.
     """
+    axes_named = labels.varying_axes(meta for _, _, meta in summaries)
     n_conditions = max(len(meta["conditions"]) for _, _, meta in summaries)
     fig, axes = plt.subplots(
         1,
@@ -246,7 +251,7 @@ def engines_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
     for ax, (_, finals, meta) in zip(axes[0], summaries, strict=True):
         draw_final_best(ax, finals, meta, legend=False)
         ax.set_title(
-            f"{labels.engine_label(meta['engine'])}: after {meta['common_evaluations']:,} "
+            f"{labels.setting_label(meta, axes_named)}: after {meta['common_evaluations']:,} "
             f"evaluations ({meta['common_generations']} effective generations)",
             fontsize="medium",
         )
@@ -263,9 +268,10 @@ def engines_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
     return fig
 
 
-def engines_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
-    """Maximum fitness over time under each engine: one row per engine, one column per
+def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
+    """Maximum fitness over time under each setting: one row per setting, one column per
     condition (each row its own y axis)."""
+    axes_named = labels.varying_axes(meta for _, _, meta in summaries)
     conditions = labels.ordered(
         [a for _, _, meta in summaries for a in meta["conditions"]], labels.CONDITIONS
     )
@@ -285,8 +291,8 @@ def engines_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
             draw_curves(ax, curves, ablate, column, meta)
             ax.set_title(labels.condition_label(ablate) if row == 0 else "", fontsize="medium")
             ax.set_xlabel(XLABEL if row == len(summaries) - 1 else "")
-            engine = labels.engine_label(meta["engine"])
-            ax.set_ylabel(f"{engine}\n{METRICS[column].short}" if col == 0 else "")
+            name = labels.setting_label(meta, axes_named)
+            ax.set_ylabel(f"{name}\n{METRICS[column].short}" if col == 0 else "")
     handles, names = axes[0, 0].get_legend_handles_labels()
     fig.legend(
         handles,
@@ -294,7 +300,8 @@ def engines_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
         loc="outside upper center",
         ncols=len(names),
         title=(
-            f"{METRICS[column].title} under each engine: mean and {CONFIDENCE:.0%} t-CI over seeds"
+            f"{METRICS[column].title} under each {' and '.join(axes_named)}: mean and "
+            f"{CONFIDENCE:.0%} t-CI over seeds"
         ),
     )
     _footer(fig, *(meta for _, _, meta in summaries))
@@ -315,13 +322,20 @@ def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[s
     return figures
 
 
+def comparison_prefix(metas: Sequence[dict]) -> str:
+    """``engines-``, ``fitnesses-`` or ``engines-fitnesses-``: the axes the settings differ on."""
+    return "".join(f"{labels.AXIS_PLURALS[axis]}-" for axis in labels.varying_axes(metas))
+
+
 def comparison_set(summaries: Sequence[Summary]) -> dict[str, Any]:
-    """The side-by-side figures of two or more engines, by file stem (none for one engine)."""
+    """The side-by-side figures of two or more settings, by file stem (none for one)."""
     if len(summaries) < 2:
         return {}
+    prefix = comparison_prefix([meta for _, _, meta in summaries])
+    draw = (comparison_final_best_figure, comparison_max_fitness_figure)
     return {
-        f"{COMPARISON_PREFIX}final-best": (engines_final_best_figure, (summaries,)),
-        f"{COMPARISON_PREFIX}max-fitness": (engines_max_fitness_figure, (summaries,)),
+        f"{prefix}{stem}": (figure, (summaries,))
+        for stem, figure in zip(COMPARISON_STEMS, draw, strict=True)
     }
 
 
@@ -329,13 +343,13 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
     """Draw every figure (each file written atomically); return the files.
 
     Args:
-        summaries: each engine's ``(curves, finals, meta)``, in the order shown.
-        out: the folder: each engine's figures go to ``out/{engine}/``, the comparison of two
-            engines to ``out`` itself.
+        summaries: each setting's ``(curves, finals, meta)``, in the order shown.
+        out: the folder: each setting's figures go to ``out/{engine}/{fitness}/``, the
+            comparison of two settings or more to ``out`` itself.
     """
     out = Path(out)
     sets = [
-        (out / meta["engine"], figure_set(curves, finals, meta))
+        (out.joinpath(*labels.setting(meta)), figure_set(curves, finals, meta))
         for curves, finals, meta in summaries
     ]
     sets.append((out, comparison_set(summaries)))
@@ -354,7 +368,7 @@ def _dot(colour: str, label: str) -> plt.Line2D:
 
 
 def _footer(fig: plt.Figure, *metas: dict) -> None:
-    """The provenance of each engine's summary, one line each, below the axes."""
+    """The provenance of each setting's summary, one line each, below the axes."""
     lines = [labels.provenance(meta) for meta in metas]
     # 5 % of the height for one line, and ~0.17 in for each further line of small text
     bottom = 0.05 + 0.17 * (len(lines) - 1) / fig.get_size_inches()[1]
@@ -366,9 +380,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.figures", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per engine")
-    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per engine")
-    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per engine")
+    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--out", required=True, type=Path, help="folder to draw into")
     args = parser.parse_args(argv)
     try:
@@ -376,8 +390,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     except ValueError as error:
         parser.error(str(error))
     written = write_figures(summaries, args.out)
-    engines = ", ".join(meta["engine"] for _, _, meta in summaries)
-    print(f"wrote {len(written)} files to {args.out} ({engines})")
+    settings = "; ".join(labels.setting_label(meta) for _, _, meta in summaries)
+    print(f"wrote {len(written)} files to {args.out} ({settings})")
 
 
 if __name__ == "__main__":

@@ -2,34 +2,44 @@
 
 Reads only what ``python -m hexapod_ga.replay`` leaves in each run folder: ``gait.parquet`` (the
 run's wildcards, engine first, and its gait's measures, ``hexapod_ga.gaits``) and
-``contacts.parquet`` (its foot contacts per control step); nothing is simulated here. Runs of
-several engines may be read together: the table then has one block of rows per engine.
+``contacts.parquet`` (its foot contacts per control step); nothing is simulated here. The run's
+fitness (Hydra's ``fitness.name``) is ``gait.parquet``'s ``fitness_name`` where it has one, else
+the run's ``manifest.json``'s; its column is ``fitness_name`` because ``gait.parquet``'s
+``fitness`` is the replayed fitness in metres. Runs of several settings (engines, fitnesses) may
+be read together: the table then has one block of rows per setting.
+
+The fall measures (``airborne_fraction``, ``max_tilt_deg``, ``fell``) are tabulated where
+``gait.parquet`` has them (replays of this version on; empty cells for older replays).
 
 ========================================================  ======================================
 output                                                    what
 ========================================================  ======================================
-``{figures}/footfall_{engine}_{scale}_{strategy}_ablate-  per run: legs (``robot.leg_label``)
-{ablate}_seed-{seed}.{pdf,png}``                          down, time across, a bar while the foot
+``{figures}/footfall_{engine}_{fitness}_{scale}_          per run: legs (``robot.leg_label``)
+{strategy}_ablate-{ablate}_seed-{seed}.{pdf,png}``        down, time across, a bar while the foot
                                                           is on the ground, coloured by tripod;
                                                           the disabled leg hatched and labelled
 ``--table`` (``gaits.tex``)                               booktabs: one row per condition (per
-                                                          engine), per strategy the tripod
+                                                          setting), per strategy the tripod
                                                           index, mean duty factor and stride
-                                                          frequency, mean +- s.d. over seeds
+                                                          frequency, mean +- s.d. over seeds;
+                                                          below, likewise, the airborne
+                                                          fraction, the largest tilt and how
+                                                          many seeds' best gaits fell
 ``--parquet`` (``gaits.parquet``)                         the table's numbers: one row per
-                                                          engine, condition and strategy,
+                                                          engine, fitness, condition and
+                                                          strategy,
                                                           ``{measure}_mean``, ``_sd`` (ddof 1),
                                                           ``_n``
 ========================================================  ======================================
 
 Command line (for a Snakemake rule)::
 
-    python -m hexapod_ga.report.gaits --runs data/runs/pybullet/demo/*/ablate-*/seed-* \\
+    python -m hexapod_ga.report.gaits --runs data/runs/pybullet/paper/demo/*/ablate-*/seed-* \\
         --figures reports/figures/gaits --table reports/gaits.tex \\
-        --parquet data/summary/pybullet/demo/gaits.parquet
+        --parquet data/summary/pybullet/paper/demo/gaits.parquet
 
 ``--runs-file FILE`` reads the run folders from a file instead, one a line; ``--summary-in GAITS
-CONTACTS``, once per engine, reads gaits summaries written by ``--summary-out``. ``--figures``,
+CONTACTS``, once per setting, reads gaits summaries written by ``--summary-out``. ``--figures``,
 ``--table`` and ``--parquet`` may be given apart, so that the figures job and the table and
 summary rules each call only their part.
 """
@@ -61,9 +71,21 @@ MEASURES: tuple[tuple[str, str, str, bool], ...] = (
     ("mean_duty_factor", r"$\beta$", "{:.2f}", False),
     ("stride_frequency", r"$f_s$", "{:.2f}", False),
 )
+# How the runs fell (hexapod_ga.replay, with the walking fitness's fall rule), where gait.parquet
+# has them: (column, header, format); `fell` is a bool, shown as the seeds that fell of those
+# replayed.
+FALL_MEASURES: tuple[tuple[str, str, str], ...] = (
+    ("airborne_fraction", r"air", "{:.2f}"),
+    ("max_tilt_deg", r"tilt ($^\circ$)", "{:.0f}"),
+    ("fell", r"fell", "{}"),
+)
 DISABLED_COLOUR = "#949494"
-# gait.parquet written before replays named their engine is PyBullet's, the only engine then.
+# gait.parquet written before replays named their engine is PyBullet's, the only engine then;
+# a run from before the fitness group was scored by the paper's fitness, the only one then.
 DEFAULT_ENGINE = "pybullet"
+DEFAULT_FITNESS = "paper"
+# The fitness's name in the gaits frames: `fitness` is the replayed fitness (m) in gait.parquet.
+FITNESS_NAME = "fitness_name"
 
 
 # -- reading ------------------------------------------------------------------------------
@@ -78,6 +100,8 @@ def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, p
                     f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
                 )
         row = _with_engine(pd.read_parquet(run_dir / GAIT))
+        if FITNESS_NAME not in row:
+            row.insert(1, FITNESS_NAME, _fitness_of_run(run_dir))
         row["run_dir"] = str(run_dir)
         stem = footfall_stem(row.iloc[0])
         if stem in contacts:
@@ -98,6 +122,20 @@ def _with_engine(frame: pd.DataFrame) -> pd.DataFrame:
     return frame
 
 
+def _fitness_of_run(run_dir: Path) -> str:
+    """The run's fitness name, from its manifest's resolved config (the paper's if it has none)."""
+    manifest = run_dir / records.MANIFEST
+    if not manifest.is_file():
+        return DEFAULT_FITNESS
+    fitness = records.read_json(manifest).get("config", {}).get("fitness", {})
+    return str(fitness.get("name", DEFAULT_FITNESS))
+
+
+def _setting(row: pd.Series) -> dict[str, str]:
+    """A gaits row's setting in the keys of :func:`labels.setting_label`."""
+    return {"engine": str(row["engine"]), "fitness": str(row[FITNESS_NAME])}
+
+
 def write_summary(
     frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
 ) -> None:
@@ -114,6 +152,8 @@ def read_summary(
 ) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
     """What ``write_summary`` wrote, as ``read_runs`` returns it."""
     frame = _with_engine(pd.read_parquet(gaits_path))
+    if FITNESS_NAME not in frame:  # a summary from before the fitness group: the paper's
+        frame.insert(1, FITNESS_NAME, DEFAULT_FITNESS)
     frame["ablate"] = frame["ablate"].astype(str)
     long = pd.read_parquet(contacts_path)
     contacts = {
@@ -126,7 +166,7 @@ def read_summary(
 def read_summaries(
     pairs: Sequence[Sequence[Path | str]],
 ) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
-    """Several gaits summaries (e.g. one per engine), as one: ``(GAITS, CONTACTS)`` pairs."""
+    """Several gaits summaries (e.g. one per setting), as one: ``(GAITS, CONTACTS)`` pairs."""
     frames, contacts = [], {}
     for gaits_path, contacts_path in pairs:
         frame, more = read_summary(gaits_path, contacts_path)
@@ -141,10 +181,10 @@ def read_summaries(
 
 
 def footfall_stem(row: pd.Series) -> str:
-    """``footfall_pybullet_demo_coev_ablate-2_seed-0``."""
+    """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ..."""
     return (
-        f"footfall_{row['engine']}_{row['scale']}_{row['strategy']}_ablate-{row['ablate']}"
-        f"_seed-{row['seed']}"
+        f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}_{row['strategy']}"
+        f"_ablate-{row['ablate']}_seed-{row['seed']}"
     )
 
 
@@ -193,7 +233,7 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     index = row["tripod_index"]
     index_text = f"tripod index {index:.2f}" if np.isfinite(index) else "tripod index -- (short)"
     fig.suptitle(
-        f"{labels.engine_label(row['engine'])}, {row['scale']}, {row['strategy']}, "
+        f"{labels.setting_label(_setting(row))}, {row['scale']}, {row['strategy']}, "
         f"{labels.condition_label(row['ablate'])}, seed "
         f"{row['seed']}: fitness {row['fitness']:.2f} m, {index_text}, duty factor "
         f"{row['mean_duty_factor']:.2f}",
@@ -219,28 +259,51 @@ def write_footfall_figures(
 
 
 # -- the table ----------------------------------------------------------------------------
-def summary(frame: pd.DataFrame) -> pd.DataFrame:
-    """One row per engine, condition and strategy (canonical order): ``{measure}_mean/_sd/_n``.
+SETTING_COLUMNS = ("engine", FITNESS_NAME)
 
-    Means and s.d. (ddof 1) over the seeds whose value is finite; ``_n`` counts them.
+
+def _settings(frame: pd.DataFrame) -> list[tuple[str, str]]:
+    """The (engine, fitness) pairs of a frame, PyBullet first, then the paper's fitness first."""
+    pairs = {tuple(map(str, pair)) for pair in frame[list(SETTING_COLUMNS)].to_numpy()}
+    return sorted(pairs, key=labels.setting_rank)
+
+
+def _of_setting(frame: pd.DataFrame, setting: tuple[str, str]) -> pd.DataFrame:
+    engine, fitness = setting
+    return frame[(frame["engine"] == engine) & (frame[FITNESS_NAME] == fitness)]
+
+
+def _fall_columns(frame: pd.DataFrame) -> list[str]:
+    """The fall measures the replays recorded (none for replays from before them)."""
+    return [column for column, *_ in FALL_MEASURES if column in frame]
+
+
+def summary(frame: pd.DataFrame) -> pd.DataFrame:
+    """One row per engine, fitness, condition and strategy (canonical order):
+    ``{measure}_mean/_sd/_n`` of the gait measures, and of the fall measures the replays have.
+
+    Means and s.d. (ddof 1) over the seeds whose value is finite; ``_n`` counts them. For
+    ``fell`` the mean is the fraction of those seeds whose best gait fell.
     """
+    measures = [column for column, *_ in MEASURES] + _fall_columns(frame)
     rows = []
-    for engine in labels.ordered(frame["engine"], labels.ENGINES):
-        of_engine = frame[frame["engine"] == engine]
-        for ablate in labels.ordered(of_engine["ablate"], labels.CONDITIONS):
-            for strategy in labels.ordered(of_engine["strategy"], labels.STRATEGIES):
-                chosen = (of_engine["ablate"] == ablate) & (of_engine["strategy"] == strategy)
-                runs = of_engine[chosen]
+    for setting in _settings(frame):
+        of_setting = _of_setting(frame, setting)
+        for ablate in labels.ordered(of_setting["ablate"], labels.CONDITIONS):
+            for strategy in labels.ordered(of_setting["strategy"], labels.STRATEGIES):
+                chosen = (of_setting["ablate"] == ablate) & (of_setting["strategy"] == strategy)
+                runs = of_setting[chosen]
                 if runs.empty:
                     continue
                 row: dict[str, object] = {
-                    "engine": engine,
+                    **dict(zip(SETTING_COLUMNS, setting, strict=True)),
                     "ablate": ablate,
                     "strategy": strategy,
                     "seeds": int(runs["seed"].nunique()),
                 }
-                for column, *_ in MEASURES:
-                    values = runs[column].to_numpy(dtype=float)
+                for column in measures:
+                    # a bool column with gaps (older replays) reads as object: None -> NaN
+                    values = pd.to_numeric(runs[column], errors="coerce").to_numpy(dtype=float)
                     values = values[np.isfinite(values)]
                     row[f"{column}_mean"] = values.mean() if values.size else np.nan
                     row[f"{column}_sd"] = values.std(ddof=1) if values.size > 1 else np.nan
@@ -257,54 +320,90 @@ def _cell(mean: float, sd: float, fmt: str) -> str:
     return f"${fmt.format(mean)} \\pm {fmt.format(sd)}$"
 
 
-def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
-    """``gaits.tex``: a booktabs ``table`` (see the module's table)."""
-    strategies = labels.ordered(table["strategy"], labels.STRATEGIES)
-    k = len(MEASURES)
-    columns = "l" + "r" * (k * len(strategies))
-    head1 = [""] + [rf"\multicolumn{{{k}}}{{c}}{{{s}}}" for s in strategies]
-    rules = [rf"\cmidrule(lr){{{2 + k * i}-{1 + k * (i + 1)}}}" for i in range(len(strategies))]
-    head2 = ["condition"] + [header for _, header, *_ in MEASURES] * len(strategies)
-    engines = labels.ordered(table["engine"], labels.ENGINES)
+def _fell_cell(mean: float, n: int) -> str:
+    """``1/2``: of the ``n`` seeds replayed, how many best gaits fell."""
+    if not n or not np.isfinite(mean):
+        return "--"
+    return f"{round(mean * n)}/{n}"
+
+
+def _tabular(
+    table: pd.DataFrame, strategies: list[str], measures: list[tuple], cell, axes: list[str]
+) -> dict[str, list[str]]:
+    """One booktabs tabular of ``measures`` per strategy, a block of rows per setting."""
+    k = len(measures)
+    head2 = ["condition"] + [header for _, header, *_ in measures] * len(strategies)
     body = []
-    for i, engine in enumerate(engines):
-        of_engine = table[table["engine"] == engine]
-        if len(engines) > 1:
+    settings = _settings(table)
+    for i, setting in enumerate(settings):
+        of_setting = _of_setting(table, setting)
+        if len(settings) > 1:
             body += [r"\midrule"] if i else []
-            heading = rf"\textbf{{{labels.engine_label(engine)}}}"
-            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
-        for ablate in labels.ordered(of_engine["ablate"], labels.CONDITIONS):
+            name = labels.setting_label(dict(zip(labels.SETTING_AXES, setting, strict=True)), axes)
+            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{\textbf{{{name}}}}} \\")
+        for ablate in labels.ordered(of_setting["ablate"], labels.CONDITIONS):
             cells = [labels.condition_label(ablate)]
             for strategy in strategies:
-                chosen = (of_engine["ablate"] == ablate) & (of_engine["strategy"] == strategy)
-                match = of_engine[chosen]
-                for column, _, fmt, with_sd in MEASURES:
-                    if match.empty:
-                        cells.append("--")
-                        continue
-                    r = match.iloc[0]
-                    sd = r[f"{column}_sd"] if with_sd else np.nan
-                    cells.append(_cell(r[f"{column}_mean"], sd, fmt))
+                chosen = (of_setting["ablate"] == ablate) & (of_setting["strategy"] == strategy)
+                match = of_setting[chosen]
+                for measure in measures:
+                    cells.append("--" if match.empty else cell(match.iloc[0], *measure))
             body.append(" & ".join(cells) + r" \\")
+    return {
+        "columns": "l" + "r" * (k * len(strategies)),
+        "head1": [""] + [rf"\multicolumn{{{k}}}{{c}}{{{s}}}" for s in strategies],
+        "rules": [
+            rf"\cmidrule(lr){{{2 + k * i}-{1 + k * (i + 1)}}}" for i in range(len(strategies))
+        ],
+        "head2": head2,
+        "body": body,
+    }
+
+
+def _gait_cell(r: pd.Series, column: str, _header: str, fmt: str, with_sd: bool) -> str:
+    return _cell(r[f"{column}_mean"], r[f"{column}_sd"] if with_sd else np.nan, fmt)
+
+
+def _fall_cell_of(r: pd.Series, column: str, _header: str, fmt: str) -> str:
+    if f"{column}_mean" not in r:
+        return "--"
+    if column == "fell":
+        return _fell_cell(r["fell_mean"], int(r["fell_n"]))
+    return _cell(r[f"{column}_mean"], np.nan, fmt)
+
+
+def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
+    """``gaits.tex``: a booktabs ``table`` (see the module's table); below the gait measures, a
+    second tabular of the fall measures where the replays have them."""
+    strategies = labels.ordered(table["strategy"], labels.STRATEGIES)
+    settings = [dict(zip(labels.SETTING_AXES, s, strict=True)) for s in _settings(table)]
+    axes = labels.varying_axes(settings)
+    gait = _tabular(table, strategies, list(MEASURES), _gait_cell, axes)
+    falls = _fall_columns(frame)
+    extra = []
+    if falls:
+        shown = [m for m in FALL_MEASURES if m[0] in falls]
+        extra.append(
+            output.booktabs_tabular(**_tabular(table, strategies, shown, _fall_cell_of, axes))
+        )
     return output.booktabs_table(
-        caption=_caption(frame),
+        caption=_caption(frame, falls),
         label="tab:gaits",
         tabcolsep="2.5pt",
-        columns=columns,
-        head1=head1,
-        rules=rules,
-        head2=head2,
-        body=body,
+        **gait,
+        more=extra,
     )
 
 
-def _caption(frame: pd.DataFrame) -> str:
+def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
+    settings = [dict(zip(labels.SETTING_AXES, s, strict=True)) for s in _settings(frame)]
     engines = labels.ordered(frame["engine"], labels.ENGINES)
-    blocks = " (one block of rows each)" if len(engines) > 1 else ""
+    fitnesses = labels.ordered(frame[FITNESS_NAME], labels.FITNESSES)
+    blocks = " (one block of rows each)" if len(settings) > 1 else ""
     scales = ", ".join(sorted(frame["scale"].astype(str).unique()))
     seeds = labels.seeds_text(sorted(int(s) for s in frame["seed"].unique()))
     windows = ", ".join(f"{w:g}" for w in sorted(frame["duration"].unique()))
-    return (
+    text = (
         "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the tripod "
         "index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} alternate exactly; 0: "
         "no tripod, e.g.\\ all legs in phase or no rhythm; -- where the window holds fewer than "
@@ -312,8 +411,23 @@ def _caption(frame: pd.DataFrame) -> str:
         "window a working foot is on the ground) and the stride frequency $f_s$ (Hz, from "
         "touchdown intervals; -- if no leg stepped twice), both means over seeds. A disabled "
         "leg is left out. "
-        f"Engine {' and '.join(engines)}{blocks}, scale {scales}, {seeds.replace('-', '--')}, "
-        f"window {windows} s. Definitions: docs/gaits.md."
+    )
+    if falls:
+        described = {
+            "airborne_fraction": "the fraction of the window's steps with all feet in the air "
+            "(air)",
+            "max_tilt_deg": "the largest tilt of the body from the vertical (tilt, degrees)",
+            "fell": "how many of the seeds' best gaits fell (fell)",
+        }
+        text += (
+            "Below, likewise: "
+            + "; ".join(described[c] for c in falls)
+            + "; means over seeds (-- where a replay did not record it). "
+        )
+    return text + (
+        f"Engine {' and '.join(engines)}, fitness {' and '.join(fitnesses)}{blocks}, "
+        f"scale {scales}, {seeds.replace('-', '--')}, window {windows} s. "
+        "Definitions: docs/gaits.md."
     )
 
 

@@ -1,8 +1,14 @@
-"""Names, order and colours of engines, strategies and conditions in every figure and table.
+"""Names, order and colours of engines, fitnesses, strategies and conditions in every figure and
+table.
 
 A condition is the ``ablate`` value of a run: ``"none"`` or the index of the disabled leg as a
 string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.robot.leg_label` only. Engines
-are ``hexapod_ga.config.Engine`` values, PyBullet (the reference) first.
+are ``hexapod_ga.config.Engine`` values, PyBullet (the reference) first; fitnesses are
+``hexapod_ga.config.FitnessName`` values, the paper's first.
+
+A *setting* is one summary's place on the sweep's axes other than strategy, condition and seed:
+its engine and its fitness (:data:`SETTING_AXES`). The report compares the strategies under each
+setting side by side when the sweep has more than one.
 """
 
 from __future__ import annotations
@@ -11,10 +17,17 @@ from collections.abc import Iterable
 from typing import Any
 
 from hexapod_ga import robot
-from hexapod_ga.config import Engine
+from hexapod_ga.config import Engine, FitnessName
 
 ENGINES: tuple[str, ...] = tuple(engine.value for engine in Engine)
 ENGINE_NAMES: dict[str, str] = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}
+FITNESSES: tuple[str, ...] = tuple(fitness.value for fitness in FitnessName)
+FITNESS_NAMES: dict[str, str] = {"paper": "paper fitness", "walking": "walking fitness"}
+# The axes of a setting, in the order the report sorts and names them, with their canonical
+# order, their labels, and their plural in file names (engines-final-best, fitnesses-...).
+SETTING_AXES: tuple[str, ...] = ("engine", "fitness")
+AXIS_ORDER: dict[str, tuple[str, ...]] = {"engine": ENGINES, "fitness": FITNESSES}
+AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses"}
 STRATEGIES: tuple[str, ...] = ("decentralized", "coev", "centralized")
 CONDITIONS: tuple[str, ...] = ("none", *(str(leg) for leg in range(robot.N_LEGS)))
 
@@ -34,6 +47,40 @@ STRATEGY_DESCRIPTIONS: dict[str, str] = {
 def engine_label(engine: str) -> str:
     """``"PyBullet"`` or ``"MuJoCo"``: the engine as its makers write it."""
     return ENGINE_NAMES.get(engine, engine)
+
+
+def fitness_label(fitness: str) -> str:
+    """``"paper fitness"`` or ``"walking fitness"``."""
+    return FITNESS_NAMES.get(fitness, f"{fitness} fitness")
+
+
+def axis_label(axis: str, value: str) -> str:
+    """One axis of a setting as the report writes it: ``"MuJoCo"``, ``"walking fitness"``."""
+    return {"engine": engine_label, "fitness": fitness_label}[axis](value)
+
+
+def setting(meta: dict[str, Any]) -> tuple[str, ...]:
+    """A summary's setting, ``(engine, fitness)``, from its ``meta.json``."""
+    return tuple(str(meta[axis]) for axis in SETTING_AXES)
+
+
+def setting_rank(values: tuple[str, ...]) -> tuple[int, ...]:
+    """Sort key of a setting: PyBullet before MuJoCo, then the paper's fitness first."""
+    return tuple(
+        AXIS_ORDER[axis].index(v) if v in AXIS_ORDER[axis] else len(AXIS_ORDER[axis])
+        for axis, v in zip(SETTING_AXES, values, strict=True)
+    )
+
+
+def varying_axes(metas: Iterable[dict[str, Any]]) -> list[str]:
+    """The setting axes on which the summaries differ (none for one summary)."""
+    settings = {setting(meta) for meta in metas}
+    return [axis for i, axis in enumerate(SETTING_AXES) if len({s[i] for s in settings}) > 1]
+
+
+def setting_label(meta: dict[str, Any], axes: Iterable[str] = SETTING_AXES) -> str:
+    """``"PyBullet, walking fitness"``, or only the named axes (``"walking fitness"``)."""
+    return ", ".join(axis_label(axis, str(meta[axis])) for axis in axes)
 
 
 def condition_label(ablate: str) -> str:
@@ -61,8 +108,9 @@ def seeds_text(seeds: list[int]) -> str:
 
 
 def provenance(meta: dict[str, Any]) -> str:
-    """The line every figure and the table carry: engine, scale, seeds, budget, window."""
+    """The line every figure and the table carry: engine, fitness, scale, seeds, budget, window."""
     return (
-        f"engine {meta['engine']}, scale {meta['scale']}, {seeds_text(meta['seeds'])}, "
+        f"engine {meta['engine']}, fitness {meta['fitness']}, scale {meta['scale']}, "
+        f"{seeds_text(meta['seeds'])}, "
         f"budget {meta['budget']:,} evaluations per run, window {meta['window']:g} s"
     )

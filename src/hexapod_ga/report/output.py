@@ -31,6 +31,28 @@ def save_figure(fig: plt.Figure, out: Path, stem: str) -> list[Path]:
     return written
 
 
+def booktabs_tabular(
+    *,
+    columns: str,
+    head1: Sequence[str],
+    rules: Sequence[str],
+    head2: Sequence[str],
+    body: Sequence[str],
+) -> list[str]:
+    """The lines of a booktabs ``tabular`` with a two-row header."""
+    return [
+        rf"\begin{{tabular}}{{{columns}}}",
+        r"\toprule",
+        " & ".join(head1) + r" \\",
+        " ".join(rules),
+        " & ".join(head2) + r" \\",
+        r"\midrule",
+        *body,
+        r"\bottomrule",
+        r"\end{tabular}",
+    ]
+
+
 def booktabs_table(
     *,
     caption: str,
@@ -41,8 +63,10 @@ def booktabs_table(
     rules: Sequence[str],
     head2: Sequence[str],
     body: Sequence[str],
+    more: Sequence[Sequence[str]] = (),
 ) -> str:
-    """A ``table`` float holding a booktabs ``tabular`` with a two-row header."""
+    """A ``table`` float holding a booktabs ``tabular`` with a two-row header, and below it the
+    ``more`` tabulars (each the lines of :func:`booktabs_tabular`), under one caption."""
     lines = [
         r"\begin{table}[ht]",
         r"\centering",
@@ -50,15 +74,9 @@ def booktabs_table(
         rf"\label{{{label}}}",
         r"\footnotesize",
         rf"\setlength{{\tabcolsep}}{{{tabcolsep}}}",
-        rf"\begin{{tabular}}{{{columns}}}",
-        r"\toprule",
-        " & ".join(head1) + r" \\",
-        " ".join(rules),
-        " & ".join(head2) + r" \\",
-        r"\midrule",
-        *body,
-        r"\bottomrule",
-        r"\end{tabular}",
-        r"\end{table}",
+        *booktabs_tabular(columns=columns, head1=head1, rules=rules, head2=head2, body=body),
     ]
+    for tabular in more:
+        lines += [r"\par\medskip", *tabular]
+    lines.append(r"\end{table}")
     return "\n".join(lines) + "\n"

@@ -1,26 +1,29 @@
-"""The results table, ``reports/results.tex``, from the summaries only (one per engine).
+"""The results table, ``reports/results.tex``, from the summaries only (one per setting: engine
+and fitness).
 
-One row per condition (all legs working, leg 0..5 disabled); with two engines, one block of
-such rows per engine (PyBullet first), each headed by the engine's name and its common
-evaluation count, so that the paper's comparison reads down the same columns under both. For
+One row per condition (all legs working, leg 0..5 disabled); with two settings (two engines, two
+fitnesses, or both), one block of such rows per setting (PyBullet first, then the paper's
+fitness first), each headed by what differs between the settings (the engine's name, the
+fitness, or both) and its common evaluation count, so that the paper's comparison reads down the
+same columns under each. For
 each strategy: the best fitness at the common evaluation count, mean +- s.d. over seeds (the
 best mean of the row in bold), and its convergence speed ``g90``: the effective generations
 until the mean best-so-far curve over seeds reaches 90 % of its value at the common evaluation
 count. For decentralized against coev: the two-sided Mann-Whitney U p-value, Holm-corrected
 across the conditions, and the Vargha-Delaney A12 (the probability that a decentralized run
-beats a coev run). Each engine's numbers come from its own runs only: its own common count, its
-own Holm family.
+beats a coev run). Each setting's numbers come from its own runs only: its own common count,
+its own Holm family.
 
-The numbers are computed by :func:`results` (a data frame per engine, tested against
+The numbers are computed by :func:`results` (a data frame per setting, tested against
 ``finals.parquet``) and typeset by :func:`to_latex` (booktabs; nothing else needed in the
 preamble).
 
 Command line (what the Snakemake rule ``table`` calls); ``--curves``, ``--finals`` and
-``--meta`` take one file per engine, in the same order::
+``--meta`` take one file per setting, in the same order::
 
-    python -m hexapod_ga.report.table --curves data/summary/pybullet/demo/curves.parquet \\
-        --finals data/summary/pybullet/demo/finals.parquet \\
-        --meta data/summary/pybullet/demo/meta.json --out reports/results.tex
+    python -m hexapod_ga.report.table --curves data/summary/pybullet/paper/demo/curves.parquet \\
+        --finals data/summary/pybullet/paper/demo/finals.parquet \\
+        --meta data/summary/pybullet/paper/demo/meta.json --out reports/results.tex
 """
 
 from __future__ import annotations
@@ -40,21 +43,25 @@ COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the t
 
 
 def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
-    """The table's numbers of one engine's summary, one row per condition of
+    """The table's numbers of one setting's summary, one row per condition of
     ``meta["conditions"]``.
 
-    Columns: ``engine`` and ``ablate``; for each strategy ``s`` of ``meta["strategies"]``:
-    ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n`` of ``best_fitness_common``; ``{s}_g90``
-    (effective generations). Then ``p`` (two-sided Mann-Whitney U, decentralized vs coev),
-    ``p_holm`` (Holm over the conditions) and ``a12``; NaN where a strategy or a test is
-    missing.
+    Columns: ``engine``, ``fitness`` and ``ablate``; for each strategy ``s`` of
+    ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n`` of
+    ``best_fitness_common``; ``{s}_g90`` (effective generations). Then ``p`` (two-sided
+    Mann-Whitney U, decentralized vs coev), ``p_holm`` (Holm over the conditions) and ``a12``;
+    NaN where a strategy or a test is missing.
     """
     conditions, strategies = meta["conditions"], meta["strategies"]
     common = meta["common_evaluations"]
     per_generation = meta["effective_generation"]
     rows = []
     for ablate in conditions:
-        row: dict[str, float | str] = {"engine": meta["engine"], "ablate": ablate}
+        row: dict[str, float | str] = {
+            "engine": meta["engine"],
+            "fitness": meta["fitness"],
+            "ablate": ablate,
+        }
         for strategy in strategies:
             values = _sample(finals, strategy, ablate)
             row[f"{strategy}_mean"] = values.mean() if values.size else np.nan
@@ -84,7 +91,7 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
     """The table as a booktabs ``table`` environment (see the module's docstring).
 
     Args:
-        parts: for each engine, in the order shown, its :func:`results` and its ``meta.json``.
+        parts: for each setting, in the order shown, its :func:`results` and its ``meta.json``.
     """
     if not parts:
         raise ValueError("no summaries to tabulate")
@@ -105,11 +112,13 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
         head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
         rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
 
+    axes = labels.varying_axes(metas)
     body = []
     for i, (table, meta) in enumerate(parts):
         if len(parts) > 1:
             body += [r"\midrule"] if i else []
-            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{_engine_heading(meta)}}} \\")
+            heading = _setting_heading(meta, axes)
+            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
         for _, row in table.iterrows():
             body.append(" & ".join(_row_cells(row, strategies, compare)) + r" \\")
 
@@ -140,10 +149,11 @@ def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list
     return cells
 
 
-def _engine_heading(meta: dict) -> str:
-    """``\\textbf{MuJoCo}: after 1,500 evaluations (30 effective generations)``."""
+def _setting_heading(meta: dict, axes: Sequence[str]) -> str:
+    """``\\textbf{MuJoCo}: after 1,500 evaluations (30 effective generations)``, naming the
+    setting by the ``axes`` that differ between the blocks (engine, fitness or both)."""
     return (
-        rf"\textbf{{{labels.engine_label(meta['engine'])}}}: after "
+        rf"\textbf{{{labels.setting_label(meta, axes)}}}: after "
         f"{meta['common_evaluations']:,} evaluations ({meta['common_generations']} effective "
         "generations)"
     )
@@ -162,15 +172,17 @@ def _caption(metas: Sequence[dict], n_conditions: int) -> str:
         )
         family = f"the {n_conditions} conditions"
     else:
-        names = " and ".join(labels.engine_label(meta["engine"]) for meta in metas)
+        axes = labels.varying_axes(metas)
+        names = _and([labels.setting_label(meta, axes) for meta in metas])
+        block = " and ".join(axes)  # what a block of rows is of: engine, fitness, or both
         text = (
             f"The same sweep under {names}, one block of rows each. Best fitness (m) after the "
-            "largest evaluation count all runs of the engine reached (in its heading): mean "
+            f"largest evaluation count all runs of the {block} reached (in its heading): mean "
             "$\\pm$ s.d. over seeds, the best of each row in bold. $g_{90}$: effective "
-            "generations until the mean best-so-far curve over seeds of that engine, strategy "
+            f"generations until the mean best-so-far curve over seeds of that {block}, strategy "
             "and condition reaches 90\\,\\% of its value at that count."
         )
-        family = f"the {n_conditions} conditions of each engine"
+        family = f"the {n_conditions} conditions of each {block}"
     strategies = {s for meta in metas for s in meta["strategies"]}
     if all(s in strategies for s in COMPARED):
         text += (
@@ -183,6 +195,11 @@ def _caption(metas: Sequence[dict], n_conditions: int) -> str:
         provenance = labels.provenance(meta).replace("-", "--")
         text += f" {provenance[0].upper()}{provenance[1:]}."
     return text
+
+
+def _and(names: Sequence[str]) -> str:
+    """``"A and B"``, ``"A, B and C"``."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
 
 
 def _sample(finals: pd.DataFrame, strategy: str, ablate: str) -> np.ndarray:
@@ -223,9 +240,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.table", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per engine")
-    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per engine")
-    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per engine")
+    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--out", required=True, type=Path, help="results.tex to write")
     args = parser.parse_args(argv)
     try:
@@ -235,8 +252,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     records.atomic_write_bytes(args.out, to_latex(parts).encode())
-    engines = ", ".join(meta["engine"] for _, meta in parts)
-    print(f"wrote {args.out} ({engines})")
+    settings = "; ".join(labels.setting_label(meta) for _, meta in parts)
+    print(f"wrote {args.out} ({settings})")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 
 :func:`fabricate_run` writes a complete run folder that follows the engine's contract (the
 columns of ``evaluations.parquet`` and ``generations.parquet``, ``best.json``, ``manifest.json``)
-from seeded random numbers that depend only on (engine, strategy, ablate, seed, budget).
+from seeded random numbers that depend only on (engine, fitness, strategy, ablate, seed, budget).
 """
 
 from __future__ import annotations
@@ -17,11 +17,12 @@ from omegaconf import OmegaConf
 
 from hexapod_ga import records, robot
 from hexapod_ga.cli_config import register_configs
-from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, MujocoConfig, SimConfig
+from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, FitnessName, MujocoConfig, SimConfig
 from hexapod_ga.report import labels
 
 _LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, made up
 _ENGINE_LEVEL = {"pybullet": 1.0, "mujoco": 0.8}  # made up, so that the engines' numbers differ
+_FITNESS_LEVEL = {"paper": 1.0, "walking": 0.6}  # made up, likewise for the fitnesses
 
 
 def scale_settings(scale: str, engine: str = Engine.pybullet.value) -> dict[str, float]:
@@ -54,26 +55,33 @@ def evaluations_in_budget(strategy: str, ablate: str, budget: int) -> int:
     return (budget // size) * size
 
 
-def _rng(engine: str, strategy: str, ablate: str, seed: int) -> np.random.Generator:
+def _rng(engine: str, strategy: str, ablate: str, seed: int, fitness: str) -> np.random.Generator:
     return np.random.default_rng(
         [
             seed,
             labels.STRATEGIES.index(strategy),
             labels.CONDITIONS.index(ablate),
             labels.ENGINES.index(engine),
+            labels.FITNESSES.index(fitness),
         ]
     )
 
 
 def synthetic_logs(
-    strategy: str, ablate: str, seed: int, budget: int, engine: str = Engine.pybullet.value
+    strategy: str,
+    ablate: str,
+    seed: int,
+    budget: int,
+    engine: str = Engine.pybullet.value,
+    fitness: str = FitnessName.paper.value,
 ) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, Any]]:
     """``evaluations.parquet``, ``generations.parquet`` and ``best.json`` of a made-up run."""
     n = evaluations_in_budget(strategy, ablate, budget)
     size = generation_size(strategy, ablate)
-    rng = _rng(engine, strategy, ablate, seed)
+    rng = _rng(engine, strategy, ablate, seed, fitness)
     evaluation = np.arange(n, dtype=np.int64)
-    level = _LEVEL[strategy] * _ENGINE_LEVEL[engine] * (1.0 if ablate == "none" else 0.7)
+    level = _LEVEL[strategy] * _ENGINE_LEVEL[engine] * _FITNESS_LEVEL[fitness]
+    level *= 1.0 if ablate == "none" else 0.7
     level *= rng.uniform(0.8, 1.2)
     progress = 1.0 - np.exp(-(evaluation + 1) / max(budget / 4, 1))
     fitness = np.maximum(0.0, level * progress * rng.uniform(0.2, 1.0, n) + rng.normal(0.0, 0.2, n))
@@ -135,6 +143,7 @@ def manifest(
     status: str = "complete",
     physics_step: float = SimConfig.physics_step,
     engine: str = Engine.pybullet.value,
+    fitness: str = FitnessName.paper.value,
 ) -> dict[str, Any]:
     """A manifest with the fields the report reads."""
     stamp = dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
@@ -146,6 +155,7 @@ def manifest(
             "budget": int(budget),
             "ablate": ablate,
             "seed": int(seed),
+            "fitness": {"name": fitness},
             "sim": {
                 "engine": engine,
                 "window": float(window),
@@ -170,6 +180,7 @@ def fabricate_run(
     budget: int | None = None,
     window: float | None = None,
     engine: str = Engine.pybullet.value,
+    fitness: str = FitnessName.paper.value,
     **manifest_fields: Any,
 ) -> Path:
     """Write a complete synthetic run folder at ``out`` and return it."""
@@ -179,12 +190,22 @@ def fabricate_run(
     manifest_fields.setdefault("physics_step", settings["physics_step"])
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget, engine)
+    evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget, engine, fitness)
     records.atomic_write_parquet(out / records.EVALUATIONS, evaluations)
     records.atomic_write_parquet(out / records.GENERATIONS, generations)
     records.atomic_write_json(out / records.BEST, best)
     records.atomic_write_json(
         out / records.MANIFEST,
-        manifest(strategy, ablate, seed, scale, budget, window, engine=engine, **manifest_fields),
+        manifest(
+            strategy,
+            ablate,
+            seed,
+            scale,
+            budget,
+            window,
+            engine=engine,
+            fitness=fitness,
+            **manifest_fields,
+        ),
     )
     return out
