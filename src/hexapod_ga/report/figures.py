@@ -150,7 +150,7 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
     fig, axes = plt.subplots(
         2,
         len(conditions),
-        figsize=(2.6 * len(conditions), 5.6),
+        figsize=(_grid_width(len(conditions)), 5.6),
         sharex=True,
         sharey="row",
         squeeze=False,
@@ -244,14 +244,15 @@ def comparison_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
     fig, axes = plt.subplots(
         1,
         len(summaries),
-        figsize=(len(summaries) * (1.1 * n_conditions + 1.2), 4.6),
+        # at least 4.2 in a panel, so that a sweep of few conditions keeps its titles apart
+        figsize=(len(summaries) * max(1.1 * n_conditions + 1.2, 4.2), 4.8),
         squeeze=False,
         layout="constrained",
     )
     for ax, (_, finals, meta) in zip(axes[0], summaries, strict=True):
         draw_final_best(ax, finals, meta, legend=False)
         ax.set_title(
-            f"{labels.setting_label(meta, axes_named)}: after {meta['common_evaluations']:,} "
+            f"{labels.setting_label(meta, axes_named)}:\nafter {meta['common_evaluations']:,} "
             f"evaluations ({meta['common_generations']} effective generations)",
             fontsize="medium",
         )
@@ -278,7 +279,7 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
     fig, axes = plt.subplots(
         len(summaries),
         len(conditions),
-        figsize=(2.6 * len(conditions), 2.8 * len(summaries) + 0.8),
+        figsize=(_grid_width(len(conditions)), 2.8 * len(summaries) + 0.8),
         sharex=True,
         sharey="row",
         squeeze=False,
@@ -361,6 +362,12 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
                 fig = draw(*args)
                 written += output.save_figure(fig, folder, stem)
     return written
+
+
+def _grid_width(n_conditions: int) -> float:
+    """Inches for a column per condition: 2.6 each, and at least 8.5 in all, so that the legend,
+    the footer and the x labels of a sweep of few conditions fit."""
+    return max(2.6 * n_conditions, 8.5)
 
 
 def _dot(colour: str, label: str) -> plt.Line2D:
