@@ -1,9 +1,14 @@
-"""The whole pipeline with the real physics at smoke scale: every figure, both tables, every
-recording; a pipeline interrupted like a user's Ctrl-C, started again with the same command; and
-the same smoke pipeline under MuJoCo (``engine=mujoco``).
+"""The whole pipeline with the real physics at smoke scale, on the smallest sweep that still makes
+every kind of output (tests/conftest.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2 seeds):
+under both fitnesses, every figure (each fitness's and their comparison), both tables with a
+block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C, started again
+with the same command; and the same smoke pipeline under MuJoCo (``engine=mujoco``).
 
-Slow: the smoke sweep is 42 runs of ``python -m hexapod_ga`` and 42 replays on 2 cores, the
-interrupted one runs most of it again, and the MuJoCo one runs it in the other engine.
+The full 7-condition plan is checked by dry runs (tests/test_workflow.py) and the figures and
+tables of 7 conditions on made-up runs (tests/test_report.py).
+
+Slow: the two-fitness pipeline is 24 runs of ``python -m hexapod_ga`` and 24 replays on 2 cores,
+the interrupted one runs 12 again, and the MuJoCo one 12 in the other engine.
 """
 
 from __future__ import annotations
@@ -20,20 +25,33 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import SMALL_SWEEP, SMOKE_PIPELINE
 from PIL import Image
-from test_report import CELL, compile_latex, expected_figure_stems, pdf_pages, table_rows
+from test_report import (
+    CELL,
+    FITNESS_COMPARISON_STEMS,
+    compile_latex,
+    expected_figure_stems,
+    pdf_pages,
+    table_blocks,
+    table_rows,
+)
 from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga import records
-from hexapod_ga.report import labels
+from hexapod_ga.report import labels, table
 
 pytestmark = pytest.mark.slow
-COMMAND = ("--cores", "2", "--config", "scale=smoke", "--", "reports/figures")
+CONDITIONS = ("none", "2")  # SMALL_SWEEP's
+FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
+RUNS = len(labels.STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
+# One fitness (the default, the paper's): the interrupted pipeline and the MuJoCo one.
+COMMAND = ("--cores", "2", "--config", *SMALL_SWEEP, "--", "reports/figures")
 MUJOCO_COMMAND = (
     "--cores",
     "2",
     "--config",
-    "scale=smoke",
+    *SMALL_SWEEP,
     "engine=mujoco",
     "--",
     "reports/figures",
@@ -42,60 +60,89 @@ TIMEOUT = 3600  # s, for one pipeline
 RERUN = Path(SNAKEMAKE).with_name("rerun")
 
 
-# smoke_pipeline: the local smoke pipeline made with COMMAND, shared with tests/test_slurm.py
-# (tests/conftest.py).
+# smoke_pipeline: the local smoke pipeline made with SMOKE_PIPELINE (both fitnesses), shared
+# with tests/test_slurm.py (tests/conftest.py).
 
 
-def run_folders(workdir: Path, engine: str = "pybullet") -> list[Path]:
-    return sorted(p.parent for p in workdir.glob(f"data/runs/{engine}/smoke/*/*/*/manifest.json"))
+def run_folders(workdir: Path, engine: str = "pybullet", fitness: str = "*") -> list[Path]:
+    pattern = f"data/runs/{engine}/{fitness}/smoke/*/*/*/manifest.json"
+    return sorted(p.parent for p in workdir.glob(pattern))
 
 
-def check_figures_and_table(workdir: Path, engine: str, tmp_path: Path) -> None:
-    """The figures of one engine's smoke pipeline, and a table of its summary that compiles."""
+def summary_dir(workdir: Path, engine: str, fitness: str) -> Path:
+    return workdir / "data" / "summary" / engine / fitness / "smoke"
+
+
+def check_figure(figures: Path, stem: str) -> None:
+    pdf = figures / f"{stem}.pdf"
+    assert pdf.read_bytes().startswith(b"%PDF"), stem
+    assert pdf_pages(pdf) >= 1, stem
+    with Image.open(figures / f"{stem}.png") as png:
+        png.verify()
+
+
+def check_figures_and_table(
+    workdir: Path, engine: str, fitnesses: tuple[str, ...], tmp_path: Path
+) -> None:
+    """The figures of one engine's smoke pipeline under its fitnesses (with two, also their
+    comparison), and a table of its summaries that compiles: a block per fitness with two."""
     figures = workdir / "reports" / "figures"
-    # one engine: its own folder and the footfall diagrams, no comparison (Snakemake's
-    # .snakemake_timestamp of the directory output aside)
+    # one engine: its own folder (a folder per fitness in it) and the footfall diagrams; with two
+    # fitnesses their comparison (Snakemake's .snakemake_timestamp of the directory output aside)
+    compared = FITNESS_COMPARISON_STEMS if len(fitnesses) > 1 else []
     shown = sorted(p.name for p in figures.iterdir() if not p.name.startswith("."))
-    assert shown == sorted([engine, "gaits"])
-    for stem in expected_figure_stems(engine):
-        pdf = figures / f"{stem}.pdf"
-        assert pdf.read_bytes().startswith(b"%PDF"), stem
-        assert pdf_pages(pdf) >= 1, stem
-        with Image.open(figures / f"{stem}.png") as png:
-            png.verify()
+    assert shown == sorted(
+        [engine, "gaits", *(f"{stem}.{fmt}" for stem in compared for fmt in ("pdf", "png"))]
+    )
+    assert sorted(p.name for p in (figures / engine).iterdir()) == sorted(fitnesses)
+    for fitness in fitnesses:
+        for stem in expected_figure_stems(engine, CONDITIONS, fitness):
+            check_figure(figures, stem)
+    for stem in compared:
+        check_figure(figures, stem)
 
     tex = workdir / "reports" / "results.tex"
     compiled = compile_latex(tex, tmp_path)
     assert compiled.returncode == 0, compiled.stdout[-3000:]
-    assert f"Engine {engine}, scale smoke" in tex.read_text()
-
-    finals = pd.read_parquet(workdir / "data" / "summary" / engine / "smoke" / "finals.parquet")
-    assert len(finals) == 42 and set(finals["engine"]) == {engine}
-    rows = table_rows(tex.read_text())
-    grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
-    for ablate in labels.CONDITIONS:
-        cells = rows[labels.condition_label(ablate)]
-        for i, strategy in enumerate(labels.STRATEGIES):
-            match = CELL.fullmatch(cells[2 * i])
-            values = grouped.get_group((ablate, strategy))
-            assert match and match["mean"] == f"{values.mean():.2f}", cells[2 * i]
-            assert match["sd"] == f"{values.std(ddof=1):.2f}", cells[2 * i]
+    text = tex.read_text()
+    if len(fitnesses) > 1:
+        blocks = table_blocks(text)
+        assert list(blocks) == [labels.fitness_label(f) for f in fitnesses]
+    else:
+        blocks = {labels.fitness_label(fitnesses[0]): table_rows(text)}
+    for fitness in fitnesses:
+        assert f"Engine {engine}, fitness {fitness}, scale smoke" in text
+        finals = pd.read_parquet(summary_dir(workdir, engine, fitness) / "finals.parquet")
+        assert len(finals) == RUNS and set(finals["engine"]) == {engine}
+        assert set(finals["fitness"]) == {fitness}
+        rows = blocks[labels.fitness_label(fitness)]
+        assert list(rows) == [labels.condition_label(a) for a in CONDITIONS]
+        grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
+        for ablate in CONDITIONS:
+            cells = rows[labels.condition_label(ablate)]
+            for i, strategy in enumerate(labels.STRATEGIES):
+                match = CELL.fullmatch(cells[2 * i])
+                values = grouped.get_group((ablate, strategy))
+                assert match and match["mean"] == f"{values.mean():.2f}", (fitness, cells[2 * i])
+                assert match["sd"] == f"{values.std(ddof=1):.2f}", (fitness, cells[2 * i])
 
 
 def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipeline, tmp_path):
-    check_figures_and_table(smoke_pipeline, "pybullet", tmp_path)
+    check_figures_and_table(smoke_pipeline, "pybullet", FITNESSES, tmp_path)
 
-    again = snakemake("-n", *COMMAND, cwd=smoke_pipeline)
+    again = snakemake("-n", *SMOKE_PIPELINE, cwd=smoke_pipeline)
     assert "Nothing to be done" in again.stdout + again.stderr
-    report = snakemake("--report", "report.html", "--config", "scale=smoke", cwd=smoke_pipeline)
+    config = SMOKE_PIPELINE[SMOKE_PIPELINE.index("--config") : SMOKE_PIPELINE.index("--")]
+    report = snakemake("--report", "report.html", *config, cwd=smoke_pipeline)
     assert report.returncode == 0, report.stderr[-3000:]
     html = (smoke_pipeline / "report.html").read_text()
     assert "summary-grid.png" in html and "results.tex" in html
+    assert "fitnesses-final-best.png" in html
 
 
 def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeline, tmp_path):
     runs = run_folders(smoke_pipeline)
-    assert len(runs) == 42
+    assert len(runs) == len(FITNESSES) * RUNS
     recordings = [run / records.RECORDING for run in runs]
     verified = subprocess.run(
         [str(RERUN), "rrd", "verify", *map(str, recordings)], capture_output=True, text=True
@@ -106,13 +153,27 @@ def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeli
         gait = json.loads((run / records.GAIT_JSON).read_text())
         best = json.loads((run / records.BEST).read_text())
         assert gait["fitness"] == best["fitness"], run
-    gaits = smoke_pipeline / "reports" / "figures" / "gaits"
-    assert len(sorted(gaits.glob("footfall_pybullet_smoke_*.png"))) == 42
+    footfalls = smoke_pipeline / "reports" / "figures" / "gaits"
+    for fitness in FITNESSES:  # named by engine and fitness
+        assert len(sorted(footfalls.glob(f"footfall_pybullet_{fitness}_smoke_*.png"))) == RUNS
+    assert len(list(footfalls.glob("*.png"))) == len(FITNESSES) * RUNS
     gaits_tex = smoke_pipeline / "reports" / "gaits.tex"
     assert compile_latex(gaits_tex, tmp_path).returncode == 0
-    numbers = smoke_pipeline / "data" / "summary" / "pybullet" / "smoke" / "gaits.parquet"
-    gaits = pd.read_parquet(numbers)
-    assert set(gaits["strategy"]) == set(labels.STRATEGIES) and set(gaits["engine"]) == {"pybullet"}
+    blocks = table_blocks(gaits_tex.read_text())
+    assert list(blocks) == [labels.fitness_label(f) for f in FITNESSES]
+    for fitness in FITNESSES:
+        gaits = pd.read_parquet(summary_dir(smoke_pipeline, "pybullet", fitness) / "gaits.parquet")
+        assert set(gaits["strategy"]) == set(labels.STRATEGIES)
+        assert set(gaits["engine"]) == {"pybullet"} and set(gaits["fitness_name"]) == {fitness}
+        # each block's tripod index cells are its own fitness's numbers
+        rows = blocks[labels.fitness_label(fitness)]
+        for number in gaits.itertuples():
+            i = labels.STRATEGIES.index(number.strategy) * 3
+            cell = rows[labels.condition_label(number.ablate)][i]
+            if pd.notna(number.tripod_index_mean):
+                assert cell.startswith(f"${number.tripod_index_mean:.2f}"), (fitness, cell)
+            else:
+                assert cell == "--", (fitness, cell)
 
 
 def incomplete_outputs(workdir: Path) -> set[str]:
@@ -207,22 +268,35 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
         assert (run / records.EVALUATIONS).read_bytes() == (
             reference / records.EVALUATIONS
         ).read_bytes(), run
+    assert len(run_folders(tmp_path)) == RUNS
+    # the table equals the one the uninterrupted pipeline's summary of the same runs gives (its
+    # own results.tex has a block per fitness: it ran both)
+    reference = summary_dir(smoke_pipeline, "pybullet", "paper")
+    expected_tex = tmp_path / "expected" / "results.tex"
+    table.main(
+        [
+            *("--curves", str(reference / "curves.parquet")),
+            *("--finals", str(reference / "finals.parquet")),
+            *("--meta", str(reference / "meta.json")),
+            *("--out", str(expected_tex)),
+        ]
+    )
     tex = (tmp_path / "reports" / "results.tex").read_bytes()
-    assert tex == (smoke_pipeline / "reports" / "results.tex").read_bytes()
-    finals = pd.read_parquet(tmp_path / "data/summary/pybullet/smoke/finals.parquet")
-    expected = pd.read_parquet(smoke_pipeline / "data/summary/pybullet/smoke/finals.parquet")
+    assert tex == expected_tex.read_bytes()
+    finals = pd.read_parquet(summary_dir(tmp_path, "pybullet", "paper") / "finals.parquet")
+    expected = pd.read_parquet(reference / "finals.parquet")
     pd.testing.assert_frame_equal(
         finals.drop(columns="run"),
         expected.drop(columns="run"),
     )
-    shutil.rmtree(tmp_path / "data" / "runs")  # 42 runs' parquets: free the disk early
+    shutil.rmtree(tmp_path / "data" / "runs")  # the runs' parquets: free the disk early
 
 
 # -- the same under MuJoCo ---------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def mujoco_pipeline(tmp_path_factory):
-    """`snakemake --cores 2 reports/figures --config scale=smoke engine=mujoco` in an empty
-    folder."""
+    """`snakemake --cores 2 --config scale=smoke 'conditions=[none,2]' engine=mujoco --
+    reports/figures` in an empty folder."""
     workdir = tmp_path_factory.mktemp("smoke-mujoco")
     out = snakemake(*MUJOCO_COMMAND, cwd=workdir, timeout=TIMEOUT)
     assert out.returncode == 0, out.stderr[-5000:]
@@ -230,10 +304,10 @@ def mujoco_pipeline(tmp_path_factory):
 
 
 def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline, tmp_path):
-    check_figures_and_table(mujoco_pipeline, "mujoco", tmp_path)
+    check_figures_and_table(mujoco_pipeline, "mujoco", ("paper",), tmp_path)
     assert not (mujoco_pipeline / "data" / "runs" / "pybullet").exists()
     runs = run_folders(mujoco_pipeline, "mujoco")
-    assert len(runs) == 42
+    assert len(runs) == RUNS
     for run in runs:
         manifest = records.read_json(run / records.MANIFEST)
         assert manifest["config"]["sim"]["engine"] == "mujoco", run
@@ -242,7 +316,7 @@ def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline
         gait = json.loads((run / records.GAIT_JSON).read_text())
         assert gait["run"]["engine"] == "mujoco" and gait["fitness_matches"] is True, run
     gaits = mujoco_pipeline / "reports" / "figures" / "gaits"
-    assert len(sorted(gaits.glob("footfall_mujoco_smoke_*.png"))) == 42
+    assert len(sorted(gaits.glob("footfall_mujoco_paper_smoke_*.png"))) == RUNS
     gaits_tex = mujoco_pipeline / "reports" / "gaits.tex"
-    assert "Engine mujoco" in gaits_tex.read_text()
+    assert "Engine mujoco, fitness paper" in gaits_tex.read_text()
     assert compile_latex(gaits_tex, tmp_path).returncode == 0

@@ -1,12 +1,15 @@
-"""The smoke pipeline through SLURM: a one-node cluster on this machine (.ci/slurm-cluster.sh),
-the project's profile (workflow/profiles/slurm), every run and replay an sbatch job.
+"""A few runs of the smoke pipeline through SLURM: a one-node cluster on this machine
+(.ci/slurm-cluster.sh), the project's profile (workflow/profiles/slurm), every run and replay an
+sbatch job. The sweep is coev alone, all legs working and leg 2 disabled, 2 seeds: 4 runs, enough
+for several jobs at once, a cancel mid-run, the summary and both tables.
 
 One evolve job is cancelled (scancel) while its run is under way; the pipeline, started again with
-the same command, resumes that run from its checkpoint. Every run, the summaries and the tables then
-equal the local smoke pipeline's (tests/conftest.py) byte for byte; generations.parquet in every
-number but its wall times.
+the same command, resumes that run from its checkpoint. Every run then equals the same run of the
+local smoke pipeline (tests/conftest.py) byte for byte, generations.parquet in every number but
+its wall times; the summaries and the tables equal those Snakemake makes locally from the local
+pipeline's same 4 runs.
 
-Slow: 42 runs and 42 replays as SLURM jobs on 2 cores, and the local pipeline if no other test
+Slow: 4 runs and 4 replays as SLURM jobs on 2 cores, and the local pipeline if no other test
 has made it. Skipped where SLURM cannot run (not installed, not root): .ci/run installs it and
 sets HEXAPOD_REQUIRE_SLURM=1, which turns that skip into a failure.
 """
@@ -25,7 +28,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from test_workflow import REPO, SLURM_PROFILE, SNAKEFILE, SNAKEMAKE
+from conftest import SMALL_SWEEP
+from test_workflow import REPO, SLURM_PROFILE, SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga import records
 
@@ -46,6 +50,9 @@ SITE = (
 # would resume all the same); with none the cancel is final, as after a job's last retry, and the
 # pipeline has to be started again.
 NODE = ("--set-threads", "evolve=1", "--retries", "0")
+# A few runs of the local pipeline's sweep: coev alone, its 2 conditions and 2 seeds.
+SWEEP = (*SMALL_SWEEP, "strategies=[coev]")
+RUNS = 4
 COMMAND = (
     str(SNAKEMAKE),
     "-s",
@@ -55,7 +62,7 @@ COMMAND = (
     *SITE,
     *NODE,
     "--config",
-    "scale=smoke",
+    *SWEEP,
     "--",
     "reports/figures",
 )
@@ -222,10 +229,10 @@ def test_every_run_and_replay_is_an_sbatch_job_with_its_slurm_log(slurm_pipeline
     workdir = slurm_pipeline["workdir"]
     first, again = submissions(slurm_pipeline["first"]), submissions(slurm_pipeline["again"])
     runs = run_folders(workdir)
-    assert len(runs) == 42
+    assert len(runs) == RUNS
     # first pipeline: every run's evolve job and a replay of all but the cancelled run; then
     # the cancelled run's evolve and replay, as new jobs
-    assert len(first) == 42 + 41 and len(again) == 2
+    assert len(first) == RUNS + RUNS - 1 and len(again) == 2
     assert not first.keys() & again.keys()
     logs = {**first, **again}
     for job, slurm_log in logs.items():
@@ -269,10 +276,29 @@ def test_a_cancelled_run_resumes_from_its_checkpoint_when_the_pipeline_is_starte
     print(f"run {run}: SLURM job {job} cancelled, resumed at {done}/{total} evaluations")
 
 
-def test_results_through_slurm_equal_the_local_pipelines(slurm_pipeline, smoke_pipeline):
+@pytest.fixture(scope="module")
+def local_report(slurm_pipeline, smoke_pipeline, tmp_path_factory):
+    """The summaries and tables Snakemake makes locally from the local smoke pipeline's runs of
+    the SLURM sweep: those run folders copied (times kept, so nothing is redone), the same
+    --config, no profile."""
+    workdir = tmp_path_factory.mktemp("slurm-local")
+    for run in run_folders(slurm_pipeline["workdir"]):
+        shutil.copytree(smoke_pipeline / run, workdir / run)
+    out = snakemake("--cores", "2", "--config", *SWEEP, "--", "reports/figures", cwd=workdir)
+    assert out.returncode == 0, out.stderr[-5000:]
+    said = out.stdout + out.stderr
+    assert "rule evolve" not in said and "rule replay" not in said  # the local runs, as made
+    return workdir
+
+
+def test_results_through_slurm_equal_the_local_pipelines(
+    slurm_pipeline, smoke_pipeline, local_report
+):
     workdir = slurm_pipeline["workdir"]
     runs = run_folders(workdir)
-    assert runs == run_folders(smoke_pipeline)
+    assert len(runs) == RUNS
+    # the local pipeline has these runs and more (all strategies, both fitnesses)
+    assert set(runs) < set(run_folders(smoke_pipeline))
     for run in runs:
         for name in (records.EVALUATIONS, records.BEST):
             assert (workdir / run / name).read_bytes() == (
@@ -290,11 +316,13 @@ def test_results_through_slurm_equal_the_local_pipelines(slurm_pipeline, smoke_p
         there = json.loads((smoke_pipeline / run / records.GAIT_JSON).read_text())
         assert here == there, run
     for tex in ("reports/results.tex", "reports/gaits.tex"):
-        assert (workdir / tex).read_bytes() == (smoke_pipeline / tex).read_bytes(), tex
+        assert (workdir / tex).read_bytes() == (local_report / tex).read_bytes(), tex
     summaries = sorted(p.relative_to(workdir) for p in workdir.glob("data/summary/**/*.parquet"))
     assert summaries == sorted(
-        p.relative_to(smoke_pipeline) for p in smoke_pipeline.glob("data/summary/**/*.parquet")
+        p.relative_to(local_report) for p in local_report.glob("data/summary/**/*.parquet")
     )
     assert any(p.name == "finals.parquet" for p in summaries)
     for summary in summaries:
-        assert (workdir / summary).read_bytes() == (smoke_pipeline / summary).read_bytes(), summary
+        assert (workdir / summary).read_bytes() == (local_report / summary).read_bytes(), summary
+    finals = pd.read_parquet(workdir / "data/summary/pybullet/paper/smoke/finals.parquet")
+    assert len(finals) == RUNS and set(finals["strategy"]) == {"coev"}
