@@ -47,7 +47,7 @@ summary rules each call only their part.
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -328,9 +328,14 @@ def _fell_cell(mean: float, n: int) -> str:
 
 
 def _tabular(
-    table: pd.DataFrame, strategies: list[str], measures: list[tuple], cell, axes: list[str]
+    table: pd.DataFrame,
+    strategies: list[str],
+    measures: list[tuple],
+    cell: Callable[..., str],
+    axes: list[str],
 ) -> dict[str, list[str]]:
-    """One booktabs tabular of ``measures`` per strategy, a block of rows per setting."""
+    """One booktabs tabular of ``measures`` per strategy, a block of rows per setting (named by
+    the setting ``axes`` that differ); ``cell(row, *measure)`` writes a cell."""
     k = len(measures)
     head2 = ["condition"] + [header for _, header, *_ in measures] * len(strategies)
     body = []
