@@ -49,11 +49,11 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         "budget=1500",
         "engine=pybullet",
         "workers=1",
-        "out=data/runs/pybullet/smoke/",
+        "out=data/runs/pybullet/paper/smoke/",  # engine, fitness (the default), scale
     )
     for word in words:
         assert word in first
-    run_dir = tmp_path / "data/runs/pybullet/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
+    run_dir = tmp_path / "data/runs/pybullet/paper/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
     assert f"outputs in {run_dir.relative_to(tmp_path)}" in out.stdout
     evaluations = pd.read_parquet(run_dir / records.EVALUATIONS)
     assert list(evaluations.columns) == EXPECTED_COLUMNS

@@ -6,15 +6,15 @@ Each step is a module with a command line that a Snakemake rule calls
 =================  ==========================================================================
 module             what
 =================  ==========================================================================
-``aggregate``      every run folder of an engine and scale, read once, into
-                   ``data/summary/{engine}/{scale}/``
+``aggregate``      every run folder of an engine, fitness and scale, read once, into
+                   ``data/summary/{engine}/{fitness}/{scale}/``
 ``figures``        ``reports/figures/``: fitness over time per condition, grid, final best, per
-                   engine; two engines side by side
+                   engine and fitness; two engines or fitnesses side by side
 ``table``          ``reports/results.tex``: final best per condition and strategy, tests (a block
-                   of rows per engine)
+                   of rows per engine and fitness)
 ``gaits``          footfall diagrams, ``reports/gaits.tex``
 ``stats``          confidence bands, Mann-Whitney U, Holm, Vargha-Delaney A12, convergence
-``labels``         names, order and colours of engines, strategies and conditions
+``labels``         names, order and colours of engines, fitnesses, strategies and conditions
 ``output``         figures as PDF and PNG, booktabs tables, written atomically
 ``testing``        synthetic run folders for tests
 =================  ==========================================================================
