@@ -53,7 +53,7 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         "engine=pybullet",
         "fitness=paper",
         "workers=1",
-        "out=data/runs/pybullet/paper/smoke/",
+        "out=data/runs/pybullet/paper/smoke/",  # engine, fitness (the default), scale
     )
     for word in words:
         assert word in first

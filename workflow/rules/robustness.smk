@@ -1,8 +1,9 @@
 # The robustness step: test every run's best gait after its evolution (a 1 ms physics step, the
 # other engine, each leg failed, other ground friction), then summarise an engine and scale.
 # run folder (best.json) -> robustness -> robustness.parquet -> robustness_summary
-#   -> data/summary/{engine}/{scale}/robustness.parquet, robustness.json
-#   -> robustness_table (every configured engine), figures (reports/figures/{engine}/robustness.*)
+#   -> data/summary/{engine}/{fitness}/{scale}/robustness.parquet, robustness.json
+#   -> robustness_table (every configured setting), figures
+#      (reports/figures/{engine}/{fitness}/robustness.*)
 
 
 localrules:
@@ -22,7 +23,7 @@ rule robustness:
     output:
         robustness=f"{RUN_DIR}/{ROBUSTNESS_FILE}",
     log:
-        f"{LOGS}/robustness/{{engine}}/{{scale}}/{{strategy}}/ablate-{{ablate}}/seed-{{seed}}.log",
+        f"{LOGS}/robustness/{RUN_WILDCARDS}.log",
     params:
         run=run_dir_of_output,
         code=ROBUSTNESS_CODE,
@@ -36,28 +37,28 @@ rule robustness:
 
 
 rule robustness_summary:
-    """Every run's robustness tests of an engine and scale, read once."""
+    """Every run's robustness tests of a setting (engine, fitness) and scale, read once."""
     input:
         unpack(robustness_of_scale),
     output:
         robustness_runs=ROBUSTNESS_SUMMARY["robustness_runs"],
         robustness_meta=ROBUSTNESS_SUMMARY["robustness_meta"],
     log:
-        f"{LOGS}/robustness_summary/{{engine}}/{{scale}}.log",
+        f"{LOGS}/robustness_summary/{SETTING}.log",
     params:
         runs=robustness_dirs_of_input,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.robustness --engine {wildcards.engine}"
-        " --scale {wildcards.scale}"
+        " --fitness {wildcards.fitness} --scale {wildcards.scale}"
         " --summary-out {output.robustness_runs} {output.robustness_meta}"
         " {params.runs} > {log} 2>&1"
 
 
 rule robustness_table:
     """reports/robustness.tex: the median fraction kept per strategy and test family,
-    decentralized vs coev (Mann-Whitney U, Holm-corrected; A12); a block per engine."""
+    decentralized vs coev (Mann-Whitney U, Holm-corrected; A12); a block per setting."""
     input:
         unpack(robustness_summary),
     output:

@@ -2,7 +2,8 @@
 
 Reads what ``python -m hexapod_ga.robustness`` leaves in each run folder (``robustness.parquet``:
 one row per test of the run's best gait, ``hexapod_ga.robustness``) and the run's manifest;
-nothing is simulated here. The summary step reads every run of an engine and scale once; the
+nothing is simulated here. The summary step reads every run of a setting (engine, fitness) and
+scale once; the
 figure and the table read only the summaries.
 
 ==================================  ==========================================================
@@ -14,11 +15,12 @@ output                              what
                                     strategies, conditions, budget, window, steps, how many
                                     runs reproduced best.json's fitness under their own
                                     settings, every run with its git commit
-``--figures DIR``                   ``DIR/{engine}/robustness.{pdf,png}``: the fraction of its
+``--figures DIR``                   ``DIR/{engine}/{fitness}/robustness.{pdf,png}``: the
+                                    fraction of its
                                     fitness each run's best gait keeps, per test family
                                     (x), strategies side by side, one dot per seed, one panel
                                     per condition
-``--table FILE`` (``robustness.      booktabs: one row per test family (a block per engine),
+``--table FILE`` (``robustness.      booktabs: one row per test family (a block per setting),
 tex``)                              per strategy the median over its runs of the fraction
                                     kept; decentralized vs coev: Mann-Whitney U p-value
                                     (Holm-corrected over the families) and Vargha-Delaney A12
@@ -32,9 +34,9 @@ conditions and seeds: one value per run, so that ``n`` is conditions x seeds.
 
 Command lines (what the Snakemake rules call)::
 
-    python -m hexapod_ga.report.robustness --engine pybullet --scale demo \\
-        --summary-out data/summary/pybullet/demo/robustness.parquet \\
-        data/summary/pybullet/demo/robustness.json RUN_DIR...
+    python -m hexapod_ga.report.robustness --engine pybullet --fitness paper --scale demo \\
+        --summary-out data/summary/pybullet/paper/demo/robustness.parquet \\
+        data/summary/pybullet/paper/demo/robustness.json RUN_DIR...
     python -m hexapod_ga.report.robustness --summary-in PARQUET META [--summary-in ...] \\
         [--table reports/robustness.tex] [--figures reports/figures]
 """
@@ -60,7 +62,7 @@ from hexapod_ga import robustness as tests  # noqa: E402
 from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
 from hexapod_ga.report.table import COMPARED  # noqa: E402
 
-RUN_KEYS = ["engine", "strategy", "ablate", "seed"]
+RUN_KEYS = ["engine", "fitness_name", "strategy", "ablate", "seed"]
 FIGURE_STEM = "robustness"
 FAMILY_LABELS = {
     tests.FINER_STEP: "finer step\n(1 ms)",
@@ -69,12 +71,12 @@ FAMILY_LABELS = {
     tests.FRICTION: "friction\n(0.7, 1.3)",
 }
 
-# One engine's summary: the test rows and robustness.json.
+# One setting's (engine and fitness) summary: the test rows and robustness.json.
 Summary = tuple[pd.DataFrame, dict]
 
 
 # -- the summary: every run read once -----------------------------------------------------
-def summarise(run_dirs: Sequence[Path], scale: str, engine: str) -> Summary:
+def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = "paper") -> Summary:
     """Every run's ``robustness.parquet`` and manifest, read once.
 
     Raises:
@@ -82,7 +84,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str) -> Summary:
             on a shared setting (``aggregate.check_runs``), or its tests name another run.
     """
     runs = [aggregate.open_run(Path(p)) for p in run_dirs]
-    shared = aggregate.check_runs(runs, scale, engine)
+    shared = aggregate.check_runs(runs, scale, engine, fitness)
     frames = []
     for run in runs:
         path = run.path / records.ROBUSTNESS
@@ -108,7 +110,6 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str) -> Summary:
     reproduced = own["fitness"].to_numpy() == own["own_fitness"].to_numpy()
     meta = {
         **shared,
-        "fitness": sorted(set(rows["fitness_name"])),
         "strategies": labels.ordered(rows["strategy"], labels.STRATEGIES),
         "conditions": labels.ordered(rows["ablate"], labels.CONDITIONS),
         "seeds": sorted(int(s) for s in rows["seed"].unique()),
@@ -130,13 +131,13 @@ def write_summary(summary: Summary, parquet: Path, meta: Path) -> None:
 
 
 def read_summaries(pairs: Sequence[tuple[Path, Path]]) -> list[Summary]:
-    """Each engine's summary, in :data:`labels.ENGINES` order; ValueError for two of one engine."""
+    """Each setting's summary, PyBullet first, then the paper's fitness first; ValueError for two
+    summaries of one setting."""
     summaries = [(pd.read_parquet(p), records.read_json(m)) for p, m in pairs]
-    engines = [meta["engine"] for _, meta in summaries]
-    if len(set(engines)) != len(engines):
-        raise ValueError(f"two robustness summaries of one engine: {engines}")
-    order = labels.ordered(engines, labels.ENGINES)
-    return sorted(summaries, key=lambda summary: order.index(summary[1]["engine"]))
+    settings = [labels.setting(meta) for _, meta in summaries]
+    if len(set(settings)) != len(settings):
+        raise ValueError(f"two robustness summaries of one setting: {settings}")
+    return sorted(summaries, key=lambda summary: labels.setting_rank(labels.setting(summary[1])))
 
 
 # -- the numbers --------------------------------------------------------------------------
@@ -170,7 +171,11 @@ def results(rows: pd.DataFrame, meta: dict) -> pd.DataFrame:
     fractions = run_fractions(rows)
     table_rows = []
     for family in tests.FAMILIES:
-        row: dict[str, Any] = {"engine": meta["engine"], "family": family}
+        row: dict[str, Any] = {
+            "engine": meta["engine"],
+            "fitness": meta["fitness"],
+            "family": family,
+        }
         for strategy in meta["strategies"]:
             values = _sample(fractions, strategy, family)
             row[f"{strategy}_median"] = float(np.median(values)) if values.size else np.nan
@@ -192,10 +197,10 @@ def _sample(fractions: pd.DataFrame, strategy: str, family: str) -> np.ndarray:
 
 # -- the table ----------------------------------------------------------------------------
 def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
-    """``robustness.tex``: a booktabs table, one block of rows per engine if more than one.
+    """``robustness.tex``: a booktabs table, one block of rows per setting if more than one.
 
     Args:
-        parts: for each engine, its :func:`results` and its ``robustness.json``.
+        parts: for each setting, its :func:`results` and its ``robustness.json``.
     """
     if not parts:
         raise ValueError("no robustness summaries to tabulate")
@@ -215,10 +220,11 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
         head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
         rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
     body = []
+    axes = labels.varying_axes(metas)
     for i, (table, meta) in enumerate(parts):
         if len(parts) > 1:
             body += [r"\midrule"] if i else []
-            heading = rf"\textbf{{{labels.engine_label(meta['engine'])}}}"
+            heading = rf"\textbf{{{labels.setting_label(meta, axes)}}}"
             body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
         for _, row in table.iterrows():
             body.append(" & ".join(_row_cells(row, strategies, compare)) + r" \\")
@@ -272,7 +278,7 @@ def _caption(parts: Sequence[tuple[pd.DataFrame, dict]], compare: bool) -> str:
         )
         provenance = labels.provenance(meta).replace("-", "--")
         text += (
-            f" {provenance[0].upper()}{provenance[1:]}, fitness {', '.join(meta['fitness'])}; "
+            f" {provenance[0].upper()}{provenance[1:]}; "
             f"runs per strategy: {n}; {meta['runs_reproduced']} of {meta['runs_tested']} runs "
             "reproduced their fitness under their own settings bit for bit."
         )
@@ -343,7 +349,7 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
         loc="outside upper center",
         ncols=len(strategies),
         title=(
-            f"{labels.engine_label(meta['engine'])}: each run's best gait tested after "
+            f"{labels.setting_label(meta)}: each run's best gait tested after "
             "evolution\none dot per seed (a leg failed: median over the failed legs), bar at "
             "the median over seeds"
         ),
@@ -351,7 +357,7 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
     fig.text(
         0.5,
         0.005,
-        labels.provenance(meta) + f", fitness {', '.join(meta['fitness'])}",
+        labels.provenance(meta),
         ha="center",
         va="bottom",
         fontsize="small",
@@ -361,11 +367,11 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
 
 
 def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
-    """``out/{engine}/robustness.{pdf,png}`` for each engine's summary."""
+    """``out/{engine}/{fitness}/robustness.{pdf,png}`` for each setting's summary."""
     written = []
     with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
         for rows, meta in summaries:
-            folder = Path(out) / meta["engine"]
+            folder = Path(out).joinpath(*labels.setting(meta))
             folder.mkdir(parents=True, exist_ok=True)
             written += output.save_figure(robustness_figure(rows, meta), folder, FIGURE_STEM)
     return written
@@ -384,6 +390,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     )
     parser.add_argument("runs", nargs="*", type=Path, help="run folders to summarise")
     parser.add_argument("--engine", choices=labels.ENGINES, help="the runs' engine")
+    parser.add_argument("--fitness", default="paper", help="the runs' fitness (fitness.name)")
     parser.add_argument("--scale", help="the runs' scale")
     parser.add_argument("--summary-out", nargs=2, type=Path, metavar=("PARQUET", "META"))
     parser.add_argument(
@@ -393,16 +400,18 @@ def main(argv: Sequence[str] | None = None) -> None:
         action="append",
         default=[],
         metavar=("PARQUET", "META"),
-        help="a summary to draw or tabulate, once per engine",
+        help="a summary to draw or tabulate, once per setting (engine and fitness)",
     )
-    parser.add_argument("--figures", type=Path, help="folder to draw into ({engine}/robustness.*)")
+    parser.add_argument(
+        "--figures", type=Path, help="folder to draw into ({engine}/{fitness}/robustness.*)"
+    )
     parser.add_argument("--table", type=Path, help="robustness.tex to write")
     args = parser.parse_args(argv)
     if args.runs:
         if not (args.summary_out and args.engine and args.scale):
             parser.error("run folders need --engine, --scale and --summary-out PARQUET META")
         try:
-            summary = summarise(args.runs, args.scale, args.engine)
+            summary = summarise(args.runs, args.scale, args.engine, args.fitness)
         except aggregate.AggregationError as error:
             parser.exit(1, f"robustness summary: {error}\n")
         write_summary(summary, *args.summary_out)
