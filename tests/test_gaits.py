@@ -200,11 +200,15 @@ def upright_body(contacts, max_tilt_deg: float = 10.0) -> gaits.BodyMeasures:
 
 def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F, falls=None):
     """What replay leaves for the report: gait.parquet and contacts.parquet; with ``falls``
-    (column -> value), other body measures than an upright gait's (made up here)."""
+    (column -> value), the body measures the replay adds (made up here); without, the
+    gait.parquet of a replay made before replays measured the body."""
     folder.mkdir(parents=True, exist_ok=True)
     disabled = None if identity["ablate"] == "none" else int(identity["ablate"])
     measures = gaits.analyse_gait(contacts, dt, frequency, disabled=disabled)
-    frame = replay.gait_frame(identity, fitness, measures, upright_body(contacts))
+    body = upright_body(contacts)
+    frame = replay.gait_frame(identity, fitness, measures, body)
+    if falls is None:
+        frame = frame.drop(columns=list(body.to_row()))
     for column, value in (falls or {}).items():
         frame[column] = value
     records.atomic_write_parquet(folder / replay.GAIT_PARQUET, frame)

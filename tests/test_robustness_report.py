@@ -102,7 +102,7 @@ def test_summary_holds_every_runs_tests_once_with_its_provenance(summary, sweep)
         expected.sort_values(["strategy", "ablate", "seed", "test"]).reset_index(drop=True),
     )
     assert list(rows["strategy"].drop_duplicates()) == list(STRATEGIES)
-    assert (meta["engine"], meta["scale"], meta["fitness"]) == (ENGINE, SCALE, ["paper"])
+    assert (meta["engine"], meta["scale"], meta["fitness"]) == (ENGINE, SCALE, "paper")
     assert meta["strategies"] == list(STRATEGIES) and meta["conditions"] == list(CONDITIONS)
     assert meta["seeds"] == list(SEEDS) and len(meta["runs"]) == 18
     assert (meta["runs_tested"], meta["runs_reproduced"]) == (18, 17)
@@ -170,7 +170,7 @@ def test_table_shows_each_family_with_the_medians_in_its_cells(robustness_tex, s
             assert f"{numbers.loc[family, f'{strategy}_median']:.2f}" in cells[1 + i]
         assert cells[-1] == f"{numbers.loc[family, 'a12']:.2f}"
     assert "Holm-corrected across the 4 families" in tex
-    assert "17 of 18 runs reproduced" in tex and "Engine pybullet, scale demo" in tex
+    assert "17 of 18 runs reproduced" in tex and "Engine pybullet, fitness paper, scale demo" in tex
 
 
 def compile_together(tex: dict[str, Path], folder: Path) -> subprocess.CompletedProcess:
@@ -201,7 +201,7 @@ def test_robustness_tex_compiles_in_one_document_with_results_tex_and_gaits_tex(
     paths = {n: summary_dir / f"{n}.{e}" for n, e in (("c", "parquet"), ("f", "parquet"))}
     meta = summary_dir / "meta.json"
     aggregate.main(
-        ["--engine", ENGINE, "--scale", SCALE, "--curves", str(paths["c"])]
+        ["--engine", ENGINE, "--fitness", "paper", "--scale", SCALE, "--curves", str(paths["c"])]
         + ["--finals", str(paths["f"]), "--meta", str(meta), *map(str, sweep)]
     )
     results_tex = tmp_path / "results.tex"
@@ -232,7 +232,7 @@ def test_two_engines_get_a_block_each():
             | {f"{s}_n": 6 for s in STRATEGIES}
         )
         meta |= {"scale": "demo", "seeds": [0, 1], "budget": 600, "window": 4.16}
-        meta |= {"fitness": ["paper"], "runs_reproduced": 6, "runs_tested": 6}
+        meta |= {"fitness": "paper", "runs_reproduced": 6, "runs_tested": 6}
         parts.append((numbers, meta))
     tex = report.to_latex(parts)
     assert tex.index(r"\textbf{PyBullet}") < tex.index(r"\textbf{MuJoCo}")
@@ -256,8 +256,9 @@ def test_figure_has_a_panel_per_condition_and_a_dot_per_seed_strategy_and_family
 def test_figure_is_written_as_pdf_and_png_in_the_engines_folder(summary_files, tmp_path):
     out = tmp_path / "figures"
     report.main(["--summary-in", *map(str, summary_files), "--figures", str(out)])
-    assert sorted(p.name for p in (out / ENGINE).iterdir()) == ["robustness.pdf", "robustness.png"]
-    assert pdf_pages(out / ENGINE / "robustness.pdf") == 1
+    folder = out / ENGINE / "paper"
+    assert sorted(p.name for p in folder.iterdir()) == ["robustness.pdf", "robustness.png"]
+    assert pdf_pages(folder / "robustness.pdf") == 1
 
 
 # -- the workflow -----------------------------------------------------------------------------
@@ -291,7 +292,7 @@ def test_workflow_summarises_and_tabulates_the_tests_of_every_run(tmp_path):
     for strategy in ("decentralized", "coev"):
         for ablate in ("none", "2"):
             for seed in (0, 1):
-                folder = tmp_path / f"data/runs/{ENGINE}/smoke/{strategy}/ablate-{ablate}"
+                folder = tmp_path / f"data/runs/{ENGINE}/paper/smoke/{strategy}/ablate-{ablate}"
                 run = fabricate.fabricate_run(folder / f"seed-{seed}", strategy, ablate, seed)
                 fabricate_tests(run)
     snakefile = robot.REPO_ROOT / "Snakefile"
@@ -303,14 +304,14 @@ def test_workflow_summarises_and_tabulates_the_tests_of_every_run(tmp_path):
     assert "rule robustness:" not in said and "rule robustness_summary:" in said
     tex = (tmp_path / "reports" / "robustness.tex").read_text()
     assert "scale smoke" in tex and "runs per strategy: decentralized 4, coev 4" in tex
-    assert (tmp_path / f"data/summary/{ENGINE}/smoke/robustness.json").is_file()
+    assert (tmp_path / f"data/summary/{ENGINE}/paper/smoke/robustness.json").is_file()
 
 
 def test_a_tested_run_is_tested_again_only_when_the_code_that_decides_it_changes(tmp_path):
     (tmp_path / "repo").mkdir()
     snakefile = copy_workflow(tmp_path / "repo")
     work = tmp_path / "work"
-    run = f"data/runs/{ENGINE}/smoke/coev/ablate-2/seed-0"
+    run = f"data/runs/{ENGINE}/paper/smoke/coev/ablate-2/seed-0"
     fabricate.fabricate_run(work / run, "coev", "2", 0, "smoke")
     target = f"{run}/{records.ROBUSTNESS}"
 
@@ -325,7 +326,7 @@ def test_a_tested_run_is_tested_again_only_when_the_code_that_decides_it_changes
     assert done.returncode == 0, done.stderr[-3000:]
     frame = pd.read_parquet(work / target)
     assert len(frame) == 15 and set(frame["ablate"]) == {"2"}
-    log = (work / "data/logs/robustness/pybullet/smoke/coev/ablate-2/seed-0.log").read_text()
+    log = (work / "data/logs/robustness/pybullet/paper/smoke/coev/ablate-2/seed-0.log").read_text()
     assert "[15/15]" in log
 
     assert planned() == {}  # complete: nothing to do

@@ -159,7 +159,8 @@ def test_two_fitnesses_plan_both_sweeps_and_one_report(tmp_path):
 def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
     """tests/test_pipeline.py's sweep (conftest.SMOKE_PIPELINE): every strategy, a condition
     with all legs and one with a leg disabled, the smoke scale's seeds, both fitnesses: 24 runs
-    and replays, both settings' summaries, both tables and the figures."""
+    and replays and robustness tests, each setting's three summaries, the three tables and the
+    figures."""
     from conftest import SMOKE_PIPELINE
 
     out = snakemake("-n", "-p", *SMOKE_PIPELINE, cwd=tmp_path)
@@ -167,10 +168,13 @@ def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
     assert planned_jobs(out.stdout) == {
         "evolve": 24,
         "replay": 24,
+        "robustness": 24,
         "aggregate": 2,
         "gaits_summary": 2,
+        "robustness_summary": 2,
         "table": 1,
         "gaits_table": 1,
+        "robustness_table": 1,
         "figures": 1,
     }
     commands = evolve_commands(out.stdout)

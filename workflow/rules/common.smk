@@ -113,6 +113,8 @@ TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
 ROBUSTNESS_TABLE = "reports/robustness.tex"
 LOGS = "data/logs"
+# Snakemake's measure of each run, replay and robustness job: wall and CPU seconds, memory.
+BENCHMARKS = "data/benchmarks"
 
 # Core-minutes one run needs, by engine and scale, with room to spare. A cluster job asks for
 # these divided by its threads, and more on each retry. PyBullet (conf/scale/*.yaml): smoke 1500

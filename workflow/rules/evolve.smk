@@ -14,6 +14,8 @@ rule evolve:
         best=f"{RUN_DIR}/{RUN_FILES['best']}",
     log:
         f"{LOGS}/evolve/{RUN_WILDCARDS}.log",
+    benchmark:
+        f"{BENCHMARKS}/evolve/{RUN_WILDCARDS}.tsv"
     params:
         out=run_dir_of_output,
     threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)

@@ -20,6 +20,8 @@ rule replay:
         contacts=f"{RUN_DIR}/{REPLAY_FILES['contacts']}",
     log:
         f"{LOGS}/replay/{RUN_WILDCARDS}.log",
+    benchmark:
+        f"{BENCHMARKS}/replay/{RUN_WILDCARDS}.tsv"
     params:
         run=run_dir_of_output,
     resources:

@@ -24,6 +24,8 @@ rule robustness:
         robustness=f"{RUN_DIR}/{ROBUSTNESS_FILE}",
     log:
         f"{LOGS}/robustness/{RUN_WILDCARDS}.log",
+    benchmark:
+        f"{BENCHMARKS}/robustness/{RUN_WILDCARDS}.tsv"
     params:
         run=run_dir_of_output,
         code=ROBUSTNESS_CODE,
