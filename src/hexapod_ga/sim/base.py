@@ -227,6 +227,30 @@ class EndCheck:
         )
         self.flight_steps = 0
 
+    def after_step(
+        self,
+        w: int,
+        gps: np.ndarray,
+        up_z: Callable[[], float],
+        touching: Callable[[], Iterable[int]],
+        warned: str = "",
+    ) -> tuple[Ending, str] | None:
+        """Why the evaluation ends after window step ``w``, or None if it goes on.
+
+        Args:
+            w: the window step just done.
+            gps: the GPS trace so far (rows 0..w+1).
+            up_z: gives the vertical component of the body's up axis (asked only under a rule).
+            touching: gives the link indices touching the ground (asked only if a rule needs it).
+            warned: the engine's own instability warning, if it raised one this step.
+        """
+        blown = self.unstable(w, gps, warned)
+        if blown:
+            return Ending.unstable, blown
+        if self.stop is None:  # the paper's fitness: nothing else ends it
+            return None
+        return self.fall(up_z(), touching)
+
     def unstable(self, w: int, gps: np.ndarray, warned: str = "") -> str:
         """What blew up at window step ``w`` (``gps`` rows 0..w+1 filled), or "" if nothing did.
 
@@ -280,6 +304,23 @@ class EndCheck:
 
     def _name(self, link: int) -> str:
         return "body" if link < 0 else self.link_names[link]
+
+
+def ended_rollout(
+    gps: np.ndarray,
+    recorder: TraceBuffer | None,
+    ended: tuple[Ending, str] | None,
+    end_step: int,
+) -> Rollout:
+    """The rollout of the ``end_step`` window steps simulated, and why it ended there."""
+    ending, detail = ended if ended is not None else (Ending.window, "")
+    return Rollout(
+        gps=gps[: end_step + 1],
+        traces=recorder.finish(end_step) if recorder is not None else None,
+        ending=ending,
+        end_step=end_step,
+        detail=detail,
+    )
 
 
 def up_axis_z(quaternion_xyzw) -> float:

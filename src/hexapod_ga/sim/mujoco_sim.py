@@ -44,12 +44,12 @@ from hexapod_ga.config import MujocoCone, MujocoIntegrator, SimConfig
 from hexapod_ga.controller import MotorPlan
 from hexapod_ga.sim.base import (
     EndCheck,
-    Ending,
     Rollout,
     Simulator,
     StopRule,
     TraceBuffer,
     check_substeps,
+    ended_rollout,
 )
 
 BODY = "body"  # the URDF's root link
@@ -297,7 +297,7 @@ class MujocoSimulator(Simulator):
         gps = np.empty((n_window + 1, 3))
         recorder = _Recorder(self, n_window) if record else None
         check = EndCheck(stop, self.sim.control_step, self.link_names, tuple(self._foot_links))
-        ending, detail, end = Ending.window, "", n_window
+        ended, end = None, n_window
         warnings = self._warnings()
         step, substeps, body = mujoco.mj_step, self.substeps, self.body
         if plan.settle_steps == 0:
@@ -316,29 +316,20 @@ class MujocoSimulator(Simulator):
                         recorder.sample(w, target)
                     # MuJoCo resets its state when it finds a bad acceleration and carries on:
                     # its warning counter is the only trace of that.
-                    now = self._warnings()
-                    warned = (
-                        f"MuJoCo reported an unstable simulation ({self._warning_names()}: "
-                        f"{_last_warning})"
+                    warned = ""
+                    if self._warnings() > warnings:
+                        warned = (
+                            "MuJoCo reported an unstable simulation "
+                            f"({self._warning_names()}: {_last_warning})"
+                        )
+                    ended = check.after_step(
+                        w, gps, lambda: float(d.xmat[body, 8]), self._touching, warned
                     )
-                    blown = check.unstable(w, gps, warned if now > warnings else "")
-                    if blown:
-                        ending, detail, end = Ending.unstable, blown, w + 1
-                        break
-                    if check.stop is None:  # the paper's fitness: nothing else ends it
-                        continue
-                    fell = check.fall(float(d.xmat[body, 8]), self._touching)
-                    if fell is not None:
-                        (ending, detail), end = fell, w + 1
+                    if ended is not None:
+                        end = w + 1
                         break
         self._set_motors(self.rated_torque)
-        return Rollout(
-            gps=gps[: end + 1],
-            traces=recorder.finish(end) if recorder else None,
-            ending=ending,
-            end_step=end,
-            detail=detail,
-        )
+        return ended_rollout(gps, recorder, ended, end)
 
     def _warning_names(self) -> str:
         return ", ".join(

@@ -31,12 +31,12 @@ from hexapod_ga.controller import MotorPlan
 from hexapod_ga.sim._quiet import import_pybullet
 from hexapod_ga.sim.base import (
     EndCheck,
-    Ending,
     Rollout,
     Simulator,
     StopRule,
     TraceBuffer,
     check_substeps,
+    ended_rollout,
     up_axis_z,
 )
 
@@ -215,7 +215,7 @@ class PyBulletSimulator(Simulator):
         )
         recorder = _Recorder(self, n_window) if record else None
         check = EndCheck(stop, self.sim.control_step, self.link_names, tuple(self.foot_links))
-        ending, detail, end = Ending.window, "", n_window
+        ended, end = None, n_window
         if plan.settle_steps == 0:
             gps[0] = get_base(body, physicsClientId=cid)[0]
         for k, target in enumerate(targets):
@@ -238,23 +238,13 @@ class PyBulletSimulator(Simulator):
                 if w >= 0:
                     if recorder is not None:
                         recorder.sample(w, target)
-                    blown = check.unstable(w, gps)
-                    if blown:
-                        ending, detail, end = Ending.unstable, blown, w + 1
+                    ended = check.after_step(
+                        w, gps, lambda o=orientation: up_axis_z(o), self._touching
+                    )
+                    if ended is not None:
+                        end = w + 1
                         break
-                    if check.stop is None:  # the paper's fitness: nothing else ends it
-                        continue
-                    fell = check.fall(up_axis_z(orientation), self._touching)
-                    if fell is not None:
-                        (ending, detail), end = fell, w + 1
-                        break
-        return Rollout(
-            gps=gps[: end + 1],
-            traces=recorder.finish(end) if recorder else None,
-            ending=ending,
-            end_step=end,
-            detail=detail,
-        )
+        return ended_rollout(gps, recorder, ended, end)
 
     def close(self) -> None:
         if p.isConnected(self.client):
