@@ -97,6 +97,7 @@ def test_replay_reproduces_the_logged_best_fitness_bit_for_bit(replayed):
     assert gait["fitness_matches"] is True
     assert gait["run"] == {
         "engine": "pybullet",
+        "fitness_name": "paper",
         "scale": "smoke",
         "strategy": "decentralized",
         "ablate": "none",

@@ -91,11 +91,12 @@ class Replay:
         return Engine(self.config.sim.engine).value
 
     def identity(self) -> dict[str, Any]:
-        """engine, fitness, scale, strategy, ablate, seed: the run's wildcards."""
+        """engine, fitness_name, scale, strategy, ablate, seed: the run's wildcards (the fitness's
+        name as ``fitness_name``: ``fitness`` is the gait's fitness in m)."""
         cfg = self.config
         return {
             "engine": self.engine,
-            "fitness": FitnessName(cfg.fitness.name).value,
+            "fitness_name": FitnessName(cfg.fitness.name).value,
             "scale": cfg.scale,
             "strategy": cfg.strategy.name,
             "ablate": str(cfg.ablate),
@@ -200,7 +201,7 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
     run_dir = Path(run_dir)
     ident = result.identity()
     title = (
-        f"{ident['engine']} {ident['fitness']} {ident['scale']} {ident['strategy']} "
+        f"{ident['engine']} {ident['fitness_name']} {ident['scale']} {ident['strategy']} "
         f"ablate-{ident['ablate']} seed-{ident['seed']}"
     )
     generations_path = run_dir / records.GENERATIONS
