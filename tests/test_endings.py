@@ -86,6 +86,7 @@ def test_the_walking_stop_rule_counts_flight_in_whole_control_steps():
 
 
 # -- in both engines ----------------------------------------------------------------------------
+@pytest.mark.slow  # real simulations in both engines
 def test_the_reference_tripod_never_falls_its_walking_fitness_is_its_paper_fitness(evaluator):
     tripod = robot.reference_tripod_genome()
     paper, whole = evaluator.rollout(tripod)
@@ -103,6 +104,7 @@ def falling_genome(evaluator: GaitEvaluator, random_genomes, ending: Ending) -> 
     raise AssertionError(f"none of the random genomes fell by {ending}")
 
 
+@pytest.mark.slow  # real simulations in both engines
 @pytest.mark.parametrize("ending", [Ending.tilt, Ending.contact])
 def test_a_falling_gait_stops_at_its_fall_with_the_distance_and_trace_up_to_there(
     evaluator, random_genomes, ending
@@ -160,6 +162,7 @@ def blown_evaluator(request, monkeypatch):
     evaluator.close()
 
 
+@pytest.mark.slow  # real simulations in both engines
 def test_each_engine_reports_a_blow_up_and_the_evaluation_is_failed_not_scored(blown_evaluator):
     evaluator, said = blown_evaluator
     result = evaluator.evaluate(robot.reference_tripod_genome())
@@ -171,6 +174,7 @@ def test_each_engine_reports_a_blow_up_and_the_evaluation_is_failed_not_scored(b
     assert rollout.ending is Ending.unstable and fitness == FAILED_FITNESS
 
 
+@pytest.mark.slow  # a real smoke run
 def test_a_run_logs_and_marks_every_evaluation_that_blew_up(tmp_path, monkeypatch, caplog):
     from hexapod_ga import evaluation, run
     from hexapod_ga.cli_config import compose_config, to_run_config

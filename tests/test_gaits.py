@@ -452,6 +452,7 @@ def test_gaits_of_two_engines_get_a_block_each_and_footfalls_named_by_engine(tmp
 
 
 # -- fitnesses and falls ----------------------------------------------------------------------
+@pytest.mark.slow  # draws the footfall diagrams of two settings
 def test_gaits_of_two_fitnesses_get_a_block_each_and_footfalls_named_by_fitness(tmp_path):
     """The fitness comes from each run's manifest (gait.parquet's `fitness` is the metres)."""
     summaries = []

@@ -771,6 +771,7 @@ def fitness_report(tmp_path_factory) -> tuple[Path, Path, dict[str, dict[str, Pa
     return out, tex, summaries
 
 
+@pytest.mark.slow  # draws every figure of two settings
 def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fitness_report):
     out, _, summaries = fitness_report
     stems = [

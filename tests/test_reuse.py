@@ -68,6 +68,7 @@ def _args(config, folder):
     return cfg, folder, resolved
 
 
+@pytest.mark.slow  # two real smoke runs and a resumed one
 def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_without):
     reused = pd.read_parquet(with_and_without["true"] / records.EVALUATIONS)
     simulated = pd.read_parquet(with_and_without["false"] / records.EVALUATIONS)
@@ -87,6 +88,7 @@ def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_witho
     assert generations["reused"].sum() == reused["reused"].sum()
 
 
+@pytest.mark.slow  # two real smoke runs and a resumed one
 def test_the_memo_survives_a_resume(with_and_without, tmp_path, monkeypatch):
     cfg, resolved = smoke_config("reuse=true")
     batches = {"n": 0}

@@ -121,6 +121,7 @@ def test_fraction_kept_is_the_ratio_and_nan_without_a_positive_own_fitness():
 
 
 # -- the fitness of a test is a direct evaluation's ------------------------------------------
+@pytest.mark.slow  # real simulations
 @pytest.mark.parametrize("engine", [e.value for e in Engine])
 def test_each_tests_fitness_equals_a_direct_evaluation_bit_for_bit(engine, random_genomes):
     """At the smoke scale (0.32 s window), a run with leg 2 disabled: every family."""
@@ -159,6 +160,7 @@ def tested_run(tmp_path_factory, random_genomes) -> Path:
     return folder
 
 
+@pytest.mark.slow  # real simulations
 def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, random_genomes):
     frame = pd.read_parquet(tested_run / records.ROBUSTNESS)
     assert list(frame.columns) == list(robustness.COLUMNS)
@@ -184,6 +186,7 @@ def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, 
     np.testing.assert_array_equal(frame["fitness"], direct)
 
 
+@pytest.mark.slow  # real simulations
 def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, tmp_path):
     first = (tested_run / records.ROBUSTNESS).read_bytes()
     assert robustness.main([str(tested_run)]) == 0
@@ -191,6 +194,7 @@ def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, t
     assert not [p for p in tested_run.iterdir() if p.name.endswith(".tmp")]
 
 
+@pytest.mark.slow  # real simulations
 def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
     robustness.main([str(tested_run)])
     out = capsys.readouterr().out
