@@ -232,11 +232,13 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
     index = row["tripod_index"]
     index_text = f"tripod index {index:.2f}" if np.isfinite(index) else "tripod index -- (short)"
+    ended = row.get("ended", "window")
+    ending = "" if ended in ("window", None) or pd.isna(ended) else f"; ended early: {ended}"
     fig.suptitle(
         f"{labels.setting_label(_setting(row))}, {row['scale']}, {row['strategy']}, "
-        f"{labels.condition_label(row['ablate'])}, seed "
-        f"{row['seed']}: fitness {row['fitness']:.2f} m, {index_text}, duty factor "
-        f"{row['mean_duty_factor']:.2f}",
+        f"{labels.condition_label(row['ablate'])}, seed {row['seed']}\n"
+        f"fitness {row['fitness']:.2f} m, {index_text}, duty factor "
+        f"{row['mean_duty_factor']:.2f}{ending}",
         fontsize="medium",
         x=0.01,
         ha="left",
@@ -407,7 +409,11 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
     blocks = " (one block of rows each)" if len(settings) > 1 else ""
     scales = ", ".join(sorted(frame["scale"].astype(str).unique()))
     seeds = labels.seeds_text(sorted(int(s) for s in frame["seed"].unique()))
-    windows = ", ".join(f"{w:g}" for w in sorted(frame["duration"].unique()))
+    # A gait whose evaluation stopped at a fall (the walking fitness) is measured up to there.
+    full = frame.groupby(frame["scale"].astype(str))["duration"].transform("max")
+    windows = ", ".join(f"{w:g} s" for w in sorted(full.unique()))
+    if (frame["duration"] < full).any():
+        windows += " (a gait that fell is measured up to its fall)"
     text = (
         "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the tripod "
         "index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} alternate exactly; 0: "
@@ -431,7 +437,7 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
         )
     return text + (
         f"Engine {' and '.join(engines)}, fitness {' and '.join(fitnesses)}{blocks}, "
-        f"scale {scales}, {seeds.replace('-', '--')}, window {windows} s. "
+        f"scale {scales}, {seeds.replace('-', '--')}, window {windows}. "
         "Definitions: docs/gaits.md."
     )
 
