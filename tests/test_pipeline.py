@@ -47,11 +47,16 @@ FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
 RUNS = len(labels.STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
 # One fitness (the default, the paper's): the interrupted pipeline and the MuJoCo one.
 COMMAND = ("--cores", "2", "--config", *SMALL_SWEEP, "--", "reports/figures")
+# The engine's path through the pipeline needs no second condition: the leg-disabled one, which
+# also exercises the disabled leg's robustness tests, 6 runs.
+MUJOCO_CONDITIONS = ("2",)
+MUJOCO_RUNS = len(labels.STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
 MUJOCO_COMMAND = (
     "--cores",
     "2",
     "--config",
-    *SMALL_SWEEP,
+    "scale=smoke",
+    "conditions=[2]",
     "engine=mujoco",
     "--",
     "reports/figures",
@@ -82,7 +87,11 @@ def check_figure(figures: Path, stem: str) -> None:
 
 
 def check_figures_and_table(
-    workdir: Path, engine: str, fitnesses: tuple[str, ...], tmp_path: Path
+    workdir: Path,
+    engine: str,
+    fitnesses: tuple[str, ...],
+    tmp_path: Path,
+    conditions: tuple[str, ...] = CONDITIONS,
 ) -> None:
     """The figures of one engine's smoke pipeline under its fitnesses (with two, also their
     comparison), and a table of its summaries that compiles: a block per fitness with two."""
@@ -96,7 +105,7 @@ def check_figures_and_table(
     )
     assert sorted(p.name for p in (figures / engine).iterdir()) == sorted(fitnesses)
     for fitness in fitnesses:
-        for stem in expected_figure_stems(engine, CONDITIONS, fitness):
+        for stem in expected_figure_stems(engine, conditions, fitness):
             check_figure(figures, stem)
     for stem in compared:
         check_figure(figures, stem)
@@ -113,12 +122,13 @@ def check_figures_and_table(
     for fitness in fitnesses:
         assert f"Engine {engine}, fitness {fitness}, scale smoke" in text
         finals = pd.read_parquet(summary_dir(workdir, engine, fitness) / "finals.parquet")
-        assert len(finals) == RUNS and set(finals["engine"]) == {engine}
+        runs = len(labels.STRATEGIES) * len(conditions) * 2
+        assert len(finals) == runs and set(finals["engine"]) == {engine}
         assert set(finals["fitness"]) == {fitness}
         rows = blocks[labels.fitness_label(fitness)]
-        assert list(rows) == [labels.condition_label(a) for a in CONDITIONS]
+        assert list(rows) == [labels.condition_label(a) for a in conditions]
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
-        for ablate in CONDITIONS:
+        for ablate in conditions:
             cells = rows[labels.condition_label(ablate)]
             for i, strategy in enumerate(labels.STRATEGIES):
                 match = CELL.fullmatch(cells[2 * i])
@@ -138,6 +148,50 @@ def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipe
     html = (smoke_pipeline / "report.html").read_text()
     assert "summary-grid.png" in html and "results.tex" in html
     assert "fitnesses-final-best.png" in html
+
+
+def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tmp_path):
+    """Every run's robustness.parquet, each setting's summary and figure, and robustness.tex:
+    its cells are the summaries' medians, and it compiles with results.tex and gaits.tex in one
+    document."""
+    from test_robustness_report import compile_together
+
+    from hexapod_ga import robustness
+    from hexapod_ga.report import robustness as robustness_report
+
+    for run in run_folders(smoke_pipeline):
+        tests = pd.read_parquet(run / records.ROBUSTNESS)
+        disabled = records.read_json(run / records.MANIFEST)["config"]["ablate"] != "none"
+        # its own settings, 1 ms, the other engine, each working leg locked and limp, 2 frictions
+        assert len(tests) == (15 if disabled else 17), run
+        assert set(tests["family"]) == {robustness.OWN, *robustness.FAMILIES}
+        own = tests[tests["family"] == robustness.OWN]
+        assert own["fitness"].tolist() == own["own_fitness"].tolist(), run  # reproduced
+        assert (tests["fitness_name"] == run.parts[-5]).all(), run  # the run's own fitness
+    tex = smoke_pipeline / "reports" / "robustness.tex"
+    text = tex.read_text()
+    family_rows = [
+        line for line in text.splitlines() if line.split(" & ")[0] in robustness.FAMILIES
+    ]
+    for i, fitness in enumerate(FITNESSES):
+        summary = summary_dir(smoke_pipeline, "pybullet", fitness)
+        rows = pd.read_parquet(summary / "robustness.parquet")
+        meta = records.read_json(summary / "robustness.json")
+        assert meta["fitness"] == fitness and meta["runs_tested"] == RUNS
+        numbers = robustness_report.results(rows, meta).set_index("family")
+        n = len(robustness.FAMILIES)
+        block = family_rows[i * n : (i + 1) * n]  # the fitnesses' blocks, in FITNESSES' order
+        for family, line in zip(robustness.FAMILIES, block, strict=True):
+            cells = line.removesuffix(r" \\").split(" & ")
+            assert cells[0] == family
+            for j, strategy in enumerate(labels.STRATEGIES):
+                assert f"{numbers.loc[family, f'{strategy}_median']:.2f}" in cells[1 + j]
+        check_figure(smoke_pipeline / "reports" / "figures", f"pybullet/{fitness}/robustness")
+    reports = smoke_pipeline / "reports"
+    together = {name: reports / name for name in ("results.tex", "gaits.tex", "robustness.tex")}
+    compiled = compile_together(together, tmp_path)
+    assert compiled.returncode == 0, compiled.stdout[-3000:]
+    assert "multiply defined" not in compiled.stdout
 
 
 def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeline, tmp_path):
@@ -295,7 +349,7 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
 # -- the same under MuJoCo ---------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def mujoco_pipeline(tmp_path_factory):
-    """`snakemake --cores 2 --config scale=smoke 'conditions=[none,2]' engine=mujoco --
+    """`snakemake --cores 2 --config scale=smoke 'conditions=[2]' engine=mujoco --
     reports/figures` in an empty folder."""
     workdir = tmp_path_factory.mktemp("smoke-mujoco")
     out = snakemake(*MUJOCO_COMMAND, cwd=workdir, timeout=TIMEOUT)
@@ -304,10 +358,10 @@ def mujoco_pipeline(tmp_path_factory):
 
 
 def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline, tmp_path):
-    check_figures_and_table(mujoco_pipeline, "mujoco", ("paper",), tmp_path)
+    check_figures_and_table(mujoco_pipeline, "mujoco", ("paper",), tmp_path, MUJOCO_CONDITIONS)
     assert not (mujoco_pipeline / "data" / "runs" / "pybullet").exists()
     runs = run_folders(mujoco_pipeline, "mujoco")
-    assert len(runs) == RUNS
+    assert len(runs) == MUJOCO_RUNS
     for run in runs:
         manifest = records.read_json(run / records.MANIFEST)
         assert manifest["config"]["sim"]["engine"] == "mujoco", run
@@ -316,7 +370,7 @@ def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline
         gait = json.loads((run / records.GAIT_JSON).read_text())
         assert gait["run"]["engine"] == "mujoco" and gait["fitness_matches"] is True, run
     gaits = mujoco_pipeline / "reports" / "figures" / "gaits"
-    assert len(sorted(gaits.glob("footfall_mujoco_paper_smoke_*.png"))) == RUNS
+    assert len(sorted(gaits.glob("footfall_mujoco_paper_smoke_*.png"))) == MUJOCO_RUNS
     gaits_tex = mujoco_pipeline / "reports" / "gaits.tex"
     assert "Engine mujoco, fitness paper" in gaits_tex.read_text()
     assert compile_latex(gaits_tex, tmp_path).returncode == 0

@@ -1,7 +1,7 @@
 """A few runs of the smoke pipeline through SLURM: a one-node cluster on this machine
-(.ci/slurm-cluster.sh), the project's profile (workflow/profiles/slurm), every run and replay an
-sbatch job. The sweep is coev alone, all legs working and leg 2 disabled, 2 seeds: 4 runs, enough
-for several jobs at once, a cancel mid-run, the summary and both tables.
+(.ci/slurm-cluster.sh), the project's profile (workflow/profiles/slurm), every run, replay and
+robustness test an sbatch job. The sweep is coev alone, all legs working and leg 2 disabled,
+2 seeds: 4 runs, enough for several jobs at once, a cancel mid-run, the summaries and the tables.
 
 One evolve job is cancelled (scancel) while its run is under way; the pipeline, started again with
 the same command, resumes that run from its checkpoint. Every run then equals the same run of the
@@ -9,9 +9,9 @@ local smoke pipeline (tests/conftest.py) byte for byte, generations.parquet in e
 its wall times; the summaries and the tables equal those Snakemake makes locally from the local
 pipeline's same 4 runs.
 
-Slow: 4 runs and 4 replays as SLURM jobs on 2 cores, and the local pipeline if no other test
-has made it. Skipped where SLURM cannot run (not installed, not root): .ci/run installs it and
-sets HEXAPOD_REQUIRE_SLURM=1, which turns that skip into a failure.
+Slow: 4 runs, 4 replays and 4 robustness tests as SLURM jobs on 2 cores, and the local pipeline
+if no other test has made it. Skipped where SLURM cannot run (not installed, not root): .ci/run
+installs it and sets HEXAPOD_REQUIRE_SLURM=1, which turns that skip into a failure.
 """
 
 from __future__ import annotations
@@ -230,9 +230,13 @@ def test_every_run_and_replay_is_an_sbatch_job_with_its_slurm_log(slurm_pipeline
     first, again = submissions(slurm_pipeline["first"]), submissions(slurm_pipeline["again"])
     runs = run_folders(workdir)
     assert len(runs) == RUNS
-    # first pipeline: every run's evolve job and a replay of all but the cancelled run; then
-    # the cancelled run's evolve and replay, as new jobs
-    assert len(first) == RUNS + RUNS - 1 and len(again) == 2
+    # first pipeline: every run's evolve job, and a replay and a robustness test of all but the
+    # cancelled run; then the cancelled run's evolve, replay and robustness test, as new jobs
+    assert len(first) == RUNS + 2 * (RUNS - 1) and len(again) == 3
+    kinds = sorted(path.parent.parent.name for path in {**first, **again}.values())
+    assert kinds == sorted(
+        ["rule_evolve", "rule_replay", "rule_robustness"] * RUNS + ["rule_evolve"]
+    )
     assert not first.keys() & again.keys()
     logs = {**first, **again}
     for job, slurm_log in logs.items():
@@ -288,6 +292,7 @@ def local_report(slurm_pipeline, smoke_pipeline, tmp_path_factory):
     assert out.returncode == 0, out.stderr[-5000:]
     said = out.stdout + out.stderr
     assert "rule evolve" not in said and "rule replay" not in said  # the local runs, as made
+    assert "rule robustness:" not in said
     return workdir
 
 
@@ -300,7 +305,7 @@ def test_results_through_slurm_equal_the_local_pipelines(
     # the local pipeline has these runs and more (all strategies, both fitnesses)
     assert set(runs) < set(run_folders(smoke_pipeline))
     for run in runs:
-        for name in (records.EVALUATIONS, records.BEST):
+        for name in (records.EVALUATIONS, records.BEST, records.ROBUSTNESS):
             assert (workdir / run / name).read_bytes() == (
                 smoke_pipeline / run / name
             ).read_bytes(), run / name
@@ -315,7 +320,7 @@ def test_results_through_slurm_equal_the_local_pipelines(
         here = json.loads((workdir / run / records.GAIT_JSON).read_text())
         there = json.loads((smoke_pipeline / run / records.GAIT_JSON).read_text())
         assert here == there, run
-    for tex in ("reports/results.tex", "reports/gaits.tex"):
+    for tex in ("reports/results.tex", "reports/gaits.tex", "reports/robustness.tex"):
         assert (workdir / tex).read_bytes() == (local_report / tex).read_bytes(), tex
     summaries = sorted(p.relative_to(workdir) for p in workdir.glob("data/summary/**/*.parquet"))
     assert summaries == sorted(
