@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import SMALL_SWEEP, SMOKE_PIPELINE
+from conftest import SMOKE_PIPELINE
 from PIL import Image
 from test_report import (
     CELL,
@@ -39,14 +39,16 @@ from test_report import (
 from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga import records
-from hexapod_ga.report import labels, table
+from hexapod_ga.report import aggregate, labels, table
 
 pytestmark = pytest.mark.slow
 CONDITIONS = ("none", "2")  # SMALL_SWEEP's
 FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
 RUNS = len(labels.STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
-# One fitness (the default, the paper's): the interrupted pipeline and the MuJoCo one.
-COMMAND = ("--cores", "2", "--config", *SMALL_SWEEP, "--", "reports/figures")
+# The interrupted pipeline: one fitness (the default, the paper's) and one condition (leg 2
+# disabled), 6 runs: enough to stop it with runs complete, runs half done and runs not started.
+INTERRUPTED_RUNS = len(labels.STRATEGIES) * 2
+COMMAND = ("--cores", "2", "--config", "scale=smoke", "conditions=[2]", "--", "reports/figures")
 # The engine's path through the pipeline needs no second condition: the leg-disabled one, which
 # also exercises the disabled leg's robustness tests, 6 runs.
 MUJOCO_CONDITIONS = ("2",)
@@ -322,11 +324,20 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
         assert (run / records.EVALUATIONS).read_bytes() == (
             reference / records.EVALUATIONS
         ).read_bytes(), run
-    assert len(run_folders(tmp_path)) == RUNS
-    # the table equals the one the uninterrupted pipeline's summary of the same runs gives (its
-    # own results.tex has a block per fitness: it ran both)
-    reference = summary_dir(smoke_pipeline, "pybullet", "paper")
-    expected_tex = tmp_path / "expected" / "results.tex"
+    assert len(run_folders(tmp_path)) == INTERRUPTED_RUNS
+    # the table equals the one a summary of the uninterrupted pipeline's same runs gives (that
+    # pipeline ran more: both fitnesses, two conditions)
+    reference = tmp_path / "expected"
+    aggregate.main(
+        [
+            *("--engine", "pybullet", "--fitness", "paper", "--scale", "smoke"),
+            *("--curves", str(reference / "curves.parquet")),
+            *("--finals", str(reference / "finals.parquet")),
+            *("--meta", str(reference / "meta.json")),
+            *(str(smoke_pipeline / run.relative_to(tmp_path)) for run in run_folders(tmp_path)),
+        ]
+    )
+    expected_tex = reference / "results.tex"
     table.main(
         [
             *("--curves", str(reference / "curves.parquet")),
