@@ -7,10 +7,11 @@ gives the same bytes.
 from __future__ import annotations
 
 import io
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import pandas as pd
 
 from hexapod_ga import records
 
@@ -80,3 +81,21 @@ def booktabs_table(
         lines += [r"\par\medskip", *tabular]
     lines.append(r"\end{table}")
     return "\n".join(lines) + "\n"
+
+
+def block_rows(
+    parts: Sequence[tuple[pd.DataFrame, dict]],
+    heading: Callable[[dict], str],
+    cells: Callable[[pd.Series], list[str]],
+    width: int,
+) -> list[str]:
+    """A table's body rows: per part (a setting's numbers and meta) its rows, each part headed
+    by ``heading(meta)`` across ``width`` columns when there is more than one."""
+    body: list[str] = []
+    for i, (table, meta) in enumerate(parts):
+        if len(parts) > 1:
+            body += [r"\midrule"] if i else []
+            body.append(rf"\multicolumn{{{width}}}{{l}}{{{heading(meta)}}} \\")
+        for _, row in table.iterrows():
+            body.append(" & ".join(cells(row)) + r" \\")
+    return body

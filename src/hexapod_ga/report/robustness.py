@@ -60,7 +60,7 @@ import seaborn as sns  # noqa: E402
 from hexapod_ga import records  # noqa: E402
 from hexapod_ga import robustness as tests  # noqa: E402
 from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
-from hexapod_ga.report.table import COMPARED  # noqa: E402
+from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
 
 RUN_KEYS = ["engine", "fitness_name", "strategy", "ablate", "seed"]
 FIGURE_STEM = "robustness"
@@ -214,20 +214,14 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
     head2 = ["test family"] + ["kept"] * len(strategies)
     rules = [rf"\cmidrule(lr){{{2 + i}-{2 + i}}}" for i in range(len(strategies))]
     if compare:
-        first = 2 + len(strategies)
-        pair = rf"\begin{{tabular}}{{@{{}}c@{{}}}}{COMPARED[0]}\\vs {COMPARED[1]}\end{{tabular}}"
-        head1.append(rf"\multicolumn{{2}}{{c}}{{{pair}}}")
-        head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
-        rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
-    body = []
+        add_comparison_columns(head1, head2, rules, first=2 + len(strategies))
     axes = labels.varying_axes(metas)
-    for i, (table, meta) in enumerate(parts):
-        if len(parts) > 1:
-            body += [r"\midrule"] if i else []
-            heading = rf"\textbf{{{labels.setting_label(meta, axes)}}}"
-            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
-        for _, row in table.iterrows():
-            body.append(" & ".join(_row_cells(row, strategies, compare)) + r" \\")
+    body = output.block_rows(
+        parts,
+        heading=lambda meta: rf"\textbf{{{labels.setting_label(meta, axes)}}}",
+        cells=lambda row: _row_cells(row, strategies, compare),
+        width=len(head2),
+    )
     return output.booktabs_table(
         caption=_caption(parts, compare),
         label="tab:robustness",

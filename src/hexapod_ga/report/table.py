@@ -42,6 +42,17 @@ CONVERGENCE_FRACTION = 0.9
 COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
 
 
+def add_comparison_columns(
+    head1: list[str], head2: list[str], rules: list[str], first: int
+) -> None:
+    """Append the two columns of the COMPARED test (p_Holm, A12) from column ``first`` on."""
+    # two lines, so that the header is no wider than its two narrow columns
+    pair = rf"\begin{{tabular}}{{@{{}}c@{{}}}}{COMPARED[0]}\\vs {COMPARED[1]}\end{{tabular}}"
+    head1.append(rf"\multicolumn{{2}}{{c}}{{{pair}}}")
+    head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
+    rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
+
+
 def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
     """The table's numbers of one setting's summary, one row per condition of
     ``meta["conditions"]``.
@@ -105,22 +116,15 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
     head2 = ["condition"] + [r"fitness (m)", r"$g_{90}$"] * len(strategies)
     rules = [rf"\cmidrule(lr){{{2 + 2 * i}-{3 + 2 * i}}}" for i in range(len(strategies))]
     if compare:
-        first = 2 + 2 * len(strategies)
-        # two lines, so that the header is no wider than its two narrow columns
-        pair = rf"\begin{{tabular}}{{@{{}}c@{{}}}}{COMPARED[0]}\\vs {COMPARED[1]}\end{{tabular}}"
-        head1.append(rf"\multicolumn{{2}}{{c}}{{{pair}}}")
-        head2 += [r"$p_\mathrm{Holm}$", r"$A_{12}$"]
-        rules.append(rf"\cmidrule(lr){{{first}-{first + 1}}}")
+        add_comparison_columns(head1, head2, rules, first=2 + 2 * len(strategies))
 
     axes = labels.varying_axes(metas)
-    body = []
-    for i, (table, meta) in enumerate(parts):
-        if len(parts) > 1:
-            body += [r"\midrule"] if i else []
-            heading = _setting_heading(meta, axes)
-            body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{{heading}}} \\")
-        for _, row in table.iterrows():
-            body.append(" & ".join(_row_cells(row, strategies, compare)) + r" \\")
+    body = output.block_rows(
+        parts,
+        heading=lambda meta: _setting_heading(meta, axes),
+        cells=lambda row: _row_cells(row, strategies, compare),
+        width=len(head2),
+    )
 
     return output.booktabs_table(
         caption=_caption(metas, max(len(table) for table, _ in parts)),
