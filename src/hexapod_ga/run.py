@@ -20,7 +20,7 @@ import logging
 import math
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +29,7 @@ import pandas as pd
 
 from hexapod_ga import records, robot
 from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig
-from hexapod_ga.evaluation import EvaluationSettings
+from hexapod_ga.evaluation import Evaluation, EvaluationSettings
 from hexapod_ga.evaluator import Evaluator
 from hexapod_ga.sim.base import Ending
 from hexapod_ga.strategies import make_strategy
@@ -91,22 +91,31 @@ class BatchResult:
     reused: np.ndarray
     detail: list[str]
 
+    @classmethod
+    def of(cls, results: list[Evaluation], reused: list[bool]) -> BatchResult:
+        return cls(
+            fitness=np.array([r.fitness for r in results], dtype=float),
+            ending=np.array([r.ending.code for r in results], dtype=np.int8),
+            end_step=np.array([r.end_step for r in results], dtype=np.int32),
+            reused=np.array(reused, dtype=bool),
+            detail=[r.detail for r in results],
+        )
+
 
 class GaitMemo:
     """The evaluations of a run by the exact bytes of their genomes (54 float64 numbers)."""
 
     def __init__(self) -> None:
-        self._known: dict[bytes, tuple[float, int, int]] = {}
-
-    def __len__(self) -> int:
-        return len(self._known)
+        self._known: dict[bytes, Evaluation] = {}
 
     def add_records(self, records_: np.ndarray) -> None:
         """Learn the evaluations of journal records (on resume)."""
         for rec in records_:
             self._known.setdefault(
                 rec["genome"].tobytes(),
-                (float(rec["fitness"]), int(rec["ending"]), int(rec["end_step"])),
+                Evaluation(
+                    float(rec["fitness"]), Ending.from_code(rec["ending"]), int(rec["end_step"])
+                ),
             )
 
     def evaluate(self, evaluator: Evaluator, genomes: np.ndarray) -> BatchResult:
@@ -118,20 +127,14 @@ class GaitMemo:
             if key not in self._known and key not in first:
                 first[key] = i
         simulated = evaluator.evaluate(genomes[list(first.values())]) if first else []
-        details: dict[bytes, str] = {}
-        for key, result in zip(first, simulated, strict=True):
-            self._known[key] = (result.fitness, result.ending.code, result.end_step)
-            details[key] = result.detail
-        known = [self._known[key] for key in keys]
-        return BatchResult(
-            fitness=np.array([k[0] for k in known], dtype=float),
-            ending=np.array([k[1] for k in known], dtype=np.int8),
-            end_step=np.array([k[2] for k in known], dtype=np.int32),
-            reused=np.array([first.get(key) != i for i, key in enumerate(keys)]),
-            detail=[
-                details.get(key, "") if first.get(key) == i else "" for i, key in enumerate(keys)
-            ],
-        )
+        self._known.update(zip(first, simulated, strict=True))
+        reused = [first.get(key) != i for i, key in enumerate(keys)]
+        # a reused evaluation repeats the numbers, not the log line of its simulation
+        results = [
+            replace(self._known[key], detail="") if again else self._known[key]
+            for key, again in zip(keys, reused, strict=True)
+        ]
+        return BatchResult.of(results, reused)
 
 
 def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | None) -> BatchResult:
@@ -139,13 +142,7 @@ def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | N
     if memo is not None:
         return memo.evaluate(evaluator, genomes)
     results = evaluator.evaluate(genomes)
-    return BatchResult(
-        fitness=np.array([r.fitness for r in results], dtype=float),
-        ending=np.array([r.ending.code for r in results], dtype=np.int8),
-        end_step=np.array([r.end_step for r in results], dtype=np.int32),
-        reused=np.zeros(len(results), dtype=bool),
-        detail=[r.detail for r in results],
-    )
+    return BatchResult.of(results, [False] * len(results))
 
 
 class Progress:

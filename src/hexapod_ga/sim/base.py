@@ -74,7 +74,7 @@ class Ending(StrEnum):
     @property
     def code(self) -> int:
         """A small integer for binary logs (the journal): the member's position."""
-        return _ENDING_ORDER.index(self)
+        return _ENDING_CODE[self]
 
     @classmethod
     def from_code(cls, code: int) -> Ending:
@@ -82,6 +82,7 @@ class Ending(StrEnum):
 
 
 _ENDING_ORDER = tuple(Ending)
+_ENDING_CODE = {ending: code for code, ending in enumerate(_ENDING_ORDER)}
 
 
 @dataclass(frozen=True)
