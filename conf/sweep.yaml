@@ -14,7 +14,8 @@ engine: pybullet
 # (data/runs/{engine}/{fitness}/...), and compare them in the report.
 fitness: paper
 
-# Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop), paper.
+# Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop),
+# study (docs/results/study/: about 2 hours on 2 cores), paper.
 scale: demo
 
 # The strategies compared (src/hexapod_ga/strategies/).
@@ -32,4 +33,5 @@ conditions: ["none", "0", "1", "2", "3", "4", "5"]
 seeds:
   smoke: 2
   demo: 2
+  study: 5
   paper: 10

@@ -202,7 +202,7 @@ class RunConfig:
     """The whole configuration of one run (``python -m hexapod_ga``)."""
 
     strategy: Any = MISSING
-    scale: str = MISSING  # set by the scale group: smoke, demo or paper
+    scale: str = MISSING  # set by the scale group: smoke, demo, study or paper
     budget: int = MISSING  # evaluations (simulated gaits) per run
     ablate: str = "none"  # "none" or a leg index 0-5 (see hexapod_ga.robot)
     ablate_mode: AblateMode = AblateMode.locked

@@ -59,7 +59,7 @@ os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable), os.envi
 wildcard_constraints:
     engine="|".join(ENGINE_CHOICES),
     fitness="|".join(FITNESS_CHOICES),
-    scale="smoke|demo|paper",
+    scale="smoke|demo|study|paper",
     strategy="decentralized|coev|centralized",
     ablate="none|[0-5]",
     seed=r"\d+",
@@ -120,13 +120,13 @@ BENCHMARKS = "data/benchmarks"
 # these divided by its threads, and more on each retry. PyBullet (conf/scale/*.yaml): smoke 1500
 # evaluations of 0.32 s, under a minute; demo 600 of 4.16 s, about a minute; paper 150,000 of
 # 20 s at ~0.5 core-s each, ~21 h.
-PYBULLET_CORE_MINUTES = {"smoke": 10, "demo": 30, "paper": 2 * 21 * 60}
+PYBULLET_CORE_MINUTES = {"smoke": 10, "demo": 30, "study": 30, "paper": 2 * 21 * 60}
 RUN_CORE_MINUTES = {
     "pybullet": PYBULLET_CORE_MINUTES,
     # MuJoCo (benchmarks/engine_throughput.py): 0.32 core-s per 20 s evaluation at its defaults
     # (2 ms), 0.10 at the demo's 8 ms: smoke and demo well under 10 minutes; paper 150,000 x 0.32
     # core-s, ~13.4 h, doubled for room.
-    "mujoco": {"smoke": 10, "demo": 10, "paper": 2 * 14 * 60},
+    "mujoco": {"smoke": 10, "demo": 10, "study": 10, "paper": 2 * 14 * 60},
 }
 
 

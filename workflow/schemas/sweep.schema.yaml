@@ -35,7 +35,7 @@ properties:
   scale:
     description: the Hydra scale of every run (conf/scale/<scale>.yaml)
     type: string
-    enum: [smoke, demo, paper]
+    enum: [smoke, demo, study, paper]
     default: demo
   strategies:
     description: strategies to run, each a Hydra `strategy=` choice
@@ -59,8 +59,9 @@ properties:
     properties:
       smoke: {type: integer, minimum: 1}
       demo: {type: integer, minimum: 1}
+      study: {type: integer, minimum: 1}
       paper: {type: integer, minimum: 1}
-    required: [smoke, demo, paper]
+    required: [smoke, demo, study, paper]
     additionalProperties: false
 required: [engine, fitness, scale, strategies, conditions, seeds]
 additionalProperties: false

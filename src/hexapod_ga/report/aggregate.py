@@ -388,7 +388,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument(
         "--fitness", required=True, choices=labels.FITNESSES, help="the runs' fitness"
     )
-    parser.add_argument("--scale", required=True, help="smoke, demo or paper")
+    parser.add_argument("--scale", required=True, help="smoke, demo, study or paper")
     parser.add_argument("--curves", required=True, type=Path, help="curves.parquet to write")
     parser.add_argument("--finals", required=True, type=Path, help="finals.parquet to write")
     parser.add_argument("--meta", required=True, type=Path, help="meta.json to write")
