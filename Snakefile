@@ -28,3 +28,4 @@ rule all:
         TABLE,
         GAITS_TABLE,
         ROBUSTNESS_TABLE,
+        FINDINGS,

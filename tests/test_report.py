@@ -384,7 +384,8 @@ def expected_figure_stems(
         for ablate in conditions
         for kind in ("mean-fitness", "max-fitness")
     ]
-    return [f"{engine}/{fitness}/{stem}" for stem in [*stems, "summary-grid", "final-best"]]
+    stems += ["summary-grid", "final-best", "decentralized-vs-coev"]
+    return [f"{engine}/{fitness}/{stem}" for stem in stems]
 
 
 COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
@@ -405,7 +406,7 @@ def pdf_pages(path: Path) -> int:
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
 def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
     stems = expected_figure_stems()
-    assert len(stems) == 16  # 7 conditions x (mean, max), the grid, the final best
+    assert len(stems) == 17  # 7 conditions x (mean, max), the grid, final best, dec vs coev
     # one engine: its folder only, no comparison
     assert figure_files(figure_dir) == sorted(
         f"{stem}.{fmt}" for stem in stems for fmt in ("pdf", "png")

@@ -112,6 +112,9 @@ FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
 ROBUSTNESS_TABLE = "reports/robustness.tex"
+# The paper's claims (decentralized ahead of coev, early and in the end; smaller variance) put to
+# the summaries (hexapod_ga.report.findings).
+FINDINGS = "reports/findings.md"
 LOGS = "data/logs"
 # Snakemake's measure of each run, replay and robustness job: wall and CPU seconds, memory.
 BENCHMARKS = "data/benchmarks"

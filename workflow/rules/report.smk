@@ -7,6 +7,7 @@
 localrules:
     aggregate,
     table,
+    findings,
     figures,
     gaits_summary,
     gaits_table,
@@ -47,6 +48,23 @@ rule table:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.table --curves {input.curves} --finals {input.finals}"
+        " --meta {input.meta} --out {output} > {log} 2>&1"
+
+
+rule findings:
+    """reports/findings.md: decentralized against coev at a quarter, half and all of the common
+    evaluation count (A12, Mann-Whitney U), and the variance across seeds (Brown-Forsythe);
+    one section per configured setting."""
+    input:
+        unpack(summary),
+    output:
+        report(FINDINGS, caption="../report/findings.rst", category="Results"),
+    log:
+        f"{LOGS}/findings.log",
+    conda:
+        "../envs/hexapod_ga.yaml"
+    shell:
+        "python -m hexapod_ga.report.findings --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output} > {log} 2>&1"
 
 

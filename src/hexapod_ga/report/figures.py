@@ -15,6 +15,10 @@ file                                       what
 ``summary-grid.{pdf,png}``                  both, for all conditions side by side
 ``final-best.{pdf,png}``                    best fitness at the common evaluation count, per
                                             condition and strategy, one dot per seed
+``decentralized-vs-coev.{pdf,png}``         per condition, A12 of decentralized against coev
+                                            on the best fitness so far, and each strategy's
+                                            s.d. over seeds, over the whole budget (the
+                                            paper's claims; ``findings``)
 =========================================  ================================================
 
 With two settings or more, the paper's comparison under each, side by side, in the output folder
@@ -56,7 +60,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
+from hexapod_ga.report import aggregate, findings, labels, output, stats  # noqa: E402
 
 
 class Metric(NamedTuple):
@@ -80,7 +84,7 @@ METRICS: dict[str, Metric] = {  # by curve column
         "maximum fitness (m)",
     ),
 }
-XLABEL = "effective generation (50 evaluations)"
+XLABEL = labels.GENERATIONS_AXIS
 CONFIDENCE = 0.95
 COMPARISON_STEMS = ("final-best", "max-fitness")  # of the side-by-side figures of settings
 # No dates in the files: the same summary gives the same bytes.
@@ -320,7 +324,16 @@ def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[s
             )
     figures["summary-grid"] = (summary_grid, (curves, meta))
     figures["final-best"] = (final_best_figure, (finals, meta))
+    if all(s in meta["strategies"] for s in findings.COMPARED):
+        figures[findings.FIGURE_STEM] = (decentralized_vs_coev_figure, (curves, meta))
     return figures
+
+
+def decentralized_vs_coev_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
+    """The paper's two claims over the whole budget (:func:`findings.comparison_figure`)."""
+    fig = findings.comparison_figure(curves, meta)
+    _footer(fig, meta)
+    return fig
 
 
 def comparison_prefix(metas: Sequence[dict]) -> str:

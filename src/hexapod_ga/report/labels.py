@@ -29,6 +29,8 @@ SETTING_AXES: tuple[str, ...] = ("engine", "fitness")
 AXIS_ORDER: dict[str, tuple[str, ...]] = {"engine": ENGINES, "fitness": FITNESSES}
 AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses"}
 STRATEGIES: tuple[str, ...] = ("decentralized", "coev", "centralized")
+# The x axis of every curve: strategies with generations of different sizes line up.
+GENERATIONS_AXIS = "effective generation (50 evaluations)"
 CONDITIONS: tuple[str, ...] = ("none", *(str(leg) for leg in range(robot.N_LEGS)))
 
 # Fixed per strategy (seaborn's colour-blind palette), whichever strategies a figure shows.
