@@ -24,8 +24,4 @@ include: "workflow/rules/robustness.smk"
 rule all:
     default_target: True
     input:
-        FIGURES,
-        TABLE,
-        GAITS_TABLE,
-        ROBUSTNESS_TABLE,
-        FINDINGS,
+        report_targets(),

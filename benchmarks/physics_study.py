@@ -9,7 +9,7 @@ also prints rho against PyBullet at PyBullet's default settings (the project's r
 The chosen setting is the cheapest whose rho >= 0.95 and whose tripod error <= 5 %, or, where no
 coarser setting meets that, says so and names the cheapest meeting a looser rho >= 0.9.
 
-Run: ``python benchmarks/physics_study.py [--engine pybullet|mujoco] [--random 20]``
+Run: ``python benchmarks/physics_study.py [--engine pybullet|mujoco] [--random 20] [--window 20]``
 (PyBullet about 3 minutes on one core, MuJoCo about 1).
 """
 
@@ -89,6 +89,9 @@ def main() -> None:
     )
     parser.add_argument("--engine", choices=[e.value for e in Engine], default="pybullet")
     parser.add_argument("--random", type=int, default=20, help="number of random genomes")
+    parser.add_argument(
+        "--window", type=float, default=20.0, help="evaluation window in s (the paper's: 20)"
+    )
     args = parser.parse_args()
     gaits = benchmark_gaits(args.random)
     if args.engine == Engine.pybullet:
@@ -96,8 +99,9 @@ def main() -> None:
         pybullet = None
     else:
         settings = [mujoco_setting(*row) for row in MUJOCO]
-        pybullet, _, _ = measure(SimConfig(), gaits)
+        pybullet, _, _ = measure(SimConfig(window=args.window), gaits)
         print(f"  PyBullet at its defaults: tripod {pybullet[0]:.3f} m", flush=True)
+    settings = [(label, replace(sim, window=args.window)) for label, sim in settings]
     rows = []
     reference = None
     for label, sim in settings:
@@ -122,7 +126,8 @@ def main() -> None:
     chosen = min(strict or [r for r in coarser if meets(r, LOOSE_RHO)] or rows, key=lambda r: r[2])
     print()
     print(
-        f"{args.engine}: {len(gaits)} gaits (reference tripod + {args.random} random), 20 s "
+        f"{args.engine}: {len(gaits)} gaits (reference tripod + {args.random} random), "
+        f"{args.window:g} s "
         f"window, 32 ms control; fidelity to the first row ({rows[0][0]})"
     )
     print()

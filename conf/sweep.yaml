@@ -28,6 +28,12 @@ strategies:
 # (hexapod_ga.robot: 0 RP, 1 RM, 2 RA, 3 LP, 4 LM, 5 LA). Quoted: they are strings.
 conditions: ["none", "0", "1", "2", "3", "4", "5"]
 
+# Whether every run's best gait is tested after its evolution (hexapod_ga.robustness: a 1 ms
+# physics step, the other engine, each leg failed, other ground friction) and reported
+# (reports/robustness.tex, the robustness figures). It adds about a tenth to the demo's wall time
+# (README, "Measured figures"); `--config robustness=false` leaves it out.
+robustness: true
+
 # Independent runs (seeds 0..n-1) per strategy and condition, for each scale.
 # The paper averages 10 runs per condition.
 seeds:

@@ -39,7 +39,7 @@ from test_report import (
 from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga import records
-from hexapod_ga.report import aggregate, labels, table
+from hexapod_ga.report import aggregate, findings, labels, table
 
 pytestmark = pytest.mark.slow
 CONDITIONS = ("none", "2")  # SMALL_SWEEP's
@@ -149,7 +149,25 @@ def test_smoke_pipeline_makes_every_figure_and_a_table_of_the_summary(smoke_pipe
     assert report.returncode == 0, report.stderr[-3000:]
     html = (smoke_pipeline / "report.html").read_text()
     assert "summary-grid.png" in html and "results.tex" in html
-    assert "fitnesses-final-best.png" in html
+    assert "fitnesses-final-best.png" in html and "findings.md" in html
+
+
+def test_smoke_pipeline_reports_its_findings_from_the_summaries(smoke_pipeline):
+    """reports/findings.md: a section per fitness, recomputed here from the summaries."""
+    found = (smoke_pipeline / "reports" / "findings.md").read_text()
+    parts = []
+    for fitness in FITNESSES:
+        curves, finals, meta = aggregate.read_summaries(
+            *(
+                [summary_dir(smoke_pipeline, "pybullet", fitness) / name]
+                for name in ("curves.parquet", "finals.parquet", "meta.json")
+            )
+        )[0]
+        parts.append((findings.ahead(curves, meta), findings.spread(finals, meta), meta))
+    assert found == findings.to_markdown(parts)
+    assert [line[3:] for line in found.splitlines() if line.startswith("## ")] == [
+        labels.setting_label(meta) for _, _, meta in parts
+    ]
 
 
 def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tmp_path):

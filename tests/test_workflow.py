@@ -65,6 +65,7 @@ def test_paper_dry_run_plans_210_evolve_jobs_and_the_report(tmp_path):
         "table": 1,
         "gaits_table": 1,
         "robustness_table": 1,
+        "findings": 1,
         "figures": 1,
         "all": 1,
     }
@@ -175,6 +176,7 @@ def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
         "table": 1,
         "gaits_table": 1,
         "robustness_table": 1,
+        "findings": 1,
         "figures": 1,
     }
     commands = evolve_commands(out.stdout)
@@ -226,6 +228,28 @@ def test_a_bad_engine_is_one_line_naming_the_key_the_value_and_the_choices(tmp_p
         " such as engine=[pybullet,mujoco]"
     )
     assert said.count(message) == 1, said
+    assert "Job stats" not in said
+
+
+def test_robustness_false_leaves_the_post_evolution_tests_out_of_the_sweep(tmp_path):
+    out = snakemake("-n", "-p", "--config", "scale=smoke", "robustness=false", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    jobs = planned_jobs(out.stdout)
+    assert jobs["evolve"] == jobs["replay"] == 42
+    assert not {"robustness", "robustness_summary", "robustness_table"} & set(jobs)
+    assert "hexapod_ga.robustness" not in out.stdout
+    assert "hexapod_ga.report.robustness" not in out.stdout and "robustness.tex" not in out.stdout
+    # the default keeps them, and the figures job then draws the robustness figures too
+    default = snakemake("-n", "-p", "--config", "scale=smoke", cwd=tmp_path)
+    assert planned_jobs(default.stdout)["robustness"] == 42
+    assert "python -m hexapod_ga.report.robustness --summary-in" in default.stdout
+
+
+def test_a_bad_robustness_switch_is_one_line(tmp_path):
+    out = snakemake("-n", "--config", "robustness=maybe", cwd=tmp_path)
+    assert out.returncode != 0
+    said = out.stdout + out.stderr
+    assert said.count("robustness=maybe is not allowed: true or false") == 1, said
     assert "Job stats" not in said
 
 

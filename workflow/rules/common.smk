@@ -42,6 +42,17 @@ def axis_list(key, value, choices):
     return names
 
 
+def switch(key, value):
+    """A yes/no sweep key: true or false in conf/sweep.yaml, and `--config key=false` (which
+    Snakemake passes as a string) on the command line; one line naming the key otherwise."""
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, str) and value.lower() in ("true", "false"):
+        return value.lower() == "true"
+    raise WorkflowError(f"{key}={value} is not allowed: true or false")
+
+
+config["robustness"] = switch("robustness", config.get("robustness", True))
 config["engine"] = axis_list("engine", config.get("engine"), ENGINE_CHOICES)
 config["fitness"] = axis_list("fitness", config.get("fitness"), FITNESS_CHOICES)
 validate(config, SWEEP_SCHEMA)
@@ -251,14 +262,31 @@ def summary(wildcards):
 
 
 def robustness_summary(wildcards):
-    """The robustness summary files of the configured settings, by name."""
-    return configured(ROBUSTNESS_SUMMARY)
+    """The robustness summary files of the configured settings, by name; none when the sweep
+    leaves the robustness step out (`robustness: false`)."""
+    return configured(ROBUSTNESS_SUMMARY) if config["robustness"] else {}
 
 
 def robustness_summary_args(wildcards, input):
     """`--summary-in TESTS META` for each setting's robustness summary in the input."""
     pairs = zip(input.robustness_runs, input.robustness_meta, strict=True)
     return " ".join(f"--summary-in {runs} {meta}" for runs, meta in pairs)
+
+
+def robustness_figures_command(wildcards, input, output):
+    """What `figures` runs after its own command to draw the robustness figures: nothing when
+    the sweep leaves the robustness step out."""
+    if not config["robustness"]:
+        return ""
+    args = robustness_summary_args(wildcards, input)
+    return f" && python -m hexapod_ga.report.robustness {args} --figures {output}"
+
+
+def report_targets():
+    """What the default target builds: the figures, the tables and the findings (without
+    robustness.tex when the sweep leaves the robustness step out)."""
+    tables = [TABLE, GAITS_TABLE, *([ROBUSTNESS_TABLE] if config["robustness"] else [])]
+    return [FIGURES, *tables, FINDINGS]
 
 
 def gaits_summary_args(wildcards, input):
@@ -268,10 +296,10 @@ def gaits_summary_args(wildcards, input):
 
 
 def figures_input(wildcards):
-    """Input of `figures`: the fitness, gaits and robustness summaries; and the tables, so that
-    the main command, `snakemake --cores 2 reports/figures`, builds them too. reports/figures/
-    is one directory output, so the footfall diagrams (reports/figures/gaits/) and the
-    robustness figures (reports/figures/{engine}/robustness.*) are drawn by this job.
+    """Input of `figures`: the fitness, gaits and robustness summaries; and the tables and the
+    findings, so that the main command, `snakemake --cores 2 reports/figures`, builds them too.
+    reports/figures/ is one directory output, so the footfall diagrams (reports/figures/gaits/)
+    and the robustness figures (reports/figures/{engine}/robustness.*) are drawn by this job.
     """
     return {
         **summary(wildcards),
@@ -279,7 +307,8 @@ def figures_input(wildcards):
         **robustness_summary(wildcards),
         "table": TABLE,
         "gaits_table": GAITS_TABLE,
-        "robustness_table": ROBUSTNESS_TABLE,
+        **({"robustness_table": ROBUSTNESS_TABLE} if config["robustness"] else {}),
+        "findings": FINDINGS,
     }
 
 

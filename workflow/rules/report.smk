@@ -87,12 +87,12 @@ rule figures:
         f"{LOGS}/figures.log",
     params:
         gaits=gaits_summary_args,
-        robustness=robustness_summary_args,
+        robustness=robustness_figures_command,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "(python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output}"
         " && python -m hexapod_ga.report.gaits {params.gaits} --figures {output}/gaits"
-        " && python -m hexapod_ga.report.robustness {params.robustness} --figures {output})"
+        "{params.robustness})"
         " > {log} 2>&1"

@@ -53,6 +53,12 @@ properties:
       enum: ["none", "0", "1", "2", "3", "4", "5"]
     minItems: 1
     uniqueItems: true
+  robustness:
+    description: >
+      whether each run's best gait is tested after its evolution (robustness jobs, their
+      summary, robustness.tex and figures); false leaves the step out of the sweep
+    type: boolean
+    default: true
   seeds:
     description: number of seeds (0..n-1) per strategy and condition, for each scale
     type: object
@@ -63,5 +69,5 @@ properties:
       paper: {type: integer, minimum: 1}
     required: [smoke, demo, study, paper]
     additionalProperties: false
-required: [engine, fitness, scale, strategies, conditions, seeds]
+required: [engine, fitness, scale, strategies, conditions, robustness, seeds]
 additionalProperties: false
