@@ -236,7 +236,7 @@ def test_logged_link_transforms_equal_pybullet_link_poses(smoke_run, entities):
     """Chain the recording's transforms (world -> body -> ... -> link) at every step and compare
     with the link frames PyBullet computes after that step (forward kinematics of its state)."""
     from hexapod_ga.cli_config import run_config_from_dict
-    from hexapod_ga.run import evaluation_settings
+    from hexapod_ga.evaluation import evaluation_settings
 
     manifest = records.read_json(smoke_run / records.MANIFEST)
     settings = evaluation_settings(run_config_from_dict(manifest["config"]))
@@ -295,7 +295,7 @@ def test_logged_link_transforms_equal_pybullet_link_poses(smoke_run, entities):
 
 def test_traces_link_poses_are_the_poses_after_each_step(smoke_run):
     from hexapod_ga.cli_config import run_config_from_dict
-    from hexapod_ga.run import evaluation_settings
+    from hexapod_ga.evaluation import evaluation_settings
 
     manifest = records.read_json(smoke_run / records.MANIFEST)
     settings = evaluation_settings(run_config_from_dict(manifest["config"]))

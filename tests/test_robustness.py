@@ -14,8 +14,7 @@ import pytest
 from hexapod_ga import records, robot, robustness
 from hexapod_ga.cli_config import compose_config, to_run_config
 from hexapod_ga.config import AblateMode, Engine, MujocoConfig, SimConfig
-from hexapod_ga.evaluation import GaitEvaluator
-from hexapod_ga.run import evaluation_settings
+from hexapod_ga.evaluation import GaitEvaluator, evaluation_settings
 
 LEGS = robot.LEG_NAMES
 

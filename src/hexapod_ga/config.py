@@ -220,4 +220,10 @@ class RunConfig:
     ga: GAConfig = field(default_factory=GAConfig)
 
 
+def parse_ablate(ablate: str) -> int | None:
+    """``RunConfig.ablate`` as a leg: ``"none"`` -> None, ``"2"`` -> 2 (the value is validated
+    when the config is read)."""
+    return None if str(ablate) == "none" else int(ablate)
+
+
 EFFECTIVE_GENERATION = 50  # [paper] evaluations in one effective generation

@@ -20,7 +20,14 @@ from pathlib import Path
 import numpy as np
 
 from hexapod_ga import robot
-from hexapod_ga.config import AblateMode, ControllerConfig, FitnessConfig, SimConfig
+from hexapod_ga.config import (
+    AblateMode,
+    ControllerConfig,
+    FitnessConfig,
+    RunConfig,
+    SimConfig,
+    parse_ablate,
+)
 from hexapod_ga.controller import MotorPlan, motor_plan
 from hexapod_ga.fitness import FAILED_FITNESS
 from hexapod_ga.fitness import fitness as fitness_of
@@ -100,6 +107,17 @@ class EvaluationSettings:
             if flight is None
             else math.floor(flight / self.sim.control_step + 1e-9),
         )
+
+
+def evaluation_settings(cfg: RunConfig) -> EvaluationSettings:
+    """The settings of every evaluation of a run with this config."""
+    return EvaluationSettings(
+        sim=cfg.sim,
+        controller=cfg.controller,
+        fitness=cfg.fitness,
+        ablate=parse_ablate(cfg.ablate),
+        ablate_mode=cfg.ablate_mode,
+    )
 
 
 @dataclass(frozen=True)

@@ -41,10 +41,9 @@ import pandas as pd
 
 from hexapod_ga import gaits, records, robot
 from hexapod_ga.cli_config import run_config_from_dict
-from hexapod_ga.config import Engine, FitnessName, RunConfig
-from hexapod_ga.evaluation import GaitEvaluator
+from hexapod_ga.config import Engine, FitnessName, RunConfig, parse_ablate
+from hexapod_ga.evaluation import GaitEvaluator, evaluation_settings
 from hexapod_ga.recording import RecordingInfo, write_recording
-from hexapod_ga.run import evaluation_settings, parse_ablate
 from hexapod_ga.sim import Rollout, Traces
 from hexapod_ga.sim.base import Ending
 

@@ -71,8 +71,12 @@ import pandas as pd
 from hexapod_ga import records, robot
 from hexapod_ga.cli_config import run_config_from_dict
 from hexapod_ga.config import AblateMode, Engine, MujocoConfig, RunConfig, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator, validate_genome
-from hexapod_ga.run import evaluation_settings
+from hexapod_ga.evaluation import (
+    EvaluationSettings,
+    GaitEvaluator,
+    evaluation_settings,
+    validate_genome,
+)
 
 log = logging.getLogger("hexapod_ga.robustness")
 

@@ -28,28 +28,13 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import records, robot
-from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig
-from hexapod_ga.evaluation import Evaluation, EvaluationSettings
+from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig, parse_ablate
+from hexapod_ga.evaluation import Evaluation, evaluation_settings
 from hexapod_ga.evaluator import Evaluator
 from hexapod_ga.sim.base import Ending
 from hexapod_ga.strategies import make_strategy
 
 log = logging.getLogger("hexapod_ga")
-
-
-def parse_ablate(ablate: str) -> int | None:
-    """``"none"`` -> None, ``"2"`` -> 2 (the value is validated when the config is read)."""
-    return None if str(ablate) == "none" else int(ablate)
-
-
-def evaluation_settings(cfg: RunConfig) -> EvaluationSettings:
-    return EvaluationSettings(
-        sim=cfg.sim,
-        controller=cfg.controller,
-        fitness=cfg.fitness,
-        ablate=parse_ablate(cfg.ablate),
-        ablate_mode=cfg.ablate_mode,
-    )
 
 
 def evaluations_per_generation(cfg: RunConfig) -> int:
