@@ -1,14 +1,19 @@
-"""The run folder's writer (hexapod_ga.records): checked pickles, the journal, the folder lock."""
+"""The run folder's writer (hexapod_ga.records): checked pickles, the journal, the folder lock,
+tables built without pandas."""
 
 from __future__ import annotations
 
 import errno
+import math
 import os
 import pickle
 import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 import pytest
 
 from hexapod_ga import records
@@ -130,3 +135,37 @@ def test_a_file_system_without_locks_runs_unguarded_and_says_so(tmp_path, monkey
         assert "not guarding against a second process" in caplog.text
     finally:
         lock.release()
+
+
+# -- tables built without pandas ------------------------------------------------------------
+SCHEMA = pa.schema([("name", pa.large_string()), ("seed", pa.int64()), ("value", pa.float64())])
+
+
+@pytest.mark.parametrize(
+    "columns",
+    [
+        {"name": ["a", "", "ünï ☃"], "seed": [0, -3, 2**40], "value": [1.5, math.nan, -0.0]},
+        {"name": ["x", "y"], "seed": [1, 2], "value": [math.nan, math.nan]},
+        {"name": [], "seed": [], "value": []},
+    ],
+    ids=["mixed", "all-nan", "empty"],
+)
+def test_a_table_without_pandas_is_the_one_pandas_makes(tmp_path, columns):
+    """Types, values and nulls (a NaN float is null, as ``pa.Table.from_pandas`` makes it) as
+    pandas's table, and pandas reads back the same frame from either file."""
+    table = records.arrow_table(columns, SCHEMA)
+    table.validate(full=True)
+    frame = pd.DataFrame(columns).astype({"name": "str", "seed": "int64", "value": "float64"})
+    by_pandas = pa.Table.from_pandas(frame, schema=SCHEMA, preserve_index=False)
+    assert table.equals(by_pandas)
+    assert table["value"].null_count == by_pandas["value"].null_count
+    records.atomic_write_table(tmp_path / "ours.parquet", table)
+    records.atomic_write_parquet(tmp_path / "pandas.parquet", frame)
+    ours, theirs = (pd.read_parquet(tmp_path / f"{name}.parquet") for name in ("ours", "pandas"))
+    assert list(ours.dtypes) == list(theirs.dtypes) and ours.equals(theirs)
+    assert pq.read_table(tmp_path / "ours.parquet").equals(by_pandas)
+
+
+def test_a_table_without_pandas_takes_only_the_types_it_knows():
+    with pytest.raises(TypeError, match="int32"):
+        records.arrow_table({"n": [1]}, pa.schema([("n", pa.int32())]))

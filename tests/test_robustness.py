@@ -4,17 +4,21 @@ evaluation's, bit for bit), its command line, and its bad input."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pytest
 
 from hexapod_ga import records, robot, robustness
 from hexapod_ga.cli_config import compose_config, to_run_config
 from hexapod_ga.config import AblateMode, Engine, MujocoConfig, SimConfig
-from hexapod_ga.evaluation import GaitEvaluator, evaluation_settings
+from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator, evaluation_settings
 
 LEGS = robot.LEG_NAMES
 
@@ -119,6 +123,43 @@ def test_fraction_kept_is_the_ratio_and_nan_without_a_positive_own_fitness():
     assert np.isnan(robustness.fraction_kept(1.0, 0.0))
 
 
+IDENTITY = {
+    "engine": "pybullet",
+    "fitness_name": "paper",
+    "scale": "smoke",
+    "strategy": "coev",
+    "ablate": "2",
+    "seed": 3,
+}
+
+
+@pytest.mark.parametrize("own_fitness", [2.0, 0.0], ids=["kept", "nothing-to-keep"])
+def test_the_table_is_the_one_pandas_made_and_its_median_is_pandass(own_fitness):
+    """robustness.parquet's columns, types and values as when the table was a DataFrame (a NaN
+    fraction kept stored as null), and the command's median fraction kept as pandas's."""
+    tests = robustness.robustness_tests(EvaluationSettings(ablate=2))
+    fitnesses = np.linspace(-0.5, 2.5, len(tests))
+    table = robustness.robustness_table(IDENTITY, own_fitness, tests, fitnesses)
+    rows = [
+        {
+            **IDENTITY,
+            "test": test.name,
+            "family": test.family,
+            "setting": test.setting,
+            "fitness": fitness,
+            "own_fitness": own_fitness,
+            "fraction_kept": robustness.fraction_kept(fitness, own_fitness),
+        }
+        for test, fitness in zip(tests, fitnesses.tolist(), strict=True)
+    ]
+    frame = pd.DataFrame(rows, columns=list(robustness.COLUMNS)).astype({"seed": "int64"})
+    assert table.equals(pa.Table.from_pandas(frame, preserve_index=False))
+    assert table.schema == robustness.SCHEMA
+    median = frame[frame["family"] != robustness.OWN]["fraction_kept"].median()
+    got = robustness.median_kept(table)
+    assert got == median or (math.isnan(got) and math.isnan(median))
+
+
 # -- the fitness of a test is a direct evaluation's ------------------------------------------
 @pytest.mark.slow  # real simulations
 @pytest.mark.parametrize("engine", [e.value for e in Engine])
@@ -199,6 +240,28 @@ def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
     out = capsys.readouterr().out
     assert len(re.findall(r"^\[\d+/15\] ", out, re.M)) == 15
     assert "fail-RM-limp" in out and "wrote " in out
+
+
+def test_the_command_imports_neither_pandas_nor_hydra(tmp_path, random_genomes):
+    """pandas took 0.3-0.5 s of a robustness job of 4 s at the demo scale (pyarrow's ``pa.array``
+    imports it too): the command reads the run and writes its table without it, and rebuilds the
+    run's config without Hydra."""
+    folder = make_run_folder(tmp_path / "run", random_genomes[0], "scale=smoke", "ablate=1")
+    out = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "hexapod_ga.robustness", str(folder)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    imported = {
+        line.rsplit("|", 1)[1].strip()
+        for line in out.stderr.splitlines()
+        if line.startswith("import time:") and "|" in line
+    }
+    assert {"hexapod_ga.records", "pyarrow", "mujoco"} <= imported  # the log is read
+    assert not {name for name in imported if name.split(".")[0] in ("pandas", "hydra")}
+    assert (folder / records.ROBUSTNESS).is_file()
 
 
 def _bad(tmp_path: Path, case: str) -> Path:

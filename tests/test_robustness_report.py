@@ -51,8 +51,8 @@ def fabricate_tests(run: Path, engine: str = ENGINE, reproduced: bool = True) ->
         "ablate": ablate,
         "seed": int(seed),
     }
-    frame = robustness.robustness_frame(identity, own, tests, fitnesses)
-    records.atomic_write_parquet(run / records.ROBUSTNESS, frame)
+    table = robustness.robustness_table(identity, own, tests, fitnesses)
+    records.atomic_write_table(run / records.ROBUSTNESS, table)
     return run
 
 

@@ -45,15 +45,18 @@ import socket
 import subprocess
 import sys
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from hexapod_ga import robot
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 log = logging.getLogger("hexapod_ga")
 
@@ -232,11 +235,46 @@ def atomic_write_json(path: Path, obj: Any) -> None:
 
 
 def atomic_write_parquet(path: Path, frame: pd.DataFrame) -> None:
+    """A DataFrame (its index left out) as :func:`atomic_write_table` writes a table."""
+    atomic_write_table(path, pa.Table.from_pandas(frame, preserve_index=False))
+
+
+def atomic_write_table(path: Path, table: pa.Table) -> None:
     """Parquet, zstd-compressed, one chunk per column so the bytes depend only on the data."""
-    table = pa.Table.from_pandas(frame, preserve_index=False).combine_chunks()
     sink = pa.BufferOutputStream()
-    pq.write_table(table, sink, compression="zstd")
+    pq.write_table(table.combine_chunks(), sink, compression="zstd")
     atomic_write_bytes(path, sink.getvalue().to_pybytes())
+
+
+def arrow_table(columns: dict[str, Sequence[Any]], schema: pa.Schema) -> pa.Table:
+    """A table of plain values, one sequence per field of ``schema``: int64, float64 (a NaN
+    stored as null, as ``pa.Table.from_pandas`` stores it) or large_string (pandas's strings).
+
+    Built from Arrow buffers, not with ``pa.array``, which imports pandas (0.3 s) when it is
+    installed, to ask whether the values are pandas's: most of a short command's start.
+    """
+    return pa.Table.from_arrays(
+        [_arrow_array(columns[field.name], field.type) for field in schema], schema=schema
+    )
+
+
+def _arrow_array(values: Sequence[Any], type_: pa.DataType) -> pa.Array:
+    validity = None
+    if type_ == pa.large_string():
+        data = [str.encode(value) for value in values]
+        offsets = np.cumsum([0, *map(len, data)], dtype=np.int64)
+        buffers = [pa.py_buffer(offsets), pa.py_buffer(b"".join(data))]
+    elif type_ == pa.int64():
+        buffers = [pa.py_buffer(np.ascontiguousarray(values, dtype=np.int64))]
+    elif type_ == pa.float64():
+        numbers = np.ascontiguousarray(values, dtype=np.float64)
+        nan = np.isnan(numbers)
+        if nan.any():
+            validity = pa.py_buffer(np.packbits(~nan, bitorder="little"))
+        buffers = [pa.py_buffer(numbers)]
+    else:
+        raise TypeError(f"arrow_table: {type_} columns are not supported")
+    return pa.Array.from_buffers(type_, len(values), [validity, *buffers])
 
 
 # A pickle file of the project (the checkpoint) starts with this magic, the payload's length
@@ -378,6 +416,9 @@ def evaluations_frame(
     (True: the gait is bit-identical to an earlier one of the run, whose fitness it was given
     without a new simulation; it still counts against the budget).
     """
+    # imported here: python -m hexapod_ga.robustness imports this module, not pandas (0.3 s)
+    import pandas as pd
+
     from hexapod_ga.sim.base import Ending
 
     columns: dict[str, Any] = {

@@ -51,6 +51,9 @@ The tests and their settings are pure functions of the run's ``EvaluationSetting
 (:func:`robustness_tests`); :func:`evaluate_tests` simulates them, one simulator per distinct
 physics set-up (the leg tests share the run's own), and logs each test as it goes. Everything
 is deterministic: the same run folder and code give the same bytes.
+
+The command is one short job per run, so its start counts: it imports neither pandas (0.3 s;
+the table is built from Arrow buffers, ``records.arrow_table``) nor Hydra.
 """
 
 from __future__ import annotations
@@ -58,6 +61,7 @@ from __future__ import annotations
 import argparse
 import logging
 import math
+import statistics
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -66,7 +70,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
+import pyarrow as pa
 
 from hexapod_ga import records, robot
 from hexapod_ga.cli_config import run_config_from_dict
@@ -92,8 +96,25 @@ FAMILIES: tuple[str, ...] = (FINER_STEP, OTHER_ENGINE, LEG_FAILED, FRICTION)  # 
 REFERENCE_STEP = 0.001  # s: the physics step both settings studies compare against
 FAILED_MODES: tuple[AblateMode, ...] = (AblateMode.locked, AblateMode.limp)
 FRICTIONS: tuple[float, ...] = (0.7, 1.3)
-IDENTITY = ("engine", "fitness_name", "scale", "strategy", "ablate", "seed")
-COLUMNS = (*IDENTITY, "test", "family", "setting", "fitness", "own_fitness", "fraction_kept")
+# robustness.parquet's columns and their types (the strings large_string, as pandas wrote them)
+SCHEMA = pa.schema(
+    [
+        ("engine", pa.large_string()),
+        ("fitness_name", pa.large_string()),
+        ("scale", pa.large_string()),
+        ("strategy", pa.large_string()),
+        ("ablate", pa.large_string()),
+        ("seed", pa.int64()),
+        ("test", pa.large_string()),
+        ("family", pa.large_string()),
+        ("setting", pa.large_string()),
+        ("fitness", pa.float64()),
+        ("own_fitness", pa.float64()),
+        ("fraction_kept", pa.float64()),
+    ]
+)
+COLUMNS = tuple(SCHEMA.names)
+IDENTITY = COLUMNS[:6]  # the run's: the same in every row
 USAGE_ERROR = 2
 
 
@@ -262,12 +283,12 @@ def fraction_kept(fitness: float, own_fitness: float) -> float:
     return fitness / own_fitness
 
 
-def robustness_frame(
+def robustness_table(
     identity: dict[str, Any],
     own_fitness: float,
     tests: Sequence[RobustnessTest],
     fitnesses: Sequence[float],
-) -> pd.DataFrame:
+) -> pa.Table:
     """The ``robustness.parquet`` table: one row per test (columns in the module's table)."""
     rows = [
         {
@@ -281,8 +302,20 @@ def robustness_frame(
         }
         for test, fitness in zip(tests, fitnesses, strict=True)
     ]
-    frame = pd.DataFrame(rows, columns=list(COLUMNS))
-    return frame.astype({"seed": "int64"})
+    return records.arrow_table({name: [row[name] for row in rows] for name in COLUMNS}, SCHEMA)
+
+
+def median_kept(table: pa.Table) -> float:
+    """The median fraction kept of a table's tests but ``own``, NaN ones left out (as pandas's
+    ``median``); NaN if none is left."""
+    kept = [
+        value
+        for family, value in zip(
+            table["family"].to_pylist(), table["fraction_kept"].to_pylist(), strict=True
+        )
+        if family != OWN and value is not None and not math.isnan(value)
+    ]
+    return statistics.median(kept) if kept else math.nan
 
 
 class RunFolderError(ValueError):
@@ -325,7 +358,7 @@ def read_run(run_dir: Path | str) -> RunToTest:
     return RunToTest(cfg, settings, genome, own_fitness)
 
 
-def robustness_of_run(run_dir: Path | str) -> pd.DataFrame:
+def robustness_of_run(run_dir: Path | str) -> pa.Table:
     """Every test of a run folder's best gait, logged as it goes; the ``robustness.parquet``
     table (not written)."""
     run = read_run(run_dir)
@@ -357,7 +390,7 @@ def robustness_of_run(run_dir: Path | str) -> pd.DataFrame:
             own,
             run.own_fitness,
         )
-    return robustness_frame(run_identity(run.config), run.own_fitness, tests, fitnesses)
+    return robustness_table(run_identity(run.config), run.own_fitness, tests, fitnesses)
 
 
 # -- command line -----------------------------------------------------------------------------
@@ -382,7 +415,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     log.setLevel(logging.INFO)
     start = time.perf_counter()
     try:
-        frame = robustness_of_run(args.run_dir)
+        table = robustness_of_run(args.run_dir)
     except RunFolderError as exc:
         parser.exit(
             USAGE_ERROR,
@@ -392,11 +425,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         log.removeHandler(handler)
     path = args.run_dir / OUTPUT
-    records.atomic_write_parquet(path, frame)
-    tested = frame[frame["family"] != OWN]
+    records.atomic_write_table(path, table)
+    tested = sum(family != OWN for family in table["family"].to_pylist())
     print(
-        f"wrote {path}: {len(tested)} tests, median fraction kept "
-        f"{tested['fraction_kept'].median():.3f}, in {time.perf_counter() - start:.1f} s"
+        f"wrote {path}: {tested} tests, median fraction kept {median_kept(table):.3f}, "
+        f"in {time.perf_counter() - start:.1f} s"
     )
     return 0
 
