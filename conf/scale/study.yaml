@@ -5,21 +5,23 @@
 # both fitnesses). Five seeds per cell are the fewest with which a two-sided Mann-Whitney U test
 # of 5 against 5 runs can reach p < 0.05 after Holm's correction over two conditions (its
 # smallest p is 2/252 = 0.0079, x 2 = 0.016).
-# - 3000 evaluations per run: five times the demo's, twice the smallest budget every strategy
-#   meets exactly (60 x 50 = 10 x 300 = 12 x 250); 10 coevolution generations with all legs, 12
-#   with a leg disabled.
 # - PyBullet, the project's reference engine. MuJoCo is ~8x cheaper but ranks random gaits
 #   only roughly as PyBullet does (rho 0.65, docs/mujoco.md), so a MuJoCo study would answer
 #   for another simulator.
 # - The demo's 4.16 s window (130 control steps, 2.08 gait cycles at 0.5 Hz, enough for the gait
-#   measures) at a 16 ms physics step: rho 0.918 against 1 ms over the physics study's 21 gaits
-#   (docs/physics-study.md), where the default 8 ms has 0.968 at twice the cost. Half the
-#   evaluations at 8 ms would fit the same time; this study spends the time on generations.
+#   measures), a fifth of the paper's 20 s.
+# - The 8 ms physics step (PyBullet's default): over the tripod and 50 random gaits in the 4.16 s
+#   window, Spearman rho 0.970 against 1 ms, where the demo's 16 ms has only 0.740 at half the
+#   cost (docs/physics-study.md, "The demo's window"): the project's rule (rho >= 0.95, tripod
+#   within 5 %) picks 8 ms for this window too.
+# - 1500 evaluations per run, what fits the 2 hours at 8 ms: the smallest budget every strategy
+#   meets exactly (30 x 50 = 5 x 300 = 6 x 250); 5 coevolution generations with all legs, 6 with
+#   a leg disabled; 2.5 times the demo's.
 scale: study
-budget: 3000
+budget: 1500
 sim:
   window: 4.16
-  physics_step: 0.016   # PyBullet's
+  physics_step: 0.008   # PyBullet's (its default)
   mujoco:
     timestep: 0.008
     contact_timeconst: 0.04
