@@ -4,9 +4,10 @@
 # the window are chosen per engine with ${by_engine:${sim.engine},<pybullet>,<mujoco>}:
 # - PyBullet: 600 evaluations (two coevolution generations; 500 with a leg disabled) of a 4.16 s
 #   window (130 control steps, 2.08 gait cycles at 0.5 Hz: enough for the gait measures, which
-#   need 2) at a 16 ms physics step, which halves the cost of the 8 ms default at a Spearman rho
-#   of 0.92 against 1 ms (docs/physics-study.md); 8 ms with a ~2 s window would leave less than
-#   one gait cycle per evaluation.
+#   need 2) at a 16 ms physics step, which halves the cost of the 8 ms default; 8 ms with a ~2 s
+#   window would leave less than one gait cycle per evaluation. Its price: in this window 16 ms
+#   ranks gaits at a Spearman rho of only 0.74 against 1 ms (8 ms: 0.97; docs/physics-study.md,
+#   "The demo's window"). The demo shows the machinery; the study scale (study.yaml) is 8 ms.
 # - MuJoCo: the same 600 evaluations of the paper's 20 s window, at an 8 ms timestep with 40 ms
 #   contacts, about 8x cheaper than PyBullet's default at rho 0.84 against MuJoCo's 1 ms
 #   (docs/mujoco.md). Measured, this sweep takes about 32-34 min on 2 cores, just over the half hour
