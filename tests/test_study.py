@@ -92,25 +92,29 @@ def test_each_committed_table_is_recomputed_from_the_committed_summaries(name, w
     assert out.read_bytes() == (REPORTS / name).read_bytes()
 
 
-def what_we_found() -> str:
-    """The README's "What we found" section."""
-    text = (REPO / "README.md").read_text()
-    section = text.split("\n## What we found\n", 1)[1]
-    return section.split("\n## ", 1)[0]
+def section(path: Path, heading: str) -> str:
+    """The text of a Markdown file's ``## heading`` section."""
+    text = path.read_text()
+    return text.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
 
 
-def test_every_number_of_the_readmes_findings_is_in_the_studys_tables():
-    section = what_we_found()
-    assert "docs/results/study/" in section
+DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
+
+
+@pytest.mark.parametrize(
+    ("path", "heading"), [(REPO / "README.md", "What we found"), (PAGE, "What it found")]
+)
+def test_every_number_of_the_findings_sections_is_in_the_studys_tables(path, heading):
+    text = section(path, heading)
+    assert "docs/results/study/" in text or path == PAGE
     tables = "\n".join(
         (REPORTS / name).read_text()
         for name in ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
     )
-    shown = set(re.findall(r"(?<![\w.])\d+\.\d+(?![\w.])", tables))
-    numbers = re.findall(r"(?<![\w.])\d+\.\d+(?![\w.])", section)
+    numbers = DECIMAL.findall(text)
     assert len(numbers) >= 12  # A12, p_Holm and a spread for each condition and fitness
-    missing = sorted(set(numbers) - shown)
-    assert not missing, f"numbers in the README's section but in no table of the study: {missing}"
+    missing = sorted(set(numbers) - set(DECIMAL.findall(tables)))
+    assert not missing, f"numbers in {path.name}'s section but in no table of the study: {missing}"
 
 
 def page_command() -> list[str]:
@@ -131,7 +135,7 @@ def test_the_pages_command_plans_exactly_the_studys_runs_with_its_settings(tmp_p
         timeout=300,
     )
     assert out.returncode == 0, out.stderr[-3000:]
-    planned = re.findall(r"^python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >", out.stdout, re.M)
+    planned = re.findall(r"python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >", out.stdout)
     folders = sorted(folder for _, folder in planned)
     studied = sorted(run["run"] for meta in metas() for run in meta["runs"])
     assert len(studied) == 2 * 3 * 2 * 5 and folders == studied
@@ -167,5 +171,5 @@ def test_the_page_names_the_commit_of_every_run_and_how_long_it_took():
     (commit,) = commits
     assert commit[:7] in page
     assert all(run["status"] == "complete" for meta in metas() for run in meta["runs"])
-    for needed in ("wall time", "CPU s per evaluation", "2 cores"):
+    for needed in ("wall time", "CPU s per 20 s evaluation", "2 cores"):
         assert needed in page
