@@ -15,7 +15,7 @@ engine: pybullet
 fitness: paper
 
 # Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop),
-# study (docs/results/study/: about 2 hours on 2 cores), paper.
+# study (docs/results/study/: about an hour on 2 cores), paper.
 scale: demo
 
 # The strategies compared (src/hexapod_ga/strategies/).

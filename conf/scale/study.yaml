@@ -1,5 +1,5 @@
 # @package _global_
-# A study on one 2-core machine (docs/results/study/): about 2 hours for its sweep of 60 runs,
+# A study on one 2-core machine (docs/results/study/): its sweep of 60 runs took 1 h 05 min,
 #   snakemake --cores 2 --config scale=study 'conditions=[none,1]' 'fitness=[paper,walking]'
 # (all legs working and the right middle leg disabled; 3 strategies x 5 seeds, conf/sweep.yaml;
 # both fitnesses). Five seeds per cell are the fewest with which a two-sided Mann-Whitney U test
@@ -14,9 +14,10 @@
 #   window, Spearman rho 0.970 against 1 ms, where the demo's 16 ms has only 0.740 at half the
 #   cost (docs/physics-study.md, "The demo's window"): the project's rule (rho >= 0.95, tripod
 #   within 5 %) picks 8 ms for this window too.
-# - 1500 evaluations per run, what fits the 2 hours at 8 ms: the smallest budget every strategy
-#   meets exactly (30 x 50 = 5 x 300 = 6 x 250); 5 coevolution generations with all legs, 6 with
-#   a leg disabled; 2.5 times the demo's.
+# - 1500 evaluations per run, sized for 2 hours at 8 ms from a cost measured on a loaded machine
+#   (it took half that; 3000 would fit 2 hours): the smallest budget every strategy meets exactly
+#   (30 x 50 = 5 x 300 = 6 x 250); 5 coevolution generations with all legs, 6 with a leg
+#   disabled; 2.5 times the demo's.
 scale: study
 budget: 1500
 sim:
