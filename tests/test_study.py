@@ -33,6 +33,16 @@ def summary_files(*names: str) -> list[str]:
     return args
 
 
+def summary_pairs(first: str, second: str) -> list[str]:
+    """``--summary-in FIRST SECOND`` for each fitness's summary (the gaits and robustness
+    report's command line)."""
+    return [
+        arg
+        for f in FITNESSES
+        for arg in ("--summary-in", str(SUMMARIES[f] / first), str(SUMMARIES[f] / second))
+    ]
+
+
 def metas() -> list[dict]:
     return [json.loads((SUMMARIES[f] / "meta.json").read_text()) for f in FITNESSES]
 
@@ -51,37 +61,13 @@ FITNESS_SUMMARY = ("--curves=curves.parquet", "--finals=finals.parquet", "--meta
         (
             "robustness.tex",
             lambda out: robustness.main(
-                [
-                    *(
-                        arg
-                        for f in FITNESSES
-                        for arg in (
-                            "--summary-in",
-                            str(SUMMARIES[f] / "robustness.parquet"),
-                            str(SUMMARIES[f] / "robustness.json"),
-                        )
-                    ),
-                    "--table",
-                    out,
-                ]
+                [*summary_pairs("robustness.parquet", "robustness.json"), "--table", out]
             ),
         ),
         (
             "gaits.tex",
             lambda out: gaits.main(
-                [
-                    *(
-                        arg
-                        for f in FITNESSES
-                        for arg in (
-                            "--summary-in",
-                            str(SUMMARIES[f] / "gait_runs.parquet"),
-                            str(SUMMARIES[f] / "contacts.parquet"),
-                        )
-                    ),
-                    "--table",
-                    out,
-                ]
+                [*summary_pairs("gait_runs.parquet", "contacts.parquet"), "--table", out]
             ),
         ),
     ],

@@ -276,6 +276,25 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
     records.atomic_write_json(Path(meta), summary.meta)
 
 
+def summaries_from_command_line(
+    prog: str, description: str, out_help: str, argv: Sequence[str] | None = None
+) -> tuple[list[tuple[pd.DataFrame, pd.DataFrame, dict]], Path]:
+    """The command line the report steps share (``table``, ``findings``, ``figures``): one
+    ``--curves``, ``--finals`` and ``--meta`` file per setting and an ``--out``; returns the
+    summaries (:func:`read_summaries`) and ``--out``. Files that do not pair up exit with one
+    line (argparse's usage error, exit 2)."""
+    parser = argparse.ArgumentParser(prog=prog, description=description)
+    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
+    parser.add_argument("--out", required=True, type=Path, help=out_help)
+    args = parser.parse_args(argv)
+    try:
+        return read_summaries(args.curves, args.finals, args.meta), args.out
+    except ValueError as error:
+        parser.error(str(error))
+
+
 def read_summaries(
     curves: Sequence[Path], finals: Sequence[Path], metas: Sequence[Path]
 ) -> list[tuple[pd.DataFrame, pd.DataFrame, dict]]:

@@ -46,7 +46,6 @@ Command line (what the Snakemake rule ``figures`` calls); ``--curves``, ``--fina
 
 from __future__ import annotations
 
-import argparse
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -397,21 +396,12 @@ def _footer(fig: plt.Figure, *metas: dict) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.figures", description=__doc__.split("\n\n")[0]
+    summaries, out = aggregate.summaries_from_command_line(
+        "python -m hexapod_ga.report.figures", __doc__.split("\n\n")[0], "folder to draw into", argv
     )
-    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--out", required=True, type=Path, help="folder to draw into")
-    args = parser.parse_args(argv)
-    try:
-        summaries = aggregate.read_summaries(args.curves, args.finals, args.meta)
-    except ValueError as error:
-        parser.error(str(error))
-    written = write_figures(summaries, args.out)
+    written = write_figures(summaries, out)
     settings = "; ".join(labels.setting_label(meta) for _, _, meta in summaries)
-    print(f"wrote {len(written)} files to {args.out} ({settings})")
+    print(f"wrote {len(written)} files to {out} ({settings})")
 
 
 if __name__ == "__main__":

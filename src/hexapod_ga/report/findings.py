@@ -31,9 +31,7 @@ Command line (what the Snakemake rule ``findings`` calls), one file per setting 
 
 from __future__ import annotations
 
-import argparse
 from collections.abc import Sequence
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -303,24 +301,18 @@ def _p_text(p: float) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.findings", description=__doc__.split("\n\n")[0]
+    summaries, out = aggregate.summaries_from_command_line(
+        "python -m hexapod_ga.report.findings",
+        __doc__.split("\n\n")[0],
+        "findings.md to write",
+        argv,
     )
-    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--out", required=True, type=Path, help="findings.md to write")
-    args = parser.parse_args(argv)
-    try:
-        summaries = aggregate.read_summaries(args.curves, args.finals, args.meta)
-    except ValueError as error:
-        parser.error(str(error))
     parts = [
         (ahead(curves, meta), spread(finals, meta), meta) for curves, finals, meta in summaries
     ]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(args.out, to_markdown(parts).encode())
-    print(f"wrote {args.out} ({'; '.join(labels.setting_label(m) for _, _, m in parts)})")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_bytes(out, to_markdown(parts).encode())
+    print(f"wrote {out} ({'; '.join(labels.setting_label(m) for _, _, m in parts)})")
 
 
 if __name__ == "__main__":

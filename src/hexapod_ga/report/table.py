@@ -28,9 +28,7 @@ Command line (what the Snakemake rule ``table`` calls); ``--curves``, ``--finals
 
 from __future__ import annotations
 
-import argparse
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -241,23 +239,14 @@ def _p_value(p: float) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.table", description=__doc__.split("\n\n")[0]
+    summaries, out = aggregate.summaries_from_command_line(
+        "python -m hexapod_ga.report.table", __doc__.split("\n\n")[0], "results.tex to write", argv
     )
-    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--out", required=True, type=Path, help="results.tex to write")
-    args = parser.parse_args(argv)
-    try:
-        summaries = aggregate.read_summaries(args.curves, args.finals, args.meta)
-    except ValueError as error:
-        parser.error(str(error))
     parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(args.out, to_latex(parts).encode())
+    out.parent.mkdir(parents=True, exist_ok=True)
+    records.atomic_write_bytes(out, to_latex(parts).encode())
     settings = "; ".join(labels.setting_label(meta) for _, meta in parts)
-    print(f"wrote {args.out} ({settings})")
+    print(f"wrote {out} ({settings})")
 
 
 if __name__ == "__main__":
