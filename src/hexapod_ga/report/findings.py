@@ -80,12 +80,7 @@ def ahead(curves: pd.DataFrame, meta: dict) -> pd.DataFrame:
         values = best_so_far_at(curves, evaluations)
         block = []
         for ablate in meta["conditions"]:
-            row: dict[str, float | str | int] = {
-                "engine": meta["engine"],
-                "fitness": meta["fitness"],
-                "ablate": ablate,
-                "evaluations": evaluations,
-            }
+            row = _row_head(meta, ablate, evaluations)
             samples = {s: _sample(values, s, ablate, "best_so_far") for s in meta["strategies"]}
             for strategy, sample in samples.items():
                 row |= _mean_sd(strategy, sample)
@@ -129,12 +124,7 @@ def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
     """
     rows = []
     for ablate in meta["conditions"]:
-        row: dict[str, float | str | int] = {
-            "engine": meta["engine"],
-            "fitness": meta["fitness"],
-            "ablate": ablate,
-            "evaluations": meta["common_evaluations"],
-        }
+        row = _row_head(meta, ablate, meta["common_evaluations"])
         samples = {s: _sample(finals, s, ablate, "best_fitness_common") for s in meta["strategies"]}
         for strategy, sample in samples.items():
             row[f"{strategy}_sd"] = sample.std(ddof=1) if sample.size > 1 else np.nan
@@ -183,7 +173,7 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
         for _, row in ahead_table.iterrows():
             cells = [labels.condition_label(row["ablate"]), f"{row['evaluations']:,}"]
             cells += [_mean_sd_text(row, s) for s in strategies]
-            cells += [_number(row["a12"]), _p_text(row["p_holm"]), row["verdict"]]
+            cells += [_number(row["a12"]), labels.p_value_text(row["p_holm"]), row["verdict"]]
             lines.append(_row(cells))
         common = meta["common_evaluations"]
         lines += [
@@ -204,7 +194,7 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
         for _, row in spread_table.iterrows():
             cells = [labels.condition_label(row["ablate"])]
             cells += [_number(row.get(f"{s}_sd", np.nan)) for s in strategies]
-            cells += [_number(row["sd_ratio"]), _p_text(row["p_holm"]), row["verdict"]]
+            cells += [_number(row["sd_ratio"]), labels.p_value_text(row["p_holm"]), row["verdict"]]
             lines.append(_row(cells))
     return "\n".join(lines) + "\n"
 
@@ -256,6 +246,16 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
     return fig
 
 
+def _row_head(meta: dict, ablate: str, evaluations: int) -> dict[str, float | str | int]:
+    """The columns every row of both tables starts with: which setting, condition and count."""
+    return {
+        "engine": meta["engine"],
+        "fitness": meta["fitness"],
+        "ablate": ablate,
+        "evaluations": evaluations,
+    }
+
+
 def _sample(frame: pd.DataFrame, strategy: str, ablate: str, column: str) -> np.ndarray:
     chosen = (frame["strategy"] == strategy) & (frame["ablate"] == ablate)
     return frame.loc[chosen, column].to_numpy(dtype=float)
@@ -292,12 +292,6 @@ def _mean_sd_text(row: pd.Series, strategy: str) -> str:
     if not np.isfinite(mean):
         return "--"
     return f"{mean:.2f} ± {sd:.2f}" if np.isfinite(sd) else f"{mean:.2f}"
-
-
-def _p_text(p: float) -> str:
-    if not np.isfinite(p):
-        return "--"
-    return "<0.001" if p < 0.001 else f"{p:.3f}"
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -13,6 +13,7 @@ setting side by side when the sweep has more than one.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from typing import Any
 
@@ -116,3 +117,10 @@ def provenance(meta: dict[str, Any]) -> str:
         f"{seeds_text(meta['seeds'])}, "
         f"budget {meta['budget']:,} evaluations per run, window {meta['window']:g} s"
     )
+
+
+def p_value_text(p: float) -> str:
+    """A p-value as the report shows it: ``0.032``, ``<0.001``, or ``--`` where no test was done."""
+    if not math.isfinite(p):
+        return "--"
+    return "<0.001" if p < 0.001 else f"{p:.3f}"

@@ -233,9 +233,9 @@ def _generations(value: float) -> str:
 
 
 def _p_value(p: float) -> str:
-    if not np.isfinite(p):
-        return "--"
-    return "$<0.001$" if p < 0.001 else f"{p:.3f}"
+    """:func:`labels.p_value_text`, its ``<`` in math mode."""
+    text = labels.p_value_text(p)
+    return f"${text}$" if text.startswith("<") else text
 
 
 def main(argv: Sequence[str] | None = None) -> None:
