@@ -14,11 +14,13 @@ import pandas as pd
 import pytest
 from scipy import stats as scipy_stats
 
-from hexapod_ga.report import aggregate, findings, labels, table
+from hexapod_ga.report import aggregate, findings, labels, stats, table
 
 CONDITIONS = ("none", "1")
 SEEDS = tuple(range(5))
 STEP = 50  # evaluations per effective generation
+SEPARATED = ([5.0, 6, 7, 8, 9], [1.0, 2, 3, 4, 4.5])
+TIGHT_WIDE = ([5.0, 5.01, 4.99, 5.0, 5.02], [1.0, 9.0, 3.0, 7.0, 5.0])
 
 
 def made_up_summary(
@@ -113,15 +115,6 @@ def test_behind_is_named_and_overlap_is_no_difference():
     assert (overlap["p_holm"] > 0.05).all()
 
 
-def test_brown_forsythe_is_levenes_test_about_the_median():
-    rng = np.random.default_rng(3)
-    a, b = rng.normal(0, 1, 5), rng.normal(0, 4, 5)
-    expected = scipy_stats.levene(a, b, center="median").pvalue
-    assert findings.brown_forsythe(a, b) == pytest.approx(expected, rel=1e-12)
-    assert findings.brown_forsythe(np.ones(5), np.full(5, 2.0)) == 1.0
-    assert np.isnan(findings.brown_forsythe(np.array([1.0]), b))
-
-
 def test_spread_names_the_strategy_that_varies_less_only_when_the_test_says_so():
     tight = [5.0, 5.01, 4.99, 5.0, 5.02]
     wide = [1.0, 9.0, 3.0, 7.0, 5.0]
@@ -136,6 +129,47 @@ def test_spread_names_the_strategy_that_varies_less_only_when_the_test_says_so()
     assert (findings.spread(finals, meta)["verdict"] == "decentralized varies more").all()
     _, finals, meta = made_up_summary(cells([1.0, 2, 3, 4, 5], [2.0, 3, 4, 5, 6.5]))
     assert (findings.spread(finals, meta)["verdict"] == "no difference detected").all()
+
+
+@pytest.mark.parametrize("seeds", [2, 5])
+def test_findings_give_a_verdict_only_where_the_seeds_support_it(seeds):
+    dec, coev = (values[:seeds] for values in SEPARATED)
+    curves, finals, meta = made_up_summary(cells(dec, coev))
+    ahead = findings.ahead(curves, meta)
+    spread = findings.spread(finals, meta)
+    if seeds == 2:
+        assert (ahead["verdict"] == stats.TOO_FEW_SEEDS).all()
+        assert (spread["verdict"] == stats.TOO_FEW_SEEDS).all()
+        assert ahead["p_holm"].isna().all() and spread["p_holm"].isna().all()
+    else:
+        assert (ahead["verdict"] == "decentralized ahead").all()
+        assert spread["untested"].eq("").all() and spread["p_holm"].notna().all()
+    text = findings.to_markdown([(ahead, spread, meta)])
+    assert ("<0.001" in text or "0.016" in text) == (seeds == 5)
+
+
+def test_a_variance_verdict_from_two_seeds_fails():
+    tight, wide = ([v[0], v[-1]] for v in TIGHT_WIDE)
+    _, finals, meta = made_up_summary(cells(tight, wide))
+    verdicts = findings.spread(finals, meta)["verdict"]
+    assert not verdicts.isin(["decentralized varies less", "decentralized varies more"]).any()
+    assert (verdicts == stats.TOO_FEW_SEEDS).all()
+    _, finals, meta = made_up_summary(cells(*TIGHT_WIDE))
+    assert (findings.spread(finals, meta)["verdict"] == "decentralized varies less").all()
+
+
+@pytest.mark.parametrize("seeds", [2, 5])
+def test_results_table_prints_a_p_value_only_where_the_seeds_support_it(seeds):
+    dec, coev = (values[:seeds] for values in SEPARATED)
+    curves, finals, meta = made_up_summary(cells(dec, coev))
+    numbers = table.results(curves, finals, meta)
+    if seeds == 2:
+        assert numbers["p_holm"].isna().all()
+        assert (numbers["untested"] == stats.TOO_FEW_SEEDS).all()
+    else:
+        np.testing.assert_allclose(numbers["p_holm"], 4 / 252)
+        assert (numbers["untested"] == "").all()
+    assert (numbers["a12"] == 1.0).all()  # the effect size is an estimate, shown at any n
 
 
 # -- on an aggregated synthetic sweep ------------------------------------------------------

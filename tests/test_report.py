@@ -14,7 +14,6 @@ import numpy as np
 import pandas as pd
 import pytest
 from PIL import Image
-from scipy import stats as scipy_stats
 
 from hexapod_ga import records, robot
 from hexapod_ga.report import aggregate, figures, labels, stats, table
@@ -498,26 +497,21 @@ def test_table_cells_equal_mean_and_sd_recomputed_from_finals(results_tex, summa
             assert (r"\mathbf" in cells[2 * i]) == (means[strategy] == best)
 
 
-def test_table_tests_decentralized_against_coev_with_holm_over_conditions(results_tex, summary):
+def test_table_prints_no_p_value_that_three_seeds_over_seven_conditions_cannot_support(
+    results_tex, summary
+):
+    # 3 against 3 seeds: the smallest two-sided p is 2/20; Holm over 7 conditions makes it 0.7
     _, finals, _ = summary
-    raw, a12 = [], []
+    text = results_tex.read_text()
+    rows = table_rows(text)
     for ablate in labels.CONDITIONS:
         dec = finals[(finals["strategy"] == "decentralized") & (finals["ablate"] == ablate)]
         coev = finals[(finals["strategy"] == "coev") & (finals["ablate"] == ablate)]
         x, y = dec["best_fitness_common"].to_numpy(), coev["best_fitness_common"].to_numpy()
-        raw.append(scipy_stats.mannwhitneyu(x, y, alternative="two-sided").pvalue)
-        a12.append(np.mean([(a > b) + 0.5 * (a == b) for a in x for b in y]))
-    order = np.argsort(raw)
-    holm = np.empty(len(raw))
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (len(raw) - rank) * raw[i]))
-        holm[i] = running
-    rows = table_rows(results_tex.read_text())
-    for ablate, p, effect in zip(labels.CONDITIONS, holm, a12, strict=True):
         cells = rows[labels.condition_label(ablate)]
-        assert cells[-2] == ("$<0.001$" if p < 0.001 else f"{p:.3f}")
-        assert cells[-1] == f"{effect:.2f}"
+        assert cells[-2] == "--"
+        assert cells[-1] == f"{np.mean([(a > b) + 0.5 * (a == b) for a in x for b in y]):.2f}"
+    assert "not tested, too few seeds" in " ".join(text.split())
 
 
 def test_table_convergence_is_where_the_mean_best_so_far_reaches_90_percent(results_tex, summary):

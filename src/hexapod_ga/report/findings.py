@@ -14,8 +14,11 @@ each setting (engine, fitness) and condition this module puts both claims to the
   about the median, robust to the skewed fitness of failed runs), Holm-corrected across the
   conditions of the setting.
 
-A verdict names the direction only when ``p_Holm < ALPHA``; otherwise it says no difference was
-detected, which with a handful of seeds is not evidence of no difference.
+A comparison is tested only where its seeds can support the test (:func:`stats.location_tests`,
+:func:`stats.spread_tests`, docs/statistics.md); otherwise its verdict says why not ("too few
+seeds", "cannot be tested") and it has no p-value. A verdict names the direction only when
+``p_Holm < ALPHA``; otherwise it says no difference was detected, which with a handful of seeds
+is not evidence of no difference.
 
 :func:`ahead` and :func:`spread` compute the numbers (data frames, tested against the
 summaries); :func:`to_markdown` typesets them; :func:`comparison_figure` draws A12 and the
@@ -36,14 +39,13 @@ from collections.abc import Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-from scipy import stats as scipy_stats
 
 from hexapod_ga import records
 from hexapod_ga.report import aggregate, labels, stats
 from hexapod_ga.report.table import COMPARED
 
 CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common evaluation count
-ALPHA = 0.05
+ALPHA = stats.ALPHA
 FIGURE_STEM = "decentralized-vs-coev"
 
 
@@ -73,12 +75,13 @@ def ahead(curves: pd.DataFrame, meta: dict) -> pd.DataFrame:
     Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations``; for each strategy ``s`` of
     ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n``; then ``a12``,
     ``p`` and ``p_holm`` (Holm across the conditions at the same checkpoint) of decentralized
-    against coev, and ``verdict``.
+    against coev, NaN where not tested; ``untested`` (why not, or ""; see
+    :func:`stats.location_tests`), and ``verdict``.
     """
     rows = []
     for evaluations in checkpoint_evaluations(meta):
         values = best_so_far_at(curves, evaluations)
-        block = []
+        block, pairs = [], []
         for ablate in meta["conditions"]:
             row = _row_head(meta, ablate, evaluations)
             samples = {s: _sample(values, s, ablate, "best_so_far") for s in meta["strategies"]}
@@ -86,32 +89,18 @@ def ahead(curves: pd.DataFrame, meta: dict) -> pd.DataFrame:
                 row |= _mean_sd(strategy, sample)
             a, b = (samples.get(s, np.array([])) for s in COMPARED)
             row["a12"] = stats.vargha_delaney_a12(a, b)
-            row["p"] = stats.mann_whitney_u(a, b)[1]
             block.append(row)
-        adjusted = stats.holm(np.array([row["p"] for row in block], dtype=float))
-        for row, p_holm in zip(block, adjusted, strict=True):
-            row["p_holm"] = p_holm
+            pairs.append((a, b))
+        tests = stats.location_tests(pairs)
+        for i, row in enumerate(block):
+            row |= _test_columns(tests, i)
             row["verdict"] = _verdict(
-                row["a12"] - 0.5, p_holm, (f"{COMPARED[0]} ahead", f"{COMPARED[1]} ahead")
+                row["a12"] - 0.5, tests, i, (f"{COMPARED[0]} ahead", f"{COMPARED[1]} ahead")
             )
         rows += block
     order = {ablate: i for i, ablate in enumerate(meta["conditions"])}
     rows.sort(key=lambda row: (order[row["ablate"]], row["evaluations"]))  # stable: checkpoints
     return pd.DataFrame(rows)
-
-
-def brown_forsythe(a: np.ndarray, b: np.ndarray) -> float:
-    """The p-value of the Brown-Forsythe test of equal variances (Levene's about the median);
-    NaN with fewer than two values in a sample, 1.0 when both samples are constant."""
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
-    if a.size < 2 or b.size < 2:
-        return float("nan")
-    deviations = np.concatenate([np.abs(a - np.median(a)), np.abs(b - np.median(b))])
-    if np.all(deviations == deviations[0]):
-        return 1.0
-    return float(scipy_stats.levene(a, b, center="median").pvalue)
 
 
 def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
@@ -120,9 +109,10 @@ def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
     Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations`` (the common count); for each
     strategy ``s``: ``{s}_sd`` (``ddof=1``) and ``{s}_n`` of ``best_fitness_common``; then
     ``sd_ratio`` (decentralized / coev), ``p`` and ``p_holm`` (Brown-Forsythe, Holm across the
-    conditions) and ``verdict``.
+    conditions; NaN where not tested), ``untested`` (why not, or ""; see
+    :func:`stats.spread_tests`) and ``verdict``.
     """
-    rows = []
+    rows, pairs, directions = [], [], []
     for ablate in meta["conditions"]:
         row = _row_head(meta, ablate, meta["common_evaluations"])
         samples = {s: _sample(finals, s, ablate, "best_fitness_common") for s in meta["strategies"]}
@@ -132,19 +122,19 @@ def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
         a, b = (samples.get(s, np.array([])) for s in COMPARED)
         sd_a, sd_b = (x.std(ddof=1) if x.size > 1 else np.nan for x in (a, b))
         row["sd_ratio"] = sd_a / sd_b if np.isfinite(sd_b) and sd_b > 0 else np.nan
-        row["p"] = brown_forsythe(a, b)
         rows.append(row)
-    table = pd.DataFrame(rows)
-    table["p_holm"] = stats.holm(table["p"].to_numpy())
-    table["verdict"] = [
-        _verdict(
-            np.log(ratio) if np.isfinite(ratio) and ratio > 0 else np.nan,
-            p_holm,
+        pairs.append((a, b))
+        directions.append(np.sign(sd_a - sd_b))
+    tests = stats.spread_tests(pairs)
+    for i, row in enumerate(rows):
+        row |= _test_columns(tests, i)
+        row["verdict"] = _verdict(
+            directions[i],
+            tests,
+            i,
             (f"{COMPARED[0]} varies more", f"{COMPARED[0]} varies less"),
         )
-        for ratio, p_holm in zip(table["sd_ratio"], table["p_holm"], strict=True)
-    ]
-    return table
+    return pd.DataFrame(rows)
 
 
 def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str:
@@ -159,7 +149,11 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
         "effect). p_Holm: two-sided Mann-Whitney U test (ahead?) or Brown-Forsythe test of equal "
         "variances (variance), Holm-corrected across the conditions of a setting (for ahead?, at "
         f"each evaluation count). A verdict names a direction only where p_Holm < {ALPHA:g}. "
-        "Fitness in metres, mean ± s.d. over seeds.",
+        'A comparison is tested only where its data can support the test: "too few seeds" '
+        "where no outcome of that many seeds could give p_Holm < "
+        f"{ALPHA:g} (Mann-Whitney) or there are fewer than {stats.MIN_SPREAD_SEEDS} seeds per "
+        'strategy (Brown-Forsythe), "cannot be tested" where the values are degenerate (all '
+        "tied, or equal deviations from the median). Fitness in metres, mean ± s.d. over seeds.",
     ]
     for ahead_table, spread_table, meta in parts:
         strategies = meta["strategies"]
@@ -269,11 +263,20 @@ def _mean_sd(strategy: str, sample: np.ndarray) -> dict[str, float | int]:
     }
 
 
-def _verdict(direction: float, p_holm: float, words: tuple[str, str]) -> str:
-    """``words[0]`` for a positive direction, ``words[1]`` for a negative one, when
-    ``p_holm < ALPHA``; otherwise that no difference was detected."""
-    if not np.isfinite(p_holm) or not np.isfinite(direction):
-        return "not tested"
+def _test_columns(tests: stats.FamilyTests, i: int) -> dict[str, float | str]:
+    """Comparison ``i`` of a family: ``p``, ``p_holm`` and ``untested`` (why not, or "")."""
+    return {name: column[i] for name, column in tests.columns().items()}
+
+
+def _verdict(direction: float, tests: stats.FamilyTests, i: int, words: tuple[str, str]) -> str:
+    """``words[0]`` for a positive direction, ``words[1]`` for a negative one, when comparison
+    ``i`` was tested and ``p_holm < ALPHA``; why it was not tested, if it was not; otherwise that
+    no difference was detected."""
+    if tests.untested[i]:
+        return tests.untested[i]
+    p_holm = tests.p_holm[i]
+    if not np.isfinite(direction):
+        return stats.CANNOT_BE_TESTED
     if p_holm >= ALPHA or direction == 0:
         return "no difference detected"
     return words[0] if direction > 0 else words[1]

@@ -119,8 +119,28 @@ def provenance(meta: dict[str, Any]) -> str:
     )
 
 
+def untested_note(tables) -> str:
+    """The LaTeX tables' sentence on their untested comparisons (``--`` in the p column): why,
+    by the reasons in the tables' ``untested`` columns; empty when every comparison was tested."""
+    reasons = {why for table in tables for why in table.get("untested", ()) if why}
+    if not reasons:
+        return ""
+    return (
+        " $p_\\mathrm{Holm}$ --: not tested, "
+        + " or ".join(sorted(reasons))
+        + " (no outcome of that many seeds could give $p_\\mathrm{Holm} < 0.05$, or the values "
+        "are all tied)."
+    )
+
+
 def p_value_text(p: float) -> str:
     """A p-value as the report shows it: ``0.032``, ``<0.001``, or ``--`` where no test was done."""
     if not math.isfinite(p):
         return "--"
     return "<0.001" if p < 0.001 else f"{p:.3f}"
+
+
+def latex_p_value(p: float) -> str:
+    """:func:`p_value_text` in a LaTeX table: its ``<`` in math mode."""
+    text = p_value_text(p)
+    return f"${text}$" if text.startswith("<") else text

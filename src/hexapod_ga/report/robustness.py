@@ -169,7 +169,7 @@ def results(rows: pd.DataFrame, meta: dict) -> pd.DataFrame:
     against coev, their runs' values), ``p_holm`` (Holm over the families), ``a12``.
     """
     fractions = run_fractions(rows)
-    table_rows = []
+    table_rows, pairs = [], []
     for family in tests.FAMILIES:
         row: dict[str, Any] = {
             "engine": meta["engine"],
@@ -181,12 +181,10 @@ def results(rows: pd.DataFrame, meta: dict) -> pd.DataFrame:
             row[f"{strategy}_median"] = float(np.median(values)) if values.size else np.nan
             row[f"{strategy}_n"] = values.size
         a, b = (_sample(fractions, s, family) for s in COMPARED)
-        row["p"] = stats.mann_whitney_u(a, b)[1]
         row["a12"] = stats.vargha_delaney_a12(a, b)
         table_rows.append(row)
-    table = pd.DataFrame(table_rows)
-    table["p_holm"] = stats.holm(table["p"].to_numpy())
-    return table
+        pairs.append((a, b))
+    return pd.DataFrame(table_rows).assign(**stats.location_tests(pairs).columns())
 
 
 def _sample(fractions: pd.DataFrame, strategy: str, family: str) -> np.ndarray:
@@ -223,7 +221,7 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
         width=len(head2),
     )
     return output.booktabs_table(
-        caption=_caption(parts, compare),
+        caption=_caption(parts, compare) + labels.untested_note(table for table, _ in parts),
         label="tab:robustness",
         tabcolsep="4pt",
         columns=columns,
@@ -243,9 +241,7 @@ def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list
         m = medians[s]
         cells.append("--" if m is None else (rf"$\mathbf{{{m}}}$" if m == best else f"${m}$"))
     if compare:
-        p = row["p_holm"]
-        p_text = "--" if not np.isfinite(p) else ("$<0.001$" if p < 0.001 else f"{p:.3f}")
-        cells += [p_text, _fixed(row["a12"]) or "--"]
+        cells += [labels.latex_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
     return cells
 
 

@@ -7,16 +7,43 @@ function                               what
 :func:`mann_whitney_u`                 two-sided Mann-Whitney U test of two samples (scipy)
 :func:`holm`                           Holm's step-down correction of a family of p-values
 :func:`vargha_delaney_a12`             Vargha-Delaney A12 effect size, P(a > b) + P(a = b) / 2
+:func:`brown_forsythe`                 Brown-Forsythe test of equal variances (Levene's, median)
+:func:`location_tests`                 Mann-Whitney U over a family, Holm-corrected, gated
+:func:`spread_tests`                   Brown-Forsythe over a family, Holm-corrected, gated
 :func:`generations_to_fraction`        first x at which a curve reaches a fraction of its end
 =====================================  ===========================================================
+
+A test that its data cannot support gives no p-value. :func:`location_tests` and
+:func:`spread_tests` check each comparison's preconditions before testing it and give, instead of
+a p-value, the reason it was not tested (:data:`TOO_FEW_SEEDS`, :data:`CANNOT_BE_TESTED`):
+
+- Mann-Whitney U: the smallest two-sided p that samples of ``n_a`` and ``n_b`` untied values
+  allow is ``2 / C(n_a + n_b, n_a)``; Holm multiplies the smallest p of ``m`` comparisons by
+  ``m``. A comparison whose ``m * 2 / C(n_a + n_b, n_a)`` is not below ``alpha`` can never be
+  significant: too few seeds (2 against 2: 0.33; 5 against 5 over 2 conditions: 0.016). All
+  values tied: cannot be tested.
+- Brown-Forsythe: at fewer than :data:`MIN_SPREAD_SEEDS` values per sample it does not measure
+  what it claims (2 per sample: the deviations from the median are equal, the statistic is
+  infinite and p is 0; 3: a structural zero caps F at 4, below the 5 % point 7.71 of F(1, 4);
+  4: it rejects 6.5 % of equal-variance normal pairs at the 5 % level, docs/statistics.md):
+  too few seeds. Deviations constant within both samples: cannot be tested.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats
+
+ALPHA = 0.05
+# Brown-Forsythe's smallest sample (see the module's docstring).
+MIN_SPREAD_SEEDS = 5
+# Why a comparison has no p-value.
+TOO_FEW_SEEDS = "too few seeds"
+CANNOT_BE_TESTED = "cannot be tested"
 
 
 @dataclass(frozen=True)
@@ -135,6 +162,89 @@ def generations_to_fraction(x: np.ndarray, y: np.ndarray, fraction: float = 0.9)
         return float("nan")
     reached = np.flatnonzero(y >= fraction * y[-1])
     return float(x[reached[0]])
+
+
+def brown_forsythe(a: np.ndarray, b: np.ndarray) -> float:
+    """The p-value of the Brown-Forsythe test of equal variances (Levene's test about the
+    median, robust to the skewed fitness of failed runs); NaNs dropped.
+
+    Ungated: :func:`spread_tests` decides whether the samples can support it.
+    """
+    return float(stats.levene(_finite(a), _finite(b), center="median").pvalue)
+
+
+def smallest_mann_whitney_p(n_a: int, n_b: int) -> float:
+    """The smallest two-sided p-value of the exact Mann-Whitney U test of untied samples of
+    ``n_a`` and ``n_b`` values: both extreme orderings, ``2 / C(n_a + n_b, n_a)``, at most 1."""
+    if n_a == 0 or n_b == 0:
+        return 1.0
+    return min(1.0, 2.0 / math.comb(n_a + n_b, n_a))
+
+
+@dataclass(frozen=True)
+class FamilyTests:
+    """A family of two-sample comparisons, each of shape ``(comparisons,)``.
+
+    ``p`` and ``p_holm`` (Holm over the tested comparisons) are NaN where a comparison was not
+    tested; ``untested`` then says why (:data:`TOO_FEW_SEEDS`, :data:`CANNOT_BE_TESTED`) and is
+    ``""`` where it was.
+    """
+
+    p: np.ndarray
+    p_holm: np.ndarray
+    untested: list[str]
+
+    def columns(self) -> dict[str, np.ndarray | list[str]]:
+        """The table columns ``p``, ``p_holm`` and ``untested``, one row per comparison."""
+        return {"p": self.p, "p_holm": self.p_holm, "untested": self.untested}
+
+
+def location_tests(
+    pairs: Sequence[tuple[np.ndarray, np.ndarray]], alpha: float = ALPHA
+) -> FamilyTests:
+    """Two-sided Mann-Whitney U tests of each pair ``(a, b)``, Holm-corrected, each done only
+    where its seeds could give ``p_Holm < alpha`` and its values are not all tied."""
+    samples = [(_finite(a), _finite(b)) for a, b in pairs]
+    family = sum(a.size > 0 and b.size > 0 for a, b in samples)
+
+    def reason(a: np.ndarray, b: np.ndarray) -> str:
+        if family * smallest_mann_whitney_p(a.size, b.size) >= alpha:
+            return TOO_FEW_SEEDS
+        if np.unique(np.concatenate([a, b])).size == 1:
+            return CANNOT_BE_TESTED
+        return ""
+
+    return _family(samples, reason, lambda a, b: mann_whitney_u(a, b)[1])
+
+
+def spread_tests(
+    pairs: Sequence[tuple[np.ndarray, np.ndarray]], alpha: float = ALPHA
+) -> FamilyTests:
+    """Brown-Forsythe tests of equal variances of each pair ``(a, b)``, Holm-corrected, each done
+    only with :data:`MIN_SPREAD_SEEDS` values per sample and deviations from the median that
+    vary within a sample (``alpha`` is the family's level; the test's own p is continuous)."""
+    del alpha  # every gated comparison can reach any level; kept for a uniform signature
+
+    def reason(a: np.ndarray, b: np.ndarray) -> str:
+        if min(a.size, b.size) < MIN_SPREAD_SEEDS:
+            return TOO_FEW_SEEDS
+        deviations = [np.abs(x - np.median(x)) for x in (a, b)]
+        if all(np.ptp(d) == 0 for d in deviations):
+            return CANNOT_BE_TESTED
+        return ""
+
+    samples = [(_finite(a), _finite(b)) for a, b in pairs]
+    return _family(samples, reason, brown_forsythe)
+
+
+def _family(samples, reason, test) -> FamilyTests:
+    """Test the samples whose ``reason`` is empty, and Holm-correct their p-values."""
+    untested = [reason(a, b) for a, b in samples]
+    p = np.array(
+        [test(a, b) if not why else np.nan for (a, b), why in zip(samples, untested, strict=True)],
+        dtype=float,
+    )
+    return FamilyTests(p=p, p_holm=holm(p), untested=untested)
 
 
 def _finite(values: np.ndarray) -> np.ndarray:

@@ -64,7 +64,7 @@ def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFr
     conditions, strategies = meta["conditions"], meta["strategies"]
     common = meta["common_evaluations"]
     per_generation = meta["effective_generation"]
-    rows = []
+    rows, pairs = [], []
     for ablate in conditions:
         row: dict[str, float | str] = {
             "engine": meta["engine"],
@@ -88,12 +88,10 @@ def results(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFr
                 CONVERGENCE_FRACTION,
             )
         a, b = (_sample(finals, s, ablate) for s in COMPARED)
-        row["p"] = stats.mann_whitney_u(a, b)[1]
         row["a12"] = stats.vargha_delaney_a12(a, b)
         rows.append(row)
-    table = pd.DataFrame(rows)
-    table["p_holm"] = stats.holm(table["p"].to_numpy())
-    return table
+        pairs.append((a, b))
+    return pd.DataFrame(rows).assign(**stats.location_tests(pairs).columns())
 
 
 def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
@@ -125,7 +123,8 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
     )
 
     return output.booktabs_table(
-        caption=_caption(metas, max(len(table) for table, _ in parts)),
+        caption=_caption(metas, max(len(table) for table, _ in parts))
+        + labels.untested_note(table for table, _ in parts),
         label="tab:results",
         tabcolsep="3pt",
         columns=columns,
@@ -147,7 +146,7 @@ def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list
         cells.append(_mean_sd(means[s], sd, bold=means[s] is not None and means[s] == _fixed(best)))
         cells.append(_generations(row.get(f"{s}_g90", np.nan)))
     if compare:
-        cells += [_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
+        cells += [labels.latex_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
     return cells
 
 
@@ -230,12 +229,6 @@ def _generations(value: float) -> str:
     if not np.isfinite(value):
         return "--"
     return f"{value:g}"
-
-
-def _p_value(p: float) -> str:
-    """:func:`labels.p_value_text`, its ``<`` in math mode."""
-    text = labels.p_value_text(p)
-    return f"${text}$" if text.startswith("<") else text
 
 
 def main(argv: Sequence[str] | None = None) -> None:
