@@ -15,7 +15,9 @@ engine: pybullet
 fitness: paper
 
 # Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop),
-# study (docs/results/study/: about an hour on 2 cores), paper.
+# study (docs/results/study/: about an hour on 2 cores), window (the study at the paper's 20 s
+# window, docs/results/window/), budget (the study at ten times the evaluations,
+# docs/results/budget/), paper.
 scale: demo
 
 # The strategies compared (src/hexapod_ga/strategies/).
@@ -35,9 +37,12 @@ conditions: ["none", "0", "1", "2", "3", "4", "5"]
 robustness: true
 
 # Independent runs (seeds 0..n-1) per strategy and condition, for each scale.
-# The paper averages 10 runs per condition.
+# The paper averages 10 runs per condition. One piece of a sweep too large for one sitting names
+# its own seeds instead, e.g. `--config 'seeds=[0,1]'`; docs/pipeline.md, "A sweep in pieces".
 seeds:
   smoke: 2
   demo: 2
   study: 5
+  window: 5
+  budget: 5
   paper: 10

@@ -313,7 +313,7 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
     out = snakemake("-n", "--config", "scale=huge", cwd=tmp_path)
     assert out.returncode != 0
     said = out.stdout + out.stderr
-    assert "'huge' is not one of ['smoke', 'demo', 'study', 'paper']" in said
+    assert "'huge' is not one of ['smoke', 'demo', 'study', 'window', 'budget', 'paper']" in said
 
 
 # -- the report jobs on made-up runs ----------------------------------------------------------

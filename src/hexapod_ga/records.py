@@ -90,6 +90,7 @@ JOURNAL_DTYPE = np.dtype(
 PACKAGES = (
     "hexapod_ga",
     "pybullet",
+    "mujoco",
     "numpy",
     "scipy",
     "pandas",
@@ -467,6 +468,29 @@ def environment_lock_hash(repo: Path = robot.REPO_ROOT) -> str | None:
     return hashlib.sha256(lock.read_bytes()).hexdigest() if lock.exists() else None
 
 
+# The package's folders whose code does not decide a run's result (it reads finished runs).
+NOT_RESULT_CODE = ("report",)
+
+
+def code_hash() -> str:
+    """SHA-256 of the code that decides a run's result: every ``.py`` file of the package (its
+    path in the package and its bytes, in path order) but the report's, and the robot's URDF.
+    Runs with the same code hash, config and environment lock give the same numbers; joining
+    pieces of a sweep (``hexapod_ga.report.pieces``) compares it."""
+    package = Path(__file__).resolve().parent
+    files = sorted(
+        path
+        for path in package.rglob("*.py")
+        if path.relative_to(package).parts[0] not in NOT_RESULT_CODE
+    )
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0")
+        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    digest.update(b"urdf\0" + hashlib.sha256(robot.URDF_PATH.read_bytes()).digest())
+    return digest.hexdigest()
+
+
 def package_versions() -> dict[str, str | None]:
     versions: dict[str, str | None] = {}
     for name in PACKAGES:
@@ -484,6 +508,7 @@ def new_manifest(config: dict[str, Any]) -> dict[str, Any]:
         "command": [sys.executable, "-m", "hexapod_ga", *sys.argv[1:]],
         "git": git_state(),
         "environment_lock_sha256": environment_lock_hash(),
+        "code_sha256": code_hash(),
         "packages": package_versions(),
         "python": sys.version.split()[0],
         "host": {"name": socket.gethostname(), "platform": platform.platform()},

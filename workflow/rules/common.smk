@@ -52,7 +52,25 @@ def switch(key, value):
     raise WorkflowError(f"{key}={value} is not allowed: true or false")
 
 
+def seed_list(value):
+    """The `seeds` key: conf/sweep.yaml's count per scale, as it is; or a piece's list of seeds
+    (`--config 'seeds=[0,1]'`, which Snakemake passes as strings) as distinct integers >= 0,
+    one line naming the key otherwise."""
+    if isinstance(value, dict):
+        return value
+    items = value if isinstance(value, list) else [value]
+    text = [str(item) for item in items]
+    if not text or not all(t.isdigit() for t in text) or len(set(map(int, text))) != len(text):
+        shown = f"[{','.join(text)}]" if isinstance(value, list) else value
+        raise WorkflowError(
+            f"seeds={shown} is not allowed: a list of distinct seeds >= 0, such as seeds=[0,1] "
+            "(or, in conf/sweep.yaml, a count for each scale)"
+        )
+    return [int(t) for t in text]
+
+
 config["robustness"] = switch("robustness", config.get("robustness", True))
+config["seeds"] = seed_list(config.get("seeds"))
 config["engine"] = axis_list("engine", config.get("engine"), ENGINE_CHOICES)
 config["fitness"] = axis_list("fitness", config.get("fitness"), FITNESS_CHOICES)
 validate(config, SWEEP_SCHEMA)
@@ -70,7 +88,7 @@ os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable), os.envi
 wildcard_constraints:
     engine="|".join(ENGINE_CHOICES),
     fitness="|".join(FITNESS_CHOICES),
-    scale="smoke|demo|study|paper",
+    scale="smoke|demo|study|window|budget|paper",
     strategy="decentralized|coev|centralized",
     ablate="none|[0-5]",
     seed=r"\d+",
@@ -134,13 +152,29 @@ BENCHMARKS = "data/benchmarks"
 # these divided by its threads, and more on each retry. PyBullet (conf/scale/*.yaml): smoke 1500
 # evaluations of 0.32 s, under a minute; demo 600 of 4.16 s, about a minute; paper 150,000 of
 # 20 s at ~0.5 core-s each, ~21 h.
-PYBULLET_CORE_MINUTES = {"smoke": 10, "demo": 30, "study": 30, "paper": 2 * 21 * 60}
+# window: 1,500 evaluations of 20 s at 8 ms, ~0.5 core-s each, ~12 min; budget: 15,000 of
+# 4.16 s at 8 ms, ~0.05 core-s each, ~12 min; both doubled and more for room.
+PYBULLET_CORE_MINUTES = {
+    "smoke": 10,
+    "demo": 30,
+    "study": 30,
+    "window": 60,
+    "budget": 60,
+    "paper": 2 * 21 * 60,
+}
 RUN_CORE_MINUTES = {
     "pybullet": PYBULLET_CORE_MINUTES,
     # MuJoCo (benchmarks/engine_throughput.py): 0.32 core-s per 20 s evaluation at its defaults
     # (2 ms), 0.10 at the demo's 8 ms: smoke and demo well under 10 minutes; paper 150,000 x 0.32
     # core-s, ~13.4 h, doubled for room.
-    "mujoco": {"smoke": 10, "demo": 10, "study": 10, "paper": 2 * 14 * 60},
+    "mujoco": {
+        "smoke": 10,
+        "demo": 10,
+        "study": 10,
+        "window": 30,
+        "budget": 30,
+        "paper": 2 * 14 * 60,
+    },
 }
 
 
@@ -177,7 +211,10 @@ ROBUSTNESS_CODE = source_hash(ROBUSTNESS_SOURCES)
 
 
 def seeds(scale):
-    """The seeds of a scale: 0 .. n-1 (conf/sweep.yaml)."""
+    """The seeds of the sweep: those of a piece (`seeds=[0,1]`), or 0 .. n-1 for the scale
+    (conf/sweep.yaml)."""
+    if isinstance(config["seeds"], list):
+        return sorted(config["seeds"])
     return list(range(config["seeds"][scale]))
 
 
@@ -280,6 +317,17 @@ def robustness_figures_command(wildcards, input, output):
         return ""
     args = robustness_summary_args(wildcards, input)
     return f" && python -m hexapod_ga.report.robustness {args} --figures {output}"
+
+
+def summary_targets(wildcards):
+    """Every summary file of the configured settings: what a piece of a sweep keeps (the
+    `summaries` target), and what the report is drawn from."""
+    return {
+        **summary(wildcards),
+        **gaits_summary(wildcards),
+        **configured({"gaits_parquet": GAITS_PARQUET}),
+        **robustness_summary(wildcards),
+    }
 
 
 def report_targets():

@@ -5,12 +5,20 @@
 
 # Small, quick jobs: on a cluster they run where Snakemake runs, not in the queue.
 localrules:
+    summaries,
     aggregate,
     table,
     findings,
     figures,
     gaits_summary,
     gaits_table,
+
+
+rule summaries:
+    """Every summary of the configured settings, no report: what one piece of a sweep in pieces
+    keeps (docs/pipeline.md, "A sweep in pieces")."""
+    input:
+        unpack(summary_targets),
 
 
 rule aggregate:

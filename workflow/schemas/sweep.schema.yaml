@@ -35,7 +35,7 @@ properties:
   scale:
     description: the Hydra scale of every run (conf/scale/<scale>.yaml)
     type: string
-    enum: [smoke, demo, study, paper]
+    enum: [smoke, demo, study, window, budget, paper]
     default: demo
   strategies:
     description: strategies to run, each a Hydra `strategy=` choice
@@ -60,14 +60,24 @@ properties:
     type: boolean
     default: true
   seeds:
-    description: number of seeds (0..n-1) per strategy and condition, for each scale
-    type: object
-    properties:
-      smoke: {type: integer, minimum: 1}
-      demo: {type: integer, minimum: 1}
-      study: {type: integer, minimum: 1}
-      paper: {type: integer, minimum: 1}
-    required: [smoke, demo, study, paper]
-    additionalProperties: false
+    description: >
+      the seeds of every strategy and condition: in conf/sweep.yaml a number n (seeds
+      0..n-1) for each scale; or, for one piece of a sweep, a list of seeds on the command line
+      (seeds=[0,1]), whatever the scale
+    oneOf:
+      - type: object
+        properties:
+          smoke: {type: integer, minimum: 1}
+          demo: {type: integer, minimum: 1}
+          study: {type: integer, minimum: 1}
+          window: {type: integer, minimum: 1}
+          budget: {type: integer, minimum: 1}
+          paper: {type: integer, minimum: 1}
+        required: [smoke, demo, study, window, budget, paper]
+        additionalProperties: false
+      - type: array
+        items: {type: integer, minimum: 0}
+        minItems: 1
+        uniqueItems: true
 required: [engine, fitness, scale, strategies, conditions, robustness, seeds]
 additionalProperties: false

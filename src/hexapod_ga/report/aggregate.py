@@ -74,6 +74,11 @@ SHARED_SETTINGS = {
     "control_step": ("sim", "control_step"),
 }
 MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
+# The config keys that name a run within its sweep (the strategy's settings are shared by that
+# strategy's runs only), and those that do not decide its numbers (workers: a run is
+# bit-identical whatever their number).
+RUN_IDENTITY_KEYS = ("strategy", "ablate", "seed", "out")
+NOT_RESULT_KEYS = ("workers", "progress", "reuse")
 # A manifest written before runs named their engine is PyBullet's, the only engine then; one
 # written before the fitness group is the paper's fitness, the only one then (as
 # `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes them).
@@ -262,9 +267,61 @@ def aggregate(
         "strategies": labels.ordered(finals_frame["strategy"], labels.STRATEGIES),
         "conditions": labels.ordered(finals_frame["ablate"], labels.CONDITIONS),
         "seeds": sorted(int(s) for s in finals_frame["seed"].unique()),
+        "settings": shared_config(runs),
+        "strategy_settings": strategy_configs(runs),
         "runs": [_run_record(run) for run in _sorted_runs(runs)],
     }
     return Summary(curves=curves_frame, finals=finals_frame, meta=meta)
+
+
+def result_config(run: RunFolder) -> dict[str, Any]:
+    """The run's resolved config without the keys that name the run or do not decide its
+    numbers (:data:`RUN_IDENTITY_KEYS`, :data:`NOT_RESULT_KEYS`)."""
+    dropped = (*RUN_IDENTITY_KEYS, *NOT_RESULT_KEYS)
+    return {key: value for key, value in run.config.items() if key not in dropped}
+
+
+def shared_config(runs: Sequence[RunFolder]) -> dict[str, Any]:
+    """The config every run shares (:func:`result_config`); AggregationError naming the first
+    key on which two runs differ."""
+    first = result_config(runs[0])
+    for run in runs[1:]:
+        key = first_difference(first, result_config(run))
+        if key is not None:
+            raise AggregationError(f"the runs disagree on {key}: {runs[0].path} and {run.path}")
+    return first
+
+
+def strategy_configs(runs: Sequence[RunFolder]) -> dict[str, Any]:
+    """Each strategy's settings (its config group), shared by its runs; AggregationError naming
+    the first key on which two runs of a strategy differ."""
+    by_strategy: dict[str, tuple[RunFolder, dict[str, Any]]] = {}
+    for run in _sorted_runs(runs):
+        settings = run.config.get("strategy", {})
+        name = run.key[2]
+        if name in by_strategy:
+            first, shared = by_strategy[name]
+            key = first_difference(shared, settings)
+            if key is not None:
+                raise AggregationError(
+                    f"the {name} runs disagree on strategy.{key}: {first.path} and {run.path}"
+                )
+        else:
+            by_strategy[name] = (run, settings)
+    return {name: settings for name, (_, settings) in by_strategy.items()}
+
+
+def first_difference(a: Any, b: Any, prefix: str = "") -> str | None:
+    """The dotted path of the first key at which two configs (nested dicts) differ, or None."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in [*a, *(k for k in b if k not in a)]:
+            if key not in a or key not in b:
+                return f"{prefix}{key}"
+            found = first_difference(a[key], b[key], f"{prefix}{key}.")
+            if found is not None:
+                return found
+        return None
+    return None if a == b else prefix.rstrip(".") or "(the whole config)"
 
 
 def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> None:
@@ -392,6 +449,7 @@ def _run_record(run: RunFolder) -> dict[str, Any]:
         "git_commit": git.get("commit"),
         "git_dirty": git.get("dirty"),
         "environment_lock_sha256": run.manifest.get("environment_lock_sha256"),
+        "code_sha256": run.manifest.get("code_sha256"),
         "started": run.manifest.get("started"),
         "finished": run.manifest.get("finished"),
     }
