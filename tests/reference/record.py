@@ -33,8 +33,9 @@ name the columns that differ. A JSON file's is the sha256 of its canonical JSON 
 with one shorter digest per top-level field. Left out, as provenance that differs between
 commits, machines or moments and is no result:
 
-- ``manifest.json``: ``git``, ``environment_lock_sha256``, ``packages``, ``python``, ``host``,
-  ``started``, ``resumed``, ``finished``; the interpreter's path (``command[0]``); the temporary
+- ``manifest.json``: ``git``, ``environment_lock_sha256``, ``code_sha256`` (the code's hash,
+  which any change of the code's shape moves), ``packages``, ``python``, ``host``, ``started``,
+  ``resumed``, ``finished``; the interpreter's path (``command[0]``); the temporary
   folder, written ``<tmp>`` wherever it appears (``config.out``, the command's ``out=``).
 - ``generations.parquet``: ``wall_time``.
 - ``best.json`` has no such field: all of it is in its digest.
@@ -97,6 +98,7 @@ TESTED_RUN = "pybullet-paper-decentralized"
 MANIFEST_PROVENANCE = (
     "git",
     "environment_lock_sha256",
+    "code_sha256",
     "packages",
     "python",
     "host",
