@@ -36,6 +36,11 @@ conditions: ["none", "0", "1", "2", "3", "4", "5"]
 # (README, "Measured figures"); `--config robustness=false` leaves it out.
 robustness: true
 
+# The pieces of a sweep run apart, to join instead of running: each a folder holding a piece's
+# summaries (data/summary/...), e.g. `--config 'pieces=[pieces/a,pieces/b]'`. When given, every
+# summary is joined from the pieces' and nothing is run (docs/pipeline.md, "A sweep in pieces").
+pieces: []
+
 # Independent runs (seeds 0..n-1) per strategy and condition, for each scale.
 # The paper averages 10 runs per condition. One piece of a sweep too large for one sitting names
 # its own seeds instead, e.g. `--config 'seeds=[0,1]'`; docs/pipeline.md, "A sweep in pieces".

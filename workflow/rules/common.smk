@@ -6,9 +6,11 @@ import math
 import os
 import sys
 
+import jsonschema
 import yaml
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
+
+from hexapod_ga.report import pieces as sweep_pieces
+from hexapod_ga.report.pieces import SUMMARY_FILES
 
 SWEEP_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "sweep.schema.yaml")
 with open(SWEEP_SCHEMA) as schema_file:
@@ -17,6 +19,44 @@ with open(SWEEP_SCHEMA) as schema_file:
 # schema's lists, kept once.
 ENGINE_CHOICES = tuple(SWEEP_DEFS["engine"]["enum"])
 FITNESS_CHOICES = tuple(SWEEP_DEFS["fitness"]["enum"])
+
+
+def refuse(message):
+    """A user's mistake in the sweep's config: one line, `snakemake: error: ...`, exit 2, before
+    any job is planned."""
+    print(f"snakemake: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def shown(value):
+    """A config value as it is written on the command line: `[none,7]`, `huge`."""
+    if isinstance(value, list):
+        return f"[{','.join(map(str, value))}]"
+    if isinstance(value, dict):
+        return "{" + ",".join(f"{k}: {shown(v)}" for k, v in value.items()) + "}"
+    return "" if value is None else str(value)
+
+
+def check_sweep(config):
+    """The config against the sweep's schema; the first error as one line naming the key, its
+    value and what is allowed (the key's description in the schema, and its choices)."""
+    with open(SWEEP_SCHEMA) as schema_file:
+        schema = yaml.safe_load(schema_file)
+    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(config), key=str)
+    if not errors:
+        return
+    error = jsonschema.exceptions.best_match(errors)
+    keys = list(schema["properties"])
+    if error.validator == "additionalProperties" and not error.absolute_path:
+        unknown = sorted(set(config) - set(keys))[0]
+        refuse(f"{unknown}={shown(config[unknown])} is not allowed: the sweep's keys are {', '.join(keys)}")
+    if not error.absolute_path:
+        refuse(f"the sweep's config is not allowed: {error.message}")
+    key = str(error.absolute_path[0])
+    described = " ".join(schema["properties"][key]["description"].split())
+    choices = error.schema.get("enum")
+    allowed = f"one of {', '.join(map(str, choices))}" if choices else described
+    refuse(f"{key}={shown(config.get(key))} is not allowed: {allowed}")
 
 
 def axis_list(key, value, choices):
@@ -34,7 +74,7 @@ def axis_list(key, value, choices):
         or any(name not in choices for name in names)
     ):
         shown = f"[{','.join(map(str, value))}]" if isinstance(value, list) else value
-        raise WorkflowError(
+        refuse(
             f"{key}={'' if shown is None else shown} is not allowed: "
             f"{' or '.join(choices)}, or a list of distinct ones "
             f"such as {key}=[{','.join(choices)}]"
@@ -49,7 +89,7 @@ def switch(key, value):
         return value
     if isinstance(value, str) and value.lower() in ("true", "false"):
         return value.lower() == "true"
-    raise WorkflowError(f"{key}={value} is not allowed: true or false")
+    refuse(f"{key}={value} is not allowed: true or false")
 
 
 def seed_list(value):
@@ -62,22 +102,54 @@ def seed_list(value):
     text = [str(item) for item in items]
     if not text or not all(t.isdigit() for t in text) or len(set(map(int, text))) != len(text):
         shown = f"[{','.join(text)}]" if isinstance(value, list) else value
-        raise WorkflowError(
+        refuse(
             f"seeds={shown} is not allowed: a list of distinct seeds >= 0, such as seeds=[0,1] "
             "(or, in conf/sweep.yaml, a count for each scale)"
         )
     return [int(t) for t in text]
 
 
+def piece_folders(value):
+    """The `pieces` key: the folders of a sweep's pieces, each holding its summaries
+    (data/summary/...), to join instead of running; none by default. One line naming the key and
+    the folder where one is not a folder."""
+    folders = [] if value in (None, "", []) else value if isinstance(value, list) else [value]
+    for folder in folders:
+        if not os.path.isdir(str(folder)):
+            refuse(
+                f"pieces={folder} is not allowed: each piece is a folder holding a piece's "
+                "summaries (data/summary/...), such as pieces=[docs/results/window/pieces/seeds-0]"
+            )
+    return [str(folder).rstrip("/") for folder in folders]
+
+
 config["robustness"] = switch("robustness", config.get("robustness", True))
 config["seeds"] = seed_list(config.get("seeds"))
+config["pieces"] = piece_folders(config.get("pieces"))
 config["engine"] = axis_list("engine", config.get("engine"), ENGINE_CHOICES)
 config["fitness"] = axis_list("fitness", config.get("fitness"), FITNESS_CHOICES)
-validate(config, SWEEP_SCHEMA)
+check_sweep(config)
 # The engines and fitnesses of the sweep in one order (PyBullet, the reference, first; the
 # paper's fitness first), however they were listed: the report draws and tabulates them so.
 ENGINES = [name for name in ENGINE_CHOICES if name in config["engine"]]
 FITNESSES = [name for name in FITNESS_CHOICES if name in config["fitness"]]
+
+
+def check_pieces():
+    """A sweep in pieces: every configured setting's pieces join (hexapod_ga.report.pieces), or
+    one line saying what keeps them apart, before anything is planned."""
+    for engine in ENGINES:
+        for fitness in FITNESSES:
+            setting = SETTING.format(engine=engine, fitness=fitness, scale=config["scale"])
+            try:
+                sweep_pieces.check_pieces(
+                    [
+                        sweep_pieces.read_piece(f"{piece}/data/summary/{setting}", config["robustness"])
+                        for piece in config["pieces"]
+                    ]
+                )
+            except sweep_pieces.JoinError as error:
+                refuse(f"pieces={shown(config['pieces'])} is not allowed: {error}")
 
 # Rules run `python -m ...`: make `python` the interpreter that runs Snakemake (the project's
 # environment), whether or not that environment is activated in the calling shell. With
@@ -121,22 +193,17 @@ REPLAY_FILES = {
 # What `python -m hexapod_ga.robustness` adds to a complete run's folder (hexapod_ga.records).
 ROBUSTNESS_FILE = "robustness.parquet"
 # One summary per setting (engine, fitness, scale); the tables and figures read those of the
-# configured engines and fitnesses.
-SUMMARY = {
-    "curves": f"data/summary/{SETTING}/curves.parquet",
-    "finals": f"data/summary/{SETTING}/finals.parquet",
-    "meta": f"data/summary/{SETTING}/meta.json",
-}
+# configured engines and fitnesses. Its file names: hexapod_ga.report.pieces.SUMMARY_FILES.
+SUMMARY_DIR = f"data/summary/{SETTING}"
+SUMMARY = {name: f"{SUMMARY_DIR}/{SUMMARY_FILES[name]}" for name in ("curves", "finals", "meta")}
 GAITS_SUMMARY = {
-    "gaits_runs": f"data/summary/{SETTING}/gait_runs.parquet",
-    "gaits_contacts": f"data/summary/{SETTING}/contacts.parquet",
+    name: f"{SUMMARY_DIR}/{SUMMARY_FILES[name]}" for name in ("gaits_runs", "gaits_contacts")
 }
 ROBUSTNESS_SUMMARY = {
-    "robustness_runs": f"data/summary/{SETTING}/robustness.parquet",
-    "robustness_meta": f"data/summary/{SETTING}/robustness.json",
+    name: f"{SUMMARY_DIR}/{SUMMARY_FILES[name]}" for name in ("robustness_runs", "robustness_meta")
 }
 # The gaits table's numbers, per condition and strategy (written with the gaits summary).
-GAITS_PARQUET = f"data/summary/{SETTING}/gaits.parquet"
+GAITS_PARQUET = f"{SUMMARY_DIR}/{SUMMARY_FILES['gaits_parquet']}"
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
@@ -330,6 +397,28 @@ def summary_targets(wildcards):
     }
 
 
+def piece_summaries(wildcards):
+    """Input of `join`: every piece's summary files of the wildcards' setting, by kind."""
+    setting = SETTING.format(**wildcards)
+    names = [n for n in SUMMARY_FILES if n != "gaits_parquet"]
+    if not config["robustness"]:
+        names = [n for n in names if not n.startswith("robustness")]
+    return {
+        name: [f"{piece}/data/summary/{setting}/{SUMMARY_FILES[name]}" for piece in config["pieces"]]
+        for name in names
+    }
+
+
+def piece_summary_dirs(wildcards, input):
+    """The pieces' summary folders of `join`'s setting (the folders of their meta.json)."""
+    return " ".join(os.path.dirname(path) for path in input.meta)
+
+
+def joined_summary_dir(wildcards, output):
+    """The summary folder `join` writes (the folder of its meta.json)."""
+    return os.path.dirname(output.meta)
+
+
 def report_targets():
     """What the default target builds: the figures, the tables and the findings (without
     robustness.tex when the sweep leaves the robustness step out)."""
@@ -369,3 +458,8 @@ def evolve_runtime(wildcards, threads, attempt):
 def evolve_mem_mb(wildcards, threads, attempt):
     """Memory of a run: the run loop and its logs, plus a simulator per worker."""
     return attempt * (1024 + 512 * threads)
+
+
+# A sweep in pieces: refused before anything is planned if its pieces do not join.
+if config["pieces"]:
+    check_pieces()

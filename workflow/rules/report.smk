@@ -21,6 +21,36 @@ rule summaries:
         unpack(summary_targets),
 
 
+if config["pieces"]:
+    # A sweep in pieces: each setting's summaries are joined from the pieces' summaries, and
+    # nothing is run (docs/pipeline.md, "A sweep in pieces").
+    ruleorder: join > aggregate
+    ruleorder: join > gaits_summary
+    ruleorder: join > robustness_summary
+
+    rule join:
+        """The summaries of a setting from every piece's (hexapod_ga.report.pieces): those one
+        uninterrupted sweep of all the pieces' runs would have written."""
+        input:
+            unpack(piece_summaries),
+        output:
+            **SUMMARY,
+            **GAITS_SUMMARY,
+            gaits_parquet=GAITS_PARQUET,
+            **(ROBUSTNESS_SUMMARY if config["robustness"] else {}),
+        log:
+            f"{LOGS}/join/{SETTING}.log",
+        params:
+            pieces=piece_summary_dirs,
+            out=joined_summary_dir,
+            robustness="" if config["robustness"] else "--no-robustness",
+        conda:
+            "../envs/hexapod_ga.yaml"
+        shell:
+            "python -m hexapod_ga.report.pieces --out {params.out} {params.robustness}"
+            " {params.pieces} > {log} 2>&1"
+
+
 rule aggregate:
     """Read every run of an engine, fitness and scale once into
     data/summary/{engine}/{fitness}/{scale}/."""

@@ -79,5 +79,14 @@ properties:
         items: {type: integer, minimum: 0}
         minItems: 1
         uniqueItems: true
+  pieces:
+    description: >
+      the folders of a sweep's pieces, each holding its summaries (data/summary/...): when
+      given, every summary is joined from theirs and nothing is run (docs/pipeline.md, "A sweep
+      in pieces")
+    type: array
+    items: {type: string}
+    uniqueItems: true
+    default: []
 required: [engine, fitness, scale, strategies, conditions, robustness, seeds]
 additionalProperties: false

@@ -256,20 +256,51 @@ def aggregate(
         curves.append(curve)
         finals.append(final)
 
-    curves_frame = _canonical_order(pd.concat(curves, ignore_index=True), ["effective_generation"])
-    finals_frame = _canonical_order(pd.DataFrame(finals), [])
-    finals_frame = finals_frame.astype({"seed": "int64", "evaluations": "int64"})
+    return summary_of(
+        pd.concat(curves, ignore_index=True),
+        pd.DataFrame(finals),
+        shared,
+        settings=shared_config(runs),
+        strategy_settings=strategy_configs(runs),
+        runs=[_run_record(run) for run in runs],
+    )
+
+
+def summary_of(
+    curves: pd.DataFrame,
+    finals: pd.DataFrame,
+    shared: dict[str, Any],
+    settings: dict[str, Any],
+    strategy_settings: dict[str, Any],
+    runs: Sequence[dict[str, Any]],
+) -> Summary:
+    """The summary of runs, however they were read (from run folders, :func:`aggregate`, or from
+    pieces' summaries, ``hexapod_ga.report.pieces``): their curves and finals in canonical order,
+    and the meta.
+
+    Args:
+        curves: the runs' rows of ``curves.parquet``, in any order.
+        finals: the runs' rows of ``finals.parquet``, in any order.
+        shared: the settings the runs share (:func:`check_runs`).
+        settings: the config the runs share (:func:`shared_config`).
+        strategy_settings: each strategy's settings (:func:`strategy_configs`).
+        runs: every run's record (:func:`_run_record`), in any order.
+    """
+    curves_frame = _canonical_order(curves, ["effective_generation"])
+    finals_frame = _canonical_order(finals, []).astype({"seed": "int64", "evaluations": "int64"})
+    common = min(int(run["evaluations"]) for run in runs)
+    strategies = labels.ordered(finals_frame["strategy"], labels.STRATEGIES)
     meta = {
         **shared,
         "effective_generation": EFFECTIVE_GENERATION,
-        "common_evaluations": int(common),
-        "common_generations": int(common // EFFECTIVE_GENERATION),
-        "strategies": labels.ordered(finals_frame["strategy"], labels.STRATEGIES),
+        "common_evaluations": common,
+        "common_generations": common // EFFECTIVE_GENERATION,
+        "strategies": strategies,
         "conditions": labels.ordered(finals_frame["ablate"], labels.CONDITIONS),
         "seeds": sorted(int(s) for s in finals_frame["seed"].unique()),
-        "settings": shared_config(runs),
-        "strategy_settings": strategy_configs(runs),
-        "runs": [_run_record(run) for run in _sorted_runs(runs)],
+        "settings": settings,
+        "strategy_settings": {name: strategy_settings[name] for name in strategies},
+        "runs": sorted_records(runs),
     }
     return Summary(curves=curves_frame, finals=finals_frame, meta=meta)
 
@@ -423,15 +454,23 @@ def _canonical_order(frame: pd.DataFrame, extra: list[str]) -> pd.DataFrame:
 
 
 def _sorted_runs(runs: Sequence[RunFolder]) -> list[RunFolder]:
+    return sorted(runs, key=lambda run: run_rank(*run.key[2:]))
+
+
+def run_rank(strategy: str, ablate: str, seed: int) -> tuple[int, int, int]:
+    """A run's place in the canonical order: strategies, then conditions as :mod:`labels` lists
+    them (unknown names last), then seeds."""
     strategies, conditions = _rank(labels.STRATEGIES), _rank(labels.CONDITIONS)
-    return sorted(
-        runs,
-        key=lambda r: (
-            strategies.get(r.key[2], len(strategies)),
-            conditions.get(r.key[3], len(conditions)),
-            r.key[4],
-        ),
+    return (
+        strategies.get(strategy, len(strategies)),
+        conditions.get(str(ablate), len(conditions)),
+        int(seed),
     )
+
+
+def sorted_records(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Run records (``meta.json``'s ``runs``) in the canonical order."""
+    return sorted(runs, key=lambda r: run_rank(r["strategy"], r["ablate"], r["seed"]))
 
 
 def _run_record(run: RunFolder) -> dict[str, Any]:

@@ -184,20 +184,21 @@ def draw_final_best(ax: plt.Axes, finals: pd.DataFrame, meta: dict, legend: bool
     order = [labels.condition_label(a) for a in meta["conditions"]]
     strategies = meta["strategies"]
     palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
-    sns.stripplot(
-        data=frame,
-        x="condition",
-        y="best_fitness_common",
-        hue="strategy",
-        order=order,
-        hue_order=strategies,
-        palette=palette,
-        dodge=True,
-        jitter=0.15,
-        size=5,
-        legend=legend,
-        ax=ax,
-    )
+    with output.fixed_jitter():
+        sns.stripplot(
+            data=frame,
+            x="condition",
+            y="best_fitness_common",
+            hue="strategy",
+            order=order,
+            hue_order=strategies,
+            palette=palette,
+            dodge=True,
+            jitter=0.15,
+            size=5,
+            legend=legend,
+            ax=ax,
+        )
     sns.pointplot(
         data=frame,
         x="condition",

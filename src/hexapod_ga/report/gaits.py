@@ -60,7 +60,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from hexapod_ga import gaits, records, robot  # noqa: E402
-from hexapod_ga.report import labels, output  # noqa: E402
+from hexapod_ga.report import aggregate, labels, output  # noqa: E402
 
 # What `hexapod_ga.replay` writes in each run folder (names kept in hexapod_ga.records)
 GAIT, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
@@ -139,11 +139,20 @@ def _setting(row: pd.Series) -> dict[str, str]:
 def write_summary(
     frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
 ) -> None:
-    """The gaits summary of a scale: one row per run, and every run's contacts in one table."""
+    """The gaits summary of a scale: one row per run, and every run's contacts in one table,
+    the runs in the canonical order (``aggregate.run_rank``), however they were read."""
+
+    def rank(row: pd.Series) -> tuple:
+        setting = (str(row["engine"]), str(row[FITNESS_NAME]))
+        return labels.setting_rank(setting), aggregate.run_rank(
+            row["strategy"], row["ablate"], row["seed"]
+        )
+
+    order = sorted(range(len(frame)), key=lambda i: rank(frame.iloc[i]))
+    frame = frame.iloc[order].reset_index(drop=True)
     records.atomic_write_parquet(Path(gaits_path), frame)
-    long = pd.concat(
-        [table.assign(run=stem) for stem, table in contacts.items()], ignore_index=True
-    )
+    stems = [footfall_stem(row) for _, row in frame.iterrows()]
+    long = pd.concat([contacts[stem].assign(run=stem) for stem in stems], ignore_index=True)
     records.atomic_write_parquet(Path(contacts_path), long)
 
 

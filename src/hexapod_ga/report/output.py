@@ -6,17 +6,32 @@ gives the same bytes.
 
 from __future__ import annotations
 
+import contextlib
 import io
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
 
 from hexapod_ga import records
 
 FORMATS = ("pdf", "png")
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
+
+
+@contextlib.contextmanager
+def fixed_jitter(seed: int = 0) -> Iterator[None]:
+    """Draw with seaborn's jitter from a fixed state: seaborn takes it from numpy's global
+    generator, so that without this the same summary would give other bytes at each drawing.
+    The global state is restored afterwards."""
+    state = np.random.get_state()  # noqa: NPY002  (seaborn reads the global generator)
+    np.random.seed(seed)  # noqa: NPY002
+    try:
+        yield
+    finally:
+        np.random.set_state(state)  # noqa: NPY002
 
 
 def save_figure(fig: plt.Figure, out: Path, stem: str) -> list[Path]:

@@ -86,7 +86,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
     runs = [aggregate.open_run(Path(p)) for p in run_dirs]
     shared = aggregate.check_runs(runs, scale, engine, fitness)
     frames = []
-    for run in runs:
+    for run in aggregate._sorted_runs(runs):
         path = run.path / records.ROBUSTNESS
         if not path.is_file():
             raise aggregate.AggregationError(
@@ -99,7 +99,21 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
                 f"{path} holds the tests of {sorted(keys)}, not of its run {run.key}"
             )
         frames.append(frame)
-    rows = pd.concat(frames, ignore_index=True)
+    return summary_of(
+        pd.concat(frames, ignore_index=True), shared, [aggregate._run_record(r) for r in runs]
+    )
+
+
+def summary_of(rows: pd.DataFrame, shared: dict, runs: Sequence[dict]) -> Summary:
+    """The summary of runs' tests, however they were read (from run folders, :func:`summarise`,
+    or from pieces' summaries, ``hexapod_ga.report.pieces``).
+
+    Args:
+        rows: every run's test rows, the runs in the canonical order (each run's own rows in the
+            order its tests ran): the tests are listed in their order of first appearance.
+        shared: the settings the runs share (``aggregate.check_runs``).
+        runs: every run's record, in any order.
+    """
     order = {name: i for i, name in enumerate(dict.fromkeys(rows["test"]))}
     rows = rows.assign(_test=rows["test"].map(order))
     rows = rows.sort_values(
@@ -117,7 +131,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
         "tests": list(order),
         "runs_tested": len(runs),
         "runs_reproduced": int(reproduced.sum()),
-        "runs": [aggregate._run_record(run) for run in aggregate._sorted_runs(runs)],
+        "runs": aggregate.sorted_records(runs),
     }
     return rows, meta
 
@@ -314,7 +328,8 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
             legend=False,
             ax=ax,
         )
-        sns.stripplot(**common, dodge=True, jitter=0.12, size=4)
+        with output.fixed_jitter():
+            sns.stripplot(**common, dodge=True, jitter=0.12, size=4)
         sns.pointplot(
             **common,
             dodge=0.8 - 0.8 / max(len(strategies), 1),

@@ -1,0 +1,299 @@
+"""A sweep in pieces: the summaries of pieces run apart, joined into those of one sweep.
+
+A sweep too large for one sitting runs in pieces (by seeds, conditions or strategies), each in a
+folder of its own, on any machine, each keeping its summaries (``snakemake ... -- summaries``).
+This module joins the summaries of one setting (engine, fitness, scale) from every piece into the
+summaries that one uninterrupted sweep of all their runs would have written, through the same
+functions (``aggregate.summary_of``, ``robustness.summary_of``, ``gaits.write_summary``): the
+tables, figures and findings drawn from them are byte for byte those of the uninterrupted sweep.
+
+It refuses, in one line naming what differs:
+
+- pieces of other settings: engine, fitness, scale, budget, window, physics or control step, any
+  other key of the config that decides a run's numbers (``meta.json``'s ``settings``), or a
+  strategy's own settings;
+- pieces made by other code (the runs' ``code_sha256``, ``hexapod_ga.records.code_hash``; for
+  runs that predate it, their git commit) or another environment (``environment.lock``);
+- two pieces that hold the same run (engine, fitness, strategy, condition, seed);
+- a union that is not a whole sweep: every strategy and condition with the same seeds.
+
+Command line (what the Snakemake rule ``join`` calls), one folder per piece, each the piece's
+``data/summary/{engine}/{fitness}/{scale}/``::
+
+    python -m hexapod_ga.report.pieces --out data/summary/pybullet/walking/window \\
+        pieces/a/data/summary/pybullet/walking/window pieces/b/data/summary/pybullet/walking/window
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from hexapod_ga import records
+from hexapod_ga.report import aggregate, gaits, robustness
+
+# The files of one setting's summary folder (data/summary/{engine}/{fitness}/{scale}/).
+SUMMARY_FILES = {
+    "curves": "curves.parquet",
+    "finals": "finals.parquet",
+    "meta": "meta.json",
+    "gaits_runs": "gait_runs.parquet",
+    "gaits_contacts": "contacts.parquet",
+    "gaits_parquet": "gaits.parquet",
+    "robustness_runs": "robustness.parquet",
+    "robustness_meta": "robustness.json",
+}
+ROBUSTNESS_PARTS = ("robustness_runs", "robustness_meta")
+# meta.json's keys every piece of a sweep must share.
+SHARED_KEYS = (*aggregate.SHARED_SETTINGS, "effective_generation", "settings")
+
+
+class JoinError(ValueError):
+    """The pieces cannot be joined; the message says which and why, in one line."""
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One piece's summary of a setting."""
+
+    folder: Path
+    curves: pd.DataFrame
+    finals: pd.DataFrame
+    meta: dict[str, Any]
+    gait_runs: pd.DataFrame
+    contacts: dict[str, pd.DataFrame]
+    robustness: robustness.Summary | None
+
+
+def read_piece(folder: Path, with_robustness: bool) -> Piece:
+    """A piece's summary folder; JoinError naming a missing or unreadable file."""
+    folder = Path(folder)
+    parts = [name for name in SUMMARY_FILES if name != "gaits_parquet"]
+    if not with_robustness:
+        parts = [name for name in parts if name not in ROBUSTNESS_PARTS]
+    for name in parts:
+        if not (folder / SUMMARY_FILES[name]).is_file():
+            raise JoinError(
+                f"{folder / SUMMARY_FILES[name]} is missing: make the piece's summaries with "
+                "`snakemake ... -- summaries` in its folder"
+            )
+    path = {name: folder / SUMMARY_FILES[name] for name in parts}
+    try:
+        gait_runs, contacts = gaits.read_summary(path["gaits_runs"], path["gaits_contacts"])
+        return Piece(
+            folder=folder,
+            curves=pd.read_parquet(path["curves"]),
+            finals=pd.read_parquet(path["finals"]),
+            meta=records.read_json(path["meta"]),
+            gait_runs=gait_runs,
+            contacts=contacts,
+            robustness=(
+                (
+                    pd.read_parquet(path["robustness_runs"]),
+                    records.read_json(path["robustness_meta"]),
+                )
+                if with_robustness
+                else None
+            ),
+        )
+    except (OSError, ValueError, json.JSONDecodeError) as error:
+        raise JoinError(f"{folder}: a summary file cannot be read ({error})") from error
+
+
+def check_pieces(pieces: Sequence[Piece]) -> None:
+    """Refuse pieces that do not make one sweep (see the module's docstring)."""
+    if not pieces:
+        raise JoinError("no pieces given")
+    first = pieces[0]
+    for piece in pieces[1:]:
+        for key in SHARED_KEYS:
+            mine, theirs = first.meta.get(key), piece.meta.get(key)
+            if mine != theirs:
+                where = aggregate.first_difference(mine, theirs) if key == "settings" else None
+                name = f"settings.{where}" if where else key
+                raise JoinError(f"the pieces differ in {name}: {first.folder} and {piece.folder}")
+        for strategy, settings in piece.meta.get("strategy_settings", {}).items():
+            other = first.meta.get("strategy_settings", {}).get(strategy)
+            if other is not None and other != settings:
+                where = aggregate.first_difference(other, settings)
+                raise JoinError(
+                    f"the pieces differ in the {strategy} settings (strategy.{where}): "
+                    f"{first.folder} and {piece.folder}"
+                )
+    _check_one_value(pieces, "code", _code_of, "were made by different code")
+    _check_one_value(
+        pieces,
+        "environment",
+        lambda run: run.get("environment_lock_sha256"),
+        "were made in different environments (environment.lock)",
+    )
+    seen: dict[tuple, Path] = {}
+    for piece in pieces:
+        for run in piece.meta["runs"]:
+            key = _run_key(run)
+            if key in seen:
+                raise JoinError(
+                    f"{seen[key]} and {piece.folder} both hold the run {_run_text(key)}"
+                )
+            seen[key] = piece.folder
+    _check_whole_sweep(seen)
+
+
+def join(pieces: Sequence[Piece]) -> tuple[aggregate.Summary, tuple, robustness.Summary | None]:
+    """The summaries of the union of the pieces' runs: the fitness summary, the gaits summary
+    ``(gait_runs, contacts)`` and the robustness summary (None without one)."""
+    check_pieces(pieces)
+    runs = [run for piece in pieces for run in piece.meta["runs"]]
+    curves = pd.concat([piece.curves for piece in pieces], ignore_index=True)
+    finals = _finals_at(
+        pd.concat([piece.finals for piece in pieces], ignore_index=True),
+        curves,
+        min(int(run["evaluations"]) for run in runs),
+    )
+    strategy_settings: dict[str, Any] = {}
+    for piece in pieces:
+        strategy_settings |= piece.meta.get("strategy_settings", {})
+    shared = {key: pieces[0].meta[key] for key in aggregate.SHARED_SETTINGS}
+    summary = aggregate.summary_of(
+        curves, finals, shared, pieces[0].meta["settings"], strategy_settings, runs
+    )
+    gait_runs = pd.concat([piece.gait_runs for piece in pieces], ignore_index=True)
+    contacts: dict[str, pd.DataFrame] = {}
+    for piece in pieces:
+        contacts |= piece.contacts
+    tests = None
+    if all(piece.robustness is not None for piece in pieces):
+        tests = _join_robustness(pieces)
+    return summary, (gait_runs, contacts), tests
+
+
+def write(folder: Path, summary, gait_summary, tests) -> None:
+    """Write the joined summaries into ``folder`` (atomic, file by file), with the gaits table's
+    numbers as the gaits summary step writes them."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = {name: folder / file for name, file in SUMMARY_FILES.items()}
+    aggregate.write_summary(summary, path["curves"], path["finals"], path["meta"])
+    gait_runs, contacts = gait_summary
+    gaits.write_summary(gait_runs, contacts, path["gaits_runs"], path["gaits_contacts"])
+    gaits.write_table(gait_runs, parquet=path["gaits_parquet"])
+    if tests is not None:
+        robustness.write_summary(tests, path["robustness_runs"], path["robustness_meta"])
+
+
+def _join_robustness(pieces: Sequence[Piece]) -> robustness.Summary:
+    metas = [piece.robustness[1] for piece in pieces]
+    for piece, meta in zip(pieces[1:], metas[1:], strict=True):
+        for key in aggregate.SHARED_SETTINGS:
+            if meta.get(key) != metas[0].get(key):
+                raise JoinError(
+                    f"the pieces' robustness summaries differ in {key}: {pieces[0].folder} and "
+                    f"{piece.folder}"
+                )
+    rows = pd.concat([piece.robustness[0] for piece in pieces], ignore_index=True)
+    ranks = [
+        aggregate.run_rank(s, a, seed)
+        for s, a, seed in zip(rows["strategy"], rows["ablate"], rows["seed"], strict=True)
+    ]
+    # the runs in the canonical order, each run's rows in the order its tests ran
+    rows = rows.iloc[sorted(range(len(rows)), key=lambda i: ranks[i])].reset_index(drop=True)
+    shared = {key: metas[0][key] for key in aggregate.SHARED_SETTINGS}
+    runs = [run for meta in metas for run in meta["runs"]]
+    return robustness.summary_of(rows, shared, runs)
+
+
+def _finals_at(finals: pd.DataFrame, curves: pd.DataFrame, common: int) -> pd.DataFrame:
+    """The finals with ``best_fitness_common`` at the union's common evaluation count: a piece
+    whose runs all went further compared them at its own count; the curve's best-so-far at the
+    union's count is the best of that many evaluations (the curve has a row per effective
+    generation, and every strategy's generation is a whole number of them)."""
+    at = curves[curves["evaluations"] == common].set_index(["strategy", "ablate", "seed"])
+    keys = list(zip(finals["strategy"], finals["ablate"], finals["seed"], strict=True))
+    missing = [key for key in keys if key not in at.index]
+    if missing:
+        raise JoinError(
+            f"the run {_run_text(('', '', *missing[0]))} has no curve point at the common "
+            f"count of {common} evaluations"
+        )
+    return finals.assign(best_fitness_common=[float(at.loc[key, "best_so_far"]) for key in keys])
+
+
+def _code_of(run: dict[str, Any]) -> str | None:
+    code = run.get("code_sha256")
+    if code:
+        return f"code {code[:12]}"
+    return f"commit {run['git_commit'][:12]}" if run.get("git_commit") else None
+
+
+def _check_one_value(pieces: Sequence[Piece], what: str, value, problem: str) -> None:
+    found: dict[Any, list[str]] = {}
+    for piece in pieces:
+        for run in piece.meta["runs"]:
+            found.setdefault(value(run), []).append(str(piece.folder))
+    if len(found) > 1:
+        listing = "; ".join(
+            f"{value or 'unknown'} in {', '.join(dict.fromkeys(folders))}"
+            for value, folders in found.items()
+        )
+        raise JoinError(f"the pieces {problem} ({what}: {listing})")
+
+
+def _run_key(run: dict[str, Any]) -> tuple:
+    return (run["engine"], run["fitness"], run["strategy"], str(run["ablate"]), int(run["seed"]))
+
+
+def _run_text(key: tuple) -> str:
+    _, _, strategy, ablate, seed = key
+    return f"{strategy}, ablate {ablate}, seed {seed}"
+
+
+def _check_whole_sweep(seen: dict[tuple, Path]) -> None:
+    """Every strategy and condition of the union with the same seeds, as a sweep makes them."""
+    cells: dict[tuple[str, str], set[int]] = {}
+    for _, _, strategy, ablate, seed in seen:
+        cells.setdefault((strategy, ablate), set()).add(seed)
+    strategies = {strategy for strategy, _ in cells}
+    conditions = {ablate for _, ablate in cells}
+    seeds = set().union(*cells.values())
+    for strategy in sorted(strategies):
+        for ablate in sorted(conditions):
+            lacking = sorted(seeds - cells.get((strategy, ablate), set()))
+            if lacking:
+                raise JoinError(
+                    f"the pieces do not make a whole sweep: {strategy}, ablate {ablate} lacks "
+                    f"seed {lacking[0]} (join the piece that holds it)"
+                )
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(
+        prog="python -m hexapod_ga.report.pieces", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("--out", required=True, type=Path, help="the joined summary folder")
+    parser.add_argument(
+        "--no-robustness",
+        action="store_true",
+        help="the pieces have no robustness summaries (a sweep with robustness=false)",
+    )
+    parser.add_argument("pieces", nargs="+", type=Path, help="each piece's summary folder")
+    args = parser.parse_args(argv)
+    try:
+        pieces = [read_piece(folder, not args.no_robustness) for folder in args.pieces]
+        summary, gait_summary, tests = join(pieces)
+    except JoinError as error:
+        parser.exit(2, f"{parser.prog}: error: {error}\n")
+    write(args.out, summary, gait_summary, tests)
+    print(
+        f"joined {len(pieces)} pieces, {len(summary.finals)} runs, into {args.out} (common "
+        f"evaluation count {summary.meta['common_evaluations']})"
+    )
+
+
+if __name__ == "__main__":
+    main()
