@@ -197,16 +197,35 @@ def summary(tmp_path_factory):
     return result.curves, result.finals, result.meta
 
 
+def test_anchor_counts_add_a_quarter_half_and_all_of_each_below_the_common_count():
+    meta = {"common_evaluations": 15000, "effective_generation": STEP}
+    assert findings.checkpoint_evaluations(meta, anchors=(1500, 5000, 20000)) == [
+        350,
+        750,
+        1250,
+        1500,
+        2500,
+        3750,
+        5000,
+        7500,
+        15000,
+    ]
+
+
 def test_at_the_whole_count_the_findings_are_the_results_tables_numbers(summary):
     curves, finals, meta = summary
     found = findings.ahead(curves, meta)
-    found = found[found["evaluations"] == meta["common_evaluations"]].reset_index(drop=True)
+    at_the_end = (found["evaluations"] == meta["common_evaluations"]) & (
+        found["opponent"] == "coev"
+    )
+    found = found[at_the_end].reset_index(drop=True)
     results = table.results(curves, finals, meta)
     for column in ["a12", "p", "p_holm"] + [
         f"{s}_{k}" for s in meta["strategies"] for k in ("mean", "sd", "n")
     ]:
         np.testing.assert_array_equal(found[column], results[column], err_msg=column)
     spread = findings.spread(finals, meta)
+    spread = spread[spread["opponent"] == "coev"].reset_index(drop=True)
     for strategy in meta["strategies"]:
         np.testing.assert_array_equal(spread[f"{strategy}_sd"], results[f"{strategy}_sd"])
 
@@ -214,6 +233,7 @@ def test_at_the_whole_count_the_findings_are_the_results_tables_numbers(summary)
 def test_an_early_checkpoint_is_recomputed_from_the_curves_by_hand(summary):
     curves, _, meta = summary
     found = findings.ahead(curves, meta)
+    found = found[found["opponent"] == "coev"]
     early = findings.checkpoint_evaluations(meta)[0]
     assert early == 100  # a quarter of 500, the common count (coev with a leg disabled)
     raw = []
@@ -243,7 +263,9 @@ def test_markdown_has_a_row_per_condition_and_checkpoint_and_per_condition(summa
     rows = [line for line in text.splitlines() if line.startswith("| all legs working")]
     assert len(rows) == 3 + 1  # three checkpoints, one variance row
     assert rows[0].split(" | ")[1] == "100"
-    assert all(line.count("|") in (9, 8) for line in rows)
+    # 3 strategies, against coev and against centralized
+    assert [line.count("|") for line in rows] == [8, 8, 8, 7]
+    assert "against coev" in text and "against centralized" in text
 
 
 def test_command_line_writes_the_file_and_refuses_unmatched_summaries(summary, tmp_path, capsys):

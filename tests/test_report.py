@@ -383,7 +383,7 @@ def expected_figure_stems(
         for ablate in conditions
         for kind in ("mean-fitness", "max-fitness")
     ]
-    stems += ["summary-grid", "final-best", "decentralized-vs-coev"]
+    stems += ["summary-grid", "final-best", "decentralized-vs-others"]
     return [f"{engine}/{fitness}/{stem}" for stem in stems]
 
 

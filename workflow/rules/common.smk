@@ -211,6 +211,15 @@ ROBUSTNESS_TABLE = "reports/robustness.tex"
 # The paper's claims (decentralized ahead of coev, early and in the end; smaller variance) put to
 # the summaries (hexapod_ga.report.findings).
 FINDINGS = "reports/findings.md"
+# Evaluation counts a scale's findings compare at besides a quarter, half and all of its own
+# (with a quarter and half of each): the budget study at the first study's 1,500 and at 5,000.
+FINDINGS_ANCHORS = {"budget": [1500, 5000]}
+
+
+def findings_anchors(wildcards):
+    """`--anchors ...` of the findings for the configured scale, or nothing."""
+    anchors = FINDINGS_ANCHORS.get(config["scale"], [])
+    return f"--anchors {' '.join(map(str, anchors))}" if anchors else ""
 LOGS = "data/logs"
 # Snakemake's measure of each run, replay and robustness job: wall and CPU seconds, memory.
 BENCHMARKS = "data/benchmarks"

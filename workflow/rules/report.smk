@@ -90,20 +90,22 @@ rule table:
 
 
 rule findings:
-    """reports/findings.md: decentralized against coev at a quarter, half and all of the common
-    evaluation count (A12, Mann-Whitney U), and the variance across seeds (Brown-Forsythe);
-    one section per configured setting."""
+    """reports/findings.md: decentralized against each other strategy at a quarter, half and
+    all of the common evaluation count (A12, Mann-Whitney U), and the variance across seeds
+    (Brown-Forsythe); one section per configured setting."""
     input:
         unpack(summary),
     output:
         report(FINDINGS, caption="../report/findings.rst", category="Results"),
     log:
         f"{LOGS}/findings.log",
+    params:
+        anchors=findings_anchors,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.findings --curves {input.curves} --finals {input.finals}"
-        " --meta {input.meta} --out {output} > {log} 2>&1"
+        " --meta {input.meta} {params.anchors} --out {output} > {log} 2>&1"
 
 
 rule figures:

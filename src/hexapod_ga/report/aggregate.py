@@ -365,20 +365,27 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
 
 
 def summaries_from_command_line(
-    prog: str, description: str, out_help: str, argv: Sequence[str] | None = None
-) -> tuple[list[tuple[pd.DataFrame, pd.DataFrame, dict]], Path]:
+    prog: str,
+    description: str,
+    out_help: str,
+    argv: Sequence[str] | None = None,
+    options: dict[str, dict[str, Any]] | None = None,
+) -> tuple[list[tuple[pd.DataFrame, pd.DataFrame, dict]], argparse.Namespace]:
     """The command line the report steps share (``table``, ``findings``, ``figures``): one
-    ``--curves``, ``--finals`` and ``--meta`` file per setting and an ``--out``; returns the
-    summaries (:func:`read_summaries`) and ``--out``. Files that do not pair up exit with one
+    ``--curves``, ``--finals`` and ``--meta`` file per setting and an ``--out``, and a step's own
+    ``options`` (flag -> ``add_argument`` keywords); returns the summaries
+    (:func:`read_summaries`) and the parsed arguments. Files that do not pair up exit with one
     line (argparse's usage error, exit 2)."""
     parser = argparse.ArgumentParser(prog=prog, description=description)
     parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--out", required=True, type=Path, help=out_help)
+    for flag, keywords in (options or {}).items():
+        parser.add_argument(flag, **keywords)
     args = parser.parse_args(argv)
     try:
-        return read_summaries(args.curves, args.finals, args.meta), args.out
+        return read_summaries(args.curves, args.finals, args.meta), args
     except ValueError as error:
         parser.error(str(error))
 

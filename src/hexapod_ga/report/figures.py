@@ -15,8 +15,9 @@ file                                       what
 ``summary-grid.{pdf,png}``                  both, for all conditions side by side
 ``final-best.{pdf,png}``                    best fitness at the common evaluation count, per
                                             condition and strategy, one dot per seed
-``decentralized-vs-coev.{pdf,png}``         per condition, A12 of decentralized against coev
-                                            on the best fitness so far, and each strategy's
+``decentralized-vs-others.{pdf,png}``       per condition, A12 of decentralized against each
+                                            other strategy on the best fitness so far (a line
+                                            per strategy), and each strategy's
                                             s.d. over seeds, over the whole budget (the
                                             paper's claims; ``findings``)
 =========================================  ================================================
@@ -324,12 +325,12 @@ def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[s
             )
     figures["summary-grid"] = (summary_grid, (curves, meta))
     figures["final-best"] = (final_best_figure, (finals, meta))
-    if all(s in meta["strategies"] for s in findings.COMPARED):
-        figures[findings.FIGURE_STEM] = (decentralized_vs_coev_figure, (curves, meta))
+    if findings.DECENTRALIZED in meta["strategies"] and findings.opponents(meta):
+        figures[findings.FIGURE_STEM] = (decentralized_vs_others_figure, (curves, meta))
     return figures
 
 
-def decentralized_vs_coev_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
+def decentralized_vs_others_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
     """The paper's two claims over the whole budget (:func:`findings.comparison_figure`)."""
     fig = findings.comparison_figure(curves, meta)
     _footer(fig, meta)
@@ -397,9 +398,10 @@ def _footer(fig: plt.Figure, *metas: dict) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    summaries, out = aggregate.summaries_from_command_line(
+    summaries, args = aggregate.summaries_from_command_line(
         "python -m hexapod_ga.report.figures", __doc__.split("\n\n")[0], "folder to draw into", argv
     )
+    out = args.out
     written = write_figures(summaries, out)
     settings = "; ".join(labels.setting_label(meta) for _, _, meta in summaries)
     print(f"wrote {len(written)} files to {out} ({settings})")

@@ -5,14 +5,16 @@ early stages of training", with "smoother convergence and reduced performance va
 each setting (engine, fitness) and condition this module puts both claims to the runs:
 
 - **Ahead?** The best fitness found so far by each run after a fraction (:data:`CHECKPOINTS`)
-  of the common evaluation count, mean +- s.d. over seeds per strategy; decentralized against
-  coev: the Vargha-Delaney A12 (the probability that a decentralized run is ahead of a coev
-  run) and the two-sided Mann-Whitney U p-value, Holm-corrected across the conditions of the
-  setting at each checkpoint. At the whole count these are the numbers of ``results.tex``.
+  of the common evaluation count (and of each anchor count below it, ``--anchors``: a long
+  study compares at the shorter studies' counts too), mean +- s.d. over seeds per strategy;
+  decentralized against each other strategy: the Vargha-Delaney A12 (the probability that a
+  decentralized run is ahead of the other's) and the two-sided Mann-Whitney U p-value,
+  Holm-corrected across the conditions of the setting at each checkpoint, for each other
+  strategy. Against coev at the whole count these are the numbers of ``results.tex``.
 - **Variance.** The s.d. over seeds of each strategy's best fitness at the common count, the
-  ratio decentralized / coev, and the Brown-Forsythe test of equal variances (Levene's test
+  ratio decentralized / other, and the Brown-Forsythe test of equal variances (Levene's test
   about the median, robust to the skewed fitness of failed runs), Holm-corrected across the
-  conditions of the setting.
+  conditions of the setting, for each other strategy.
 
 A comparison is tested only where its seeds can support the test (:func:`stats.location_tests`,
 :func:`stats.spread_tests`, docs/statistics.md); otherwise its verdict says why not ("too few
@@ -22,7 +24,7 @@ is not evidence of no difference.
 
 :func:`ahead` and :func:`spread` compute the numbers (data frames, tested against the
 summaries); :func:`to_markdown` typesets them; :func:`comparison_figure` draws A12 and the
-spread over the whole budget (``reports/figures/{engine}/{fitness}/decentralized-vs-coev.*``).
+spread over the whole budget (``reports/figures/{engine}/{fitness}/decentralized-vs-others.*``).
 
 Command line (what the Snakemake rule ``findings`` calls), one file per setting for each of
 ``--curves``, ``--finals`` and ``--meta``, in the same order::
@@ -44,16 +46,27 @@ from hexapod_ga import records
 from hexapod_ga.report import aggregate, labels, stats
 from hexapod_ga.report.table import COMPARED
 
-CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common evaluation count
+CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common count, and of each anchor count
 ALPHA = stats.ALPHA
-FIGURE_STEM = "decentralized-vs-coev"
+DECENTRALIZED = COMPARED[0]
+FIGURE_STEM = "decentralized-vs-others"
 
 
-def checkpoint_evaluations(meta: dict) -> list[int]:
-    """The evaluation counts of :data:`CHECKPOINTS`: each fraction of the common count, rounded
+def opponents(meta: dict) -> list[str]:
+    """The strategies decentralized is compared with: every other strategy of the setting."""
+    return [s for s in meta["strategies"] if s != DECENTRALIZED]
+
+
+def checkpoint_evaluations(meta: dict, anchors: Sequence[int] = ()) -> list[int]:
+    """The evaluation counts compared: each fraction of :data:`CHECKPOINTS` of the common count
+    and of each anchor count below it (e.g. the first study's 1,500, for a longer study), rounded
     down to a whole effective generation (the curves have one row per effective generation)."""
     common, step = meta["common_evaluations"], meta["effective_generation"]
-    counts = [max(step, int(fraction * common) // step * step) for fraction in CHECKPOINTS]
+    counts = [
+        max(step, int(fraction * anchor) // step * step)
+        for anchor in (*(a for a in anchors if a < common), common)
+        for fraction in CHECKPOINTS
+    ]
     return sorted(set(counts))
 
 
@@ -69,71 +82,75 @@ def best_so_far_at(curves: pd.DataFrame, evaluations: int) -> pd.DataFrame:
     return at[["strategy", "ablate", "seed", "best_so_far"]].reset_index(drop=True)
 
 
-def ahead(curves: pd.DataFrame, meta: dict) -> pd.DataFrame:
-    """The "ahead?" numbers of one setting: one row per condition and checkpoint.
+def ahead(curves: pd.DataFrame, meta: dict, anchors: Sequence[int] = ()) -> pd.DataFrame:
+    """The "ahead?" numbers of one setting: one row per condition, checkpoint and opponent.
 
-    Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations``; for each strategy ``s`` of
-    ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n``; then ``a12``,
-    ``p`` and ``p_holm`` (Holm across the conditions at the same checkpoint) of decentralized
-    against coev, NaN where not tested; ``untested`` (why not, or ""; see
-    :func:`stats.location_tests`), and ``verdict``.
+    Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations``, ``opponent``; for each
+    strategy ``s`` of ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n``;
+    then, decentralized against the opponent, ``a12``, ``p`` and ``p_holm`` (Holm across the
+    conditions at the same checkpoint and opponent; NaN where not tested), ``untested`` (why
+    not, or ""; see :func:`stats.location_tests`), and ``verdict``.
     """
     rows = []
-    for evaluations in checkpoint_evaluations(meta):
+    for evaluations in checkpoint_evaluations(meta, anchors):
         values = best_so_far_at(curves, evaluations)
-        block, pairs = [], []
-        for ablate in meta["conditions"]:
-            row = _row_head(meta, ablate, evaluations)
-            samples = {s: _sample(values, s, ablate, "best_so_far") for s in meta["strategies"]}
-            for strategy, sample in samples.items():
-                row |= _mean_sd(strategy, sample)
-            a, b = (samples.get(s, np.array([])) for s in COMPARED)
-            row["a12"] = stats.vargha_delaney_a12(a, b)
-            block.append(row)
-            pairs.append((a, b))
-        tests = stats.location_tests(pairs)
-        for i, row in enumerate(block):
-            row |= _test_columns(tests, i)
-            row["verdict"] = _verdict(
-                row["a12"] - 0.5, tests, i, (f"{COMPARED[0]} ahead", f"{COMPARED[1]} ahead")
-            )
-        rows += block
-    order = {ablate: i for i, ablate in enumerate(meta["conditions"])}
-    rows.sort(key=lambda row: (order[row["ablate"]], row["evaluations"]))  # stable: checkpoints
+        for opponent in opponents(meta):
+            block, pairs = [], []
+            for ablate in meta["conditions"]:
+                row = _row_head(meta, ablate, evaluations) | {"opponent": opponent}
+                samples = {s: _sample(values, s, ablate, "best_so_far") for s in meta["strategies"]}
+                for strategy, sample in samples.items():
+                    row |= _mean_sd(strategy, sample)
+                a, b = samples[DECENTRALIZED], samples[opponent]
+                row["a12"] = stats.vargha_delaney_a12(a, b)
+                block.append(row)
+                pairs.append((a, b))
+            tests = stats.location_tests(pairs)
+            for i, row in enumerate(block):
+                row |= _test_columns(tests, i)
+                words = (f"{DECENTRALIZED} ahead", f"{opponent} ahead")
+                row["verdict"] = _verdict(row["a12"] - 0.5, tests, i, words)
+            rows += block
+    conditions = {ablate: i for i, ablate in enumerate(meta["conditions"])}
+    against = {opponent: i for i, opponent in enumerate(opponents(meta))}
+    rows.sort(key=lambda r: (conditions[r["ablate"]], r["evaluations"], against[r["opponent"]]))
     return pd.DataFrame(rows)
 
 
 def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
-    """The variance numbers of one setting: one row per condition.
+    """The variance numbers of one setting: one row per condition and opponent.
 
-    Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations`` (the common count); for each
-    strategy ``s``: ``{s}_sd`` (``ddof=1``) and ``{s}_n`` of ``best_fitness_common``; then
-    ``sd_ratio`` (decentralized / coev), ``p`` and ``p_holm`` (Brown-Forsythe, Holm across the
-    conditions; NaN where not tested), ``untested`` (why not, or ""; see
-    :func:`stats.spread_tests`) and ``verdict``.
+    Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations`` (the common count),
+    ``opponent``; for each strategy ``s``: ``{s}_sd`` (``ddof=1``) and ``{s}_n`` of
+    ``best_fitness_common``; then ``sd_ratio`` (decentralized / opponent), ``p`` and ``p_holm``
+    (Brown-Forsythe, Holm across the conditions; NaN where not tested), ``untested`` (why not,
+    or ""; see :func:`stats.spread_tests`) and ``verdict``.
     """
-    rows, pairs, directions = [], [], []
-    for ablate in meta["conditions"]:
-        row = _row_head(meta, ablate, meta["common_evaluations"])
-        samples = {s: _sample(finals, s, ablate, "best_fitness_common") for s in meta["strategies"]}
-        for strategy, sample in samples.items():
-            row[f"{strategy}_sd"] = sample.std(ddof=1) if sample.size > 1 else np.nan
-            row[f"{strategy}_n"] = sample.size
-        a, b = (samples.get(s, np.array([])) for s in COMPARED)
-        sd_a, sd_b = (x.std(ddof=1) if x.size > 1 else np.nan for x in (a, b))
-        row["sd_ratio"] = sd_a / sd_b if np.isfinite(sd_b) and sd_b > 0 else np.nan
-        rows.append(row)
-        pairs.append((a, b))
-        directions.append(np.sign(sd_a - sd_b))
-    tests = stats.spread_tests(pairs)
-    for i, row in enumerate(rows):
-        row |= _test_columns(tests, i)
-        row["verdict"] = _verdict(
-            directions[i],
-            tests,
-            i,
-            (f"{COMPARED[0]} varies more", f"{COMPARED[0]} varies less"),
-        )
+    rows = []
+    for opponent in opponents(meta):
+        block, pairs, directions = [], [], []
+        for ablate in meta["conditions"]:
+            row = _row_head(meta, ablate, meta["common_evaluations"]) | {"opponent": opponent}
+            samples = {
+                s: _sample(finals, s, ablate, "best_fitness_common") for s in meta["strategies"]
+            }
+            for strategy, sample in samples.items():
+                row[f"{strategy}_sd"] = sample.std(ddof=1) if sample.size > 1 else np.nan
+                row[f"{strategy}_n"] = sample.size
+            a, b = samples[DECENTRALIZED], samples[opponent]
+            sd_a, sd_b = (x.std(ddof=1) if x.size > 1 else np.nan for x in (a, b))
+            row["sd_ratio"] = sd_a / sd_b if np.isfinite(sd_b) and sd_b > 0 else np.nan
+            block.append(row)
+            pairs.append((a, b))
+            directions.append(np.sign(sd_a - sd_b))
+        tests = stats.spread_tests(pairs)
+        for i, row in enumerate(block):
+            row |= _test_columns(tests, i)
+            words = (f"{DECENTRALIZED} varies more", f"{DECENTRALIZED} varies less")
+            row["verdict"] = _verdict(directions[i], tests, i, words)
+        rows += block
+    conditions = {ablate: i for i, ablate in enumerate(meta["conditions"])}
+    rows.sort(key=lambda r: conditions[r["ablate"]])  # stable: opponents in order
     return pd.DataFrame(rows)
 
 
@@ -143,12 +160,13 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
     if not parts:
         raise ValueError("no summaries to report")
     lines = [
-        "# Findings: decentralized against coev",
+        f"# Findings: {DECENTRALIZED} against each other strategy",
         "",
-        f"A12: the probability that a {COMPARED[0]} run beats a {COMPARED[1]} run (0.5: no "
-        "effect). p_Holm: two-sided Mann-Whitney U test (ahead?) or Brown-Forsythe test of equal "
-        "variances (variance), Holm-corrected across the conditions of a setting (for ahead?, at "
-        f"each evaluation count). A verdict names a direction only where p_Holm < {ALPHA:g}. "
+        f"A12: the probability that a {DECENTRALIZED} run beats a run of the other strategy "
+        "(0.5: no effect). p_Holm: two-sided Mann-Whitney U test (ahead?) or Brown-Forsythe test "
+        "of equal variances (variance), Holm-corrected across the conditions of a setting (for "
+        "ahead?, at each evaluation count), for each other strategy. A verdict names a direction "
+        f"only where p_Holm < {ALPHA:g}. "
         'A comparison is tested only where its data can support the test: "too few seeds" '
         "where no outcome of that many seeds could give p_Holm < "
         f"{ALPHA:g} (Mann-Whitney) or there are fewer than {stats.MIN_SPREAD_SEEDS} seeds per "
@@ -156,47 +174,53 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
         "tied, or equal deviations from the median). Fitness in metres, mean ± s.d. over seeds.",
     ]
     for ahead_table, spread_table, meta in parts:
-        strategies = meta["strategies"]
+        strategies, others = meta["strategies"], opponents(meta)
         lines += ["", f"## {labels.setting_label(meta)}", "", labels.provenance(meta) + ".", ""]
         lines += [
-            "**Ahead?** Best fitness found after each number of evaluations:",
+            "**Ahead?** Best fitness found after each number of evaluations; against each other "
+            "strategy, A12 (p_Holm): verdict:",
             "",
-            _row(["condition", "evaluations", *strategies, "A12", "p_Holm", "verdict"]),
-            _row(["---"] * (len(strategies) + 5)),
+            _row(["condition", "evaluations", *strategies, *(f"against {o}" for o in others)]),
+            _row(["---"] * (len(strategies) + len(others) + 2)),
         ]
-        for _, row in ahead_table.iterrows():
-            cells = [labels.condition_label(row["ablate"]), f"{row['evaluations']:,}"]
-            cells += [_mean_sd_text(row, s) for s in strategies]
-            cells += [_number(row["a12"]), labels.p_value_text(row["p_holm"]), row["verdict"]]
+        for (ablate, evaluations), rows in ahead_table.groupby(
+            ["ablate", "evaluations"], sort=False
+        ):
+            first = rows.iloc[0]
+            cells = [labels.condition_label(ablate), f"{evaluations:,}"]
+            cells += [_mean_sd_text(first, s) for s in strategies]
+            cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0]) for o in others]
             lines.append(_row(cells))
         common = meta["common_evaluations"]
         lines += [
             "",
-            f"**Variance.** S.d. over seeds of the best fitness after {common:,} evaluations:",
+            f"**Variance.** S.d. over seeds of the best fitness after {common:,} evaluations; "
+            f"against each other strategy, the ratio {DECENTRALIZED} / other (p_Holm): verdict:",
             "",
             _row(
                 [
                     "condition",
                     *(f"s.d. {s}" for s in strategies),
-                    f"{COMPARED[0]} / {COMPARED[1]}",
-                    "p_Holm",
-                    "verdict",
+                    *(f"against {o}" for o in others),
                 ]
             ),
-            _row(["---"] * (len(strategies) + 4)),
+            _row(["---"] * (len(strategies) + len(others) + 1)),
         ]
-        for _, row in spread_table.iterrows():
-            cells = [labels.condition_label(row["ablate"])]
-            cells += [_number(row.get(f"{s}_sd", np.nan)) for s in strategies]
-            cells += [_number(row["sd_ratio"]), labels.p_value_text(row["p_holm"]), row["verdict"]]
+        for ablate, rows in spread_table.groupby("ablate", sort=False):
+            first = rows.iloc[0]
+            cells = [labels.condition_label(ablate)]
+            cells += [_number(first.get(f"{s}_sd", np.nan)) for s in strategies]
+            cells += [
+                _comparison_text(rows[rows["opponent"] == o].iloc[0], "sd_ratio") for o in others
+            ]
             lines.append(_row(cells))
     return "\n".join(lines) + "\n"
 
 
 def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
-    """Over the whole budget, per condition (columns): A12 of decentralized against coev on the
-    best fitness so far (top, 0.5 dashed), and each strategy's s.d. over seeds (bottom). The
-    caller adds the provenance footer (``figures``)."""
+    """Over the whole budget, per condition (columns): A12 of decentralized against each other
+    strategy on the best fitness so far (top, a line per opponent, 0.5 dashed), and each
+    strategy's s.d. over seeds (bottom). The caller adds the provenance footer (``figures``)."""
     conditions = meta["conditions"]
     fig, axes = plt.subplots(
         2,
@@ -213,17 +237,20 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
         )
         generations = wide.index.to_numpy() / meta["effective_generation"]
         top, bottom = axes[0, column], axes[1, column]
-        if all(s in wide.columns.get_level_values(0) for s in COMPARED):
-            a12 = [
-                stats.vargha_delaney_a12(wide.loc[e, COMPARED[0]], wide.loc[e, COMPARED[1]])
-                for e in wide.index
-            ]
-            top.plot(generations, a12, color="black", linewidth=1.2)
+        present = set(wide.columns.get_level_values(0))
+        for opponent in opponents(meta):
+            if DECENTRALIZED in present and opponent in present:
+                a12 = [
+                    stats.vargha_delaney_a12(wide.loc[e, DECENTRALIZED], wide.loc[e, opponent])
+                    for e in wide.index
+                ]
+                colour = labels.STRATEGY_COLOURS.get(opponent, "grey")
+                top.plot(generations, a12, color=colour, linewidth=1.2)
         top.axhline(0.5, color="grey", linestyle="--", linewidth=0.8)
         top.set_ylim(-0.02, 1.02)
         top.set_title(labels.condition_label(ablate))
         for strategy in meta["strategies"]:
-            if strategy in wide.columns.get_level_values(0):
+            if strategy in present:
                 sd = wide[strategy].std(axis=1, ddof=1)
                 bottom.plot(
                     generations,
@@ -233,7 +260,7 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
                 )
         bottom.set_xlabel(labels.GENERATIONS_AXIS)
         if column == 0:
-            top.set_ylabel(f"A12, {COMPARED[0]}\nvs {COMPARED[1]}")
+            top.set_ylabel(f"A12, {DECENTRALIZED}\nagainst (colour)")
             bottom.set_ylabel("s.d. over seeds of\nbest fitness so far (m)")
     handles, names = axes[1, 0].get_legend_handles_labels()
     fig.legend(handles, names, loc="outside upper center", ncols=len(names))
@@ -290,6 +317,14 @@ def _number(value: float) -> str:
     return f"{value:.2f}" if np.isfinite(value) else "--"
 
 
+def _comparison_text(row: pd.Series, effect: str = "a12") -> str:
+    """One comparison's cell: its effect (A12, or the s.d. ratio), p_Holm and verdict, e.g.
+    ``0.96 (0.032): decentralized ahead``; ``0.50: too few seeds`` where it was not tested."""
+    if row["untested"]:
+        return f"{_number(row[effect])}: {row['verdict']}"
+    return f"{_number(row[effect])} ({labels.p_value_text(row['p_holm'])}): {row['verdict']}"
+
+
 def _mean_sd_text(row: pd.Series, strategy: str) -> str:
     mean, sd = row.get(f"{strategy}_mean", np.nan), row.get(f"{strategy}_sd", np.nan)
     if not np.isfinite(mean):
@@ -298,14 +333,25 @@ def _mean_sd_text(row: pd.Series, strategy: str) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    summaries, out = aggregate.summaries_from_command_line(
+    summaries, args = aggregate.summaries_from_command_line(
         "python -m hexapod_ga.report.findings",
         __doc__.split("\n\n")[0],
         "findings.md to write",
         argv,
+        options={
+            "--anchors": {
+                "nargs": "*",
+                "type": int,
+                "default": [],
+                "help": "evaluation counts below the common count to compare at too, with a "
+                "quarter and half of each (e.g. 1500 5000 for a study of 15,000)",
+            }
+        },
     )
+    out, anchors = args.out, args.anchors
     parts = [
-        (ahead(curves, meta), spread(finals, meta), meta) for curves, finals, meta in summaries
+        (ahead(curves, meta, anchors), spread(finals, meta), meta)
+        for curves, finals, meta in summaries
     ]
     out.parent.mkdir(parents=True, exist_ok=True)
     records.atomic_write_bytes(out, to_markdown(parts).encode())

@@ -232,9 +232,10 @@ def _generations(value: float) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    summaries, out = aggregate.summaries_from_command_line(
+    summaries, args = aggregate.summaries_from_command_line(
         "python -m hexapod_ga.report.table", __doc__.split("\n\n")[0], "results.tex to write", argv
     )
+    out = args.out
     parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]
     out.parent.mkdir(parents=True, exist_ok=True)
     records.atomic_write_bytes(out, to_latex(parts).encode())
