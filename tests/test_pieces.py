@@ -98,6 +98,14 @@ def tampered(piece: Path, destination: Path, change) -> Path:
     return destination
 
 
+def join_error(folders: list[Path]) -> str:
+    """Why the pieces do not join (hexapod_ga.report.pieces), as the sweep would say it."""
+    read = [pieces.read_piece(f / "data/summary" / SETTING, with_robustness=True) for f in folders]
+    with pytest.raises(pieces.JoinError) as refusal:
+        pieces.check_pieces(read)
+    return str(refusal.value)
+
+
 def refused(folders: list[Path], cwd: Path) -> str:
     listed = f"pieces=[{','.join(map(str, folders))}]"
     out = snakemake("-n", "--config", *CONFIG, listed, "--", "reports/figures", cwd=cwd)
@@ -118,8 +126,7 @@ def test_pieces_of_another_window_are_refused_naming_it(joined, tmp_path):
             meta["settings"]["sim"]["window"] = 4.16
 
     other = tampered(made[1], tmp_path / "other", other_window)
-    line = refused([made[0], other], tmp_path)
-    assert "differ in window" in line
+    assert "differ in window" in join_error([made[0], other])
 
 
 def test_pieces_that_differ_deep_in_the_config_are_refused_naming_the_key(joined, tmp_path):
@@ -130,7 +137,7 @@ def test_pieces_that_differ_deep_in_the_config_are_refused_naming_the_key(joined
             meta["settings"]["ga"]["mutation"]["size"] = 0.1
 
     other = tampered(made[1], tmp_path / "other", other_mutation)
-    assert "settings.ga.mutation.size" in refused([made[0], other], tmp_path)
+    assert "settings.ga.mutation.size" in join_error([made[0], other])
 
 
 def test_pieces_made_by_other_code_are_refused(joined, tmp_path):
@@ -141,13 +148,14 @@ def test_pieces_made_by_other_code_are_refused(joined, tmp_path):
             run["code_sha256"] = "0" * 64
 
     other = tampered(made[1], tmp_path / "other", other_code)
-    assert "were made by different code" in refused([made[0], other], tmp_path)
+    assert "were made by different code" in join_error([made[0], other])
 
 
-def test_overlapping_pieces_are_refused(joined, tmp_path):
+def test_overlapping_pieces_are_refused_by_the_sweep_in_one_line(joined, tmp_path):
     made, _ = joined
     again = shutil.copytree(made[0], tmp_path / "again")
-    assert "both hold the run" in refused([made[0], made[1], again], tmp_path)
+    line = refused([made[0], made[1], again], tmp_path)
+    assert "both hold the run decentralized, ablate none, seed 0" in line
 
 
 def test_a_missing_piece_is_refused_as_no_whole_sweep(joined, tmp_path):
@@ -157,11 +165,17 @@ def test_a_missing_piece_is_refused_as_no_whole_sweep(joined, tmp_path):
         meta["runs"] = [r for r in meta["runs"] if r["strategy"] != "coev"]
 
     partial = tampered(made[1], tmp_path / "partial", drop_a_run)
-    assert "do not make a whole sweep" in refused([made[0], partial], tmp_path)
+    assert "do not make a whole sweep" in join_error([made[0], partial])
 
 
-def test_join_of_a_piece_with_itself_is_refused_in_python(joined):
+def test_the_join_command_refuses_in_one_line_with_exit_2(joined, tmp_path, capsys):
     made, _ = joined
-    piece = pieces.read_piece(made[0] / "data/summary" / SETTING, with_robustness=True)
-    with pytest.raises(pieces.JoinError, match="both hold the run"):
-        pieces.join([piece, piece])
+    other = tampered(made[1], tmp_path / "other", lambda meta: meta.update(budget=3000))
+    folders = [str(f / "data/summary" / SETTING) for f in (made[0], other)]
+    with pytest.raises(SystemExit) as stopped:
+        pieces.main(["--out", str(tmp_path / "joined"), *folders])
+    assert stopped.value.code == 2
+    said = capsys.readouterr().err.strip().splitlines()
+    assert len(said) == 1 and said[0].startswith("python -m hexapod_ga.report.pieces: error:")
+    assert "differ in budget" in said[0]
+    assert not (tmp_path / "joined").exists()
