@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import InitConfig
-from hexapod_ga.operators import random_chromosomes
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import InitConfig
+from hexapod_ga.evolve.operators import random_chromosomes
 
 
 def benchmark_gaits(n_random: int = 20, seed: int = 2024) -> list[tuple[str, np.ndarray]]:

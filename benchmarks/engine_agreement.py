@@ -27,9 +27,9 @@ import numpy as np
 from common import benchmark_gaits
 from scipy.stats import spearmanr
 
-from hexapod_ga import robot
-from hexapod_ga.config import Engine, MujocoCone, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import Engine, MujocoCone, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 NUDGE = 1e-7  # rad, added to every gait's first phase for the sensitivity check
 MUJOCO = replace(SimConfig(), engine=Engine.mujoco)

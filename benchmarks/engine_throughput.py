@@ -18,9 +18,9 @@ from dataclasses import replace
 import numpy as np
 from common import benchmark_gaits
 
-from hexapod_ga.cli_config import compose_config, to_run_config
-from hexapod_ga.config import Engine, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config.settings import Engine, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
+from hexapod_ga.evolve.compose import compose_config, to_run_config
 
 
 def demo_physics() -> SimConfig:

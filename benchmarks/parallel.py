@@ -20,11 +20,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import InitConfig, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
-from hexapod_ga.evaluator import Evaluator
-from hexapod_ga.operators import random_chromosomes
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import InitConfig, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
+from hexapod_ga.evaluate.pool import Evaluator
+from hexapod_ga.evolve.operators import random_chromosomes
 
 
 def _independent(settings, genomes, start, done) -> None:

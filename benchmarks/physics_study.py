@@ -23,8 +23,8 @@ import numpy as np
 from common import benchmark_gaits
 from scipy.stats import spearmanr
 
-from hexapod_ga.config import Engine, MujocoConfig, MujocoIntegrator, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config.settings import Engine, MujocoConfig, MujocoIntegrator, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 PYBULLET = [  # (physics step in ms, solver iterations); the first is the reference
     (1, 50),

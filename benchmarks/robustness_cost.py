@@ -33,7 +33,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 
 REPO = Path(__file__).resolve().parents[1]
-# hexapod_ga.records' names, not imported: this process never chooses which code is timed
+# hexapod_ga.runfolder' names, not imported: this process never chooses which code is timed
 RUN_FILES = ("manifest.json", "best.json")
 OUTPUT = "robustness.parquet"
 
@@ -70,7 +70,12 @@ def commands_of(code: str, src: Path, run_dir: Path) -> list[Command]:
             [sys.executable, "-m", "hexapod_ga.robustness", str(run_dir)],
             env,
         ),
-        Command(code, "import only", [sys.executable, "-c", "import hexapod_ga.robustness"], env),
+        Command(
+            code,
+            "import only",
+            [sys.executable, "-c", "import hexapod_ga.robustness"],
+            env,
+        ),
     ]
 
 

@@ -20,8 +20,8 @@ from dataclasses import replace
 import pybullet as p
 from common import benchmark_gaits
 
-from hexapod_ga.config import SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config.settings import SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 
 def bare_loop(evaluator: GaitEvaluator, targets: list[list[float]], forces: list[float]) -> None:

@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 from common import benchmark_gaits
 
-from hexapod_ga.config import FitnessConfig, FitnessName, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config.settings import FitnessConfig, FitnessName, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 SCALES = {  # window (s), PyBullet physics step (s): the paper's defaults and the demo's
     "paper": (20.0, 0.008),

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexapod_ga import robot
-from hexapod_ga.config import Engine, InitConfig, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
-from hexapod_ga.operators import random_chromosomes
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import Engine, InitConfig, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
+from hexapod_ga.evolve.operators import random_chromosomes
 
 ENGINES = [engine.value for engine in Engine]
 

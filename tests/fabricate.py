@@ -17,10 +17,17 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from hexapod_ga import records, robot
-from hexapod_ga.cli_config import register_configs
-from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, FitnessName, MujocoConfig, SimConfig
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import (
+    EFFECTIVE_GENERATION,
+    Engine,
+    FitnessName,
+    MujocoConfig,
+    SimConfig,
+)
+from hexapod_ga.evolve.compose import register_configs
 from hexapod_ga.report import labels
+from hexapod_ga.runfolder import atomic, layout
 
 _LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, made up
 _ENGINE_LEVEL = {"pybullet": 1.0, "mujoco": 0.8}  # made up, so that the engines' numbers differ
@@ -193,11 +200,11 @@ def fabricate_run(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     evaluations, generations, best = synthetic_logs(strategy, ablate, seed, budget, engine, fitness)
-    records.atomic_write_parquet(out / records.EVALUATIONS, evaluations)
-    records.atomic_write_parquet(out / records.GENERATIONS, generations)
-    records.atomic_write_json(out / records.BEST, best)
-    records.atomic_write_json(
-        out / records.MANIFEST,
+    atomic.atomic_write_parquet(out / layout.EVALUATIONS, evaluations)
+    atomic.atomic_write_parquet(out / layout.GENERATIONS, generations)
+    atomic.atomic_write_json(out / layout.BEST, best)
+    atomic.atomic_write_json(
+        out / layout.MANIFEST,
         manifest(
             strategy,
             ablate,

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from conftest import ENGINES
 
-from hexapod_ga import robot
-from hexapod_ga.config import AblateMode, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import AblateMode, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 pytestmark = pytest.mark.slow
 ONE_DEG = np.deg2rad(1.0)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexapod_ga import robot
-from hexapod_ga.config import SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.sim import open_simulator
 
 

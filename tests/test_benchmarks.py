@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from hexapod_ga import robot
+from hexapod_ga.config import robot
 
 BENCHMARKS = robot.REPO_ROOT / "benchmarks"
 # common.py holds what the scripts share; it is imported by them, not run

@@ -13,7 +13,8 @@ import pandas as pd
 import pytest
 from cli import evolve
 
-from hexapod_ga import records, robot
+from hexapod_ga.config import robot
+from hexapod_ga.runfolder import layout
 
 pytestmark = pytest.mark.slow
 EXPECTED_COLUMNS = [
@@ -59,7 +60,7 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         assert word in first
     run_dir = tmp_path / "data/runs/pybullet/paper/smoke" / strategy / f"ablate-{ablate}" / "seed-0"
     assert f"outputs in {run_dir.relative_to(tmp_path)}" in out.stdout
-    evaluations = pd.read_parquet(run_dir / records.EVALUATIONS)
+    evaluations = pd.read_parquet(run_dir / layout.EVALUATIONS)
     assert list(evaluations.columns) == EXPECTED_COLUMNS
     assert len(evaluations) == 1500
     assert evaluations["evaluation"].tolist() == list(range(1500))
@@ -71,7 +72,7 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         )
     else:
         assert set(evaluations["scored_leg"]) == {-1}
-    generations = pd.read_parquet(run_dir / records.GENERATIONS)
+    generations = pd.read_parquet(run_dir / layout.GENERATIONS)
     assert len(generations) == 30
     assert generations["evaluations"].tolist() == list(range(50, 1501, 50))
     by_eg = evaluations.groupby("effective_generation")["fitness"]
@@ -79,18 +80,18 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         generations["fitness_max"], by_eg.max().reset_index(drop=True), check_names=False
     )
     assert generations["best_so_far"].is_monotonic_increasing
-    best = json.loads((run_dir / records.BEST).read_text())
+    best = json.loads((run_dir / layout.BEST).read_text())
     assert best["fitness"] == evaluations["fitness"].max()
-    manifest = json.loads((run_dir / records.MANIFEST).read_text())
+    manifest = json.loads((run_dir / layout.MANIFEST).read_text())
     assert manifest["status"] == "complete"
     assert manifest["config"]["strategy"]["name"] == strategy
     assert manifest["git"]["commit"] and "pybullet" in manifest["packages"]
     assert (run_dir / ".hydra" / "config.yaml").exists()
-    assert not (run_dir / records.CHECKPOINT).exists()
+    assert not (run_dir / layout.CHECKPOINT).exists()
     # run again: it is complete, so nothing happens
     again = evolve(f"strategy={strategy}", f"ablate={ablate}", "scale=smoke", cwd=tmp_path)
     assert "run already complete" in again.stdout + again.stderr
-    assert json.loads((run_dir / records.MANIFEST).read_text())["finished"] == manifest["finished"]
+    assert json.loads((run_dir / layout.MANIFEST).read_text())["finished"] == manifest["finished"]
 
 
 def small(*extra: str) -> list[str]:
@@ -98,7 +99,7 @@ def small(*extra: str) -> list[str]:
 
 
 def parquet_bytes(path) -> bytes:
-    return (path / records.EVALUATIONS).read_bytes()
+    return (path / layout.EVALUATIONS).read_bytes()
 
 
 def test_same_seed_same_outputs_any_workers_other_seed_differs(tmp_path):
@@ -114,7 +115,7 @@ def test_same_seed_same_outputs_any_workers_other_seed_differs(tmp_path):
     assert a == b
     assert a == c
     assert a != d
-    fa, fd = (pd.read_parquet(tmp_path / n / records.EVALUATIONS)["fitness"] for n in "ad")
+    fa, fd = (pd.read_parquet(tmp_path / n / layout.EVALUATIONS)["fitness"] for n in "ad")
     assert not fa.equals(fd)
 
 
@@ -123,21 +124,21 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
     evolve(*args, "out=whole", cwd=tmp_path)
     cmd = [sys.executable, "-m", "hexapod_ga", "progress=false", *args, "out=killed"]
     proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    journal = tmp_path / "killed" / records.JOURNAL
+    journal = tmp_path / "killed" / layout.JOURNAL
     deadline = time.monotonic() + 120
     # wait until about a third of the budget is on record, then kill without warning
     while time.monotonic() < deadline:
-        if journal.exists() and journal.stat().st_size >= 500 * records.JOURNAL_DTYPE.itemsize:
+        if journal.exists() and journal.stat().st_size >= 500 * journal.JOURNAL_DTYPE.itemsize:
             break
         time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    assert (tmp_path / "killed" / records.CHECKPOINT).exists()
-    assert not (tmp_path / "killed" / records.EVALUATIONS).exists()
+    assert (tmp_path / "killed" / layout.CHECKPOINT).exists()
+    assert not (tmp_path / "killed" / layout.EVALUATIONS).exists()
     resumed = evolve(*args, "out=killed", cwd=tmp_path)
     assert "resuming from checkpoint" in resumed.stdout + resumed.stderr
     assert parquet_bytes(tmp_path / "killed") == parquet_bytes(tmp_path / "whole")
-    manifest = json.loads((tmp_path / "killed" / records.MANIFEST).read_text())
+    manifest = json.loads((tmp_path / "killed" / layout.MANIFEST).read_text())
     assert manifest["status"] == "complete" and len(manifest["resumed"]) == 1
 
 

@@ -7,9 +7,9 @@ import re
 import numpy as np
 import pytest
 
-from hexapod_ga import robot
-from hexapod_ga.config import AblateMode, ControllerConfig
-from hexapod_ga.controller import motor_plan, oscillator_angles, rate_limit
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import AblateMode, ControllerConfig
+from hexapod_ga.evaluate.controller import motor_plan, oscillator_angles, rate_limit
 
 FIVE_DEG = np.deg2rad(5.0)
 

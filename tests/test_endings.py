@@ -14,13 +14,20 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from hexapod_ga import records, robot
-from hexapod_ga.config import FallConfig, FitnessConfig, FitnessName
-from hexapod_ga.controller import MotorPlan
-from hexapod_ga.evaluation import GaitEvaluator
-from hexapod_ga.fitness import FAILED_FITNESS, max_horizontal_distance
-from hexapod_ga.gaits import tilt_deg
-from hexapod_ga.sim.base import MAX_BODY_SPEED, EndCheck, Ending, StopRule, up_axis_z
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import FallConfig, FitnessConfig, FitnessName
+from hexapod_ga.evaluate.fitness import FAILED_FITNESS, max_horizontal_distance
+from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator
+from hexapod_ga.replay.gait_measures import tilt_deg
+from hexapod_ga.runfolder import layout
+from hexapod_ga.sim.simulator import (
+    MAX_BODY_SPEED,
+    EndCheck,
+    Ending,
+    MotorPlan,
+    StopRule,
+    up_axis_z,
+)
 
 WALKING = FitnessConfig(name=FitnessName.walking)
 LINKS = ("RP_coxa_link", "RP_femur_link", "RP_foot")
@@ -77,7 +84,7 @@ def test_a_non_finite_or_impossibly_fast_body_is_unstable():
 
 
 def test_the_walking_stop_rule_counts_flight_in_whole_control_steps():
-    from hexapod_ga.evaluation import EvaluationSettings
+    from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
 
     fall = FallConfig(tilt_limit_deg=30.0, body_contact=False, max_flight_time=0.32)
     rule = EvaluationSettings(fitness=FitnessConfig(name=FitnessName.walking, fall=fall)).stop_rule
@@ -151,8 +158,8 @@ ABSURD = {
 @pytest.fixture(params=sorted(ABSURD))
 def blown_evaluator(request, monkeypatch):
     """An evaluator of each engine whose every plan is absurd (and the message it should give)."""
-    from hexapod_ga.config import SimConfig
-    from hexapod_ga.evaluation import EvaluationSettings
+    from hexapod_ga.config.settings import SimConfig
+    from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
 
     sim_changes, torque, said = ABSURD[request.param]
     sim = dataclasses.replace(SimConfig(engine=request.param, window=1.28), **sim_changes)
@@ -176,22 +183,23 @@ def test_each_engine_reports_a_blow_up_and_the_evaluation_is_failed_not_scored(b
 
 @pytest.mark.slow  # a real smoke run
 def test_a_run_logs_and_marks_every_evaluation_that_blew_up(tmp_path, monkeypatch, caplog):
-    from hexapod_ga import evaluation, run
-    from hexapod_ga.cli_config import compose_config, to_run_config
+    from hexapod_ga.evaluate import gait_evaluator
+    from hexapod_ga.evolve import loop
+    from hexapod_ga.evolve.compose import compose_config, to_run_config
 
     overrides = ["sim.engine=mujoco", "scale=smoke", "strategy=centralized", "budget=50"]
     cfg, resolved = to_run_config(compose_config([*overrides, "progress=false"]))
-    plan = evaluation.GaitEvaluator.plan
+    plan = gait_evaluator.GaitEvaluator.plan
 
     def absurd_for_some(self, genome):  # an infinite torque for the gaits of larger RP amplitude
         if genome[0, 0, robot.AMPLITUDE] > 0.25:
             return bang_bang(np.inf, self.settings.window_steps + self.settings.sim.settle_steps)
         return plan(self, genome)
 
-    monkeypatch.setattr(evaluation.GaitEvaluator, "plan", absurd_for_some)
+    monkeypatch.setattr(gait_evaluator.GaitEvaluator, "plan", absurd_for_some)
     with caplog.at_level(logging.WARNING, logger="hexapod_ga"):
-        run.run(cfg, tmp_path, resolved)
-    table = pd.read_parquet(tmp_path / records.EVALUATIONS)
+        loop.run(cfg, tmp_path, resolved)
+    table = pd.read_parquet(tmp_path / layout.EVALUATIONS)
     blown = table["RP_coxa_A"] > 0.25
     assert 0 < blown.sum() < len(table)
     assert (table.loc[blown, "ended"] == "unstable").all()
@@ -201,7 +209,7 @@ def test_a_run_logs_and_marks_every_evaluation_that_blew_up(tmp_path, monkeypatc
     assert len(lines) == blown.sum()
     first = int(table.loc[blown, "evaluation"].iloc[0])
     assert any(line.startswith(f"{tmp_path}: evaluation {first} blew up") for line in lines)
-    generations = pd.read_parquet(tmp_path / records.GENERATIONS)
+    generations = pd.read_parquet(tmp_path / layout.GENERATIONS)
     assert generations["unstable"].sum() == blown.sum()
 
 

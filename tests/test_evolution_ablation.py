@@ -7,17 +7,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from hexapod_ga.config import (
-    AblateMode,
-    CentralizedConfig,
-    CoevConfig,
-    DecentralizedConfig,
-    GAConfig,
-    SimConfig,
-)
-from hexapod_ga.evaluation import EvaluationSettings
-from hexapod_ga.evaluator import Evaluator
-from hexapod_ga.strategies import make_strategy
+from hexapod_ga.config.settings import AblateMode, GAConfig, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
+from hexapod_ga.evaluate.pool import Evaluator
+from hexapod_ga.evolve.strategies import make_strategy
+from hexapod_ga.evolve.strategies.centralized import CentralizedConfig
+from hexapod_ga.evolve.strategies.coev import CoevConfig
+from hexapod_ga.evolve.strategies.decentralized import DecentralizedConfig
 
 pytestmark = pytest.mark.slow
 LEG = 3

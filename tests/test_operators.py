@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexapod_ga.config import GAConfig, InitConfig, MutationConfig, MutationKind
-from hexapod_ga.operators import (
+from hexapod_ga.config.robot import AMPLITUDE, JOINT_LOWER, JOINT_UPPER, OFFSET, PHASE
+from hexapod_ga.config.settings import GAConfig, InitConfig, MutationConfig, MutationKind
+from hexapod_ga.evolve.operators import (
     TWO_PI,
     elite_count,
     mutate,
@@ -19,7 +20,6 @@ from hexapod_ga.operators import (
     roulette,
     uniform_crossover,
 )
-from hexapod_ga.robot import AMPLITUDE, JOINT_LOWER, JOINT_UPPER, OFFSET, PHASE
 
 SIZE = 0.05
 

@@ -38,8 +38,8 @@ from test_report import (
 )
 from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
 
-from hexapod_ga import records
 from hexapod_ga.report import aggregate, findings, labels, table
+from hexapod_ga.runfolder import atomic, layout
 
 pytestmark = pytest.mark.slow
 CONDITIONS = ("none", "2")  # SMALL_SWEEP's
@@ -176,32 +176,33 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
     document."""
     from test_robustness_report import compile_together
 
-    from hexapod_ga import robustness
-    from hexapod_ga.report import robustness as robustness_report
+    from hexapod_ga.replay import robustness_tests
+    from hexapod_ga.report import robustness_summary as robustness_report
+    from hexapod_ga.runfolder import atomic, layout
 
     for run in run_folders(smoke_pipeline):
-        tests = pd.read_parquet(run / records.ROBUSTNESS)
-        disabled = records.read_json(run / records.MANIFEST)["config"]["ablate"] != "none"
+        tests = pd.read_parquet(run / layout.ROBUSTNESS)
+        disabled = atomic.read_json(run / layout.MANIFEST)["config"]["ablate"] != "none"
         # its own settings, 1 ms, the other engine, each working leg locked and limp, 2 frictions
         assert len(tests) == (15 if disabled else 17), run
-        assert set(tests["family"]) == {robustness.OWN, *robustness.FAMILIES}
-        own = tests[tests["family"] == robustness.OWN]
+        assert set(tests["family"]) == {robustness_tests.OWN, *robustness_tests.FAMILIES}
+        own = tests[tests["family"] == robustness_tests.OWN]
         assert own["fitness"].tolist() == own["own_fitness"].tolist(), run  # reproduced
         assert (tests["fitness_name"] == run.parts[-5]).all(), run  # the run's own fitness
     tex = smoke_pipeline / "reports" / "robustness.tex"
     text = tex.read_text()
     family_rows = [
-        line for line in text.splitlines() if line.split(" & ")[0] in robustness.FAMILIES
+        line for line in text.splitlines() if line.split(" & ")[0] in robustness_tests.FAMILIES
     ]
     for i, fitness in enumerate(FITNESSES):
         summary = summary_dir(smoke_pipeline, "pybullet", fitness)
         rows = pd.read_parquet(summary / "robustness.parquet")
-        meta = records.read_json(summary / "robustness.json")
+        meta = atomic.read_json(summary / "robustness.json")
         assert meta["fitness"] == fitness and meta["runs_tested"] == RUNS
         numbers = robustness_report.results(rows, meta).set_index("family")
-        n = len(robustness.FAMILIES)
+        n = len(robustness_tests.FAMILIES)
         block = family_rows[i * n : (i + 1) * n]  # the fitnesses' blocks, in FITNESSES' order
-        for family, line in zip(robustness.FAMILIES, block, strict=True):
+        for family, line in zip(robustness_tests.FAMILIES, block, strict=True):
             cells = line.removesuffix(r" \\").split(" & ")
             assert cells[0] == family
             for j, strategy in enumerate(labels.STRATEGIES):
@@ -217,15 +218,15 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
 def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeline, tmp_path):
     runs = run_folders(smoke_pipeline)
     assert len(runs) == len(FITNESSES) * RUNS
-    recordings = [run / records.RECORDING for run in runs]
+    recordings = [run / layout.RECORDING for run in runs]
     verified = subprocess.run(
         [str(RERUN), "rrd", "verify", *map(str, recordings)], capture_output=True, text=True
     )
     assert verified.returncode == 0, verified.stderr[-3000:]
     assert f"{len(recordings)} files verified without error" in verified.stdout + verified.stderr
     for run in runs:
-        gait = json.loads((run / records.GAIT_JSON).read_text())
-        best = json.loads((run / records.BEST).read_text())
+        gait = json.loads((run / layout.GAIT_JSON).read_text())
+        best = json.loads((run / layout.BEST).read_text())
         assert gait["fitness"] == best["fitness"], run
     footfalls = smoke_pipeline / "reports" / "figures" / "gaits"
     for fitness in FITNESSES:  # named by engine and fitness
@@ -271,14 +272,14 @@ def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
     unfinished = incomplete_outputs(workdir)
     complete, half_done = [], []
     for run in run_folders(workdir):
-        best = run.relative_to(workdir) / records.BEST
+        best = run.relative_to(workdir) / layout.BEST
         try:
-            status = records.read_json(run / records.MANIFEST).get("status")
+            status = atomic.read_json(run / layout.MANIFEST).get("status")
         except (OSError, json.JSONDecodeError):
             continue
-        if status == "complete" and (run / records.BEST).exists() and str(best) not in unfinished:
+        if status == "complete" and (run / layout.BEST).exists() and str(best) not in unfinished:
             complete.append(run)
-        elif (run / records.CHECKPOINT).exists():
+        elif (run / layout.CHECKPOINT).exists():
             half_done.append(run)
     return complete, half_done
 
@@ -320,8 +321,8 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
     assert len(complete) >= 2 and half_done
     before = {
         run: (
-            records.read_json(run / records.MANIFEST)["started"],
-            (run / records.EVALUATIONS).stat().st_mtime_ns,
+            atomic.read_json(run / layout.MANIFEST)["started"],
+            (run / layout.EVALUATIONS).stat().st_mtime_ns,
         )
         for run in complete
     }
@@ -329,18 +330,18 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
     again = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=TIMEOUT)
     assert again.returncode == 0, again.stderr[-5000:]
     for run, (started, mtime) in before.items():
-        assert records.read_json(run / records.MANIFEST)["started"] == started, f"{run} redone"
-        assert (run / records.EVALUATIONS).stat().st_mtime_ns == mtime, f"{run} rewritten"
+        assert atomic.read_json(run / layout.MANIFEST)["started"] == started, f"{run} redone"
+        assert (run / layout.EVALUATIONS).stat().st_mtime_ns == mtime, f"{run} rewritten"
     resumed = 0
     for run in half_done:
-        manifest = records.read_json(run / records.MANIFEST)
-        assert manifest["status"] == "complete" and not (run / records.CHECKPOINT).exists()
+        manifest = atomic.read_json(run / layout.MANIFEST)
+        assert manifest["status"] == "complete" and not (run / layout.CHECKPOINT).exists()
         resumed += bool(manifest["resumed"])
     assert resumed >= 1  # at least one run carried on from its checkpoint
     for run in run_folders(tmp_path):
         reference = smoke_pipeline / run.relative_to(tmp_path)
-        assert (run / records.EVALUATIONS).read_bytes() == (
-            reference / records.EVALUATIONS
+        assert (run / layout.EVALUATIONS).read_bytes() == (
+            reference / layout.EVALUATIONS
         ).read_bytes(), run
     assert len(run_folders(tmp_path)) == INTERRUPTED_RUNS
     # the table equals the one a summary of the uninterrupted pipeline's same runs gives (that
@@ -392,11 +393,11 @@ def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline
     runs = run_folders(mujoco_pipeline, "mujoco")
     assert len(runs) == MUJOCO_RUNS
     for run in runs:
-        manifest = records.read_json(run / records.MANIFEST)
+        manifest = atomic.read_json(run / layout.MANIFEST)
         assert manifest["config"]["sim"]["engine"] == "mujoco", run
         assert "engine=mujoco" in (run / "evolve.log").read_text().splitlines()[0], run
         # replayed in MuJoCo: the logged best fitness again, bit for bit
-        gait = json.loads((run / records.GAIT_JSON).read_text())
+        gait = json.loads((run / layout.GAIT_JSON).read_text())
         assert gait["run"]["engine"] == "mujoco" and gait["fitness_matches"] is True, run
     gaits = mujoco_pipeline / "reports" / "figures" / "gaits"
     assert len(sorted(gaits.glob("footfall_mujoco_paper_smoke_*.png"))) == MUJOCO_RUNS

@@ -1,4 +1,4 @@
-"""Replaying a run's best gait (hexapod_ga.replay) and its rerun recording (.recording)."""
+"""Replaying a run's best gait (hexapod_ga.replay.best_gait) and its rerun recording (.recording)."""
 
 from __future__ import annotations
 
@@ -17,10 +17,13 @@ import rerun as rr
 from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
 
-from hexapod_ga import evaluation, recording, records, replay, robot
-from hexapod_ga.config import Engine
-from hexapod_ga.controller import MotorPlan
-from hexapod_ga.evaluation import GaitEvaluator
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import Engine
+from hexapod_ga.evaluate import gait_evaluator
+from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator
+from hexapod_ga.replay import best_gait, recording
+from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.sim.simulator import MotorPlan
 
 pytestmark = pytest.mark.slow
 RERUN = Path(sys.executable).with_name("rerun")
@@ -78,7 +81,7 @@ def load_entities(path: Path) -> dict[str, pd.DataFrame]:
 @pytest.fixture(scope="session")
 def entities(replayed) -> dict[str, pd.DataFrame]:
     run, _ = replayed
-    return load_entities(run / replay.RECORDING)
+    return load_entities(run / best_gait.RECORDING)
 
 
 def scalars(frame: pd.DataFrame) -> np.ndarray:
@@ -90,8 +93,8 @@ def test_replay_reproduces_the_logged_best_fitness_bit_for_bit(replayed):
     run, result = replayed
     assert result.returncode == 0, result.stderr
     assert "replayed fitness matches the logged best bit for bit" in result.stdout
-    best = records.read_json(run / records.BEST)
-    gait = records.read_json(run / replay.GAIT_JSON)
+    best = atomic.read_json(run / layout.BEST)
+    gait = atomic.read_json(run / best_gait.GAIT_JSON)
     assert gait["fitness"] == best["fitness"]  # JSON round-trips floats exactly
     assert np.float64(gait["fitness"]).tobytes() == np.float64(best["fitness"]).tobytes()
     assert gait["fitness_matches"] is True
@@ -103,21 +106,26 @@ def test_replay_reproduces_the_logged_best_fitness_bit_for_bit(replayed):
         "ablate": "none",
         "seed": 0,
     }
-    for name in (replay.RECORDING, replay.GAIT_JSON, replay.GAIT_PARQUET, replay.CONTACTS):
+    for name in (
+        best_gait.RECORDING,
+        best_gait.GAIT_JSON,
+        best_gait.GAIT_PARQUET,
+        best_gait.CONTACTS,
+    ):
         assert (run / name).is_file() and str(run / name) in result.stdout
 
 
 def test_replay_writes_the_contacts_and_the_gait_measures(replayed):
     run, _ = replayed
-    manifest = records.read_json(run / records.MANIFEST)
+    manifest = atomic.read_json(run / layout.MANIFEST)
     sim = manifest["config"]["sim"]
     steps = int(round(sim["window"] / sim["control_step"]))
-    contacts = pd.read_parquet(run / replay.CONTACTS)
+    contacts = pd.read_parquet(run / best_gait.CONTACTS)
     assert list(contacts.columns) == ["step", "time", *robot.LEG_NAMES]
     assert len(contacts) == steps
     np.testing.assert_allclose(contacts["time"], (np.arange(steps) + 1) * sim["control_step"])
     assert all(contacts[leg].dtype == bool for leg in robot.LEG_NAMES)
-    gait = pd.read_parquet(run / replay.GAIT_PARQUET)
+    gait = pd.read_parquet(run / best_gait.GAIT_PARQUET)
     assert len(gait) == 1 and gait.loc[0, "steps"] == steps
     np.testing.assert_allclose(
         [gait.loc[0, f"duty_factor_{leg}"] for leg in robot.LEG_NAMES],
@@ -137,19 +145,19 @@ def test_replay_simulates_with_the_runs_own_engine(tmp_path, monkeypatch, engine
         tmp_path / "run", "coev", "2", 0, budget=600, engine=engine or "pybullet"
     )
     if engine is None:
-        manifest = records.read_json(run / records.MANIFEST)
+        manifest = atomic.read_json(run / layout.MANIFEST)
         del manifest["config"]["sim"]["engine"]
-        records.atomic_write_json(run / records.MANIFEST, manifest)
+        atomic.atomic_write_json(run / layout.MANIFEST, manifest)
 
     def open_simulator(sim, urdf_path=robot.URDF_PATH):
         raise SimulatorOpened(sim)
 
-    monkeypatch.setattr(evaluation, "open_simulator", open_simulator)
+    monkeypatch.setattr(gait_evaluator, "open_simulator", open_simulator)
     with pytest.raises(SimulatorOpened) as opened:
-        replay.replay(run)
+        best_gait.replay(run)
     sim = opened.value.args[0]
     assert sim.engine == Engine(engine or "pybullet")
-    assert sim.window == records.read_json(run / records.MANIFEST)["config"]["sim"]["window"]
+    assert sim.window == atomic.read_json(run / layout.MANIFEST)["config"]["sim"]["window"]
 
 
 def test_a_replay_that_does_not_match_fails_and_writes_nothing(smoke_run, tmp_path, capsys):
@@ -157,19 +165,19 @@ def test_a_replay_that_does_not_match_fails_and_writes_nothing(smoke_run, tmp_pa
     shutil.copytree(
         smoke_run, run, ignore=shutil.ignore_patterns("best.rrd", "gait.*", "contacts.*")
     )
-    best = records.read_json(run / records.BEST)
+    best = atomic.read_json(run / layout.BEST)
     best["fitness"] = float(np.nextafter(best["fitness"], np.inf))  # one ulp off
-    records.atomic_write_json(run / records.BEST, best)
-    assert replay.main([str(run)]) == 1
+    atomic.atomic_write_json(run / layout.BEST, best)
+    assert best_gait.main([str(run)]) == 1
     assert "differs from best.json" in capsys.readouterr().err
-    assert not (run / replay.RECORDING).exists() and not (run / replay.CONTACTS).exists()
-    assert replay.main([str(run), "--no-check"]) == 0
-    assert (run / replay.RECORDING).is_file()
-    assert records.read_json(run / replay.GAIT_JSON)["fitness_matches"] is False
+    assert not (run / best_gait.RECORDING).exists() and not (run / best_gait.CONTACTS).exists()
+    assert best_gait.main([str(run), "--no-check"]) == 0
+    assert (run / best_gait.RECORDING).is_file()
+    assert atomic.read_json(run / best_gait.GAIT_JSON)["fitness_matches"] is False
 
 
 def test_replay_of_a_folder_without_a_run_says_what_is_missing(tmp_path, capsys):
-    assert replay.main([str(tmp_path)]) == 1
+    assert best_gait.main([str(tmp_path)]) == 1
     assert "manifest.json is missing" in capsys.readouterr().err
 
 
@@ -177,7 +185,7 @@ def test_replay_of_a_folder_without_a_run_says_what_is_missing(tmp_path, capsys)
 def test_rerun_verifies_the_recording(replayed):
     run, _ = replayed
     out = subprocess.run(
-        [str(RERUN), "rrd", "verify", str(run / replay.RECORDING)],
+        [str(RERUN), "rrd", "verify", str(run / best_gait.RECORDING)],
         capture_output=True,
         text=True,
         timeout=120,
@@ -188,9 +196,9 @@ def test_rerun_verifies_the_recording(replayed):
 
 def test_recording_holds_the_robot_joints_contacts_fitness_and_a_blueprint(replayed, entities):
     run, _ = replayed
-    reader = RrdReader(run / replay.RECORDING)
+    reader = RrdReader(run / best_gait.RECORDING)
     assert len(reader.recordings()) == 1 and len(reader.blueprints()) == 1
-    contacts = pd.read_parquet(run / replay.CONTACTS)
+    contacts = pd.read_parquet(run / best_gait.CONTACTS)
     steps = len(contacts)
     # the robot: every URDF link drawn, every moving joint animated per step
     tree = rr.urdf.UrdfTree.from_file_path(robot.URDF_PATH)
@@ -222,7 +230,7 @@ def test_recording_holds_the_robot_joints_contacts_fitness_and_a_blueprint(repla
             "stance" if contacts[name][0] else "swing"
         )
     # the fitness curve, on the generation timeline
-    generations = pd.read_parquet(run / records.GENERATIONS)
+    generations = pd.read_parquet(run / layout.GENERATIONS)
     for entity, column in (("mean", "fitness_mean"), ("max", "fitness_max")):
         frame = entities[f"/fitness/{entity}"]
         assert frame["generation"].tolist() == generations["effective_generation"].tolist()
@@ -235,12 +243,12 @@ def test_recording_holds_the_robot_joints_contacts_fitness_and_a_blueprint(repla
 def test_logged_link_transforms_equal_pybullet_link_poses(smoke_run, entities):
     """Chain the recording's transforms (world -> body -> ... -> link) at every step and compare
     with the link frames PyBullet computes after that step (forward kinematics of its state)."""
-    from hexapod_ga.cli_config import run_config_from_dict
-    from hexapod_ga.evaluation import evaluation_settings
+    from hexapod_ga.evaluate.gait_evaluator import evaluation_settings
+    from hexapod_ga.evolve.compose import run_config_from_dict
 
-    manifest = records.read_json(smoke_run / records.MANIFEST)
+    manifest = atomic.read_json(smoke_run / layout.MANIFEST)
     settings = evaluation_settings(run_config_from_dict(manifest["config"]))
-    genome = np.asarray(records.read_json(smoke_run / records.BEST)["genome"])
+    genome = np.asarray(atomic.read_json(smoke_run / layout.BEST)["genome"])
 
     edges = {}  # child frame -> (parent frame, translations (W or 1, 3), rotations)
     for key, frame in entities.items():
@@ -294,12 +302,12 @@ def test_logged_link_transforms_equal_pybullet_link_poses(smoke_run, entities):
 
 
 def test_traces_link_poses_are_the_poses_after_each_step(smoke_run):
-    from hexapod_ga.cli_config import run_config_from_dict
-    from hexapod_ga.evaluation import evaluation_settings
+    from hexapod_ga.evaluate.gait_evaluator import evaluation_settings
+    from hexapod_ga.evolve.compose import run_config_from_dict
 
-    manifest = records.read_json(smoke_run / records.MANIFEST)
+    manifest = atomic.read_json(smoke_run / layout.MANIFEST)
     settings = evaluation_settings(run_config_from_dict(manifest["config"]))
-    genome = np.asarray(records.read_json(smoke_run / records.BEST)["genome"])
+    genome = np.asarray(atomic.read_json(smoke_run / layout.BEST)["genome"])
     with GaitEvaluator(settings) as evaluator:
         _, rollout = evaluator.rollout(genome, record=True)
         sim = evaluator.simulator
@@ -318,7 +326,7 @@ def test_recordings_made_in_parallel_use_streams_of_their_own(smoke_run, tmp_pat
     and thread-local recordings stay unset."""
     from concurrent.futures import ThreadPoolExecutor
 
-    result = replay.replay(smoke_run)
+    result = best_gait.replay(smoke_run)
 
     def write(i: int) -> Path:
         info = recording.RecordingInfo(title=f"gait {i}", fitness=result.fitness, disabled=i)
@@ -338,5 +346,5 @@ def test_recordings_made_in_parallel_use_streams_of_their_own(smoke_run, tmp_pat
 
 
 def settings_steps(run: Path) -> int:
-    sim = records.read_json(run / records.MANIFEST)["config"]["sim"]
+    sim = atomic.read_json(run / layout.MANIFEST)["config"]["sim"]
     return int(round(sim["window"] / sim["control_step"]))

@@ -1,4 +1,4 @@
-"""The run folder's writer (hexapod_ga.records): checked pickles, the journal, the folder lock,
+"""The run folder's writer (hexapod_ga.runfolder): checked pickles, the journal, the folder lock,
 tables built without pandas."""
 
 from __future__ import annotations
@@ -16,20 +16,22 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from hexapod_ga import records
+from hexapod_ga.runfolder import atomic, layout, lock
+from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal
+from hexapod_ga.runfolder.lock import RunFolderLock
 
 STATE = {"config": {"seed": 3}, "state": np.arange(100.0)}
 
 
 @pytest.fixture
 def checkpoint(tmp_path):
-    path = tmp_path / records.CHECKPOINT
-    records.atomic_write_pickle(path, STATE)
+    path = tmp_path / layout.CHECKPOINT
+    atomic.atomic_write_pickle(path, STATE)
     return path
 
 
 def test_a_checkpoint_reads_back_what_was_written(checkpoint):
-    saved = records.read_checkpoint(checkpoint)
+    saved = atomic.read_checkpoint(checkpoint)
     assert saved["config"] == STATE["config"]
     np.testing.assert_array_equal(saved["state"], STATE["state"])
 
@@ -49,8 +51,8 @@ def test_a_checkpoint_reads_back_what_was_written(checkpoint):
 )
 def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, damage, problem):
     checkpoint.write_bytes(damage(checkpoint.read_bytes()))
-    with pytest.raises(records.DamagedRunFile) as caught:
-        records.read_checkpoint(checkpoint)
+    with pytest.raises(atomic.DamagedRunFile) as caught:
+        atomic.read_checkpoint(checkpoint)
     assert caught.value.path == checkpoint
     message = str(caught.value)
     assert message.startswith(f"{checkpoint} is damaged (")
@@ -60,10 +62,10 @@ def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, d
     )
 
 
-def journal_with(path, n: int) -> records.Journal:
-    journal = records.Journal(path)
+def journal_with(path, n: int) -> Journal:
+    journal = Journal(path)
     journal.truncate(0)
-    rows = np.zeros(n, dtype=records.JOURNAL_DTYPE)  # only the evaluation numbers matter here
+    rows = np.zeros(n, dtype=JOURNAL_DTYPE)  # only the evaluation numbers matter here
     rows["evaluation"] = np.arange(n)
     rows["fitness"] = np.arange(n) * 0.5
     journal.append(rows)
@@ -71,7 +73,7 @@ def journal_with(path, n: int) -> records.Journal:
 
 
 def test_a_journal_longer_than_the_checkpoint_is_cut_to_its_count(tmp_path):
-    journal = journal_with(tmp_path / records.JOURNAL, 10)
+    journal = journal_with(tmp_path / layout.JOURNAL, 10)
     with open(journal.path, "ab") as f:
         f.write(b"torn")  # a crash in the middle of a record
     journal.truncate(7)
@@ -79,27 +81,29 @@ def test_a_journal_longer_than_the_checkpoint_is_cut_to_its_count(tmp_path):
 
 
 def test_a_journal_shorter_than_the_checkpoint_or_missing_is_damaged(tmp_path):
-    journal = journal_with(tmp_path / records.JOURNAL, 10)
+    journal = journal_with(tmp_path / layout.JOURNAL, 10)
     size = journal.path.stat().st_size
-    with pytest.raises(records.DamagedRunFile, match=r"cut short: 10 whole records where"):
+    with pytest.raises(atomic.DamagedRunFile, match=r"cut short: 10 whole records where"):
         journal.truncate(11)
     assert journal.path.stat().st_size == size  # left as it was, for the user to look at
     journal.remove()
-    with pytest.raises(records.DamagedRunFile, match=r"missing, and checkpoint.pkl counts 5"):
+    with pytest.raises(atomic.DamagedRunFile, match=r"missing, and checkpoint.pkl counts 5"):
         journal.truncate(5)
 
 
 def test_a_journal_whose_records_are_out_of_order_is_damaged(tmp_path):
-    journal = journal_with(tmp_path / records.JOURNAL, 10)
+    journal = journal_with(tmp_path / layout.JOURNAL, 10)
     data = bytearray(journal.path.read_bytes())
-    data[: records.JOURNAL_DTYPE.itemsize] = b"\xff" * records.JOURNAL_DTYPE.itemsize
+    data[: JOURNAL_DTYPE.itemsize] = b"\xff" * JOURNAL_DTYPE.itemsize
     journal.path.write_bytes(bytes(data))
-    with pytest.raises(records.DamagedRunFile, match=r"not the evaluations 0-9 in order") as e:
+    with pytest.raises(atomic.DamagedRunFile, match=r"not the evaluations 0-9 in order") as e:
         journal.truncate(10)
     assert str(e.value).endswith("remove it and checkpoint.pkl to start the run again")
 
 
-HOLD = "from hexapod_ga import records; records.RunFolderLock.hold({!r}); print('held')"
+HOLD = (
+    "from hexapod_ga.runfolder.lock import RunFolderLock; RunFolderLock.hold({!r}); print('held')"
+)
 
 
 def hold_in_another_process(folder) -> subprocess.CompletedProcess:
@@ -110,10 +114,10 @@ def hold_in_another_process(folder) -> subprocess.CompletedProcess:
 
 def test_a_folder_is_held_by_one_process_until_it_lets_go(tmp_path):
     folder = tmp_path / "run"
-    lock = records.RunFolderLock.hold(folder)
+    lock = RunFolderLock.hold(folder)
     try:
-        assert records.RunFolderLock.hold(folder) is lock  # again in this process: a no-op
-        assert (folder / records.LOCK).read_text() == f"{os.getpid()}\n"
+        assert RunFolderLock.hold(folder) is lock  # again in this process: a no-op
+        assert (folder / layout.LOCK).read_text() == f"{os.getpid()}\n"
         other = hold_in_another_process(folder)
         assert other.returncode != 0
         assert f"RunFolderBusy: {folder} is being run by another process (pid {os.getpid()})" in (
@@ -129,12 +133,12 @@ def test_a_file_system_without_locks_runs_unguarded_and_says_so(tmp_path, monkey
     def no_flock(fd, operation):
         raise OSError(errno.ENOSYS, "Function not implemented")
 
-    monkeypatch.setattr(records.fcntl, "flock", no_flock)
-    lock = records.RunFolderLock.hold(tmp_path / "run")
+    monkeypatch.setattr(lock.fcntl, "flock", no_flock)
+    held = RunFolderLock.hold(tmp_path / "run")
     try:
         assert "not guarding against a second process" in caplog.text
     finally:
-        lock.release()
+        held.release()
 
 
 # -- tables built without pandas ------------------------------------------------------------
@@ -153,14 +157,14 @@ SCHEMA = pa.schema([("name", pa.large_string()), ("seed", pa.int64()), ("value",
 def test_a_table_without_pandas_is_the_one_pandas_makes(tmp_path, columns):
     """Types, values and nulls (a NaN float is null, as ``pa.Table.from_pandas`` makes it) as
     pandas's table, and pandas reads back the same frame from either file."""
-    table = records.arrow_table(columns, SCHEMA)
+    table = atomic.arrow_table(columns, SCHEMA)
     table.validate(full=True)
     frame = pd.DataFrame(columns).astype({"name": "str", "seed": "int64", "value": "float64"})
     by_pandas = pa.Table.from_pandas(frame, schema=SCHEMA, preserve_index=False)
     assert table.equals(by_pandas)
     assert table["value"].null_count == by_pandas["value"].null_count
-    records.atomic_write_table(tmp_path / "ours.parquet", table)
-    records.atomic_write_parquet(tmp_path / "pandas.parquet", frame)
+    atomic.atomic_write_table(tmp_path / "ours.parquet", table)
+    atomic.atomic_write_parquet(tmp_path / "pandas.parquet", frame)
     ours, theirs = (pd.read_parquet(tmp_path / f"{name}.parquet") for name in ("ours", "pandas"))
     assert list(ours.dtypes) == list(theirs.dtypes) and ours.equals(theirs)
     assert pq.read_table(tmp_path / "ours.parquet").equals(by_pandas)
@@ -168,4 +172,4 @@ def test_a_table_without_pandas_is_the_one_pandas_makes(tmp_path, columns):
 
 def test_a_table_without_pandas_takes_only_the_types_it_knows():
     with pytest.raises(TypeError, match="int32"):
-        records.arrow_table({"n": [1]}, pa.schema([("n", pa.int32())]))
+        atomic.arrow_table({"n": [1]}, pa.schema([("n", pa.int32())]))

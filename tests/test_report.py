@@ -16,8 +16,9 @@ import pytest
 from PIL import Image
 from scipy import stats as scipy_stats
 
-from hexapod_ga import records, robot
+from hexapod_ga.config import robot
 from hexapod_ga.report import aggregate, figures, labels, stats, table
+from hexapod_ga.runfolder import atomic, layout
 
 SEEDS = (0, 1, 2)
 BUDGET = 600  # decentralized, centralized and coev end at 600; coev with a leg disabled at 500
@@ -159,7 +160,7 @@ def test_common_evaluation_count_is_the_smallest_count_every_run_reached(summary
     assert (coev["evaluations"] == 500).all()
     assert (finals.loc[finals["strategy"] != "coev", "evaluations"] == 600).all()
     for row in finals.itertuples():
-        logged = pd.read_parquet(Path(row.run) / records.EVALUATIONS)
+        logged = pd.read_parquet(Path(row.run) / layout.EVALUATIONS)
         assert row.best_fitness_common == logged.loc[logged["evaluation"] < 500, "fitness"].max()
         assert row.best_fitness == logged["fitness"].max()
 
@@ -190,8 +191,8 @@ def test_aggregation_reads_each_log_once_and_only_the_columns_it_needs(sweep, mo
 
     monkeypatch.setattr(aggregate.pd, "read_parquet", recording_read)
     aggregate.aggregate(sweep, SCALE)
-    evaluations = [cols for name, cols in reads if name == records.EVALUATIONS]
-    generations = [cols for name, cols in reads if name == records.GENERATIONS]
+    evaluations = [cols for name, cols in reads if name == layout.EVALUATIONS]
+    generations = [cols for name, cols in reads if name == layout.GENERATIONS]
     assert len(evaluations) == len(generations) == len(sweep)
     assert set(evaluations) == {("evaluation", "fitness")}
     assert set(generations) == {tuple(aggregate.CURVE_COLUMNS)}
@@ -202,8 +203,8 @@ def test_aggregation_refuses_a_run_that_is_not_complete(tmp_path):
         fabricate.fabricate_run(tmp_path / f"s{seed}", "coev", "none", seed, budget=600)
         for seed in range(2)
     ]
-    manifest = records.read_json(runs[1] / records.MANIFEST)
-    records.atomic_write_json(runs[1] / records.MANIFEST, dict(manifest, status="running"))
+    manifest = atomic.read_json(runs[1] / layout.MANIFEST)
+    atomic.atomic_write_json(runs[1] / layout.MANIFEST, dict(manifest, status="running"))
     with pytest.raises(
         aggregate.AggregationError, match=r"not complete(.|\n)*s1 \(status 'running'"
     ):
@@ -238,7 +239,7 @@ def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
     assert set(summary.finals["engine"]) == set(summary.curves["engine"]) == {"mujoco"}
     assert summary.meta["engine"] == "mujoco"
     # a MuJoCo run's physics step is MuJoCo's own, not PyBullet's sim.physics_step
-    manifest = records.read_json(mujoco / records.MANIFEST)
+    manifest = atomic.read_json(mujoco / layout.MANIFEST)
     assert summary.meta["physics_step"] == manifest["config"]["sim"]["mujoco"]["timestep"]
     assert summary.meta["physics_step"] != manifest["config"]["sim"]["physics_step"]
 
@@ -258,9 +259,9 @@ def test_aggregation_refuses_runs_of_another_fitness_or_of_two(tmp_path):
 
 def test_a_manifest_from_before_the_fitness_group_is_the_papers_fitness(tmp_path):
     run = fabricate.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
-    manifest = records.read_json(run / records.MANIFEST)
+    manifest = atomic.read_json(run / layout.MANIFEST)
     del manifest["config"]["fitness"]
-    records.atomic_write_json(run / records.MANIFEST, manifest)
+    atomic.atomic_write_json(run / layout.MANIFEST, manifest)
     summary = aggregate.aggregate([run], "smoke", "pybullet", "paper")
     assert summary.meta["fitness"] == "paper"
     assert summary.finals["fitness"].tolist() == ["paper"]
@@ -268,9 +269,9 @@ def test_a_manifest_from_before_the_fitness_group_is_the_papers_fitness(tmp_path
 
 def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):
     run = fabricate.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
-    manifest = records.read_json(run / records.MANIFEST)
+    manifest = atomic.read_json(run / layout.MANIFEST)
     del manifest["config"]["sim"]["engine"]
-    records.atomic_write_json(run / records.MANIFEST, manifest)
+    atomic.atomic_write_json(run / layout.MANIFEST, manifest)
     summary = aggregate.aggregate([run], "smoke", "pybullet")
     assert summary.meta["engine"] == "pybullet"
     assert summary.finals["engine"].tolist() == ["pybullet"]

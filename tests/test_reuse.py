@@ -10,11 +10,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from hexapod_ga import records, robot, run
-from hexapod_ga.cli_config import compose_config, to_run_config
-from hexapod_ga.evaluation import Evaluation
-from hexapod_ga.run import GaitMemo, evaluate_batch
-from hexapod_ga.sim.base import Ending
+from hexapod_ga.config import robot
+from hexapod_ga.evaluate.gait_evaluator import Evaluation
+from hexapod_ga.evolve import loop
+from hexapod_ga.evolve.compose import compose_config, to_run_config
+from hexapod_ga.evolve.loop import GaitMemo, evaluate_batch
+from hexapod_ga.runfolder import layout
+from hexapod_ga.sim.simulator import Ending
 
 
 class CountingEvaluator:
@@ -58,7 +60,7 @@ def with_and_without(tmp_path_factory):
     folders = {}
     for reuse in ("true", "false"):
         folder = tmp_path_factory.mktemp(f"reuse-{reuse}")
-        run.run(*_args(smoke_config(f"reuse={reuse}"), folder))
+        loop.run(*_args(smoke_config(f"reuse={reuse}"), folder))
         folders[reuse] = folder
     return folders
 
@@ -70,8 +72,8 @@ def _args(config, folder):
 
 @pytest.mark.slow  # two real smoke runs and a resumed one
 def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_without):
-    reused = pd.read_parquet(with_and_without["true"] / records.EVALUATIONS)
-    simulated = pd.read_parquet(with_and_without["false"] / records.EVALUATIONS)
+    reused = pd.read_parquet(with_and_without["true"] / layout.EVALUATIONS)
+    simulated = pd.read_parquet(with_and_without["false"] / layout.EVALUATIONS)
     assert not simulated["reused"].any()
     # the centralized GA's elites come back every generation: about half its evaluations
     assert 0.3 < reused["reused"].mean() < 0.6
@@ -84,7 +86,7 @@ def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_witho
     assert np.array_equal(
         repeats["fitness"].to_numpy(), first.loc[repeats.index, "fitness"].to_numpy()
     )
-    generations = pd.read_parquet(with_and_without["true"] / records.GENERATIONS)
+    generations = pd.read_parquet(with_and_without["true"] / layout.GENERATIONS)
     assert generations["reused"].sum() == reused["reused"].sum()
 
 
@@ -92,7 +94,7 @@ def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_witho
 def test_the_memo_survives_a_resume(with_and_without, tmp_path, monkeypatch):
     cfg, resolved = smoke_config("reuse=true")
     batches = {"n": 0}
-    evaluate = run.GaitMemo.evaluate
+    evaluate = loop.GaitMemo.evaluate
 
     def interrupted(self, evaluator, genomes):
         batches["n"] += 1
@@ -100,13 +102,13 @@ def test_the_memo_survives_a_resume(with_and_without, tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return evaluate(self, evaluator, genomes)
 
-    monkeypatch.setattr(run.GaitMemo, "evaluate", interrupted)
+    monkeypatch.setattr(loop.GaitMemo, "evaluate", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        run.run(cfg, tmp_path, resolved)
-    assert (tmp_path / records.CHECKPOINT).exists()
-    monkeypatch.setattr(run.GaitMemo, "evaluate", evaluate)
-    run.run(cfg, tmp_path, resolved)
-    resumed = (tmp_path / records.EVALUATIONS).read_bytes()
+        loop.run(cfg, tmp_path, resolved)
+    assert (tmp_path / layout.CHECKPOINT).exists()
+    monkeypatch.setattr(loop.GaitMemo, "evaluate", evaluate)
+    loop.run(cfg, tmp_path, resolved)
+    resumed = (tmp_path / layout.EVALUATIONS).read_bytes()
     # the same bytes as the run never interrupted: its `reused` marks too, which only a memo
     # rebuilt from the journal gives the elites of the generations before the interruption
-    assert resumed == (with_and_without["true"] / records.EVALUATIONS).read_bytes()
+    assert resumed == (with_and_without["true"] / layout.EVALUATIONS).read_bytes()

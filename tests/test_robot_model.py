@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from hexapod_ga import robot
+from hexapod_ga.config import robot
 
 
 def test_check_urdf_accepts_the_model():

@@ -15,10 +15,16 @@ import pandas as pd
 import pyarrow as pa
 import pytest
 
-from hexapod_ga import records, robot, robustness
-from hexapod_ga.cli_config import compose_config, to_run_config
-from hexapod_ga.config import AblateMode, Engine, MujocoConfig, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator, evaluation_settings
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import AblateMode, Engine, MujocoConfig, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import (
+    EvaluationSettings,
+    GaitEvaluator,
+    evaluation_settings,
+)
+from hexapod_ga.evolve.compose import compose_config, to_run_config
+from hexapod_ga.replay import robustness_tests
+from hexapod_ga.runfolder import atomic, layout
 
 LEGS = robot.LEG_NAMES
 
@@ -32,13 +38,13 @@ def settings_of(*overrides: str):
     return evaluation_settings(run_config(*overrides)[0])
 
 
-def by_name(tests) -> dict[str, robustness.RobustnessTest]:
+def by_name(tests) -> dict[str, robustness_tests.RobustnessTest]:
     return {test.name: test for test in tests}
 
 
 # -- the tests and their settings -------------------------------------------------------------
 def test_a_run_with_all_legs_working_gets_17_tests_in_four_families_and_its_own():
-    tests = robustness.robustness_tests(settings_of("scale=demo"))
+    tests = robustness_tests.robustness_tests(settings_of("scale=demo"))
     names = [test.name for test in tests]
     assert names == [
         "own",
@@ -50,12 +56,12 @@ def test_a_run_with_all_legs_working_gets_17_tests_in_four_families_and_its_own(
     ]
     families = [test.family for test in tests]
     assert families.count("leg failed") == 12 and families.count("friction") == 2
-    assert set(families) == {"own settings", *robustness.FAMILIES}
+    assert set(families) == {"own settings", *robustness_tests.FAMILIES}
 
 
 def test_only_the_named_setting_changes():
     own = settings_of("scale=demo")
-    tests = by_name(robustness.robustness_tests(own))
+    tests = by_name(robustness_tests.robustness_tests(own))
     assert tests["own"].settings == own
     assert tests["physics-1ms"].settings == dataclasses.replace(
         own, sim=dataclasses.replace(own.sim, physics_step=0.001)
@@ -75,7 +81,7 @@ def test_only_the_named_setting_changes():
 
 def test_a_run_with_a_disabled_leg_keeps_it_disabled_in_its_mode_and_fails_each_other_leg():
     own = settings_of("scale=demo", "ablate=2", "ablate_mode=limp")
-    tests = [t for t in robustness.robustness_tests(own) if t.family == "leg failed"]
+    tests = [t for t in robustness_tests.robustness_tests(own) if t.family == "leg failed"]
     assert [t.name for t in tests] == [
         f"fail-{leg}-{mode}" for leg in LEGS if leg != "RA" for mode in ("locked", "limp")
     ]
@@ -83,12 +89,12 @@ def test_a_run_with_a_disabled_leg_keeps_it_disabled_in_its_mode_and_fails_each_
         assert (test.settings.ablate, test.settings.ablate_mode) == (2, AblateMode.limp)
         ((leg, mode),) = test.settings.failed
         assert test.name == f"fail-{LEGS[leg]}-{mode.value}"
-    assert len(robustness.robustness_tests(own)) == 15
+    assert len(robustness_tests.robustness_tests(own)) == 15
 
 
 def test_the_finer_step_of_a_mujoco_run_is_mujocos_own_timestep():
     own = settings_of("scale=demo", "sim.engine=mujoco")
-    test = by_name(robustness.robustness_tests(own))["physics-1ms"]
+    test = by_name(robustness_tests.robustness_tests(own))["physics-1ms"]
     assert test.setting == "sim.mujoco.timestep=0.001"
     assert test.settings.sim.mujoco == dataclasses.replace(own.sim.mujoco, timestep=0.001)
     assert test.settings.sim.physics_step == own.sim.physics_step
@@ -99,7 +105,7 @@ def test_the_other_engine_runs_at_its_defaults_with_the_runs_window_steps_and_fr
     engine, other
 ):
     own = settings_of("scale=demo", f"sim.engine={engine}", "sim.friction=0.9")
-    test = by_name(robustness.robustness_tests(own))[f"engine-{other}"]
+    test = by_name(robustness_tests.robustness_tests(own))[f"engine-{other}"]
     assert test.family == "other engine" and test.setting == f"sim.engine={other}"
     sim = test.settings.sim
     assert sim == SimConfig(
@@ -115,12 +121,12 @@ def test_the_other_engine_runs_at_its_defaults_with_the_runs_window_steps_and_fr
 
 def test_every_test_uses_the_runs_own_fitness():
     own = settings_of("scale=smoke", "fitness=walking")
-    assert all(t.settings.fitness == own.fitness for t in robustness.robustness_tests(own))
+    assert all(t.settings.fitness == own.fitness for t in robustness_tests.robustness_tests(own))
 
 
 def test_fraction_kept_is_the_ratio_and_nan_without_a_positive_own_fitness():
-    assert robustness.fraction_kept(1.5, 2.0) == 0.75
-    assert np.isnan(robustness.fraction_kept(1.0, 0.0))
+    assert robustness_tests.fraction_kept(1.5, 2.0) == 0.75
+    assert np.isnan(robustness_tests.fraction_kept(1.0, 0.0))
 
 
 IDENTITY = {
@@ -137,9 +143,9 @@ IDENTITY = {
 def test_the_table_is_the_one_pandas_made_and_its_median_is_pandass(own_fitness):
     """robustness.parquet's columns, types and values as when the table was a DataFrame (a NaN
     fraction kept stored as null), and the command's median fraction kept as pandas's."""
-    tests = robustness.robustness_tests(EvaluationSettings(ablate=2))
+    tests = robustness_tests.robustness_tests(EvaluationSettings(ablate=2))
     fitnesses = np.linspace(-0.5, 2.5, len(tests))
-    table = robustness.robustness_table(IDENTITY, own_fitness, tests, fitnesses)
+    table = robustness_tests.robustness_table(IDENTITY, own_fitness, tests, fitnesses)
     rows = [
         {
             **IDENTITY,
@@ -148,15 +154,15 @@ def test_the_table_is_the_one_pandas_made_and_its_median_is_pandass(own_fitness)
             "setting": test.setting,
             "fitness": fitness,
             "own_fitness": own_fitness,
-            "fraction_kept": robustness.fraction_kept(fitness, own_fitness),
+            "fraction_kept": robustness_tests.fraction_kept(fitness, own_fitness),
         }
         for test, fitness in zip(tests, fitnesses.tolist(), strict=True)
     ]
-    frame = pd.DataFrame(rows, columns=list(robustness.COLUMNS)).astype({"seed": "int64"})
+    frame = pd.DataFrame(rows, columns=list(robustness_tests.COLUMNS)).astype({"seed": "int64"})
     assert table.equals(pa.Table.from_pandas(frame, preserve_index=False))
-    assert table.schema == robustness.SCHEMA
-    median = frame[frame["family"] != robustness.OWN]["fraction_kept"].median()
-    got = robustness.median_kept(table)
+    assert table.schema == robustness_tests.SCHEMA
+    median = frame[frame["family"] != robustness_tests.OWN]["fraction_kept"].median()
+    got = robustness_tests.median_kept(table)
     assert got == median or (math.isnan(got) and math.isnan(median))
 
 
@@ -166,9 +172,9 @@ def test_the_table_is_the_one_pandas_made_and_its_median_is_pandass(own_fitness)
 def test_each_tests_fitness_equals_a_direct_evaluation_bit_for_bit(engine, random_genomes):
     """At the smoke scale (0.32 s window), a run with leg 2 disabled: every family."""
     own = settings_of("scale=smoke", f"sim.engine={engine}", "ablate=2")
-    tests = robustness.robustness_tests(own)
+    tests = robustness_tests.robustness_tests(own)
     genome = random_genomes[3]
-    got = robustness.evaluate_tests(genome, tests)
+    got = robustness_tests.evaluate_tests(genome, tests)
     for test, fitness in zip(tests, got, strict=True):
         with GaitEvaluator(test.settings) as evaluator:
             direct = evaluator.fitness(genome)
@@ -185,10 +191,8 @@ def make_run_folder(folder: Path, genome: np.ndarray, *overrides: str) -> Path:
     with GaitEvaluator(evaluation_settings(cfg)) as evaluator:
         fitness = evaluator.fitness(genome)
     folder.mkdir(parents=True)
-    records.atomic_write_json(folder / records.MANIFEST, {"status": "complete", "config": resolved})
-    records.atomic_write_json(
-        folder / records.BEST, {"fitness": fitness, "genome": genome.tolist()}
-    )
+    atomic.atomic_write_json(folder / layout.MANIFEST, {"status": "complete", "config": resolved})
+    atomic.atomic_write_json(folder / layout.BEST, {"fitness": fitness, "genome": genome.tolist()})
     return folder
 
 
@@ -196,16 +200,16 @@ def make_run_folder(folder: Path, genome: np.ndarray, *overrides: str) -> Path:
 def tested_run(tmp_path_factory, random_genomes) -> Path:
     folder = tmp_path_factory.mktemp("run") / "run"
     make_run_folder(folder, random_genomes[5], "scale=smoke", "strategy=coev", "ablate=4", "seed=3")
-    assert robustness.main([str(folder)]) == 0
+    assert robustness_tests.main([str(folder)]) == 0
     return folder
 
 
 @pytest.mark.slow  # real simulations
 def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, random_genomes):
-    frame = pd.read_parquet(tested_run / records.ROBUSTNESS)
-    assert list(frame.columns) == list(robustness.COLUMNS)
+    frame = pd.read_parquet(tested_run / layout.ROBUSTNESS)
+    assert list(frame.columns) == list(robustness_tests.COLUMNS)
     assert len(frame) == 15
-    ident = frame[list(robustness.IDENTITY)].drop_duplicates().to_dict("records")
+    ident = frame[list(robustness_tests.IDENTITY)].drop_duplicates().to_dict("records")
     assert ident == [
         {
             "engine": "pybullet",
@@ -216,27 +220,29 @@ def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, 
             "seed": 3,
         }
     ]
-    best = records.read_json(tested_run / records.BEST)
+    best = atomic.read_json(tested_run / layout.BEST)
     assert (frame["own_fitness"] == best["fitness"]).all()
     own = frame[frame["test"] == "own"].iloc[0]
     assert own["fitness"] == best["fitness"] and own["fraction_kept"] == 1.0
     np.testing.assert_array_equal(frame["fraction_kept"], frame["fitness"] / best["fitness"])
     settings = settings_of("scale=smoke", "strategy=coev", "ablate=4", "seed=3")
-    direct = robustness.evaluate_tests(random_genomes[5], robustness.robustness_tests(settings))
+    direct = robustness_tests.evaluate_tests(
+        random_genomes[5], robustness_tests.robustness_tests(settings)
+    )
     np.testing.assert_array_equal(frame["fitness"], direct)
 
 
 @pytest.mark.slow  # real simulations
 def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, tmp_path):
-    first = (tested_run / records.ROBUSTNESS).read_bytes()
-    assert robustness.main([str(tested_run)]) == 0
-    assert (tested_run / records.ROBUSTNESS).read_bytes() == first
+    first = (tested_run / layout.ROBUSTNESS).read_bytes()
+    assert robustness_tests.main([str(tested_run)]) == 0
+    assert (tested_run / layout.ROBUSTNESS).read_bytes() == first
     assert not [p for p in tested_run.iterdir() if p.name.endswith(".tmp")]
 
 
 @pytest.mark.slow  # real simulations
 def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
-    robustness.main([str(tested_run)])
+    robustness_tests.main([str(tested_run)])
     out = capsys.readouterr().out
     assert len(re.findall(r"^\[\d+/15\] ", out, re.M)) == 15
     assert "fail-RM-limp" in out and "wrote " in out
@@ -248,7 +254,14 @@ def test_the_command_imports_neither_pandas_nor_hydra(tmp_path, random_genomes):
     run's config without Hydra."""
     folder = make_run_folder(tmp_path / "run", random_genomes[0], "scale=smoke", "ablate=1")
     out = subprocess.run(
-        [sys.executable, "-X", "importtime", "-m", "hexapod_ga.robustness", str(folder)],
+        [
+            sys.executable,
+            "-X",
+            "importtime",
+            "-m",
+            "hexapod_ga.robustness",
+            str(folder),
+        ],
         capture_output=True,
         text=True,
         timeout=300,
@@ -259,9 +272,9 @@ def test_the_command_imports_neither_pandas_nor_hydra(tmp_path, random_genomes):
         for line in out.stderr.splitlines()
         if line.startswith("import time:") and "|" in line
     }
-    assert {"hexapod_ga.records", "pyarrow", "mujoco"} <= imported  # the log is read
+    assert {"hexapod_ga.runfolder", "pyarrow", "mujoco"} <= imported  # the log is read
     assert not {name for name in imported if name.split(".")[0] in ("pandas", "hydra")}
-    assert (folder / records.ROBUSTNESS).is_file()
+    assert (folder / layout.ROBUSTNESS).is_file()
 
 
 def _bad(tmp_path: Path, case: str) -> Path:
@@ -270,16 +283,16 @@ def _bad(tmp_path: Path, case: str) -> Path:
         return folder
     folder.mkdir()
     if case == "no best":
-        records.atomic_write_json(folder / records.MANIFEST, {"status": "complete", "config": {}})
+        atomic.atomic_write_json(folder / layout.MANIFEST, {"status": "complete", "config": {}})
     elif case == "running":
-        records.atomic_write_json(folder / records.MANIFEST, {"status": "running", "config": {}})
-        records.atomic_write_json(folder / records.BEST, {"fitness": 1.0, "genome": []})
+        atomic.atomic_write_json(folder / layout.MANIFEST, {"status": "running", "config": {}})
+        atomic.atomic_write_json(folder / layout.BEST, {"fitness": 1.0, "genome": []})
     elif case == "bad genome":
         _, resolved = run_config("scale=smoke")
-        records.atomic_write_json(
-            folder / records.MANIFEST, {"status": "complete", "config": resolved}
+        atomic.atomic_write_json(
+            folder / layout.MANIFEST, {"status": "complete", "config": resolved}
         )
-        records.atomic_write_json(folder / records.BEST, {"fitness": 1.0, "genome": [[0.0]]})
+        atomic.atomic_write_json(folder / layout.BEST, {"fitness": 1.0, "genome": [[0.0]]})
     return folder
 
 
@@ -295,17 +308,17 @@ def _bad(tmp_path: Path, case: str) -> Path:
 def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, case, reason):
     folder = _bad(tmp_path, case)
     with pytest.raises(SystemExit) as exit_:
-        robustness.main([str(folder)])
+        robustness_tests.main([str(folder)])
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert err.startswith(f"python -m hexapod_ga.robustness: error: RUN_DIR={folder} ")
     assert f"is not allowed: a complete run folder ({reason}" in err
-    assert not (folder / records.ROBUSTNESS).exists()
+    assert not (folder / layout.ROBUSTNESS).exists()
 
 
 def test_a_usage_mistake_is_one_line_and_exit_2(capsys):
     with pytest.raises(SystemExit) as exit_:
-        robustness.main(["a", "b"])
+        robustness_tests.main(["a", "b"])
     assert exit_.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1

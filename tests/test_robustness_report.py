@@ -16,11 +16,13 @@ from test_gaits import fabricate_gaits
 from test_report import LATEX_PACKAGES, pdf_pages
 from test_workflow import SNAKEMAKE, planned_jobs
 
-from hexapod_ga import records, robot, robustness
-from hexapod_ga.evaluation import EvaluationSettings
+from hexapod_ga.config import robot
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
+from hexapod_ga.replay import robustness_tests
 from hexapod_ga.report import aggregate, labels, stats, table
-from hexapod_ga.report import gaits as report_gaits
-from hexapod_ga.report import robustness as report
+from hexapod_ga.report import gait_summary as report_gaits
+from hexapod_ga.report import robustness_summary as report
+from hexapod_ga.runfolder import atomic, layout
 
 SCALE, ENGINE = "demo", "pybullet"
 STRATEGIES = labels.STRATEGIES
@@ -32,11 +34,11 @@ KEEPS = {"decentralized": 0.9, "coev": 0.7, "centralized": 0.6}  # made-up typic
 def fabricate_tests(run: Path, engine: str = ENGINE, reproduced: bool = True) -> Path:
     """A made-up ``robustness.parquet`` for a made-up run folder: the run's real list of tests,
     seeded random fitnesses around the strategy's typical fraction kept."""
-    manifest = records.read_json(run / records.MANIFEST)["config"]
-    best = records.read_json(run / records.BEST)
+    manifest = atomic.read_json(run / layout.MANIFEST)["config"]
+    best = atomic.read_json(run / layout.BEST)
     strategy, ablate, seed = manifest["strategy"]["name"], manifest["ablate"], manifest["seed"]
     disabled = None if ablate == "none" else int(ablate)
-    tests = robustness.robustness_tests(EvaluationSettings(ablate=disabled))
+    tests = robustness_tests.robustness_tests(EvaluationSettings(ablate=disabled))
     rng = np.random.default_rng(
         [seed, labels.STRATEGIES.index(strategy), labels.CONDITIONS.index(ablate)]
     )
@@ -51,8 +53,8 @@ def fabricate_tests(run: Path, engine: str = ENGINE, reproduced: bool = True) ->
         "ablate": ablate,
         "seed": int(seed),
     }
-    table = robustness.robustness_table(identity, own, tests, fitnesses)
-    records.atomic_write_table(run / records.ROBUSTNESS, table)
+    table = robustness_tests.robustness_table(identity, own, tests, fitnesses)
+    atomic.atomic_write_table(run / layout.ROBUSTNESS, table)
     return run
 
 
@@ -96,7 +98,7 @@ def summary(summary_files):
 def test_summary_holds_every_runs_tests_once_with_its_provenance(summary, sweep):
     rows, meta = summary
     assert len(rows) == 9 * 17 + 9 * 15  # all legs working: 17 tests; leg 2 disabled: 15
-    expected = pd.concat([pd.read_parquet(run / records.ROBUSTNESS) for run in sweep])
+    expected = pd.concat([pd.read_parquet(run / layout.ROBUSTNESS) for run in sweep])
     pd.testing.assert_frame_equal(
         rows.sort_values(["strategy", "ablate", "seed", "test"]).reset_index(drop=True),
         expected.sort_values(["strategy", "ablate", "seed", "test"]).reset_index(drop=True),
@@ -117,7 +119,7 @@ def test_summary_refuses_a_run_that_was_not_tested(tmp_path):
 def test_a_runs_family_value_is_the_median_of_its_tests(summary):
     rows, _ = summary
     fractions = report.run_fractions(rows)
-    assert len(fractions) == 18 * 4 and set(fractions["family"]) == set(robustness.FAMILIES)
+    assert len(fractions) == 18 * 4 and set(fractions["family"]) == set(robustness_tests.FAMILIES)
     one = rows[(rows["strategy"] == "coev") & (rows["ablate"] == "2") & (rows["seed"] == 0)]
     got = fractions[
         (fractions["strategy"] == "coev") & (fractions["ablate"] == "2") & (fractions["seed"] == 0)
@@ -136,7 +138,7 @@ def test_table_numbers_are_medians_over_runs_and_the_tests_of_results_tex(summar
     rows, meta = summary
     numbers = report.results(rows, meta)
     fractions = report.run_fractions(rows)
-    assert list(numbers["family"]) == list(robustness.FAMILIES)
+    assert list(numbers["family"]) == list(robustness_tests.FAMILIES)
     for _, row in numbers.iterrows():
         of = fractions[fractions["family"] == row["family"]]
         for strategy in STRATEGIES:
@@ -163,7 +165,7 @@ def test_table_shows_each_family_with_the_medians_in_its_cells(robustness_tex, s
     numbers = report.results(rows, meta).set_index("family")
     tex = robustness_tex.read_text()
     lines = {line.split(" & ")[0]: line for line in tex.splitlines() if " & " in line}
-    for family in robustness.FAMILIES:
+    for family in robustness_tests.FAMILIES:
         cells = lines[family].removesuffix(r" \\").split(" & ")
         assert len(cells) == 1 + len(STRATEGIES) + 2
         for i, strategy in enumerate(STRATEGIES):
@@ -227,7 +229,7 @@ def test_two_engines_get_a_block_each():
     for engine in ("pybullet", "mujoco"):
         meta = {"engine": engine, "strategies": list(STRATEGIES)}
         numbers = pd.DataFrame(
-            {"family": list(robustness.FAMILIES), "p_holm": 0.5, "a12": 0.5}
+            {"family": list(robustness_tests.FAMILIES), "p_holm": 0.5, "a12": 0.5}
             | {f"{s}_median": 0.8 for s in STRATEGIES}
             | {f"{s}_n": 6 for s in STRATEGIES}
         )
@@ -247,9 +249,9 @@ def test_figure_has_a_panel_per_condition_and_a_dot_per_seed_strategy_and_family
     assert [ax.get_title() for ax in panels] == [labels.condition_label(a) for a in CONDITIONS]
     for ax in panels:
         dots = sum(len(c.get_offsets()) for c in ax.collections)
-        assert dots == len(STRATEGIES) * len(SEEDS) * len(robustness.FAMILIES)
+        assert dots == len(STRATEGIES) * len(SEEDS) * len(robustness_tests.FAMILIES)
     ticks = [t.get_text() for t in panels[0].get_xticklabels()]
-    assert ticks == [report.FAMILY_LABELS[f] for f in robustness.FAMILIES]
+    assert ticks == [report.FAMILY_LABELS[f] for f in robustness_tests.FAMILIES]
     assert "median over the failed legs" in fig.legends[0].get_title().get_text()
 
 
@@ -315,7 +317,7 @@ def test_a_tested_run_is_tested_again_only_when_the_code_that_decides_it_changes
     work = tmp_path / "work"
     run = f"data/runs/{ENGINE}/paper/smoke/coev/ablate-2/seed-0"
     fabricate.fabricate_run(work / run, "coev", "2", 0, "smoke")
-    target = f"{run}/{records.ROBUSTNESS}"
+    target = f"{run}/{layout.ROBUSTNESS}"
 
     def planned() -> dict[str, int]:
         out = run_snakemake(snakefile, "-n", "--config", *SMALL, "--", target, cwd=work)

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from cli import error_lines, evolve, start
 
-from hexapod_ga import records
+from hexapod_ga.runfolder import atomic, journal, layout
 
 pytestmark = pytest.mark.slow
 # 6 centralized generations of 50 smoke evaluations: a few seconds
@@ -31,26 +31,26 @@ def alone(tmp_path_factory) -> bytes:
     """``evaluations.parquet`` of the run made alone, uninterrupted."""
     cwd = tmp_path_factory.mktemp("alone")
     evolve(*RUN, "out=alone", cwd=cwd)
-    return (cwd / "alone" / records.EVALUATIONS).read_bytes()
+    return (cwd / "alone" / layout.EVALUATIONS).read_bytes()
 
 
 def killed_after_checkpoint(cwd: Path, out: str) -> Path:
     """A run killed without warning (SIGKILL) once its first checkpoint is written."""
     proc = start(*RUN, f"out={out}", cwd=cwd)
-    checkpoint = cwd / out / records.CHECKPOINT
+    checkpoint = cwd / out / layout.CHECKPOINT
     deadline = time.monotonic() + 120
     while not checkpoint.exists() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)
     os.kill(proc.pid, signal.SIGKILL)
     proc.communicate()
-    assert checkpoint.exists() and not (cwd / out / records.EVALUATIONS).exists()
+    assert checkpoint.exists() and not (cwd / out / layout.EVALUATIONS).exists()
     return cwd / out
 
 
 def snapshot(folder: Path) -> dict[str, bytes]:
     """Every file of the run folder but Hydra's log, which Hydra appends to before the run
     starts, and the lock file, where each holder writes its pid."""
-    skip = ("evolve.log", records.LOCK)
+    skip = ("evolve.log", layout.LOCK)
     return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file() and p.name not in skip}
 
 
@@ -73,11 +73,11 @@ def test_two_runs_on_one_folder_one_runs_the_other_exits_2_naming_the_folder_and
         "wait for it or choose another out="
     ]
     assert "Traceback" not in stderr
-    assert (tmp_path / "shared" / records.EVALUATIONS).read_bytes() == alone
-    manifest = json.loads((tmp_path / "shared" / records.MANIFEST).read_text())
+    assert (tmp_path / "shared" / layout.EVALUATIONS).read_bytes() == alone
+    manifest = json.loads((tmp_path / "shared" / layout.MANIFEST).read_text())
     assert manifest["status"] == "complete" and manifest["resumed"] == []
     # the lock file stays, with the last holder's pid; nothing holds it now
-    assert (tmp_path / "shared" / records.LOCK).read_text() == f"{winner}\n"
+    assert (tmp_path / "shared" / layout.LOCK).read_text() == f"{winner}\n"
     # a finished run's lock file blocks neither the replay nor the same command
     replay = subprocess.run(
         [sys.executable, "-m", "hexapod_ga.replay", "shared"],
@@ -87,17 +87,17 @@ def test_two_runs_on_one_folder_one_runs_the_other_exits_2_naming_the_folder_and
         timeout=600,
     )
     assert replay.returncode == 0, replay.stderr
-    assert (tmp_path / "shared" / records.RECORDING).exists()
+    assert (tmp_path / "shared" / layout.RECORDING).exists()
     again = evolve(*RUN, "out=shared", cwd=tmp_path)
     assert "run already complete" in again.stdout + again.stderr
 
 
 def test_the_lock_of_a_killed_run_does_not_block_its_resume(tmp_path, alone):
     folder = killed_after_checkpoint(tmp_path, "killed")
-    assert (folder / records.LOCK).read_text().strip().isdigit()  # the dead process's pid
+    assert (folder / layout.LOCK).read_text().strip().isdigit()  # the dead process's pid
     resumed = evolve(*RUN, "out=killed", cwd=tmp_path)
     assert "resuming from checkpoint" in resumed.stdout + resumed.stderr
-    assert (folder / records.EVALUATIONS).read_bytes() == alone
+    assert (folder / layout.EVALUATIONS).read_bytes() == alone
 
 
 # -- a damaged checkpoint or journal ----------------------------------------------------------
@@ -110,15 +110,15 @@ def garbage(path: Path) -> None:
 
 
 def journal_cut_short(path: Path) -> None:
-    os.truncate(path, 10 * records.JOURNAL_DTYPE.itemsize + 7)  # 10 whole records and a piece
+    os.truncate(path, 10 * journal.JOURNAL_DTYPE.itemsize + 7)  # 10 whole records and a piece
 
 
 @pytest.mark.parametrize(
     ("damage", "name", "problem", "remedy"),
     [
-        (cut_in_half, records.CHECKPOINT, "where its header says", "remove it and evaluations"),
-        (garbage, records.CHECKPOINT, "not a file hexapod_ga wrote", "remove it and evaluations"),
-        (journal_cut_short, records.JOURNAL, "cut short: 10 whole records", "remove it and check"),
+        (cut_in_half, layout.CHECKPOINT, "where its header says", "remove it and evaluations"),
+        (garbage, layout.CHECKPOINT, "not a file hexapod_ga wrote", "remove it and evaluations"),
+        (journal_cut_short, layout.JOURNAL, "cut short: 10 whole records", "remove it and check"),
     ],
     ids=["checkpoint-cut-in-half", "checkpoint-garbage", "journal-cut-short"],
 )
@@ -141,9 +141,9 @@ def test_a_damaged_file_gets_one_line_exit_2_and_nothing_written(
 def test_a_checkpoint_written_before_the_header_still_resumes(tmp_path, alone):
     # a bare pickle, as checkpoints were before the header: runs in progress keep resuming
     folder = killed_after_checkpoint(tmp_path, "old")
-    checkpoint = folder / records.CHECKPOINT
-    bare = pickle.dumps(records.read_checkpoint(checkpoint), protocol=pickle.HIGHEST_PROTOCOL)
+    checkpoint = folder / layout.CHECKPOINT
+    bare = pickle.dumps(atomic.read_checkpoint(checkpoint), protocol=pickle.HIGHEST_PROTOCOL)
     checkpoint.write_bytes(bare)
     resumed = evolve(*RUN, "out=old", cwd=tmp_path)
     assert "resuming from checkpoint" in resumed.stdout + resumed.stderr
-    assert (folder / records.EVALUATIONS).read_bytes() == alone
+    assert (folder / layout.EVALUATIONS).read_bytes() == alone

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from hexapod_ga import robot
+from hexapod_ga.config import robot
 
 pytestmark = pytest.mark.slow
 
@@ -52,9 +52,9 @@ def test_same_genome_twice_in_one_process_is_bit_identical(evaluator, random_gen
 
 SNIPPET = """
 import sys, numpy as np
-from hexapod_ga.config import InitConfig, SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
-from hexapod_ga.operators import random_chromosomes
+from hexapod_ga.config.settings import InitConfig, SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
+from hexapod_ga.evolve.operators import random_chromosomes
 genomes = random_chromosomes((20, 6), InitConfig(), np.random.default_rng(7))
 with GaitEvaluator(EvaluationSettings(sim=SimConfig(engine=sys.argv[1]))) as ev:
     print(ev.fitness(genomes[5]).hex())

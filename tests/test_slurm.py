@@ -31,7 +31,7 @@ import pytest
 from conftest import SMALL_SWEEP
 from test_workflow import REPO, SLURM_PROFILE, SNAKEFILE, SNAKEMAKE, snakemake
 
-from hexapod_ga import records
+from hexapod_ga.runfolder import atomic, layout
 
 pytestmark = pytest.mark.slow
 CLUSTER = REPO / ".ci" / "slurm-cluster.sh"
@@ -162,7 +162,7 @@ def cancel_a_run_mid_way(first: subprocess.Popen, log_path: Path, workdir: Path,
         running = {int(i) for i in slurm("squeue", "-h", "-t", "R", "-o", "%i", env=env).split()}
         for job, slurm_log in submissions(log_path.read_text()).items():
             run = run_of_job(slurm_log) if job in running and job not in tried else None
-            if run is None or not (workdir / run / records.CHECKPOINT).exists():
+            if run is None or not (workdir / run / layout.CHECKPOINT).exists():
                 continue
             tried.add(job)
             slurm("scancel", str(job), env=env, check=False)  # fails if it just ended
@@ -174,7 +174,7 @@ def cancel_a_run_mid_way(first: subprocess.Popen, log_path: Path, workdir: Path,
                     break
                 time.sleep(0.1)
             job_info = slurm("scontrol", "-o", "show", "job", str(job), env=env)
-            if not (workdir / run / records.BEST).exists():
+            if not (workdir / run / layout.BEST).exists():
                 return job, Path(run), job_info
         time.sleep(0.2)
     raise AssertionError("no run could be cancelled mid-way: the pipeline ended first")
@@ -204,7 +204,7 @@ def slurm_pipeline(slurm_env, tmp_path_factory):
             if first.poll() is None:
                 first.terminate()
                 first.wait(timeout=120)
-    cancelled_manifest = records.read_json(workdir / run / records.MANIFEST)
+    cancelled_manifest = atomic.read_json(workdir / run / layout.MANIFEST)
     reported_before = (workdir / "reports" / "results.tex").exists()
     # the same command again
     again = subprocess.run(
@@ -269,9 +269,9 @@ def test_a_cancelled_run_resumes_from_its_checkpoint_when_the_pipeline_is_starte
     assert slurm_pipeline["cancelled_manifest"]["status"] == "running"
     assert slurm_pipeline["cancelled_manifest"]["resumed"] == []
     # started again: only the cancelled run, which carried on where its checkpoint was
-    manifest = records.read_json(workdir / run / records.MANIFEST)
+    manifest = atomic.read_json(workdir / run / layout.MANIFEST)
     assert manifest["status"] == "complete" and len(manifest["resumed"]) == 1
-    assert not (workdir / run / records.CHECKPOINT).exists()
+    assert not (workdir / run / layout.CHECKPOINT).exists()
     resumed = RESUMED.findall((workdir / run / "evolve.log").read_text())
     assert len(resumed) == 1, resumed
     done, total = map(int, resumed[0])
@@ -305,20 +305,20 @@ def test_results_through_slurm_equal_the_local_pipelines(
     # the local pipeline has these runs and more (all strategies, both fitnesses)
     assert set(runs) < set(run_folders(smoke_pipeline))
     for run in runs:
-        for name in (records.EVALUATIONS, records.BEST, records.ROBUSTNESS):
+        for name in (layout.EVALUATIONS, layout.BEST, layout.ROBUSTNESS):
             assert (workdir / run / name).read_bytes() == (
                 smoke_pipeline / run / name
             ).read_bytes(), run / name
         # every number but `wall_time`, the seconds the run's own clock says it took
         here, there = (
-            pd.read_parquet(w / run / records.GENERATIONS) for w in (workdir, smoke_pipeline)
+            pd.read_parquet(w / run / layout.GENERATIONS) for w in (workdir, smoke_pipeline)
         )
         assert not here["wall_time"].equals(there["wall_time"])  # two runs, really
         pd.testing.assert_frame_equal(
             here.drop(columns="wall_time"), there.drop(columns="wall_time"), obj=str(run)
         )
-        here = json.loads((workdir / run / records.GAIT_JSON).read_text())
-        there = json.loads((smoke_pipeline / run / records.GAIT_JSON).read_text())
+        here = json.loads((workdir / run / layout.GAIT_JSON).read_text())
+        there = json.loads((smoke_pipeline / run / layout.GAIT_JSON).read_text())
         assert here == there, run
     for tex in ("reports/results.tex", "reports/gaits.tex", "reports/robustness.tex"):
         assert (workdir / tex).read_bytes() == (local_report / tex).read_bytes(), tex

@@ -13,28 +13,19 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from hexapod_ga.config import (
-    CentralizedConfig,
-    CoevConfig,
-    Collaborators,
-    DecentralizedConfig,
-    GAConfig,
-    InitConfig,
-    Pairing,
-    StrategyConfig,
-)
-from hexapod_ga.operators import random_chromosomes
-from hexapod_ga.robot import PHASE, standing_genome
-from hexapod_ga.strategies import (
+from hexapod_ga.config.robot import PHASE, standing_genome
+from hexapod_ga.config.settings import GAConfig, InitConfig, StrategyConfig
+from hexapod_ga.evolve.operators import random_chromosomes
+from hexapod_ga.evolve.strategies import (
     STRATEGIES,
     Batch,
-    CentralizedGA,
-    CooperativeCoevolution,
-    DecentralizedGA,
     Strategy,
     make_strategy,
     register_strategy,
 )
+from hexapod_ga.evolve.strategies.centralized import CentralizedConfig, CentralizedGA
+from hexapod_ga.evolve.strategies.coev import CoevConfig, Collaborators, CooperativeCoevolution
+from hexapod_ga.evolve.strategies.decentralized import DecentralizedConfig, DecentralizedGA, Pairing
 
 CONFIGS = {
     "decentralized-shuffle": DecentralizedConfig(pairing=Pairing.shuffle),
@@ -99,7 +90,7 @@ def test_registry_builds_each_strategy_from_its_config():
 
 
 def test_make_strategy_rejects_an_unknown_name_and_a_wrong_config():
-    with pytest.raises(ValueError, match="unknown strategy 'nope'; known: centralized, coev"):
+    with pytest.raises(ValueError, match="unknown strategy 'nope'; known: decentralized, coev, centralized"):
         make_strategy(StrategyConfig(name="nope"), GAConfig(), None, np.random.default_rng(0))
     with pytest.raises(TypeError, match="needs a CoevConfig"):
         CooperativeCoevolution(DecentralizedConfig(), GAConfig(), None, np.random.default_rng(0))

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from hexapod_ga import robot
-from hexapod_ga.report import findings, gaits, robustness, table
+from hexapod_ga.config import robot
+from hexapod_ga.report import findings, gait_summary, robustness_summary, table
 
 REPO = robot.REPO_ROOT
 STUDY = REPO / "docs" / "results" / "study"
@@ -60,13 +60,13 @@ FITNESS_SUMMARY = ("--curves=curves.parquet", "--finals=finals.parquet", "--meta
         ),
         (
             "robustness.tex",
-            lambda out: robustness.main(
+            lambda out: robustness_summary.main(
                 [*summary_pairs("robustness.parquet", "robustness.json"), "--table", out]
             ),
         ),
         (
             "gaits.tex",
-            lambda out: gaits.main(
+            lambda out: gait_summary.main(
                 [*summary_pairs("gait_runs.parquet", "contacts.parquet"), "--table", out]
             ),
         ),
@@ -128,7 +128,7 @@ def test_the_pages_command_plans_exactly_the_studys_runs_with_its_settings(tmp_p
 
     from hydra import compose, initialize_config_dir
 
-    from hexapod_ga.cli_config import register_configs
+    from hexapod_ga.evolve.compose import register_configs
 
     register_configs()
     by_fitness = {meta["fitness"]: meta for meta in metas()}

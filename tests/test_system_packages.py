@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from hexapod_ga import robot
+from hexapod_ga.config import robot
 
 SCRIPT = robot.REPO_ROOT / ".ci" / "system-packages.sh"
 PACKAGES = re.search(r"^PACKAGES=\((.*?)\)", SCRIPT.read_text(), re.M | re.S)[1].split()

@@ -14,11 +14,10 @@ from pathlib import Path
 import fabricate
 import pandas as pd
 import pytest
-import yaml
 from test_report import CELL, compile_latex, table_blocks
 
-from hexapod_ga import robot
-from hexapod_ga.config import Engine, FitnessName
+from hexapod_ga.config import robot
+from hexapod_ga.evolve.strategies import strategy_names
 from hexapod_ga.report import labels
 
 REPO = robot.REPO_ROOT
@@ -188,7 +187,7 @@ def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
 def test_the_hydra_default_run_folder_is_the_workflows(tmp_path):
     from hydra import compose, initialize_config_dir
 
-    from hexapod_ga.cli_config import register_configs
+    from hexapod_ga.evolve.compose import register_configs
 
     register_configs()
     with initialize_config_dir(str(REPO / "conf"), version_base=None):
@@ -238,11 +237,14 @@ def test_robustness_false_leaves_the_post_evolution_tests_out_of_the_sweep(tmp_p
     assert jobs["evolve"] == jobs["replay"] == 42
     assert not {"robustness", "robustness_summary", "robustness_table"} & set(jobs)
     assert "hexapod_ga.robustness" not in out.stdout
-    assert "hexapod_ga.report.robustness" not in out.stdout and "robustness.tex" not in out.stdout
+    assert (
+        "hexapod_ga.report.robustness_summary" not in out.stdout
+        and "robustness.tex" not in out.stdout
+    )
     # the default keeps them, and the figures job then draws the robustness figures too
     default = snakemake("-n", "-p", "--config", "scale=smoke", cwd=tmp_path)
     assert planned_jobs(default.stdout)["robustness"] == 42
-    assert "python -m hexapod_ga.report.robustness --summary-in" in default.stdout
+    assert "python -m hexapod_ga.report.robustness_summary --summary-in" in default.stdout
 
 
 def test_a_bad_robustness_switch_is_one_line(tmp_path):
@@ -274,12 +276,11 @@ def test_a_bad_fitness_is_one_line_naming_the_key_the_value_and_the_choices(tmp_
     assert "Job stats" not in said
 
 
-def test_the_sweep_schema_allows_the_engines_and_fitnesses_the_config_knows():
-    schema = yaml.safe_load((REPO / "workflow" / "schemas" / "sweep.schema.yaml").read_text())
-    assert schema["$defs"]["engine"]["enum"] == [engine.value for engine in Engine]
-    assert list(labels.ENGINES) == [engine.value for engine in Engine]
-    assert schema["$defs"]["fitness"]["enum"] == [fitness.value for fitness in FitnessName]
-    assert list(labels.FITNESSES) == [fitness.value for fitness in FitnessName]
+def test_a_strategy_outside_the_registry_stops_the_sweep_naming_the_registered_ones(tmp_path):
+    out = snakemake("-n", "--config", "strategies=[coev,nope]", cwd=tmp_path)
+    assert out.returncode != 0
+    allowed = ", ".join(strategy_names())
+    assert f"strategies: nope is not allowed: one of {allowed}" in out.stdout + out.stderr
 
 
 def test_dry_run_with_the_slurm_profile_uses_its_threads_and_resources(tmp_path):
@@ -313,7 +314,8 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
     out = snakemake("-n", "--config", "scale=huge", cwd=tmp_path)
     assert out.returncode != 0
     said = out.stdout + out.stderr
-    assert "'huge' is not one of ['smoke', 'demo', 'study', 'paper']" in said
+    scales = sorted(p.stem for p in (REPO / "conf" / "scale").glob("*.yaml"))
+    assert f"scale: huge is not allowed: one of {', '.join(scales)}" in said
 
 
 # -- the report jobs on made-up runs ----------------------------------------------------------

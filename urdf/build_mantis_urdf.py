@@ -19,7 +19,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "src"))
 
-from hexapod_ga import robot  # noqa: E402
+from hexapod_ga.config import robot  # noqa: E402
 
 BODY_SIZE = (2.4, 1.0, 0.25)
 BODY_MASS = 200.0

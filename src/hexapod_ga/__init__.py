@@ -1,1 +1,11 @@
-"""Evolving hexapod gaits: decentralized GA, cooperative coevolution and a centralized GA."""
+"""Evolving hexapod gaits: decentralized GA, cooperative coevolution and a centralized GA.
+
+The folders are the stages of a gait's path, each importing only the stages below it (the
+import-linter contract in ``pyproject.toml``; ``docs/architecture.md``)::
+
+    config -> sim -> evaluate -> runfolder -> evolve -> replay -> report
+
+The modules at the top are the command lines' old names, kept as entry points:
+``python -m hexapod_ga`` (evolve), ``python -m hexapod_ga.robustness`` and
+``python -m hexapod_ga.demo``; ``python -m hexapod_ga.replay`` is the ``replay`` folder's own.
+"""

@@ -1,47 +1,7 @@
-"""``python -m hexapod_ga.demo``: the Mantis walks. Evaluates the reference tripod and random gaits.
+"""``python -m hexapod_ga.demo``: the reference tripod and 20 random gaits, a check that the model,
+the controller and the simulator are sound (:mod:`hexapod_ga.evaluate.reference_gaits`)."""
 
-Prints the fitness of the Webots-style reference tripod (moved inside the paper's ranges) and the
-median of 20 seeded random genomes drawn as the GA's first population is, over the default 20 s
-window. A quick check that the model, the controller and the simulator are sound.
-"""
-
-from __future__ import annotations
-
-import argparse
-import time
-
-import numpy as np
-
-from hexapod_ga import robot
-from hexapod_ga.config import InitConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
-from hexapod_ga.operators import random_chromosomes
-
-
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--random", type=int, default=20, help="number of random genomes")
-    parser.add_argument("--seed", type=int, default=7)
-    args = parser.parse_args()
-    settings = EvaluationSettings()
-    with GaitEvaluator(settings) as evaluator:
-        t0 = time.perf_counter()
-        tripod = evaluator.fitness(robot.reference_tripod_genome())
-        seconds = time.perf_counter() - t0
-        print(
-            f"reference tripod: {tripod:.3f} m in {settings.sim.window:g} s "
-            f"(evaluated in {seconds:.2f} s)",
-            flush=True,
-        )
-        genomes = random_chromosomes(
-            (args.random, robot.N_LEGS), InitConfig(), np.random.default_rng(args.seed)
-        )
-        values = np.array([evaluator.fitness(g) for g in genomes])
-    print(
-        f"{args.random} random genomes (seed {args.seed}): median {np.median(values):.3f} m, "
-        f"best {values.max():.3f} m, worst {values.min():.3f} m"
-    )
-
+from hexapod_ga.evaluate.reference_gaits import main
 
 if __name__ == "__main__":
     main()

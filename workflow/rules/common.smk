@@ -10,13 +10,16 @@ import yaml
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+from hexapod_ga.config import choices
+from hexapod_ga.evolve.strategies import strategy_names
+from hexapod_ga.runfolder import layout
+
 SWEEP_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "sweep.schema.yaml")
-with open(SWEEP_SCHEMA) as schema_file:
-    SWEEP_DEFS = yaml.safe_load(schema_file)["$defs"]
-# The engines and fitnesses a sweep may name (hexapod_ga.config.Engine, FitnessName): the
-# schema's lists, kept once.
-ENGINE_CHOICES = tuple(SWEEP_DEFS["engine"]["enum"])
-FITNESS_CHOICES = tuple(SWEEP_DEFS["fitness"]["enum"])
+# The names a sweep may take, from the package's registry (hexapod_ga.config.choices and the
+# strategies' registry): the one list that Hydra, the report and these checks read.
+ENGINE_CHOICES = choices.ENGINES
+FITNESS_CHOICES = choices.FITNESSES
+STRATEGY_CHOICES = strategy_names()
 
 
 def axis_list(key, value, choices):
@@ -52,10 +55,20 @@ def switch(key, value):
     raise WorkflowError(f"{key}={value} is not allowed: true or false")
 
 
+def names_in(key, values, allowed):
+    """Every name of a list-valued sweep key is allowed; one line naming the first that is not."""
+    for value in values:
+        if value not in allowed:
+            raise WorkflowError(f"{key}: {value} is not allowed: one of {', '.join(allowed)}")
+
+
 config["robustness"] = switch("robustness", config.get("robustness", True))
 config["engine"] = axis_list("engine", config.get("engine"), ENGINE_CHOICES)
 config["fitness"] = axis_list("fitness", config.get("fitness"), FITNESS_CHOICES)
 validate(config, SWEEP_SCHEMA)
+names_in("strategies", config["strategies"], STRATEGY_CHOICES)
+names_in("conditions", config["conditions"], choices.CONDITIONS)
+names_in("scale", [config["scale"]], choices.SCALES)
 # The engines and fitnesses of the sweep in one order (PyBullet, the reference, first; the
 # paper's fitness first), however they were listed: the report draws and tabulates them so.
 ENGINES = [name for name in ENGINE_CHOICES if name in config["engine"]]
@@ -70,38 +83,28 @@ os.environ.update(PATH=os.pathsep.join([os.path.dirname(sys.executable), os.envi
 wildcard_constraints:
     engine="|".join(ENGINE_CHOICES),
     fitness="|".join(FITNESS_CHOICES),
-    scale="smoke|demo|study|paper",
-    strategy="decentralized|coev|centralized",
-    ablate="none|[0-5]",
+    scale="|".join(choices.SCALES),
+    strategy="|".join(STRATEGY_CHOICES),
+    ablate="|".join(choices.CONDITIONS),
     seed=r"\d+",
 
 
 # A run's folder is fixed by its wildcards; the default `out` of `python -m hexapod_ga` is the
-# same path (hexapod_ga.config.RunConfig.out), so runs of every engine and fitness live side by
-# side.
-RUN_WILDCARDS = "{engine}/{fitness}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
-RUN_DIR = f"data/runs/{RUN_WILDCARDS}"
+# same path (hexapod_ga.runfolder.layout), so runs of every engine and fitness live side by side.
+RUN_WILDCARDS = layout.RUN_WILDCARDS
+RUN_DIR = layout.RUN_DIR
 # A setting: the sweep's axes other than strategy, condition and seed. One summary per setting.
 SETTING = "{engine}/{fitness}/{scale}"
-# What a complete run leaves (hexapod_ga.records), as `evolve`'s declared outputs. Not declared:
-# the checkpoint, so that it survives an interrupted job and the rerun resumes from it; and
-# manifest.json, which exists from the run's start (status "running"), so that a killed job
-# leaves no declared output behind for Snakemake to call incomplete. The engine writes best.json
-# last, after the manifest says "complete".
-RUN_FILES = {
-    "evaluations": "evaluations.parquet",
-    "generations": "generations.parquet",
-    "best": "best.json",
-}
-# What `python -m hexapod_ga.replay` adds to a complete run's folder (hexapod_ga.records).
-REPLAY_FILES = {
-    "recording": "best.rrd",
-    "gait_json": "gait.json",
-    "gait": "gait.parquet",
-    "contacts": "contacts.parquet",
-}
-# What `python -m hexapod_ga.robustness` adds to a complete run's folder (hexapod_ga.records).
-ROBUSTNESS_FILE = "robustness.parquet"
+# What a complete run leaves (hexapod_ga.runfolder.layout), as `evolve`'s declared outputs. Not
+# declared: the checkpoint, so that it survives an interrupted job and the rerun resumes from
+# it; and manifest.json, which exists from the run's start (status "running"), so that a killed
+# job leaves no declared output behind for Snakemake to call incomplete. The engine writes
+# best.json last, after the manifest says "complete".
+RUN_FILES = layout.RUN_FILES
+# What `python -m hexapod_ga.replay` and `python -m hexapod_ga.robustness` add to a complete
+# run's folder.
+REPLAY_FILES = layout.REPLAY_FILES
+ROBUSTNESS_FILE = layout.ROBUSTNESS_FILE
 # One summary per setting (engine, fitness, scale); the tables and figures read those of the
 # configured engines and fitnesses.
 SUMMARY = {
@@ -144,20 +147,20 @@ RUN_CORE_MINUTES = {
 }
 
 
-# The source files that decide a robustness test's result, relative to the repository: the tests
-# (robustness.py), one evaluation (evaluation, controller, fitness, the engines in sim/), the
-# defaults the other-engine test takes (config.py) and the robot (robot.py, the URDF).
+# The source files that decide a robustness test's result, relative to the repository: the
+# tests (replay/robustness_tests.py), one evaluation and the engines (the config, sim and
+# evaluate stages: the defaults the other-engine test takes among them) and the URDF.
+def _sources(folder):
+    root = os.path.join(workflow.basedir, "src", "hexapod_ga", folder)
+    return sorted(f"src/hexapod_ga/{folder}/{name}" for name in os.listdir(root) if name.endswith(".py"))
+
+
 ROBUSTNESS_SOURCES = [
-    *(
-        f"src/hexapod_ga/{name}.py"
-        for name in ("robustness", "evaluation", "controller", "fitness", "config", "robot")
-    ),
+    "src/hexapod_ga/replay/robustness_tests.py",
+    *_sources("config"),
+    *_sources("sim"),
+    *_sources("evaluate"),
     "urdf/mantis.urdf",
-    *sorted(
-        f"src/hexapod_ga/sim/{name}"
-        for name in os.listdir(os.path.join(workflow.basedir, "src", "hexapod_ga", "sim"))
-        if name.endswith(".py")
-    ),
 ]
 
 
@@ -279,7 +282,7 @@ def robustness_figures_command(wildcards, input, output):
     if not config["robustness"]:
         return ""
     args = robustness_summary_args(wildcards, input)
-    return f" && python -m hexapod_ga.report.robustness {args} --figures {output}"
+    return f" && python -m hexapod_ga.report.robustness_summary {args} --figures {output}"
 
 
 def report_targets():

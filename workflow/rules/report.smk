@@ -93,6 +93,6 @@ rule figures:
     shell:
         "(python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output}"
-        " && python -m hexapod_ga.report.gaits {params.gaits} --figures {output}/gaits"
+        " && python -m hexapod_ga.report.gait_summary {params.gaits} --figures {output}/gaits"
         "{params.robustness})"
         " > {log} 2>&1"

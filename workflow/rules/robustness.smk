@@ -12,7 +12,7 @@ localrules:
 
 
 rule robustness:
-    """Re-simulate a run's best gait under each changed condition (hexapod_ga.robustness).
+    """Re-simulate a run's best gait under each changed condition (hexapod_ga.replay.robustness_tests).
 
     Runs again when best.json changes (input) or the code that decides the result does
     (params.code, a hash of those sources); the settings come from the run's manifest, which
@@ -52,7 +52,7 @@ rule robustness_summary:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.robustness --engine {wildcards.engine}"
+        "python -m hexapod_ga.report.robustness_summary --engine {wildcards.engine}"
         " --fitness {wildcards.fitness} --scale {wildcards.scale}"
         " --summary-out {output.robustness_runs} {output.robustness_meta}"
         " {params.runs} > {log} 2>&1"
@@ -72,4 +72,4 @@ rule robustness_table:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.robustness {params.summaries} --table {output} > {log} 2>&1"
+        "python -m hexapod_ga.report.robustness_summary {params.summaries} --table {output} > {log} 2>&1"

@@ -6,13 +6,15 @@ description: >
 type: object
 $defs:
   engine:
-    description: a physics engine, a Hydra `sim.engine=` choice (hexapod_ga.config.Engine)
+    description: >
+      a physics engine, a Hydra `sim.engine=` choice (hexapod_ga.config.choices.ENGINES,
+      checked in common.smk)
     type: string
-    enum: [pybullet, mujoco]
   fitness:
-    description: a fitness, a Hydra `fitness=` choice (hexapod_ga.config.FitnessName)
+    description: >
+      a fitness, a Hydra `fitness=` choice (hexapod_ga.config.choices.FITNESSES, checked in
+      common.smk)
     type: string
-    enum: [paper, walking]
 properties:
   engine:
     description: >
@@ -33,24 +35,27 @@ properties:
     minItems: 1
     uniqueItems: true
   scale:
-    description: the Hydra scale of every run (conf/scale/<scale>.yaml)
+    description: >
+      the Hydra scale of every run (conf/scale/<scale>.yaml; hexapod_ga.config.choices.SCALES,
+      checked in common.smk)
     type: string
-    enum: [smoke, demo, study, paper]
     default: demo
   strategies:
-    description: strategies to run, each a Hydra `strategy=` choice
+    description: >
+      strategies to run, each a Hydra `strategy=` choice (the strategies' registry,
+      hexapod_ga.evolve.strategies, checked in common.smk)
     type: array
     items:
       type: string
-      enum: [decentralized, coev, centralized]
     minItems: 1
     uniqueItems: true
   conditions:
-    description: leg-ablation conditions, "none" or the disabled leg's index as a string
+    description: >
+      leg-ablation conditions, "none" or the disabled leg's index as a string
+      (hexapod_ga.config.choices.CONDITIONS, checked in common.smk)
     type: array
     items:
       type: string
-      enum: ["none", "0", "1", "2", "3", "4", "5"]
     minItems: 1
     uniqueItems: true
   robustness:

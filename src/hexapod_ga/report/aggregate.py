@@ -51,8 +51,8 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 
-from hexapod_ga import records
-from hexapod_ga.config import EFFECTIVE_GENERATION, Engine, FitnessName
+from hexapod_ga import runfolder as records
+from hexapod_ga.config.settings import EFFECTIVE_GENERATION, Engine, FitnessName
 from hexapod_ga.report import labels
 
 KEYS = ["engine", "fitness", "strategy", "ablate", "seed"]

@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats as scipy_stats
 
-from hexapod_ga import records
+from hexapod_ga import runfolder as records
 from hexapod_ga.report import aggregate, labels, stats
 from hexapod_ga.report.table import COMPARED
 

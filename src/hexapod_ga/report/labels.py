@@ -2,9 +2,9 @@
 table.
 
 A condition is the ``ablate`` value of a run: ``"none"`` or the index of the disabled leg as a
-string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.robot.leg_label` only. Engines
-are ``hexapod_ga.config.Engine`` values, PyBullet (the reference) first; fitnesses are
-``hexapod_ga.config.FitnessName`` values, the paper's first.
+string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.config.robot.leg_label` only. Engines
+are ``hexapod_ga.config.settings.Engine`` values, PyBullet (the reference) first; fitnesses are
+``hexapod_ga.config.settings.FitnessName`` values, the paper's first.
 
 A *setting* is one summary's place on the sweep's axes other than strategy, condition and seed:
 its engine and its fitness (:data:`SETTING_AXES`). The report compares the strategies under each
@@ -17,34 +17,26 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
-from hexapod_ga import robot
-from hexapod_ga.config import Engine, FitnessName
+from hexapod_ga.config import choices, robot
+from hexapod_ga.evolve.strategies import STRATEGIES as _REGISTRY
 
-ENGINES: tuple[str, ...] = tuple(engine.value for engine in Engine)
+ENGINES: tuple[str, ...] = choices.ENGINES
 ENGINE_NAMES: dict[str, str] = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}
-FITNESSES: tuple[str, ...] = tuple(fitness.value for fitness in FitnessName)
+FITNESSES: tuple[str, ...] = choices.FITNESSES
 FITNESS_NAMES: dict[str, str] = {"paper": "paper fitness", "walking": "walking fitness"}
 # The axes of a setting, in the order the report sorts and names them, with their canonical
 # order, their labels, and their plural in file names (engines-final-best, fitnesses-...).
 SETTING_AXES: tuple[str, ...] = ("engine", "fitness")
 AXIS_ORDER: dict[str, tuple[str, ...]] = {"engine": ENGINES, "fitness": FITNESSES}
 AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses"}
-STRATEGIES: tuple[str, ...] = ("decentralized", "coev", "centralized")
+# Every registered strategy, in its report order (hexapod_ga.evolve.strategies).
+STRATEGIES: tuple[str, ...] = tuple(_REGISTRY)
 # The x axis of every curve: strategies with generations of different sizes line up.
 GENERATIONS_AXIS = "effective generation (50 evaluations)"
-CONDITIONS: tuple[str, ...] = ("none", *(str(leg) for leg in range(robot.N_LEGS)))
+CONDITIONS: tuple[str, ...] = choices.CONDITIONS
 
-# Fixed per strategy (seaborn's colour-blind palette), whichever strategies a figure shows.
-STRATEGY_COLOURS: dict[str, str] = {
-    "decentralized": "#0173b2",
-    "coev": "#de8f05",
-    "centralized": "#029e73",
-}
-STRATEGY_DESCRIPTIONS: dict[str, str] = {
-    "decentralized": "decentralized GA (one population per leg)",
-    "coev": "cooperative coevolution",
-    "centralized": "centralized GA (whole-gait genomes)",
-}
+# Fixed per strategy, whichever strategies a figure shows: each strategy's own colour.
+STRATEGY_COLOURS: dict[str, str] = {name: cls.colour for name, cls in _REGISTRY.items()}
 
 
 def engine_label(engine: str) -> str:

@@ -1,6 +1,6 @@
 """How the report writes what people look at: figures as PDF and PNG, tables as booktabs LaTeX.
 
-Both are written atomically (``hexapod_ga.records``) and carry no dates, so the same summary
+Both are written atomically (``hexapod_ga.runfolder``) and carry no dates, so the same summary
 gives the same bytes.
 """
 
@@ -13,7 +13,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from hexapod_ga import records
+from hexapod_ga.runfolder import atomic
 
 FORMATS = ("pdf", "png")
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
@@ -26,7 +26,7 @@ def save_figure(fig: plt.Figure, out: Path, stem: str) -> list[Path]:
         buffer = io.BytesIO()
         fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
         path = Path(out) / f"{stem}.{fmt}"
-        records.atomic_write_bytes(path, buffer.getvalue())
+        atomic.atomic_write_bytes(path, buffer.getvalue())
         written.append(path)
     plt.close(fig)
     return written

@@ -33,8 +33,8 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import records
 from hexapod_ga.report import aggregate, labels, output, stats
+from hexapod_ga.runfolder import atomic
 
 CONVERGENCE_FRACTION = 0.9
 COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
@@ -244,7 +244,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     )
     parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]
     out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(out, to_latex(parts).encode())
+    atomic.atomic_write_bytes(out, to_latex(parts).encode())
     settings = "; ".join(labels.setting_label(meta) for _, meta in parts)
     print(f"wrote {out} ({settings})")
 

@@ -1,12 +1,12 @@
-"""Simulators of the Mantis: one interface (``hexapod_ga.sim.base``), one module per engine."""
+"""Simulators of the Mantis: one interface (``hexapod_ga.sim.simulator``), one module per engine."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from hexapod_ga import robot
-from hexapod_ga.config import Engine, SimConfig
-from hexapod_ga.sim.base import Rollout, Simulator, Traces
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import Engine, SimConfig
+from hexapod_ga.sim.simulator import Rollout, Simulator, Traces
 
 __all__ = ["Rollout", "Simulator", "Traces", "open_simulator"]
 

@@ -39,11 +39,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import MujocoCone, MujocoIntegrator, SimConfig
-from hexapod_ga.controller import MotorPlan
-from hexapod_ga.sim.base import (
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import MujocoCone, MujocoIntegrator, SimConfig
+from hexapod_ga.sim.simulator import (
     EndCheck,
+    MotorPlan,
     Rollout,
     Simulator,
     StopRule,
@@ -170,7 +170,7 @@ class MujocoSimulator(Simulator):
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.body = m.body(BODY).id
-        # Actuators, joints' qpos/qvel addresses, in the project's joint order (hexapod_ga.robot).
+        # Actuators, joints' qpos/qvel addresses, in the project's joint order (hexapod_ga.config.robot).
         names = [
             robot.joint_name(leg, joint)
             for leg in range(robot.N_LEGS)

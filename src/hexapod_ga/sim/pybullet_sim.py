@@ -25,12 +25,12 @@ from pathlib import Path
 
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import SimConfig
-from hexapod_ga.controller import MotorPlan
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import SimConfig
 from hexapod_ga.sim._quiet import import_pybullet
-from hexapod_ga.sim.base import (
+from hexapod_ga.sim.simulator import (
     EndCheck,
+    MotorPlan,
     Rollout,
     Simulator,
     StopRule,

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
+REPO_ROOT = Path(__file__).resolve().parents[3]
 URDF_PATH = REPO_ROOT / "urdf" / "mantis.urdf"
 
 LEG_NAMES: tuple[str, ...] = ("RP", "RM", "RA", "LP", "LM", "LA")

@@ -25,8 +25,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from hexapod_ga.config import GAConfig, InitConfig, MutationConfig, MutationKind
-from hexapod_ga.robot import (
+from hexapod_ga.config.robot import (
     AMPLITUDE,
     CHROMOSOME_SHAPE,
     JOINT_LOWER,
@@ -36,6 +35,7 @@ from hexapod_ga.robot import (
     OFFSET,
     PHASE,
 )
+from hexapod_ga.config.settings import GAConfig, InitConfig, MutationConfig, MutationKind
 
 TWO_PI = 2.0 * np.pi
 CHROMOSOME_SIZE = N_JOINTS_PER_LEG * N_PARAMS  # 9 numbers in one leg chromosome

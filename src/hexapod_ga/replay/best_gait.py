@@ -12,9 +12,9 @@ anyway and says so). Then it writes, atomically, into the run folder:
 =====================  ======================================================================
 file                   what
 =====================  ======================================================================
-``best.rrd``           the rerun recording (``hexapod_ga.recording``): the robot walking, joint
+``best.rrd``           the rerun recording (``hexapod_ga.replay.recording``): the robot walking, joint
                        angles, foot contacts, the run's fitness curve, a blueprint
-``gait.json``          the gait's measures (``hexapod_ga.gaits``), the run it belongs to and
+``gait.json``          the gait's measures (``hexapod_ga.replay.gait_measures``), the run it belongs to and
                        the fitness check (NaN written as null)
 ``gait.parquet``       the same as one row: ``engine, scale, strategy, ablate, seed,
                        fitness``, then ``GaitMeasures.to_row()`` columns
@@ -39,16 +39,18 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import gaits, records, robot
-from hexapod_ga.cli_config import run_config_from_dict
-from hexapod_ga.config import Engine, FitnessName, RunConfig, parse_ablate
-from hexapod_ga.evaluation import GaitEvaluator, evaluation_settings
-from hexapod_ga.recording import RecordingInfo, write_recording
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import Engine, FitnessName, RunConfig, parse_ablate
+from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
+from hexapod_ga.evolve.compose import run_config_from_dict
+from hexapod_ga.replay import gait_measures
+from hexapod_ga.replay.recording import RecordingInfo, write_recording
+from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.sim import Rollout, Traces
-from hexapod_ga.sim.base import Ending
+from hexapod_ga.sim.simulator import Ending
 
-RECORDING, GAIT_JSON = records.RECORDING, records.GAIT_JSON
-GAIT_PARQUET, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
+RECORDING, GAIT_JSON = layout.RECORDING, layout.GAIT_JSON
+GAIT_PARQUET, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
 
 
 class ReplayMismatch(RuntimeError):
@@ -72,8 +74,8 @@ class Replay:
     logged_fitness: float
     fitness: float
     rollout: Rollout
-    measures: gaits.GaitMeasures
-    body: gaits.BodyMeasures
+    measures: gait_measures.GaitMeasures
+    body: gait_measures.BodyMeasures
 
     @property
     def matches(self) -> bool:
@@ -111,11 +113,11 @@ def replay(run_dir: Path | str) -> Replay:
     then).
     """
     run_dir = Path(run_dir)
-    for name in (records.MANIFEST, records.BEST):
+    for name in (layout.MANIFEST, layout.BEST):
         if not (run_dir / name).is_file():
             raise FileNotFoundError(f"{run_dir / name} is missing: is {run_dir} a complete run?")
-    manifest = records.read_json(run_dir / records.MANIFEST)
-    best = records.read_json(run_dir / records.BEST)
+    manifest = atomic.read_json(run_dir / layout.MANIFEST)
+    best = atomic.read_json(run_dir / layout.BEST)
     cfg = run_config_from_dict(manifest["config"])
     settings = evaluation_settings(cfg)
     genome = np.asarray(best["genome"], dtype=float)
@@ -125,16 +127,16 @@ def replay(run_dir: Path | str) -> Replay:
         if settings.stop_rule is None:  # the paper's fitness: would the gait fall?
             walking = replace(cfg.fitness, name=FitnessName.walking)
             fall = evaluator.rollout(genome, fitness=walking)[1]
-    measures = gaits.analyse_gait(
+    measures = gait_measures.analyse_gait(
         rollout.traces.foot_contact,
         settings.sim.control_step,
         settings.controller.frequency,
         disabled=settings.ablate,
     )
     fell = fall.ending.fell
-    body = gaits.BodyMeasures(
-        airborne_fraction=gaits.airborne_fraction(rollout.traces.foot_contact),
-        max_tilt_deg=float(gaits.tilt_deg(rollout.traces.base_orientation).max()),
+    body = gait_measures.BodyMeasures(
+        airborne_fraction=gait_measures.airborne_fraction(rollout.traces.foot_contact),
+        max_tilt_deg=float(gait_measures.tilt_deg(rollout.traces.base_orientation).max()),
         ended=rollout.ending.value,
         fell=fell,
         fall_time=fall.end_step * settings.sim.control_step if fell else float("nan"),
@@ -167,7 +169,7 @@ def gait_record(result: Replay) -> dict[str, Any]:
         "logged_fitness": result.logged_fitness,
         "fitness_matches": result.matches,
         "leg_order": list(robot.LEG_NAMES),
-        "tripods": [[robot.LEG_NAMES[leg] for leg in tripod] for tripod in gaits.TRIPODS],
+        "tripods": [[robot.LEG_NAMES[leg] for leg in tripod] for tripod in gait_measures.TRIPODS],
         "definitions": "docs/gaits.md",
         "measures": {k: _json_safe(v) for k, v in result.measures.to_row().items()},
         "body": {k: _json_safe(v) for k, v in result.body.to_row().items()},
@@ -177,8 +179,8 @@ def gait_record(result: Replay) -> dict[str, Any]:
 def gait_frame(
     identity: dict[str, Any],
     fitness: float,
-    measures: gaits.GaitMeasures,
-    body: gaits.BodyMeasures,
+    measures: gait_measures.GaitMeasures,
+    body: gait_measures.BodyMeasures,
 ) -> pd.DataFrame:
     """The ``gait.parquet`` row: the run's wildcards, the fitness, the measures, the body's."""
     row = {**identity, "fitness": float(fitness), **measures.to_row(), **body.to_row()}
@@ -203,7 +205,7 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
         f"{ident['engine']} {ident['fitness_name']} {ident['scale']} {ident['strategy']} "
         f"ablate-{ident['ablate']} seed-{ident['seed']}"
     )
-    generations_path = run_dir / records.GENERATIONS
+    generations_path = run_dir / layout.GENERATIONS
     generations = pd.read_parquet(generations_path) if generations_path.is_file() else None
     paths = {
         "recording": run_dir / RECORDING,
@@ -223,11 +225,11 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
         ),
         generations,
     )
-    records.atomic_write_json(paths["gait_json"], gait_record(result))
-    records.atomic_write_parquet(
+    atomic.atomic_write_json(paths["gait_json"], gait_record(result))
+    atomic.atomic_write_parquet(
         paths["gait_parquet"], gait_frame(ident, result.fitness, result.measures, result.body)
     )
-    records.atomic_write_parquet(paths["contacts"], contacts_frame(result.rollout.traces))
+    atomic.atomic_write_parquet(paths["contacts"], contacts_frame(result.rollout.traces))
     return paths
 
 
@@ -283,7 +285,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         open_viewer(paths["recording"])
         print(f"opened the rerun viewer on {paths['recording']}")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import (
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import (
     AblateMode,
     ControllerConfig,
     FitnessConfig,
@@ -28,11 +28,11 @@ from hexapod_ga.config import (
     SimConfig,
     parse_ablate,
 )
-from hexapod_ga.controller import MotorPlan, motor_plan
-from hexapod_ga.fitness import FAILED_FITNESS
-from hexapod_ga.fitness import fitness as fitness_of
+from hexapod_ga.evaluate.controller import motor_plan
+from hexapod_ga.evaluate.fitness import FAILED_FITNESS
+from hexapod_ga.evaluate.fitness import fitness as fitness_of
 from hexapod_ga.sim import Rollout, open_simulator
-from hexapod_ga.sim.base import Ending, StopRule
+from hexapod_ga.sim.simulator import Ending, MotorPlan, StopRule
 
 
 def validate_genome(genome: np.ndarray) -> np.ndarray:

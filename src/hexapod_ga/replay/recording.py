@@ -2,7 +2,7 @@
 
 Each call makes a ``RecordingStream`` of its own (never rerun's global one, so that worker
 processes may record in parallel) that streams into memory; the bytes are then written atomically
-(``records.atomic_write_bytes``).
+(``atomic.atomic_write_bytes``).
 
 What the recording holds (timeline ``sim_time``: seconds since the window started, one row per
 32 ms control step, at the end of the step as ``Traces.time``; timeline ``generation``: effective
@@ -55,10 +55,11 @@ import rerun as rr
 import rerun.blueprint as rrb
 from scipy.spatial.transform import Rotation
 
-from hexapod_ga import records, robot
-from hexapod_ga.gaits import TRIPOD_COLOURS, TRIPOD_OF_LEG, tilt_deg
+from hexapod_ga.config import robot
+from hexapod_ga.replay.gait_measures import TRIPOD_COLOURS, TRIPOD_OF_LEG, tilt_deg
+from hexapod_ga.runfolder import atomic
 from hexapod_ga.sim import Rollout
-from hexapod_ga.sim.base import Ending
+from hexapod_ga.sim.simulator import Ending
 
 APPLICATION_ID = "hexapod_ga"
 SIM_TIME = "sim_time"
@@ -403,7 +404,7 @@ def write_recording(
 ) -> Path:
     """Write the recording of one gait to ``path`` atomically; return the path."""
     path = Path(path)
-    records.atomic_write_bytes(
+    atomic.atomic_write_bytes(
         path, recording_bytes(rollout, info, generations, urdf_path, recording_id)
     )
     return path

@@ -3,7 +3,7 @@
 Six populations of leg chromosomes evolve on their own. Each generation forms
 ``population_size`` gaits by taking one individual from every leg's population; every leg's
 individual in a gait receives that gait's fitness, and each active leg's population then
-reproduces with :func:`hexapod_ga.operators.next_generation`. No leg sees another leg's
+reproduces with :func:`hexapod_ga.evolve.operators.next_generation`. No leg sees another leg's
 chromosome.
 
 Pairing of the individuals into gaits (``DecentralizedConfig.pairing``):
@@ -17,16 +17,35 @@ Pairing of the individuals into gaits (``DecentralizedConfig.pairing``):
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from enum import StrEnum
 from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config import DecentralizedConfig, GAConfig, Pairing
-from hexapod_ga.operators import next_generation, random_chromosomes
-from hexapod_ga.robot import N_LEGS
-from hexapod_ga.strategies.base import Batch, Strategy, standing_chromosome
+from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.evolve.operators import next_generation, random_chromosomes
+from hexapod_ga.evolve.strategies.strategy import (
+    Batch,
+    Strategy,
+    register_strategy,
+    standing_chromosome,
+)
 
 
+class Pairing(StrEnum):
+    shuffle = "shuffle"  # [paper] "sampling one individual from each leg's population"
+    rank = "rank"  # [authors] gait i = the i-th best of every leg's population
+
+
+@dataclass
+class DecentralizedConfig(StrategyConfig):
+    name: str = "decentralized"
+    pairing: Pairing = Pairing.shuffle
+
+
+@register_strategy
 class DecentralizedGA(Strategy):
     """Six independent leg GAs evaluated together, ``population_size`` gaits per generation.
 
@@ -36,6 +55,8 @@ class DecentralizedGA(Strategy):
     """
 
     name: ClassVar[str] = "decentralized"
+    report_order: ClassVar[int] = 0
+    colour: ClassVar[str] = "#0173b2"  # seaborn's colour-blind palette
     config_type: ClassVar[type] = DecentralizedConfig
     state_attributes: ClassVar[tuple[str, ...]] = ("populations", "_pairing")
 

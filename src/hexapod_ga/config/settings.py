@@ -58,30 +58,20 @@ class DistanceKind(StrEnum):
 
 
 class FitnessName(StrEnum):
-    """Which fitness scores a gait (``hexapod_ga.fitness``); the run folder's path carries it."""
+    """Which fitness scores a gait (``hexapod_ga.evaluate.fitness``); the run folder's path carries it."""
 
     paper = "paper"  # [paper] the largest distance from the start over the whole window
     walking = "walking"  # [choice] the paper's distance up to the first fall (docs/walking.md)
 
 
 class MutationKind(StrEnum):
-    """Which mutation operator makes children (``hexapod_ga.operators``).
+    """Which mutation operator makes children (``hexapod_ga.evolve.operators``).
 
     With ``per_joint``, set ``ga.mutation.probability=0.1`` for the authors' rate.
     """
 
     single_point = "single_point"  # [paper] one number of each child leg chromosome
     per_joint = "per_joint"  # [authors] each joint w.p. `probability`: A, phi and O all perturbed
-
-
-class Pairing(StrEnum):
-    shuffle = "shuffle"  # [paper] "sampling one individual from each leg's population"
-    rank = "rank"  # [authors] gait i = the i-th best of every leg's population
-
-
-class Collaborators(StrEnum):
-    previous = "previous"  # [paper] the best of the previous generation
-    current = "current"  # [authors] a leg's best is updated as soon as its pass is done
 
 
 @dataclass
@@ -180,21 +170,9 @@ class StrategyConfig:
     name: str = MISSING
 
 
-@dataclass
-class DecentralizedConfig(StrategyConfig):
-    name: str = "decentralized"
-    pairing: Pairing = Pairing.shuffle
-
-
-@dataclass
-class CoevConfig(StrategyConfig):
-    name: str = "coev"
-    collaborators: Collaborators = Collaborators.previous
-
-
-@dataclass
-class CentralizedConfig(StrategyConfig):
-    name: str = "centralized"
+# A run's folder, fixed by its identity: ``RunConfig.out``'s default, and the workflow's path
+# (``hexapod_ga.runfolder.layout``).
+RUN_DIR = "data/runs/{engine}/{fitness}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
 
 
 @dataclass
@@ -204,13 +182,17 @@ class RunConfig:
     strategy: Any = MISSING
     scale: str = MISSING  # set by the scale group: smoke, demo, study or paper
     budget: int = MISSING  # evaluations (simulated gaits) per run
-    ablate: str = "none"  # "none" or a leg index 0-5 (see hexapod_ga.robot)
+    ablate: str = "none"  # "none" or a leg index 0-5 (see hexapod_ga.config.robot)
     ablate_mode: AblateMode = AblateMode.locked
     seed: int = 0
     workers: int = 1
-    out: str = (
-        "data/runs/${sim.engine}/${fitness.name}/${scale}/${strategy.name}/ablate-${ablate}"
-        "/seed-${seed}"
+    out: str = RUN_DIR.format(
+        engine="${sim.engine}",
+        fitness="${fitness.name}",
+        scale="${scale}",
+        strategy="${strategy.name}",
+        ablate="${ablate}",
+        seed="${seed}",
     )
     progress: bool = True
     reuse: bool = True  # [choice] a gait bit-identical to one already simulated gets its fitness
@@ -227,3 +209,14 @@ def parse_ablate(ablate: str) -> int | None:
 
 
 EFFECTIVE_GENERATION = 50  # [paper] evaluations in one effective generation
+
+
+def whole_steps(step: float, control_step: float) -> int | None:
+    """How many steps of ``step`` seconds make one control step; None unless that is a whole
+    number >= 1 (to 1e-9). Both engines' physics steps must divide the control step."""
+    if not step > 0:
+        return None
+    n = control_step / step
+    if abs(n - round(n)) > 1e-9 or round(n) < 1:
+        return None
+    return int(round(n))

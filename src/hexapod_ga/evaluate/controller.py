@@ -7,7 +7,7 @@ of the command of the step before. A disabled leg ignores its genes: it holds th
 (``locked``, its joints braked: ``robot.LOCKED_TORQUE_FACTOR`` times the motor torque), the lifted
 pose (``lifted``), or gets no motor torque at all (``limp``). Besides the leg disabled during
 evolution (``ablate``), more legs can be failed, each in its own mode (``failed``): the
-post-evolution robustness tests (``hexapod_ga.robustness``) fail a leg of an evolved gait.
+post-evolution robustness tests (``hexapod_ga.replay.robustness_tests``) fail a leg of an evolved gait.
 
 The commands are pure feed-forward (they do not depend on the measured angles), so the whole
 sequence is computed before the simulation starts, vectorised over joints.
@@ -19,28 +19,11 @@ pose towards the gait's pose at t = 0; then the window's control step k commands
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import AblateMode, ControllerConfig
-
-
-@dataclass(frozen=True)
-class MotorPlan:
-    """What the motors are told for one evaluation.
-
-    Attributes:
-        targets: (settle_steps + window_steps, 18) commanded joint angles (rad), joint order
-            ``leg * 3 + joint`` (see ``hexapod_ga.robot``).
-        max_torque: (18,) motor torque limits (N m); 0 for the joints of a limp leg.
-        settle_steps: how many of the first rows belong to the settling period.
-    """
-
-    targets: np.ndarray
-    max_torque: np.ndarray
-    settle_steps: int
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import AblateMode, ControllerConfig
+from hexapod_ga.sim.simulator import MotorPlan
 
 
 def oscillator_angles(genome: np.ndarray, times: np.ndarray, frequency: float) -> np.ndarray:

@@ -1,7 +1,7 @@
 """How much of its fitness a best gait keeps after evolution: summary, figure, ``robustness.tex``.
 
 Reads what ``python -m hexapod_ga.robustness`` leaves in each run folder (``robustness.parquet``:
-one row per test of the run's best gait, ``hexapod_ga.robustness``) and the run's manifest;
+one row per test of the run's best gait, ``hexapod_ga.replay.robustness_tests``) and the run's manifest;
 nothing is simulated here. The summary step reads every run of a setting (engine, fitness) and
 scale once; the
 figure and the table read only the summaries.
@@ -34,10 +34,10 @@ conditions and seeds: one value per run, so that ``n`` is conditions x seeds.
 
 Command lines (what the Snakemake rules call)::
 
-    python -m hexapod_ga.report.robustness --engine pybullet --fitness paper --scale demo \\
+    python -m hexapod_ga.report.robustness_summary --engine pybullet --fitness paper --scale demo \\
         --summary-out data/summary/pybullet/paper/demo/robustness.parquet \\
         data/summary/pybullet/paper/demo/robustness.json RUN_DIR...
-    python -m hexapod_ga.report.robustness --summary-in PARQUET META [--summary-in ...] \\
+    python -m hexapod_ga.report.robustness_summary --summary-in PARQUET META [--summary-in ...] \\
         [--table reports/robustness.tex] [--figures reports/figures]
 """
 
@@ -57,18 +57,18 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from hexapod_ga import records  # noqa: E402
-from hexapod_ga import robustness as tests  # noqa: E402
+from hexapod_ga.replay import robustness_tests  # noqa: E402
 from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
 from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
+from hexapod_ga.runfolder import atomic, layout  # noqa: E402
 
 RUN_KEYS = ["engine", "fitness_name", "strategy", "ablate", "seed"]
 FIGURE_STEM = "robustness"
 FAMILY_LABELS = {
-    tests.FINER_STEP: "finer step\n(1 ms)",
-    tests.OTHER_ENGINE: "other engine",
-    tests.LEG_FAILED: "a leg failed\n(median of legs)",
-    tests.FRICTION: "friction\n(0.7, 1.3)",
+    robustness_tests.FINER_STEP: "finer step\n(1 ms)",
+    robustness_tests.OTHER_ENGINE: "other engine",
+    robustness_tests.LEG_FAILED: "a leg failed\n(median of legs)",
+    robustness_tests.FRICTION: "friction\n(0.7, 1.3)",
 }
 
 # One setting's (engine and fitness) summary: the test rows and robustness.json.
@@ -87,7 +87,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
     shared = aggregate.check_runs(runs, scale, engine, fitness)
     frames = []
     for run in runs:
-        path = run.path / records.ROBUSTNESS
+        path = run.path / layout.ROBUSTNESS
         if not path.is_file():
             raise aggregate.AggregationError(
                 f"{path} is missing: run `python -m hexapod_ga.robustness {run.path}`"
@@ -106,14 +106,14 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
         [*RUN_KEYS, "_test"], key=aggregate._sort_frame_key, kind="stable"
     ).drop(columns="_test")
     rows = rows.reset_index(drop=True)
-    own = rows[rows["family"] == tests.OWN]
+    own = rows[rows["family"] == robustness_tests.OWN]
     reproduced = own["fitness"].to_numpy() == own["own_fitness"].to_numpy()
     meta = {
         **shared,
         "strategies": labels.ordered(rows["strategy"], labels.STRATEGIES),
         "conditions": labels.ordered(rows["ablate"], labels.CONDITIONS),
         "seeds": sorted(int(s) for s in rows["seed"].unique()),
-        "families": list(tests.FAMILIES),
+        "families": list(robustness_tests.FAMILIES),
         "tests": list(order),
         "runs_tested": len(runs),
         "runs_reproduced": int(reproduced.sum()),
@@ -126,14 +126,14 @@ def write_summary(summary: Summary, parquet: Path, meta: Path) -> None:
     rows, info = summary
     for path in (parquet, meta):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_parquet(Path(parquet), rows)
-    records.atomic_write_json(Path(meta), info)
+    atomic.atomic_write_parquet(Path(parquet), rows)
+    atomic.atomic_write_json(Path(meta), info)
 
 
 def read_summaries(pairs: Sequence[tuple[Path, Path]]) -> list[Summary]:
     """Each setting's summary, PyBullet first, then the paper's fitness first; ValueError for two
     summaries of one setting."""
-    summaries = [(pd.read_parquet(p), records.read_json(m)) for p, m in pairs]
+    summaries = [(pd.read_parquet(p), atomic.read_json(m)) for p, m in pairs]
     settings = [labels.setting(meta) for _, meta in summaries]
     if len(set(settings)) != len(settings):
         raise ValueError(f"two robustness summaries of one setting: {settings}")
@@ -149,13 +149,13 @@ def run_fractions(rows: pd.DataFrame) -> pd.DataFrame:
 
     Returns:
         Columns ``engine, strategy, ablate, seed, family, fraction_kept, tests`` (how many tests
-        the median is over), families in :data:`hexapod_ga.robustness.FAMILIES` order; the
+        the median is over), families in :data:`hexapod_ga.replay.robustness_tests.FAMILIES` order; the
         ``own settings`` row is left out.
     """
-    tested = rows[rows["family"].isin(tests.FAMILIES)]
+    tested = rows[rows["family"].isin(robustness_tests.FAMILIES)]
     grouped = tested.groupby([*RUN_KEYS, "family"], sort=False)["fraction_kept"]
     frame = grouped.agg(fraction_kept="median", tests="size").reset_index()
-    rank = {family: i for i, family in enumerate(tests.FAMILIES)}
+    rank = {family: i for i, family in enumerate(robustness_tests.FAMILIES)}
     frame = frame.assign(_family=frame["family"].map(rank))
     frame = frame.sort_values([*RUN_KEYS, "_family"], key=aggregate._sort_frame_key, kind="stable")
     return frame.drop(columns="_family").reset_index(drop=True)
@@ -170,7 +170,7 @@ def results(rows: pd.DataFrame, meta: dict) -> pd.DataFrame:
     """
     fractions = run_fractions(rows)
     table_rows = []
-    for family in tests.FAMILIES:
+    for family in robustness_tests.FAMILIES:
         row: dict[str, Any] = {
             "engine": meta["engine"],
             "fitness": meta["fitness"],
@@ -263,7 +263,7 @@ def _caption(parts: Sequence[tuple[pd.DataFrame, dict]], compare: bool) -> str:
         text += (
             f" $p_\\mathrm{{Holm}}$: two-sided Mann--Whitney U test of {COMPARED[0]} against "
             f"{COMPARED[1]} on those run values, Holm-corrected across the "
-            f"{len(tests.FAMILIES)} families; $A_{{12}}$: Vargha--Delaney effect size, the "
+            f"{len(robustness_tests.FAMILIES)} families; $A_{{12}}$: Vargha--Delaney effect size, the "
             f"probability that a {COMPARED[0]} gait keeps more than a {COMPARED[1]} gait."
         )
     for table, meta in parts:
@@ -294,7 +294,7 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
     conditions = meta["conditions"]
     strategies = meta["strategies"]
     palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
-    order = [FAMILY_LABELS[f] for f in tests.FAMILIES]
+    order = [FAMILY_LABELS[f] for f in robustness_tests.FAMILIES]
     n_cols = min(len(conditions), 4)
     n_rows = -(-len(conditions) // n_cols)
     fig, axes = plt.subplots(
@@ -374,13 +374,13 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
 def write_table(summaries: Sequence[Summary], out: Path) -> None:
     parts = [(results(rows, meta), meta) for rows, meta in summaries]
     Path(out).parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(Path(out), to_latex(parts).encode())
+    atomic.atomic_write_bytes(Path(out), to_latex(parts).encode())
 
 
 # -- command line -------------------------------------------------------------------------
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.robustness", description=__doc__.split("\n\n")[0]
+        prog="python -m hexapod_ga.report.robustness_summary", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument("runs", nargs="*", type=Path, help="run folders to summarise")
     parser.add_argument("--engine", choices=labels.ENGINES, help="the runs' engine")

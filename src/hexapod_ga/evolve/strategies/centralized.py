@@ -9,16 +9,28 @@ The paper names this baseline but reports no result for it.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config import CentralizedConfig, GAConfig
-from hexapod_ga.operators import next_generation, random_chromosomes
-from hexapod_ga.robot import N_LEGS
-from hexapod_ga.strategies.base import Batch, Strategy, standing_chromosome
+from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.evolve.operators import next_generation, random_chromosomes
+from hexapod_ga.evolve.strategies.strategy import (
+    Batch,
+    Strategy,
+    register_strategy,
+    standing_chromosome,
+)
 
 
+@dataclass
+class CentralizedConfig(StrategyConfig):
+    name: str = "centralized"
+
+
+@register_strategy
 class CentralizedGA(Strategy):
     """A single GA over whole gaits, ``population_size`` gaits per generation.
 
@@ -28,6 +40,8 @@ class CentralizedGA(Strategy):
     """
 
     name: ClassVar[str] = "centralized"
+    report_order: ClassVar[int] = 2
+    colour: ClassVar[str] = "#029e73"  # seaborn's colour-blind palette
     config_type: ClassVar[type] = CentralizedConfig
     state_attributes: ClassVar[tuple[str, ...]] = ("population",)
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.evaluation import Evaluation, EvaluationSettings, GaitEvaluator
+from hexapod_ga.config import robot
+from hexapod_ga.evaluate.gait_evaluator import Evaluation, EvaluationSettings, GaitEvaluator
 
 _worker_evaluator: GaitEvaluator | None = None
 

@@ -1,7 +1,7 @@
 """Gait analysis from foot contacts: duty factor, stride frequency, touchdown phases, tripod index.
 
 Pure functions of a ``(W, 6)`` boolean contact table (one row per control step, one column per
-leg in ``hexapod_ga.robot`` order) and the control step ``dt``; no I/O. Definitions (also in
+leg in ``hexapod_ga.config.robot`` order) and the control step ``dt``; no I/O. Definitions (also in
 ``docs/gaits.md``):
 
 =====================  ========================================================================
@@ -42,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from hexapod_ga import robot
+from hexapod_ga.config import robot
 
 # The alternating tripod: {RP, RA, LM} against {RM, LP, LA} (the Webots sample gait, mantis.md).
 TRIPODS: tuple[tuple[int, ...], tuple[int, ...]] = ((0, 2, 4), (1, 3, 5))

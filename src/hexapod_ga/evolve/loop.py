@@ -27,12 +27,15 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import records, robot
-from hexapod_ga.config import EFFECTIVE_GENERATION, RunConfig, parse_ablate
-from hexapod_ga.evaluation import Evaluation, evaluation_settings
-from hexapod_ga.evaluator import Evaluator
-from hexapod_ga.sim.base import Ending
-from hexapod_ga.strategies import make_strategy
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig, parse_ablate
+from hexapod_ga.evaluate.gait_evaluator import Evaluation, evaluation_settings
+from hexapod_ga.evaluate.pool import Evaluator
+from hexapod_ga.evolve.strategies import make_strategy
+from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
+from hexapod_ga.runfolder.lock import RunFolderLock
+from hexapod_ga.sim.simulator import Ending
 
 log = logging.getLogger("hexapod_ga")
 
@@ -183,18 +186,18 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         The run folder.
 
     Raises:
-        records.RunFolderBusy: another process runs the folder.
-        records.DamagedRunFile: the checkpoint or the journal is damaged.
+        RunFolderBusy: another process runs the folder.
+        atomic.DamagedRunFile: the checkpoint or the journal is damaged.
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    # one process per run folder, until this one ends; records.RunFolderBusy if another runs it
-    records.RunFolderLock.hold(run_dir)
-    manifest_path = run_dir / records.MANIFEST
-    checkpoint_path = run_dir / records.CHECKPOINT
-    outputs = [records.EVALUATIONS, records.GENERATIONS, records.BEST, records.MANIFEST]
+    # one process per run folder, until this one ends; RunFolderBusy if another runs it
+    RunFolderLock.hold(run_dir)
+    manifest_path = run_dir / layout.MANIFEST
+    checkpoint_path = run_dir / layout.CHECKPOINT
+    outputs = [layout.EVALUATIONS, layout.GENERATIONS, layout.BEST, layout.MANIFEST]
     if manifest_path.exists() and all((run_dir / name).exists() for name in outputs):
-        manifest = records.read_json(manifest_path)
+        manifest = atomic.read_json(manifest_path)
         if manifest.get("status") == "complete":
             if manifest.get("config") != resolved_config:
                 raise RuntimeError(
@@ -202,7 +205,7 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
                     "choose another out= or remove the folder"
                 )
             log.info("run already complete: %s (nothing to do)", run_dir)
-            records.Journal(run_dir / records.JOURNAL).remove()  # left by a kill at the very end
+            Journal(run_dir / layout.JOURNAL).remove()  # left by a kill at the very end
             checkpoint_path.unlink(missing_ok=True)
             return run_dir
 
@@ -210,10 +213,10 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     strategy = make_strategy(cfg.strategy, cfg.ga, ablate, _seeded_rng(cfg.seed))
     n_generations = generations_in_budget(cfg.budget, strategy.evaluations_per_generation)
     total = n_generations * strategy.evaluations_per_generation
-    journal = records.Journal(run_dir / records.JOURNAL)
+    journal = Journal(run_dir / layout.JOURNAL)
 
     if checkpoint_path.exists():
-        saved = records.read_checkpoint(checkpoint_path)  # records.DamagedRunFile if damaged
+        saved = atomic.read_checkpoint(checkpoint_path)  # atomic.DamagedRunFile if damaged
         if saved["config"] != resolved_config:
             raise RuntimeError(
                 f"{run_dir} holds a checkpoint of a run with another configuration; "
@@ -223,18 +226,18 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         strategy.restore(state.strategy)
         journal.truncate(state.evaluations)
         resumed_records = journal.read() if cfg.reuse else None
-        manifest = records.read_json(manifest_path) if manifest_path.exists() else None
+        manifest = atomic.read_json(manifest_path) if manifest_path.exists() else None
         if manifest is None:
-            manifest = records.new_manifest(resolved_config)
-        manifest["resumed"].append({"at": records.now(), "evaluations": state.evaluations})
+            manifest = manifest.new_manifest(resolved_config)
+        manifest["resumed"].append({"at": manifest.now(), "evaluations": state.evaluations})
         log.info("resuming from checkpoint at %d/%d evaluations", state.evaluations, total)
     else:
         state = RunState(strategy=strategy.state())
         journal.truncate(0)
         resumed_records = None
-        manifest = records.new_manifest(resolved_config)
+        manifest = manifest.new_manifest(resolved_config)
     manifest["status"] = "running"
-    records.atomic_write_json(manifest_path, manifest)
+    atomic.atomic_write_json(manifest_path, manifest)
 
     memo = GaitMemo() if cfg.reuse else None
     if memo is not None and resumed_records is not None:
@@ -250,7 +253,7 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
                 strategy.tell(result.fitness)
                 _record_batch(state, batch, result, journal, session_start)
                 state.strategy = strategy.state()
-                records.atomic_write_pickle(
+                atomic.atomic_write_pickle(
                     checkpoint_path, {"config": resolved_config, "state": state}
                 )
                 progress.update(state.evaluations, len(result.fitness), state.best_fitness)
@@ -262,7 +265,7 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
             error=("interrupted" if interrupted else repr(exc)) + "; resumable from checkpoint",
             evaluations=state.evaluations,
         )
-        records.atomic_write_json(manifest_path, manifest)
+        atomic.atomic_write_json(manifest_path, manifest)
         raise
     progress.close()
 
@@ -271,8 +274,8 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     # start): the manifest says complete before best.json, the last output, appears; the
     # checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
     _write_tables(cfg, run_dir, state, journal)
-    manifest.update(status="complete", finished=records.now(), evaluations=state.evaluations)
-    records.atomic_write_json(manifest_path, manifest)
+    manifest.update(status="complete", finished=manifest.now(), evaluations=state.evaluations)
+    atomic.atomic_write_json(manifest_path, manifest)
     _write_best(cfg, run_dir, state)
     journal.remove()
     checkpoint_path.unlink(missing_ok=True)
@@ -296,7 +299,7 @@ def _record_batch(state: RunState, batch, result: BatchResult, journal, session_
     first = state.evaluations
     fitness = result.fitness
     journal.append(
-        records.journal_records(
+        journal_records(
             first,
             batch.generation,
             batch.scored_leg,
@@ -343,21 +346,21 @@ def _record_batch(state: RunState, batch, result: BatchResult, journal, session_
 
 def _write_tables(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:
     strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
-    evaluations = records.evaluations_frame(
+    evaluations = evaluations_frame(
         journal.read()[: state.evaluations], strategy_name, ablate, seed, EFFECTIVE_GENERATION
     )
-    records.atomic_write_parquet(run_dir / records.EVALUATIONS, evaluations)
+    atomic.atomic_write_parquet(run_dir / layout.EVALUATIONS, evaluations)
     generations = pd.DataFrame(state.generation_rows)
     generations["strategy"] = strategy_name
     generations["ablate"] = ablate
     generations["seed"] = np.int64(seed)
-    records.atomic_write_parquet(run_dir / records.GENERATIONS, generations)
+    atomic.atomic_write_parquet(run_dir / layout.GENERATIONS, generations)
 
 
 def _write_best(cfg: RunConfig, run_dir: Path, state: RunState) -> None:
     strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
-    records.atomic_write_json(
-        run_dir / records.BEST,
+    atomic.atomic_write_json(
+        run_dir / layout.BEST,
         {
             "fitness": state.best_fitness,
             "genome": np.asarray(state.best_genome).tolist(),

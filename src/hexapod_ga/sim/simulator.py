@@ -28,8 +28,24 @@ from enum import StrEnum
 
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.controller import MotorPlan
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import whole_steps
+
+
+@dataclass(frozen=True)
+class MotorPlan:
+    """What the motors are told for one evaluation.
+
+    Attributes:
+        targets: (settle_steps + window_steps, 18) commanded joint angles (rad), joint order
+            ``leg * 3 + joint`` (see ``hexapod_ga.config.robot``).
+        max_torque: (18,) motor torque limits (N m); 0 for the joints of a limp leg.
+        settle_steps: how many of the first rows belong to the settling period.
+    """
+
+    targets: np.ndarray
+    max_torque: np.ndarray
+    settle_steps: int
 
 
 @dataclass(frozen=True)
@@ -182,13 +198,13 @@ class Simulator(ABC):
 
 def check_substeps(key: str, physics_step: float, control_step: float) -> int:
     """Physics steps per control step; raise ValueError if ``physics_step`` does not divide it."""
-    substeps = control_step / physics_step
-    if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+    substeps = whole_steps(physics_step, control_step)
+    if substeps is None:
         raise ValueError(
             f"{key}={physics_step} must divide sim.control_step={control_step} into a whole "
             "number of steps"
         )
-    return int(round(substeps))
+    return substeps
 
 
 # A body faster than this has blown up: the fastest evolved gaits throw the 236 kg body at up to

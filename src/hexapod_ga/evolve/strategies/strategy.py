@@ -27,8 +27,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from hexapod_ga.config import GAConfig, StrategyConfig
-from hexapod_ga.robot import GENOME_SHAPE, N_LEGS, standing_genome
+from hexapod_ga.config.robot import GENOME_SHAPE, N_LEGS, standing_genome
+from hexapod_ga.config.settings import GAConfig, StrategyConfig
 
 _STANDING_GENOME = standing_genome()
 _STANDING_GENOME.setflags(write=False)
@@ -67,7 +67,7 @@ class Batch:
     The arrays are copies, made read-only, so the caller cannot change a strategy's pending batch.
 
     Attributes:
-        genomes: ``(n, 6, 3, 3)`` float genomes (rad), see ``hexapod_ga.robot``.
+        genomes: ``(n, 6, 3, 3)`` float genomes (rad), see ``hexapod_ga.config.robot``.
         scored_leg: ``(n,)`` int8: the leg whose individual the gait scores (coevolution), or -1
             when the fitness goes to every leg or to the whole gait.
         generation: the strategy's own generation (0-based) these gaits belong to.
@@ -112,6 +112,8 @@ class Strategy(abc.ABC):
 
     Attributes:
         name: the registry key, equal to the ``name`` of the strategy's config.
+        report_order: the strategy's place in the report's legends and columns (lowest first).
+        colour: its colour in every figure.
         config_type: the config dataclass the strategy accepts.
         state_attributes: names of the instance attributes saved by :meth:`state`.
         config: the strategy's settings.
@@ -125,6 +127,9 @@ class Strategy(abc.ABC):
     name: ClassVar[str]
     config_type: ClassVar[type] = StrategyConfig
     state_attributes: ClassVar[tuple[str, ...]] = ()
+    # where the report shows it among the strategies (legends, columns), and its colour there
+    report_order: ClassVar[int] = 100
+    colour: ClassVar[str] = "grey"
 
     def __init__(
         self,
@@ -278,3 +283,31 @@ class Strategy(abc.ABC):
         self._pending = None if pending is None else Batch(**pending)
         for key in self.state_attributes:
             setattr(self, key, copy.deepcopy(state[key]))
+
+
+STRATEGIES: dict[str, type[Strategy]] = {}
+"""Strategy classes by name; add one with :func:`register_strategy`."""
+
+
+def register_strategy(cls: type[Strategy]) -> type[Strategy]:
+    """Adds a :class:`Strategy` subclass to :data:`STRATEGIES` under ``cls.name``.
+
+    Usable as a class decorator. Registering the same class twice is harmless.
+
+    Raises:
+        TypeError: if ``cls`` is not a Strategy subclass with a string ``name``.
+        ValueError: if another class is already registered under that name.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Strategy)):
+        raise TypeError(f"only Strategy subclasses can be registered; got {cls!r}")
+    name = getattr(cls, "name", None)
+    if not isinstance(name, str) or not name:
+        raise TypeError(f"{cls.__name__} needs a class attribute `name: ClassVar[str]`")
+    registered = STRATEGIES.get(name)
+    if registered is not None and registered is not cls:
+        raise ValueError(
+            f"strategy name {name!r} is already taken by {registered.__module__}."
+            f"{registered.__qualname__}"
+        )
+    STRATEGIES[name] = cls
+    return cls

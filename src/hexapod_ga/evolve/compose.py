@@ -13,18 +13,16 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from hexapod_ga import robot
-from hexapod_ga.config import (
-    CentralizedConfig,
-    CoevConfig,
-    DecentralizedConfig,
+from hexapod_ga.config.choices import CONDITIONS, CONF_DIR, group_options
+from hexapod_ga.config.settings import (
     Engine,
     FitnessConfig,
     RunConfig,
     SimConfig,
+    whole_steps,
 )
+from hexapod_ga.evolve.strategies import STRATEGIES
 
-CONF_DIR = robot.REPO_ROOT / "conf"
 GROUPS = ("strategy", "fitness", "scale")
 
 
@@ -58,15 +56,9 @@ def register_configs() -> None:
     OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
-    cs.store(group="strategy", name="decentralized_schema", node=DecentralizedConfig)
-    cs.store(group="strategy", name="coev_schema", node=CoevConfig)
-    cs.store(group="strategy", name="centralized_schema", node=CentralizedConfig)
+    for name, strategy in STRATEGIES.items():  # conf/strategy/<name>.yaml names <name>_schema
+        cs.store(group="strategy", name=f"{name}_schema", node=strategy.config_type)
     cs.store(group="fitness", name="fitness_schema", node=FitnessConfig)
-
-
-def group_options(group: str) -> list[str]:
-    """The choices of a config group: its YAML files in ``conf/<group>/``."""
-    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
 
 
 def check_group_choices(overrides: list[str]) -> None:
@@ -133,53 +125,80 @@ def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
 
 def check_run_config(cfg: RunConfig) -> None:
     """Values with the right type that are still not allowed."""
-    from hexapod_ga.strategies import STRATEGIES
+    _check_run(cfg)
+    _check_sim(cfg.sim)
+    check_mujoco_config(cfg.sim)
+    _check_controller(cfg)
+    _check_ga(cfg)
+    _check_fitness(cfg)
 
-    _require(
-        cfg.strategy.name in STRATEGIES,
-        "strategy.name",
-        cfg.strategy.name,
-        "one of " + ", ".join(sorted(STRATEGIES)),
-    )
-    allowed_ablate = ["none", *map(str, range(robot.N_LEGS))]
-    _require(str(cfg.ablate) in allowed_ablate, "ablate", cfg.ablate, "none or a leg index 0-5")
+
+def _check_run(cfg: RunConfig) -> None:
+    name = cfg.strategy.name
+    _require(name in STRATEGIES, "strategy.name", name, "one of " + ", ".join(STRATEGIES))
+    _require(str(cfg.ablate) in CONDITIONS, "ablate", cfg.ablate, "none or a leg index 0-5")
     _require(cfg.seed >= 0, "seed", cfg.seed, "an integer >= 0")
     _require(cfg.workers >= 1, "workers", cfg.workers, "an integer >= 1")
     _require(cfg.budget > 0, "budget", cfg.budget, "a positive number of evaluations")
-    sim = cfg.sim
-    _require(sim.control_step > 0, "sim.control_step", sim.control_step, "> 0 seconds")
-    substeps = sim.control_step / sim.physics_step if sim.physics_step > 0 else 0
+
+
+def _require_whole_steps(key: str, step: float, control_step: float) -> None:
     _require(
-        sim.physics_step > 0 and abs(substeps - round(substeps)) < 1e-9,
-        "sim.physics_step",
-        sim.physics_step,
-        f"> 0 and dividing sim.control_step={sim.control_step} into whole steps",
+        whole_steps(step, control_step) is not None,
+        key,
+        step,
+        f"> 0 and dividing sim.control_step={control_step} into whole steps",
     )
+
+
+def _check_sim(sim: SimConfig) -> None:
+    _require(sim.control_step > 0, "sim.control_step", sim.control_step, "> 0 seconds")
+    _require_whole_steps("sim.physics_step", sim.physics_step, sim.control_step)
     _require(sim.window >= sim.control_step, "sim.window", sim.window, ">= one control step")
     _require(sim.settle_steps >= 0, "sim.settle_steps", sim.settle_steps, "an integer >= 0")
     _require(sim.solver_iterations >= 1, "sim.solver_iterations", sim.solver_iterations, ">= 1")
     _require(sim.friction >= 0, "sim.friction", sim.friction, ">= 0")
-    check_mujoco_config(sim)
-    _require(cfg.controller.frequency > 0, "controller.frequency", cfg.controller.frequency, "> 0")
+
+
+def check_mujoco_config(sim: SimConfig) -> None:
+    """MuJoCo's own settings (``sim.mujoco``), checked whichever engine runs."""
+    mj = sim.mujoco
+    _require_whole_steps("sim.mujoco.timestep", mj.timestep, sim.control_step)
+    _require(mj.iterations >= 1, "sim.mujoco.iterations", mj.iterations, ">= 1")
     _require(
-        cfg.controller.max_step_change_deg > 0,
+        mj.contact_timeconst >= 2 * mj.timestep,
+        "sim.mujoco.contact_timeconst",
+        mj.contact_timeconst,
+        f">= 2 x sim.mujoco.timestep = {2 * mj.timestep:g} s (MuJoCo's stable range)",
+    )
+    _require(mj.contact_dampratio > 0, "sim.mujoco.contact_dampratio", mj.contact_dampratio, "> 0")
+    _require(mj.motor_damping > 0, "sim.mujoco.motor_damping", mj.motor_damping, "> 0 N m s/rad")
+    _require(mj.armature >= 0, "sim.mujoco.armature", mj.armature, ">= 0 kg m^2")
+
+
+def _check_controller(cfg: RunConfig) -> None:
+    controller = cfg.controller
+    _require(controller.frequency > 0, "controller.frequency", controller.frequency, "> 0")
+    _require(
+        controller.max_step_change_deg > 0,
         "controller.max_step_change_deg",
-        cfg.controller.max_step_change_deg,
+        controller.max_step_change_deg,
         "> 0 degrees",
     )
+
+
+def _check_ga(cfg: RunConfig) -> None:
     ga = cfg.ga
     _require(ga.population_size >= 2, "ga.population_size", ga.population_size, ">= 2")
     _require(0 <= ga.elite_fraction < 1, "ga.elite_fraction", ga.elite_fraction, "in [0, 1)")
-    _require(
-        0 <= ga.mutation.probability <= 1,
-        "ga.mutation.probability",
-        ga.mutation.probability,
-        "in [0, 1]",
-    )
+    probability = ga.mutation.probability
+    _require(0 <= probability <= 1, "ga.mutation.probability", probability, "in [0, 1]")
     _require(ga.mutation.size >= 0, "ga.mutation.size", ga.mutation.size, ">= 0 rad")
-    _require(
-        cfg.fitness.height_weight >= 0, "fitness.height_weight", cfg.fitness.height_weight, ">= 0"
-    )
+
+
+def _check_fitness(cfg: RunConfig) -> None:
+    weight = cfg.fitness.height_weight
+    _require(weight >= 0, "fitness.height_weight", weight, ">= 0")
     fall = cfg.fitness.fall
     _require(
         0 < fall.tilt_limit_deg <= 90,
@@ -195,31 +214,9 @@ def check_run_config(cfg: RunConfig) -> None:
     )
 
 
-def check_mujoco_config(sim: SimConfig) -> None:
-    """MuJoCo's own settings (``sim.mujoco``), checked whichever engine runs."""
-    mj = sim.mujoco
-    substeps = sim.control_step / mj.timestep if mj.timestep > 0 else 0
-    _require(
-        mj.timestep > 0 and abs(substeps - round(substeps)) < 1e-9,
-        "sim.mujoco.timestep",
-        mj.timestep,
-        f"> 0 and dividing sim.control_step={sim.control_step} into whole steps",
-    )
-    _require(mj.iterations >= 1, "sim.mujoco.iterations", mj.iterations, ">= 1")
-    _require(
-        mj.contact_timeconst >= 2 * mj.timestep,
-        "sim.mujoco.contact_timeconst",
-        mj.contact_timeconst,
-        f">= 2 x sim.mujoco.timestep = {2 * mj.timestep:g} s (MuJoCo's stable range)",
-    )
-    _require(mj.contact_dampratio > 0, "sim.mujoco.contact_dampratio", mj.contact_dampratio, "> 0")
-    _require(mj.motor_damping > 0, "sim.mujoco.motor_damping", mj.motor_damping, "> 0 N m s/rad")
-    _require(mj.armature >= 0, "sim.mujoco.armature", mj.armature, ">= 0 kg m^2")
-
-
 def check_out_dir(out: str) -> Path:
     """The run folder, made if needed; ConfigError if it cannot be written."""
-    from hexapod_ga.records import check_writable
+    from hexapod_ga.runfolder.atomic import check_writable
 
     path = Path(out)
     try:
@@ -234,8 +231,6 @@ def check_out_dir(out: str) -> Path:
 
 def run_config_from_dict(resolved: dict[str, Any]) -> RunConfig:
     """Rebuild the typed config of a run from its resolved form (e.g. ``manifest.json``)."""
-    from hexapod_ga.strategies import STRATEGIES
-
     strategy_type = STRATEGIES[resolved["strategy"]["name"]].config_type
     rest = {k: v for k, v in resolved.items() if k != "strategy"}
     cfg = OmegaConf.merge(OmegaConf.structured(RunConfig), rest)

@@ -20,16 +20,35 @@ The first collaborators are one random member of each population.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from enum import StrEnum
 from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config import CoevConfig, Collaborators, GAConfig
-from hexapod_ga.operators import next_generation, random_chromosomes
-from hexapod_ga.robot import N_LEGS
-from hexapod_ga.strategies.base import Batch, Strategy, standing_chromosome
+from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.evolve.operators import next_generation, random_chromosomes
+from hexapod_ga.evolve.strategies.strategy import (
+    Batch,
+    Strategy,
+    register_strategy,
+    standing_chromosome,
+)
 
 
+class Collaborators(StrEnum):
+    previous = "previous"  # [paper] the best of the previous generation
+    current = "current"  # [authors] a leg's best is updated as soon as its pass is done
+
+
+@dataclass
+class CoevConfig(StrategyConfig):
+    name: str = "coev"
+    collaborators: Collaborators = Collaborators.previous
+
+
+@register_strategy
 class CooperativeCoevolution(Strategy):
     """Cooperative coevolution of six leg populations.
 
@@ -41,6 +60,8 @@ class CooperativeCoevolution(Strategy):
     """
 
     name: ClassVar[str] = "coev"
+    report_order: ClassVar[int] = 1
+    colour: ClassVar[str] = "#de8f05"  # seaborn's colour-blind palette
     config_type: ClassVar[type] = CoevConfig
     state_attributes: ClassVar[tuple[str, ...]] = ("populations", "collaborators", "_leg_cursor")
 

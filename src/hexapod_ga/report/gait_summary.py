@@ -1,7 +1,7 @@
 """Gaits of the runs' best gaits: footfall diagrams, ``gaits.tex`` and ``gaits.parquet``.
 
 Reads only what ``python -m hexapod_ga.replay`` leaves in each run folder: ``gait.parquet`` (the
-run's wildcards, engine first, and its gait's measures, ``hexapod_ga.gaits``) and
+run's wildcards, engine first, and its gait's measures, ``hexapod_ga.replay.gait_measures``) and
 ``contacts.parquet`` (its foot contacts per control step); nothing is simulated here. The run's
 fitness (Hydra's ``fitness.name``) is ``gait.parquet``'s ``fitness_name`` where it has one, else
 the run's ``manifest.json``'s; its column is ``fitness_name`` because ``gait.parquet``'s
@@ -34,7 +34,7 @@ output                                                    what
 
 Command line (for a Snakemake rule)::
 
-    python -m hexapod_ga.report.gaits --runs data/runs/pybullet/paper/demo/*/ablate-*/seed-* \\
+    python -m hexapod_ga.report.gait_summary --runs data/runs/pybullet/paper/demo/*/ablate-*/seed-* \\
         --figures reports/figures/gaits --table reports/gaits.tex \\
         --parquet data/summary/pybullet/paper/demo/gaits.parquet
 
@@ -59,11 +59,13 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
-from hexapod_ga import gaits, records, robot  # noqa: E402
+from hexapod_ga.config import robot  # noqa: E402
+from hexapod_ga.replay import gait_measures  # noqa: E402
 from hexapod_ga.report import labels, output  # noqa: E402
+from hexapod_ga.runfolder import atomic, layout  # noqa: E402
 
-# What `hexapod_ga.replay` writes in each run folder (names kept in hexapod_ga.records)
-GAIT, CONTACTS = records.GAIT_PARQUET, records.CONTACTS
+# What `hexapod_ga.replay.best_gait` writes in each run folder (names kept in hexapod_ga.runfolder)
+GAIT, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
 # Table columns: (gait.parquet column, header, format, with s.d.); the s.d. of the duty factor
 # and the stride frequency are in gaits.parquet only, so that three strategies fit the page.
 MEASURES: tuple[tuple[str, str, str, bool], ...] = (
@@ -71,7 +73,7 @@ MEASURES: tuple[tuple[str, str, str, bool], ...] = (
     ("mean_duty_factor", r"$\beta$", "{:.2f}", False),
     ("stride_frequency", r"$f_s$", "{:.2f}", False),
 )
-# How the runs fell (hexapod_ga.replay, with the walking fitness's fall rule), where gait.parquet
+# How the runs fell (hexapod_ga.replay.best_gait, with the walking fitness's fall rule), where gait.parquet
 # has them: (column, header, format); `fell` is a bool, shown as the seeds that fell of those
 # replayed.
 FALL_MEASURES: tuple[tuple[str, str, str], ...] = (
@@ -124,10 +126,10 @@ def _with_engine(frame: pd.DataFrame) -> pd.DataFrame:
 
 def _fitness_of_run(run_dir: Path) -> str:
     """The run's fitness name, from its manifest's resolved config (the paper's if it has none)."""
-    manifest = run_dir / records.MANIFEST
+    manifest = run_dir / layout.MANIFEST
     if not manifest.is_file():
         return DEFAULT_FITNESS
-    fitness = records.read_json(manifest).get("config", {}).get("fitness", {})
+    fitness = atomic.read_json(manifest).get("config", {}).get("fitness", {})
     return str(fitness.get("name", DEFAULT_FITNESS))
 
 
@@ -140,11 +142,11 @@ def write_summary(
     frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
 ) -> None:
     """The gaits summary of a scale: one row per run, and every run's contacts in one table."""
-    records.atomic_write_parquet(Path(gaits_path), frame)
+    atomic.atomic_write_parquet(Path(gaits_path), frame)
     long = pd.concat(
         [table.assign(run=stem) for stem, table in contacts.items()], ignore_index=True
     )
-    records.atomic_write_parquet(Path(contacts_path), long)
+    atomic.atomic_write_parquet(Path(contacts_path), long)
 
 
 def read_summary(
@@ -196,7 +198,7 @@ def contact_matrix(contacts: pd.DataFrame) -> np.ndarray:
 # -- footfall diagrams --------------------------------------------------------------------
 def footfall_bars(contacts: pd.DataFrame, dt: float) -> list[list[tuple[float, float]]]:
     """Per leg, the (start, duration) bars of the diagram: the runs on the ground (s)."""
-    return gaits.stance_intervals(contact_matrix(contacts), dt)
+    return gait_measures.stance_intervals(contact_matrix(contacts), dt)
 
 
 def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
@@ -208,7 +210,7 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     fig, ax = plt.subplots(figsize=(8.0, 3.2), layout="constrained")
     for leg in range(robot.N_LEGS):
         y = robot.N_LEGS - 1 - leg  # leg 0 at the top
-        colour = gaits.TRIPOD_COLOURS[gaits.TRIPOD_OF_LEG[leg]]
+        colour = gait_measures.TRIPOD_COLOURS[gait_measures.TRIPOD_OF_LEG[leg]]
         if leg == disabled:
             colour = DISABLED_COLOUR
             ax.axhspan(y - 0.45, y + 0.45, facecolor="none", edgecolor="0.6", hatch="//", lw=0)
@@ -222,9 +224,9 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     ax.set_xlim(0, duration)
     ax.set_xlabel("time in the evaluation window (s); bar: foot on the ground")
     ax.grid(axis="y", visible=False)
-    tripod_names = [", ".join(robot.LEG_NAMES[leg] for leg in t) for t in gaits.TRIPODS]
+    tripod_names = [", ".join(robot.LEG_NAMES[leg] for leg in t) for t in gait_measures.TRIPODS]
     handles = [
-        Patch(color=gaits.TRIPOD_COLOURS[i], label=f"tripod {'AB'[i]} ({tripod_names[i]})")
+        Patch(color=gait_measures.TRIPOD_COLOURS[i], label=f"tripod {'AB'[i]} ({tripod_names[i]})")
         for i in range(2)
     ]
     if disabled is not None:
@@ -418,7 +420,7 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
         "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the tripod "
         "index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} alternate exactly; 0: "
         "no tripod, e.g.\\ all legs in phase or no rhythm; -- where the window holds fewer than "
-        f"{gaits.MIN_CYCLES:g} CPG cycles), the mean duty factor $\\beta$ (fraction of the "
+        f"{gait_measures.MIN_CYCLES:g} CPG cycles), the mean duty factor $\\beta$ (fraction of the "
         "window a working foot is on the ground) and the stride frequency $f_s$ (Hz, from "
         "touchdown intervals; -- if no leg stepped twice), both means over seeds. A disabled "
         "leg is left out. "
@@ -449,16 +451,16 @@ def write_table(
     table = summary(frame)
     if tex is not None:
         Path(tex).parent.mkdir(parents=True, exist_ok=True)
-        records.atomic_write_bytes(Path(tex), to_latex(table, frame).encode())
+        atomic.atomic_write_bytes(Path(tex), to_latex(table, frame).encode())
     if parquet is not None:
         Path(parquet).parent.mkdir(parents=True, exist_ok=True)
-        records.atomic_write_parquet(Path(parquet), table)
+        atomic.atomic_write_parquet(Path(parquet), table)
     return table
 
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.gaits", description=__doc__.split("\n\n")[0]
+        prog="python -m hexapod_ga.report.gait_summary", description=__doc__.split("\n\n")[0]
     )
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--runs", nargs="+", type=Path, help="run folders (replayed)")

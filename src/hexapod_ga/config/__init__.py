@@ -1,0 +1,12 @@
+"""Configuration: the robot and the settings of a run, the first stage of a gait's path.
+
+=============  ==========================================================================
+module         what
+=============  ==========================================================================
+``robot``      the Mantis: leg order, joint names and ranges, the genome's shape, the poses
+``settings``   the typed settings (Hydra structured configs) and their enums
+``choices``    the names a sweep may take: engines, fitnesses, scales (``conf/scale/``)
+=============  ==========================================================================
+
+May import: nothing of hexapod_ga (numpy and omegaconf only).
+"""

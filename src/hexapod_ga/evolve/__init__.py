@@ -1,0 +1,15 @@
+"""Evolution: the operators, the strategies, the run loop and its command line.
+
+==================  ======================================================================
+module              what
+==================  ======================================================================
+``operators``       selection, crossover, mutation, repair on leg chromosomes (pure)
+``strategies/``     the ask/tell strategies and their registry (one module each)
+``loop``            ask -> evaluate -> tell, logging, checkpoint, resume (``loop.run``)
+``compose``         Hydra: the ConfigStore, composing and checking a ``RunConfig``
+``command``         ``python -m hexapod_ga``: one run from the command line
+==================  ======================================================================
+
+May import: ``hexapod_ga.config``, ``hexapod_ga.sim``, ``hexapod_ga.evaluate``,
+``hexapod_ga.runfolder``.
+"""

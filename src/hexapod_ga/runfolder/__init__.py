@@ -1,0 +1,83 @@
+"""The run folder: its layout and file names, and the only code that writes it.
+
+==============  ==========================================================================
+module          what
+==============  ==========================================================================
+``layout``      every file's name, the folder's path, the run's identity (its columns)
+``atomic``      atomic writes, checked pickles and JSON, ``DamagedRunFile``
+``journal``     the append-only evaluation journal and ``evaluations.parquet`` from it
+``lock``        one process per folder: ``flock`` on ``.lock``
+``manifest``    resolved config, git state, lock hash, versions, host, times
+==============  ==========================================================================
+
+May import: ``hexapod_ga.config``, ``hexapod_ga.sim`` (the ``Ending`` names of the journal's
+codes). The run loop (``hexapod_ga.evolve``) writes through it; the replay and the report read
+and write through it.
+"""
+
+from hexapod_ga.runfolder.atomic import (
+    DamagedRunFile,
+    arrow_table,
+    atomic_write_bytes,
+    atomic_write_json,
+    atomic_write_parquet,
+    atomic_write_pickle,
+    atomic_write_table,
+    check_writable,
+    read_checkpoint,
+    read_json,
+    read_pickle,
+)
+from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal, evaluations_frame, journal_records
+from hexapod_ga.runfolder.layout import (
+    BEST,
+    CHECKPOINT,
+    CONTACTS,
+    EVALUATIONS,
+    GAIT_JSON,
+    GAIT_PARQUET,
+    GENERATIONS,
+    JOURNAL,
+    LOCK,
+    MANIFEST,
+    RECORDING,
+    ROBUSTNESS,
+    run_identity,
+)
+from hexapod_ga.runfolder.lock import RunFolderBusy, RunFolderLock
+from hexapod_ga.runfolder.manifest import new_manifest, now
+
+__all__ = [
+    "BEST",
+    "CHECKPOINT",
+    "CONTACTS",
+    "EVALUATIONS",
+    "GAIT_JSON",
+    "GAIT_PARQUET",
+    "GENERATIONS",
+    "JOURNAL",
+    "JOURNAL_DTYPE",
+    "LOCK",
+    "MANIFEST",
+    "RECORDING",
+    "ROBUSTNESS",
+    "DamagedRunFile",
+    "Journal",
+    "RunFolderBusy",
+    "RunFolderLock",
+    "arrow_table",
+    "atomic_write_bytes",
+    "atomic_write_json",
+    "atomic_write_parquet",
+    "atomic_write_pickle",
+    "atomic_write_table",
+    "check_writable",
+    "evaluations_frame",
+    "journal_records",
+    "new_manifest",
+    "now",
+    "read_checkpoint",
+    "read_json",
+    "read_pickle",
+    "run_identity",
+]

@@ -1,0 +1,177 @@
+"""Atomic writes and checked reads of a run folder's files.
+
+Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
+renamed over the target), so a crash never leaves a half file. A file damaged from outside (cut
+short, overwritten, not what hexapod_ga wrote) raises ``DamagedRunFile``, which names the file,
+what is wrong and what to do, before anything is read from it into the run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import pickle
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+# What to do about a damaged file of a run in progress: the checkpoint and the journal go together
+_START_AGAIN = "remove it and {other} to start the run again"
+REMEDIES = {
+    CHECKPOINT: _START_AGAIN.format(other=JOURNAL) + ", or restore it from a backup",
+    JOURNAL: _START_AGAIN.format(other=CHECKPOINT),
+}
+
+
+class DamagedRunFile(ValueError):
+    """A file of a run folder that is cut short or is not what hexapod_ga wrote.
+
+    Args:
+        path: the file.
+        problem: what is wrong with it, e.g. ``"cut short: 1200 of 2400 bytes"``.
+        remedy: what the user can do, e.g. ``"remove it and ... to start the run again"``.
+    """
+
+    def __init__(self, path: Path, problem: str, remedy: str | None = None) -> None:
+        self.path, self.problem = Path(path), problem
+        self.remedy = remedy or REMEDIES.get(self.path.name, "restore it from a backup")
+        super().__init__(f"{path} is damaged ({problem}); {self.remedy}")
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` so that readers see the old file or the new one, never half."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual mode
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_json(path: Path, obj: Any) -> None:
+    atomic_write_bytes(path, (json.dumps(obj, indent=2, sort_keys=False) + "\n").encode())
+
+
+def atomic_write_parquet(path: Path, frame: pd.DataFrame) -> None:
+    """A DataFrame (its index left out) as :func:`atomic_write_table` writes a table."""
+    atomic_write_table(path, pa.Table.from_pandas(frame, preserve_index=False))
+
+
+def atomic_write_table(path: Path, table: pa.Table) -> None:
+    """Parquet, zstd-compressed, one chunk per column so the bytes depend only on the data."""
+    sink = pa.BufferOutputStream()
+    pq.write_table(table.combine_chunks(), sink, compression="zstd")
+    atomic_write_bytes(path, sink.getvalue().to_pybytes())
+
+
+def arrow_table(columns: dict[str, Sequence[Any]], schema: pa.Schema) -> pa.Table:
+    """A table of plain values, one sequence per field of ``schema``: int64, float64 (a NaN
+    stored as null, as ``pa.Table.from_pandas`` stores it) or large_string (pandas's strings).
+
+    Built from Arrow buffers, not with ``pa.array``, which imports pandas (0.3 s) when it is
+    installed, to ask whether the values are pandas's: most of a short command's start.
+    """
+    return pa.Table.from_arrays(
+        [_arrow_array(columns[field.name], field.type) for field in schema], schema=schema
+    )
+
+
+def _arrow_array(values: Sequence[Any], type_: pa.DataType) -> pa.Array:
+    validity = None
+    if type_ == pa.large_string():
+        data = [str.encode(value) for value in values]
+        offsets = np.cumsum([0, *map(len, data)], dtype=np.int64)
+        buffers = [pa.py_buffer(offsets), pa.py_buffer(b"".join(data))]
+    elif type_ == pa.int64():
+        buffers = [pa.py_buffer(np.ascontiguousarray(values, dtype=np.int64))]
+    elif type_ == pa.float64():
+        numbers = np.ascontiguousarray(values, dtype=np.float64)
+        nan = np.isnan(numbers)
+        if nan.any():
+            validity = pa.py_buffer(np.packbits(~nan, bitorder="little"))
+        buffers = [pa.py_buffer(numbers)]
+    else:
+        raise TypeError(f"arrow_table: {type_} columns are not supported")
+    return pa.Array.from_buffers(type_, len(values), [validity, *buffers])
+
+
+# A pickle file of the project (the checkpoint) starts with this magic, the payload's length
+# (8 bytes, little-endian) and its sha256 (32 bytes): a file cut short or not written by
+# hexapod_ga is told apart before a byte of it is unpickled.
+PICKLE_MAGIC = b"hexapod_ga pickle 1\n"
+_PICKLE_HEADER = len(PICKLE_MAGIC) + 8 + 32
+
+
+def atomic_write_pickle(path: Path, obj: Any) -> None:
+    """Pickle ``obj`` to ``path`` atomically, behind a header that lets ``read_pickle`` check it."""
+    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    header = PICKLE_MAGIC + len(payload).to_bytes(8, "little") + hashlib.sha256(payload).digest()
+    atomic_write_bytes(path, header + payload)
+
+
+def read_pickle(path: Path) -> Any:
+    """What ``atomic_write_pickle`` wrote to ``path``; ``DamagedRunFile`` if it is not intact."""
+    data = Path(path).read_bytes()
+    if data.startswith(PICKLE_MAGIC):
+        if len(data) < _PICKLE_HEADER:
+            raise DamagedRunFile(path, f"cut short: {len(data)} bytes, less than its header")
+        length = int.from_bytes(data[len(PICKLE_MAGIC) : len(PICKLE_MAGIC) + 8], "little")
+        payload = data[_PICKLE_HEADER:]
+        if len(payload) != length:
+            raise DamagedRunFile(
+                path, f"{len(payload)} bytes of data where its header says {length}: cut short"
+            )
+        if hashlib.sha256(payload).digest() != data[_PICKLE_HEADER - 32 : _PICKLE_HEADER]:
+            raise DamagedRunFile(path, "its data do not match its sha256: altered")
+    elif data[:1] == b"\x80" and data[-1:] == pickle.STOP:
+        payload = data  # a bare pickle, as hexapod_ga wrote checkpoints before the header
+    else:
+        raise DamagedRunFile(path, "not a file hexapod_ga wrote, or a truncated pickle")
+    try:
+        return pickle.loads(payload)
+    except Exception as exc:  # a bare pickle's only check: whether it loads at all
+        raise DamagedRunFile(path, f"cannot be unpickled: {type(exc).__name__}") from None
+
+
+def read_checkpoint(path: Path) -> dict[str, Any]:
+    """A run's checkpoint: ``{"config": ..., "state": RunState}``; ``DamagedRunFile`` if not."""
+    saved = read_pickle(path)
+    if not (isinstance(saved, dict) and {"config", "state"} <= saved.keys()):
+        raise DamagedRunFile(path, "not a checkpoint of hexapod_ga: no config and state in it")
+    return saved
+
+
+def check_writable(folder: Path) -> None:
+    """Raise OSError unless ``folder`` exists or can be made, and a file can be written in it."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".write-test.", dir=folder)
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def read_json(path: Path) -> Any:
+    with open(path) as f:
+        return json.load(f)

@@ -1,0 +1,144 @@
+"""The evaluation journal: append-only fixed-size records, committed by the checkpoint's count.
+
+The journal is the one file of a run folder that is not written atomically, by design: the
+checkpoint records how many of its records are committed, and a resumed run truncates whatever a
+crash left beyond that, so a torn last record is harmless.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from hexapod_ga.config import robot
+from hexapod_ga.runfolder.atomic import DamagedRunFile
+from hexapod_ga.runfolder.layout import CHECKPOINT
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+JOURNAL_DTYPE = np.dtype(
+    [
+        ("evaluation", "<i8"),
+        ("generation", "<i8"),
+        ("scored_leg", "<i8"),
+        ("fitness", "<f8"),
+        ("genome", "<f8", (robot.GENOME_SIZE,)),
+        ("ending", "<i1"),  # hexapod_ga.sim.Ending.code
+        ("end_step", "<i4"),  # window steps simulated
+        ("reused", "?"),  # the fitness of an earlier, bit-identical gait of the run, not simulated
+    ]
+)
+
+
+class Journal:
+    """Append-only fixed-size records of evaluations, committed by the checkpoint's count."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = Path(path)
+
+    def truncate(self, n_records: int) -> None:
+        """Keep the first ``n_records`` (creating the file if needed), drop anything after.
+
+        Raises:
+            DamagedRunFile: the journal is missing, holds fewer records than ``n_records`` (the
+                checkpoint's count), or its first ``n_records`` are not evaluations 0 .. n-1.
+        """
+        if not self.path.exists():
+            if n_records:
+                raise DamagedRunFile(
+                    self.path, f"missing, and {CHECKPOINT} counts {n_records} evaluations in it"
+                )
+            self.path.touch()
+            return
+        size = self.path.stat().st_size
+        if size < n_records * JOURNAL_DTYPE.itemsize:
+            raise DamagedRunFile(
+                self.path,
+                f"cut short: {size // JOURNAL_DTYPE.itemsize} whole records where {CHECKPOINT} "
+                f"counts {n_records}",
+            )
+        committed = np.fromfile(self.path, dtype=JOURNAL_DTYPE, count=n_records)
+        if not np.array_equal(committed["evaluation"], np.arange(n_records)):
+            raise DamagedRunFile(
+                self.path, f"its records are not the evaluations 0-{n_records - 1} in order"
+            )
+        # whatever a crash left beyond the checkpoint's count was never committed: drop it
+        os.truncate(self.path, n_records * JOURNAL_DTYPE.itemsize)
+
+    def append(self, records: np.ndarray) -> None:
+        with open(self.path, "ab") as f:
+            f.write(records.astype(JOURNAL_DTYPE, copy=False).tobytes())
+            f.flush()
+            os.fsync(f.fileno())
+
+    def read(self) -> np.ndarray:
+        return np.fromfile(self.path, dtype=JOURNAL_DTYPE)
+
+    def remove(self) -> None:
+        with contextlib.suppress(FileNotFoundError):
+            self.path.unlink()
+
+
+def journal_records(
+    first_evaluation: int,
+    generation: int,
+    scored_leg: np.ndarray,
+    fitness,
+    genomes,
+    ending,
+    end_step,
+    reused,
+) -> np.ndarray:
+    """One batch's journal records; ``ending`` as ``Ending.code`` integers."""
+    n = len(fitness)
+    rec = np.empty(n, dtype=JOURNAL_DTYPE)
+    rec["evaluation"] = np.arange(first_evaluation, first_evaluation + n)
+    rec["generation"] = generation
+    rec["scored_leg"] = scored_leg
+    rec["fitness"] = fitness
+    rec["genome"] = np.asarray(genomes).reshape(n, robot.GENOME_SIZE)
+    rec["ending"] = ending
+    rec["end_step"] = end_step
+    rec["reused"] = reused
+    return rec
+
+
+def evaluations_frame(
+    records: np.ndarray, strategy: str, ablate: str, seed: int, effective_generation: int
+) -> pd.DataFrame:
+    """The ``evaluations.parquet`` table from journal records.
+
+    The columns of earlier versions come first, unchanged; then ``ended`` (why the evaluation
+    ended: ``hexapod_ga.sim.Ending``), ``end_step`` (window steps simulated) and ``reused``
+    (True: the gait is bit-identical to an earlier one of the run, whose fitness it was given
+    without a new simulation; it still counts against the budget).
+    """
+    # imported here: python -m hexapod_ga.robustness imports this module, not pandas (0.3 s)
+    import pandas as pd
+
+    from hexapod_ga.sim.simulator import Ending
+
+    columns: dict[str, Any] = {
+        "evaluation": records["evaluation"],
+        "generation": records["generation"],
+        "effective_generation": records["evaluation"] // effective_generation,
+        "fitness": records["fitness"],
+        "scored_leg": records["scored_leg"],
+    }
+    genome = records["genome"]
+    for i, name in enumerate(robot.genome_column_names()):
+        columns[name] = genome[:, i]
+    frame = pd.DataFrame(columns)
+    frame["strategy"] = strategy
+    frame["ablate"] = ablate
+    frame["seed"] = np.int64(seed)
+    names = np.array([ending.value for ending in Ending])
+    frame["ended"] = names[records["ending"].astype(np.int64)]
+    frame["end_step"] = records["end_step"].astype(np.int64)
+    frame["reused"] = records["reused"].astype(bool)
+    return frame
