@@ -7,7 +7,6 @@ module              what
 ``fitness``         fitness terms, pure functions of a GPS trace
 ``gait_evaluator``  one simulator, one gait at a time: ``GaitEvaluator``, its settings
 ``pool``            worker processes, each with its own ``GaitEvaluator``: batches in order
-``reference_gaits`` the reference tripod and random gaits (``python -m hexapod_ga.demo``)
 ==================  ======================================================================
 
 May import: ``hexapod_ga.config``, ``hexapod_ga.sim``.

@@ -8,6 +8,8 @@ module              what
 ``loop``            ask -> evaluate -> tell, logging, checkpoint, resume (``loop.run``)
 ``compose``         Hydra: the ConfigStore, composing and checking a ``RunConfig``
 ``command``         ``python -m hexapod_ga``: one run from the command line
+``reference_gaits`` the reference tripod and a first population's random gaits, simulated
+                    (``python -m hexapod_ga.demo``: a check of the model and the engine)
 ==================  ======================================================================
 
 May import: ``hexapod_ga.config``, ``hexapod_ga.sim``, ``hexapod_ga.evaluate``,

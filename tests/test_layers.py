@@ -1,0 +1,49 @@
+"""The stages' import contract (pyproject.toml, ``lint-imports``) holds, and catches a breach."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from hexapod_ga.config import robot
+
+LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
+
+
+def lint_imports(project: Path) -> subprocess.CompletedProcess:
+    """``lint-imports`` on the package under ``project/src`` with ``project/pyproject.toml``."""
+    return subprocess.run(
+        [str(LINT_IMPORTS), "--no-cache"],
+        cwd=project,
+        env={"PYTHONPATH": str(project / "src"), "PATH": str(LINT_IMPORTS.parent)},
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def copy_project(tmp_path: Path) -> Path:
+    shutil.copy(robot.REPO_ROOT / "pyproject.toml", tmp_path)
+    shutil.copytree(
+        robot.REPO_ROOT / "src" / "hexapod_ga",
+        tmp_path / "src" / "hexapod_ga",
+        ignore=shutil.ignore_patterns("__pycache__"),
+    )
+    return tmp_path
+
+
+def test_the_package_keeps_its_stages_contract(tmp_path):
+    out = lint_imports(copy_project(tmp_path))
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "1 kept, 0 broken" in out.stdout
+
+
+def test_a_lower_stage_importing_a_higher_one_breaks_the_contract(tmp_path):
+    project = copy_project(tmp_path)
+    simulator = project / "src" / "hexapod_ga" / "sim" / "simulator.py"
+    simulator.write_text(simulator.read_text() + "\nfrom hexapod_ga.evolve import loop  # noqa\n")
+    out = lint_imports(project)
+    assert out.returncode != 0
+    assert "hexapod_ga.sim is not allowed to import hexapod_ga.evolve" in out.stdout
