@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from support.workflow import ENGINES, SMOKE_PIPELINE, snakemake
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.settings import Engine, InitConfig, SimConfig
+from hexapod_ga.config.settings import InitConfig, SimConfig
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evolve.operators import random_chromosomes
-
-ENGINES = [engine.value for engine in Engine]
 
 
 @pytest.fixture(scope="session", params=ENGINES)
@@ -29,29 +28,10 @@ def random_genomes() -> np.ndarray:
     return random_chromosomes((20, robot.N_LEGS), InitConfig(), np.random.default_rng(7))
 
 
-# The smallest sweep that still makes every kind of output (issue 14): the smoke scale, its 2
-# seeds, all 3 strategies, all legs working and one leg disabled; passed with --config, so that
-# conf/sweep.yaml stays the one sweep file. The pipeline tests run on it.
-SMALL_SWEEP = ("scale=smoke", "conditions=[none,2]")
-# The local smoke pipeline, under both fitnesses (24 runs: the two-fitness report), made once a
-# session: tests/test_pipeline.py checks it and compares the interrupted and cluster pipelines'
-# runs with its runs.
-SMOKE_PIPELINE = (
-    "--cores",
-    "2",
-    "--config",
-    *SMALL_SWEEP,
-    "fitness=[paper,walking]",
-    "--",
-    "reports/figures",
-)
-
-
 @pytest.fixture(scope="session")
 def smoke_pipeline(tmp_path_factory):
     """`snakemake --cores 2 --config scale=smoke 'conditions=[none,2]'
     'fitness=[paper,walking]' -- reports/figures` in an empty folder."""
-    from test_workflow import snakemake  # the tests' Snakemake helper
 
     workdir = tmp_path_factory.mktemp("smoke")
     out = snakemake(*SMOKE_PIPELINE, cwd=workdir, timeout=3600)

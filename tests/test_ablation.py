@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import ENGINES
+from support.workflow import ENGINES
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import AblateMode, SimConfig

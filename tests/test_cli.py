@@ -11,7 +11,7 @@ import time
 
 import pandas as pd
 import pytest
-from cli import evolve
+from support.commands import evolve
 
 from hexapod_ga.config import robot
 from hexapod_ga.runfolder import layout

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import json
 
-import fabricate
 import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats as scipy_stats
+from support import fabricate
 
 from hexapod_ga.report import aggregate, findings, labels, table
 

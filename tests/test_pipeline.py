@@ -1,5 +1,5 @@
 """The whole pipeline with the real physics at smoke scale, on the smallest sweep that still makes
-every kind of output (tests/conftest.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2 seeds):
+every kind of output (tests/support/workflow.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2 seeds):
 under both fitnesses, every figure (each fitness's and their comparison), both tables with a
 block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C, started again
 with the same command; and the same smoke pipeline under MuJoCo (``engine=mujoco``).
@@ -25,9 +25,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import SMOKE_PIPELINE
 from PIL import Image
-from test_report import (
+from support.report import (
     CELL,
     FITNESS_COMPARISON_STEMS,
     compile_latex,
@@ -36,7 +35,7 @@ from test_report import (
     table_blocks,
     table_rows,
 )
-from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
+from support.workflow import SMOKE_PIPELINE, SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga.report import aggregate, findings, labels, table
 from hexapod_ga.runfolder import atomic, layout
@@ -174,7 +173,7 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
     """Every run's robustness.parquet, each setting's summary and figure, and robustness.tex:
     its cells are the summaries' medians, and it compiles with results.tex and gaits.tex in one
     document."""
-    from test_robustness_report import compile_together
+    from support.report import compile_together
 
     from hexapod_ga.replay import robustness_tests
     from hexapod_ga.report import robustness_summary as robustness_report

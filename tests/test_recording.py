@@ -8,7 +8,6 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-import fabricate
 import numpy as np
 import pandas as pd
 import pybullet as p
@@ -16,6 +15,7 @@ import pytest
 import rerun as rr
 from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
+from support import fabricate
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine

@@ -5,16 +5,25 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
-import subprocess
 from pathlib import Path
 
-import fabricate
 import numpy as np
 import pandas as pd
 import pytest
 from PIL import Image
 from scipy import stats as scipy_stats
+from support import fabricate
+from support.report import (
+    CELL,
+    COMPARISON_STEMS,
+    FITNESS_COMPARISON_STEMS,
+    compile_latex,
+    expected_figure_stems,
+    figure_files,
+    pdf_pages,
+    table_blocks,
+    table_rows,
+)
 
 from hexapod_ga.config import robot
 from hexapod_ga.report import aggregate, figures, labels, stats, table
@@ -26,7 +35,6 @@ WINDOW = 5.0
 SCALE = "demo"
 ENGINE = "pybullet"
 FITNESS = "paper"
-LATEX_PACKAGES = "texlive-latex-base texlive-latex-recommended"
 
 
 def run_dir(
@@ -375,35 +383,6 @@ def test_generations_to_fraction_finds_the_first_crossing():
     assert np.isnan(stats.generations_to_fraction(x, np.zeros(4)))
 
 
-# -- figures ----------------------------------------------------------------------------------
-def expected_figure_stems(
-    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS, fitness: str = FITNESS
-) -> list[str]:
-    """One setting's figures, as paths in reports/figures/ without the suffix."""
-    stems = [
-        f"{kind}_ablate-{ablate}"
-        for ablate in conditions
-        for kind in ("mean-fitness", "max-fitness")
-    ]
-    stems += ["summary-grid", "final-best", "decentralized-vs-coev"]
-    return [f"{engine}/{fitness}/{stem}" for stem in stems]
-
-
-COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
-FITNESS_COMPARISON_STEMS = ["fitnesses-final-best", "fitnesses-max-fitness"]
-
-
-def figure_files(folder: Path) -> list[str]:
-    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
-
-
-def pdf_pages(path: Path) -> int:
-    if shutil.which("pdfinfo"):
-        info = subprocess.run(["pdfinfo", str(path)], capture_output=True, text=True, check=True)
-        return int(re.search(r"^Pages:\s+(\d+)", info.stdout, re.M).group(1))
-    return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
-
-
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
 def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
     stems = expected_figure_stems()
@@ -464,19 +443,6 @@ def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
     np.testing.assert_allclose(line.get_xdata(), expected.index / 50)
     np.testing.assert_allclose(line.get_ydata(), expected.to_numpy())
     figures.plt.close(fig)
-
-
-# -- the table --------------------------------------------------------------------------------
-CELL = re.compile(r"\$(?:\\mathbf\{)?(?P<mean>[\d.]+)\}? \\pm (?:\\mathbf\{)?(?P<sd>[\d.]+)\}?\$")
-
-
-def table_rows(tex: str) -> dict[str, list[str]]:
-    body = tex.split(r"\midrule")[1].split(r"\bottomrule")[0]
-    rows = {}
-    for line in body.strip().splitlines():
-        cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
-        rows[cells[0]] = cells[1:]
-    return rows
 
 
 def test_table_cells_equal_mean_and_sd_recomputed_from_finals(results_tex, summary):
@@ -557,23 +523,6 @@ def test_table_without_coev_has_no_test_columns(summary):
     assert r"\begin{tabular}{lrrrr}" in tex
 
 
-def compile_latex(tex: Path, tmp_path: Path) -> subprocess.CompletedProcess:
-    if shutil.which("pdflatex") is None:
-        pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
-    shutil.copy(tex, tmp_path / "results.tex")
-    (tmp_path / "doc.tex").write_text(
-        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
-        "\\input{results.tex}\n\\end{document}\n"
-    )
-    return subprocess.run(
-        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-
-
 def test_results_tex_compiles_with_pdflatex_in_a_minimal_document(results_tex, tmp_path):
     out = compile_latex(results_tex, tmp_path)
     assert out.returncode == 0, out.stdout[-3000:]
@@ -626,21 +575,6 @@ def engines_tex(engine_summaries, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("engines-table") / "results.tex"
     table.main(summary_args(out, engine_summaries["mujoco"], engine_summaries["pybullet"]))
     return out
-
-
-def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
-    """The rows of a table with one block per setting, by its name in its heading (the engine's,
-    the fitness's, or both)."""
-    body = tex.split(r"\midrule", 1)[1].split(r"\bottomrule")[0]
-    blocks: dict[str, dict[str, list[str]]] = {}
-    for line in body.strip().splitlines():
-        heading = re.match(r"\\multicolumn\{\d+\}\{l\}\{\\textbf\{([^}]+)\}", line)
-        if heading:
-            rows = blocks.setdefault(heading[1], {})
-        elif line != r"\midrule":
-            cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
-            rows[cells[0]] = cells[1:]
-    return blocks
 
 
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s

@@ -8,13 +8,13 @@ import shutil
 import subprocess
 from pathlib import Path
 
-import fabricate
 import numpy as np
 import pandas as pd
 import pytest
-from test_gaits import fabricate_gaits
-from test_report import LATEX_PACKAGES, pdf_pages
-from test_workflow import SNAKEMAKE, planned_jobs
+from support import fabricate
+from support.gaits import fabricate_gaits
+from support.report import compile_together, pdf_pages
+from support.workflow import SNAKEMAKE, planned_jobs
 
 from hexapod_ga.config import robot
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
@@ -173,26 +173,6 @@ def test_table_shows_each_family_with_the_medians_in_its_cells(robustness_tex, s
         assert cells[-1] == f"{numbers.loc[family, 'a12']:.2f}"
     assert "Holm-corrected across the 4 families" in tex
     assert "17 of 18 runs reproduced" in tex and "Engine pybullet, fitness paper, scale demo" in tex
-
-
-def compile_together(tex: dict[str, Path], folder: Path) -> subprocess.CompletedProcess:
-    """One document \\input-ing each table, as tests/test_report.py's compile_latex does."""
-    if shutil.which("pdflatex") is None:
-        pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
-    for name, path in tex.items():
-        shutil.copy(path, folder / name)
-    inputs = "".join(f"\\input{{{name}}}\n" for name in tex)
-    (folder / "doc.tex").write_text(
-        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
-        f"{inputs}\\end{{document}}\n"
-    )
-    return subprocess.run(
-        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
-        cwd=folder,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
 
 
 def test_robustness_tex_compiles_in_one_document_with_results_tex_and_gaits_tex(

@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 import pytest
-from cli import error_lines, evolve, start
+from support.commands import error_lines, evolve, start
 
 from hexapod_ga.runfolder import atomic, journal, layout
 

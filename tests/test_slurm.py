@@ -28,8 +28,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import SMALL_SWEEP
-from test_workflow import REPO, SLURM_PROFILE, SNAKEFILE, SNAKEMAKE, snakemake
+from support.workflow import REPO, SLURM_PROFILE, SMALL_SWEEP, SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga.runfolder import atomic, layout
 

@@ -90,7 +90,9 @@ def test_registry_builds_each_strategy_from_its_config():
 
 
 def test_make_strategy_rejects_an_unknown_name_and_a_wrong_config():
-    with pytest.raises(ValueError, match="unknown strategy 'nope'; known: decentralized, coev, centralized"):
+    with pytest.raises(
+        ValueError, match="unknown strategy 'nope'; known: decentralized, coev, centralized"
+    ):
         make_strategy(StrategyConfig(name="nope"), GAConfig(), None, np.random.default_rng(0))
     with pytest.raises(TypeError, match="needs a CoevConfig"):
         CooperativeCoevolution(DecentralizedConfig(), GAConfig(), None, np.random.default_rng(0))

@@ -7,42 +7,20 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
-import sys
-from pathlib import Path
 
-import fabricate
 import pandas as pd
 import pytest
-from test_report import CELL, compile_latex, table_blocks
+from support import fabricate
+from support.report import CELL, compile_latex, table_blocks
+from support.workflow import (
+    REPO,
+    SLURM_PROFILE,
+    planned_jobs,
+    snakemake,
+)
 
-from hexapod_ga.config import robot
 from hexapod_ga.evolve.strategies import strategy_names
 from hexapod_ga.report import labels
-
-REPO = robot.REPO_ROOT
-SNAKEFILE = REPO / "Snakefile"
-SNAKEMAKE = Path(sys.executable).with_name("snakemake")
-DEFAULT_PROFILE = REPO / "workflow" / "profiles" / "default"
-SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
-
-
-def snakemake(*args: str, cwd: Path, env: dict | None = None, timeout: float = 600):
-    """Run Snakemake on the project's Snakefile in ``cwd``; targets go after ``--``."""
-    return subprocess.run(
-        [str(SNAKEMAKE), "-s", str(SNAKEFILE), *args],
-        cwd=cwd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
-
-
-def planned_jobs(output: str) -> dict[str, int]:
-    """The job counts of a dry run's summary table."""
-    table = output.split("Job stats:")[1].split("total")[0]
-    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
 
 
 def test_lint_reports_nothing(tmp_path):

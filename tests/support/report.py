@@ -1,0 +1,112 @@
+"""Reading the report's outputs in tests: figure names, PDF pages, LaTeX tables, pdflatex."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from hexapod_ga.report import labels
+
+ENGINE = "pybullet"
+FITNESS = "paper"
+LATEX_PACKAGES = "texlive-latex-base texlive-latex-recommended"
+
+
+# -- figures ----------------------------------------------------------------------------------
+def expected_figure_stems(
+    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS, fitness: str = FITNESS
+) -> list[str]:
+    """One setting's figures, as paths in reports/figures/ without the suffix."""
+    stems = [
+        f"{kind}_ablate-{ablate}"
+        for ablate in conditions
+        for kind in ("mean-fitness", "max-fitness")
+    ]
+    stems += ["summary-grid", "final-best", "decentralized-vs-coev"]
+    return [f"{engine}/{fitness}/{stem}" for stem in stems]
+
+
+COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
+
+
+FITNESS_COMPARISON_STEMS = ["fitnesses-final-best", "fitnesses-max-fitness"]
+
+
+def figure_files(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
+
+
+def pdf_pages(path: Path) -> int:
+    if shutil.which("pdfinfo"):
+        info = subprocess.run(["pdfinfo", str(path)], capture_output=True, text=True, check=True)
+        return int(re.search(r"^Pages:\s+(\d+)", info.stdout, re.M).group(1))
+    return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
+
+
+# -- the table --------------------------------------------------------------------------------
+CELL = re.compile(r"\$(?:\\mathbf\{)?(?P<mean>[\d.]+)\}? \\pm (?:\\mathbf\{)?(?P<sd>[\d.]+)\}?\$")
+
+
+def table_rows(tex: str) -> dict[str, list[str]]:
+    body = tex.split(r"\midrule")[1].split(r"\bottomrule")[0]
+    rows = {}
+    for line in body.strip().splitlines():
+        cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
+        rows[cells[0]] = cells[1:]
+    return rows
+
+
+def compile_latex(tex: Path, tmp_path: Path) -> subprocess.CompletedProcess:
+    if shutil.which("pdflatex") is None:
+        pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
+    shutil.copy(tex, tmp_path / "results.tex")
+    (tmp_path / "doc.tex").write_text(
+        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
+        "\\input{results.tex}\n\\end{document}\n"
+    )
+    return subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
+    """The rows of a table with one block per setting, by its name in its heading (the engine's,
+    the fitness's, or both)."""
+    body = tex.split(r"\midrule", 1)[1].split(r"\bottomrule")[0]
+    blocks: dict[str, dict[str, list[str]]] = {}
+    for line in body.strip().splitlines():
+        heading = re.match(r"\\multicolumn\{\d+\}\{l\}\{\\textbf\{([^}]+)\}", line)
+        if heading:
+            rows = blocks.setdefault(heading[1], {})
+        elif line != r"\midrule":
+            cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
+            rows[cells[0]] = cells[1:]
+    return blocks
+
+
+def compile_together(tex: dict[str, Path], folder: Path) -> subprocess.CompletedProcess:
+    """One document \\input-ing each table, as tests/test_report.py's compile_latex does."""
+    if shutil.which("pdflatex") is None:
+        pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
+    for name, path in tex.items():
+        shutil.copy(path, folder / name)
+    inputs = "".join(f"\\input{{{name}}}\n" for name in tex)
+    (folder / "doc.tex").write_text(
+        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
+        f"{inputs}\\end{{document}}\n"
+    )
+    return subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
