@@ -35,6 +35,7 @@ from hexapod_ga.evolve.strategies import make_strategy
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
 from hexapod_ga.runfolder.lock import RunFolderLock
+from hexapod_ga.runfolder.manifest import new_manifest, now
 from hexapod_ga.sim.simulator import Ending
 
 log = logging.getLogger("hexapod_ga")
@@ -228,14 +229,14 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         resumed_records = journal.read() if cfg.reuse else None
         manifest = atomic.read_json(manifest_path) if manifest_path.exists() else None
         if manifest is None:
-            manifest = manifest.new_manifest(resolved_config)
-        manifest["resumed"].append({"at": manifest.now(), "evaluations": state.evaluations})
+            manifest = new_manifest(resolved_config)
+        manifest["resumed"].append({"at": now(), "evaluations": state.evaluations})
         log.info("resuming from checkpoint at %d/%d evaluations", state.evaluations, total)
     else:
         state = RunState(strategy=strategy.state())
         journal.truncate(0)
         resumed_records = None
-        manifest = manifest.new_manifest(resolved_config)
+        manifest = new_manifest(resolved_config)
     manifest["status"] = "running"
     atomic.atomic_write_json(manifest_path, manifest)
 
@@ -274,7 +275,7 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     # start): the manifest says complete before best.json, the last output, appears; the
     # checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
     _write_tables(cfg, run_dir, state, journal)
-    manifest.update(status="complete", finished=manifest.now(), evaluations=state.evaluations)
+    manifest.update(status="complete", finished=now(), evaluations=state.evaluations)
     atomic.atomic_write_json(manifest_path, manifest)
     _write_best(cfg, run_dir, state)
     journal.remove()
