@@ -1,7 +1,12 @@
 # The two commands of the README, and the lock. Everything runs inside .venv, made here.
 #   make run    set up, then run the whole experiment at the demo scale (Snakemake)
-#   make test   set up, then run the tests (the system packages they need installed first)
+#   make test   set up, then the import contract (lint-imports) and every test (the system
+#               packages they need installed first)
+#   make test-unit      the unit tier: no simulator, no workflow (under a minute)
+#   make test-sim       the simulation tier: simulators, and the command lines that run them
+#   make test-pipeline  the pipeline tier: Snakemake, dry and real, and every figure drawn
 #   make test-fast  the tests not marked slow, for the edit loop (under 2 minutes)
+#   make sizes      the longest modules and functions of src/ (limits: 400 and 60 lines)
 #   make system     install the Debian packages the tests need, if any is missing
 #   make lock   regenerate environment.lock from pyproject.toml
 PYTHON ?= python3.11
@@ -10,7 +15,7 @@ BIN := $(VENV)/bin
 CORES ?= 2
 SCALE ?= demo
 
-.PHONY: setup system run test test-fast lint lock clean
+.PHONY: setup system run test test-unit test-sim test-pipeline test-fast lint sizes lock clean
 
 setup: $(VENV)/.installed
 
@@ -29,7 +34,17 @@ run: setup
 	$(BIN)/snakemake --cores $(CORES) --config scale=$(SCALE) -- reports/figures
 
 test: setup system
+	$(BIN)/lint-imports
 	$(BIN)/python -m pytest
+
+test-unit: setup
+	$(BIN)/python -m pytest -m unit
+
+test-sim: setup
+	$(BIN)/python -m pytest -m sim
+
+test-pipeline: setup system
+	$(BIN)/python -m pytest -m pipeline
 
 test-fast: setup system
 	$(BIN)/python -m pytest -m "not slow"
@@ -37,6 +52,9 @@ test-fast: setup system
 lint: setup
 	$(BIN)/ruff format --check .
 	$(BIN)/ruff check .
+
+sizes: setup
+	$(BIN)/python tests/support/sizes.py src
 
 lock: setup
 	$(BIN)/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev --strip-extras \

@@ -37,3 +37,37 @@ def smoke_pipeline(tmp_path_factory):
     out = snakemake(*SMOKE_PIPELINE, cwd=workdir, timeout=3600)
     assert out.returncode == 0, out.stderr[-5000:]
     return workdir
+
+
+# -- the tiers: unit (no simulator), sim (simulators and the commands that run them),
+# pipeline (Snakemake, and the report's commands drawing every figure of a made-up sweep). A test is in the unit tier unless marked; a unit test that builds a
+# simulator fails, saying so.
+SIMULATOR_FIXTURES = {"evaluator", "reference_tripod"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if SIMULATOR_FIXTURES & set(item.fixturenames):
+            item.add_marker(pytest.mark.sim)
+        if not any(item.get_closest_marker(tier) for tier in ("sim", "pipeline")):
+            item.add_marker(pytest.mark.unit)
+
+
+class SimulatorInUnitTest(AssertionError):
+    """A test of the unit tier built a simulator: mark it ``sim``."""
+
+
+@pytest.fixture(autouse=True)
+def _unit_tests_build_no_simulator(request, monkeypatch):
+    if request.node.get_closest_marker("unit") is None:
+        return
+
+    def refuse(*args, **kwargs):
+        raise SimulatorInUnitTest(f"{request.node.nodeid} builds a simulator: mark it sim")
+
+    from hexapod_ga.evaluate import gait_evaluator
+    from hexapod_ga.sim import mujoco_sim, pybullet_sim
+
+    monkeypatch.setattr(gait_evaluator, "open_simulator", refuse)
+    monkeypatch.setattr(pybullet_sim.PyBulletSimulator, "__init__", refuse)
+    monkeypatch.setattr(mujoco_sim.MujocoSimulator, "__init__", refuse)

@@ -10,7 +10,7 @@ from hexapod_ga.config import robot
 from hexapod_ga.config.settings import AblateMode, SimConfig
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.sim]
 ONE_DEG = np.deg2rad(1.0)
 
 

@@ -42,12 +42,14 @@ def test_unknown_ablation_mode():
         EvaluationSettings(ablate=1, ablate_mode="broken")
 
 
+@pytest.mark.sim
 def test_missing_urdf(tmp_path):
     missing = tmp_path / "nowhere" / "mantis.urdf"
     with pytest.raises(FileNotFoundError, match=r"robot model not found: .*nowhere/mantis.urdf"):
         GaitEvaluator(EvaluationSettings(), urdf_path=missing)
 
 
+@pytest.mark.sim
 def test_physics_step_that_does_not_divide_the_control_step():
     with pytest.raises(ValueError, match=r"sim.physics_step=0.005 must divide"):
         open_simulator(SimConfig(physics_step=0.005))

@@ -16,7 +16,7 @@ from support.commands import evolve
 from hexapod_ga.config import robot
 from hexapod_ga.runfolder import layout
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.sim]
 EXPECTED_COLUMNS = [
     "evaluation",
     "generation",

@@ -170,6 +170,7 @@ def blown_evaluator(request, monkeypatch):
 
 
 @pytest.mark.slow  # real simulations in both engines
+@pytest.mark.sim
 def test_each_engine_reports_a_blow_up_and_the_evaluation_is_failed_not_scored(blown_evaluator):
     evaluator, said = blown_evaluator
     result = evaluator.evaluate(robot.reference_tripod_genome())
@@ -182,6 +183,7 @@ def test_each_engine_reports_a_blow_up_and_the_evaluation_is_failed_not_scored(b
 
 
 @pytest.mark.slow  # a real smoke run
+@pytest.mark.sim
 def test_a_run_logs_and_marks_every_evaluation_that_blew_up(tmp_path, monkeypatch, caplog):
     from hexapod_ga.evaluate import gait_evaluator
     from hexapod_ga.evolve import loop

@@ -15,7 +15,7 @@ from hexapod_ga.evolve.strategies.centralized import CentralizedConfig
 from hexapod_ga.evolve.strategies.coev import CoevConfig
 from hexapod_ga.evolve.strategies.decentralized import DecentralizedConfig
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.sim]
 LEG = 3
 
 

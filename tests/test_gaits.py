@@ -340,6 +340,7 @@ def test_a_run_folder_that_was_not_replayed_is_named(tmp_path):
 
 
 @pytest.mark.slow  # the gaits command on two engines, footfall diagrams and all: ~15 s
+@pytest.mark.pipeline
 def test_gaits_of_two_engines_get_a_block_each_and_footfalls_named_by_engine(tmp_path, capsys):
     summaries = []
     for engine, shift in (("mujoco", 0.1), ("pybullet", 0.0)):
@@ -385,6 +386,7 @@ def test_gaits_of_two_engines_get_a_block_each_and_footfalls_named_by_engine(tmp
 
 # -- fitnesses and falls ----------------------------------------------------------------------
 @pytest.mark.slow  # draws the footfall diagrams of two settings
+@pytest.mark.pipeline
 def test_gaits_of_two_fitnesses_get_a_block_each_and_footfalls_named_by_fitness(tmp_path):
     """The fitness comes from each run's manifest (gait.parquet's `fitness` is the metres)."""
     summaries = []

@@ -40,7 +40,7 @@ from support.workflow import SMOKE_PIPELINE, SNAKEFILE, SNAKEMAKE, snakemake
 from hexapod_ga.report import aggregate, findings, labels, table
 from hexapod_ga.runfolder import atomic, layout
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 CONDITIONS = ("none", "2")  # SMALL_SWEEP's
 FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
 RUNS = len(labels.STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale

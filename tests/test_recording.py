@@ -25,7 +25,7 @@ from hexapod_ga.replay import best_gait, recording
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.sim.simulator import MotorPlan
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.sim]
 RERUN = Path(sys.executable).with_name("rerun")
 
 

@@ -47,6 +47,7 @@ SUBSET = (
 
 
 @pytest.mark.slow
+@pytest.mark.sim
 def test_subset_of_the_cases_gives_the_recorded_outputs(tmp_path):
     result = record.check(SUBSET, out=tmp_path)
     assert set(SUBSET) <= set(result)

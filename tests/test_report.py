@@ -384,6 +384,7 @@ def test_generations_to_fraction_finds_the_first_crossing():
 
 
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
+@pytest.mark.pipeline
 def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
     stems = expected_figure_stems()
     assert len(stems) == 17  # 7 conditions x (mean, max), the grid, final best, dec vs coev
@@ -401,6 +402,7 @@ def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
 
 
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
+@pytest.mark.pipeline
 def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
     curves, finals, meta = summary
     meta = dict(meta, conditions=["2"])
@@ -578,6 +580,7 @@ def engines_tex(engine_summaries, tmp_path_factory) -> Path:
 
 
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
+@pytest.mark.pipeline
 def test_two_engines_get_their_figures_each_and_the_comparison_side_by_side(engines_figure_dir):
     stems = [*(expected_figure_stems(e, FEW_CONDITIONS) for e in ENGINES)]
     stems = [*stems[0], *stems[1], *COMPARISON_STEMS]
@@ -708,6 +711,7 @@ def fitness_report(tmp_path_factory) -> tuple[Path, Path, dict[str, dict[str, Pa
 
 
 @pytest.mark.slow  # draws every figure of two settings
+@pytest.mark.pipeline
 def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fitness_report):
     out, _, summaries = fitness_report
     stems = [

@@ -71,6 +71,7 @@ def _args(config, folder):
 
 
 @pytest.mark.slow  # two real smoke runs and a resumed one
+@pytest.mark.sim
 def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_without):
     reused = pd.read_parquet(with_and_without["true"] / layout.EVALUATIONS)
     simulated = pd.read_parquet(with_and_without["false"] / layout.EVALUATIONS)
@@ -91,6 +92,7 @@ def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_witho
 
 
 @pytest.mark.slow  # two real smoke runs and a resumed one
+@pytest.mark.sim
 def test_the_memo_survives_a_resume(with_and_without, tmp_path, monkeypatch):
     cfg, resolved = smoke_config("reuse=true")
     batches = {"n": 0}

@@ -169,6 +169,7 @@ def test_the_table_is_the_one_pandas_made_and_its_median_is_pandass(own_fitness)
 # -- the fitness of a test is a direct evaluation's ------------------------------------------
 @pytest.mark.slow  # real simulations
 @pytest.mark.parametrize("engine", [e.value for e in Engine])
+@pytest.mark.sim
 def test_each_tests_fitness_equals_a_direct_evaluation_bit_for_bit(engine, random_genomes):
     """At the smoke scale (0.32 s window), a run with leg 2 disabled: every family."""
     own = settings_of("scale=smoke", f"sim.engine={engine}", "ablate=2")
@@ -205,6 +206,7 @@ def tested_run(tmp_path_factory, random_genomes) -> Path:
 
 
 @pytest.mark.slow  # real simulations
+@pytest.mark.sim
 def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, random_genomes):
     frame = pd.read_parquet(tested_run / layout.ROBUSTNESS)
     assert list(frame.columns) == list(robustness_tests.COLUMNS)
@@ -233,6 +235,7 @@ def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, 
 
 
 @pytest.mark.slow  # real simulations
+@pytest.mark.sim
 def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, tmp_path):
     first = (tested_run / layout.ROBUSTNESS).read_bytes()
     assert robustness_tests.main([str(tested_run)]) == 0
@@ -241,6 +244,7 @@ def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, t
 
 
 @pytest.mark.slow  # real simulations
+@pytest.mark.sim
 def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
     robustness_tests.main([str(tested_run)])
     out = capsys.readouterr().out
@@ -248,6 +252,7 @@ def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
     assert "fail-RM-limp" in out and "wrote " in out
 
 
+@pytest.mark.sim
 def test_the_command_imports_neither_pandas_nor_hydra(tmp_path, random_genomes):
     """pandas took 0.3-0.5 s of a robustness job of 4 s at the demo scale (pyarrow's ``pa.array``
     imports it too): the command reads the run and writes its table without it, and rebuilds the

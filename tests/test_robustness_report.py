@@ -269,6 +269,7 @@ SMALL = ("scale=smoke", "strategies=[decentralized,coev]", "conditions=[none,2]"
 
 
 @pytest.mark.slow  # real Snakemake jobs
+@pytest.mark.pipeline
 def test_workflow_summarises_and_tabulates_the_tests_of_every_run(tmp_path):
     """Made-up runs with made-up tests in their workflow folders: Snakemake summarises them
     and writes the table, without testing the gaits again (their tests are newer)."""
@@ -291,6 +292,7 @@ def test_workflow_summarises_and_tabulates_the_tests_of_every_run(tmp_path):
 
 
 @pytest.mark.slow  # real Snakemake jobs
+@pytest.mark.sim
 def test_a_tested_run_is_tested_again_only_when_the_code_that_decides_it_changes(tmp_path):
     (tmp_path / "repo").mkdir()
     snakefile = copy_workflow(tmp_path / "repo")

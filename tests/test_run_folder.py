@@ -21,7 +21,7 @@ from support.commands import error_lines, evolve, start
 
 from hexapod_ga.runfolder import atomic, journal, layout
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.sim]
 # 6 centralized generations of 50 smoke evaluations: a few seconds
 RUN = ("scale=smoke", "budget=300", "strategy=centralized")
 

@@ -10,7 +10,7 @@ import pytest
 
 from hexapod_ga.config import robot
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.sim]
 
 
 def test_standing_genome_stands_still(evaluator):

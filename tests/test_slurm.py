@@ -32,7 +32,7 @@ from support.workflow import REPO, SLURM_PROFILE, SMALL_SWEEP, SNAKEFILE, SNAKEM
 
 from hexapod_ga.runfolder import atomic, layout
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 CLUSTER = REPO / ".ci" / "slurm-cluster.sh"
 CANNOT_RUN = 3  # the script's exit status where this machine cannot run a cluster
 # What a cluster without an accounting database needs (the profile leaves both to the site);

@@ -111,6 +111,7 @@ def page_command() -> list[str]:
     return shlex.split(line)
 
 
+@pytest.mark.pipeline  # a Snakemake dry run
 def test_the_pages_command_plans_exactly_the_studys_runs_with_its_settings(tmp_path):
     command = page_command()
     out = subprocess.run(

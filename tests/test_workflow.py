@@ -22,6 +22,8 @@ from support.workflow import (
 from hexapod_ga.evolve.strategies import strategy_names
 from hexapod_ga.report import labels
 
+pytestmark = pytest.mark.pipeline
+
 
 def test_lint_reports_nothing(tmp_path):
     out = snakemake("--lint", cwd=tmp_path)
