@@ -31,7 +31,7 @@ def test_ablated_leg_outside_0_to_5(leg):
 
 
 def test_ablated_leg_that_is_not_an_integer():
-    with pytest.raises(ValueError, match=r"ablate='2' must be None or a leg index 0-5"):
+    with pytest.raises(ValueError, match=r"ablate='2' is not a leg; allowed: none or 0-5"):
         EvaluationSettings(ablate="2")
 
 

@@ -136,8 +136,8 @@ def test_a_failed_leg_on_top_of_the_disabled_one_keeps_each_legs_own_mode(random
     [
         (((4, "limp"),), "other than the disabled leg (ablate=4)"),
         (((1, "limp"), (1, "locked")), "once"),
-        (((6, "limp"),), "failed leg=6 is not allowed"),
-        (((True, "limp"),), "failed leg=True is not allowed"),
+        (((6, "limp"),), "failed leg=6 is not a leg; allowed: 0-5"),
+        (((True, "limp"),), "failed leg=True is not a leg; allowed: 0-5"),
         (((1, "broken"),), "failed mode='broken' is not known; allowed: locked, limp, lifted"),
         ((1,), "failed=1 is not a (leg, mode) pair"),
     ],

@@ -219,3 +219,10 @@ def test_up_axis_of_the_identity_is_vertical_and_of_a_quarter_turn_horizontal():
     assert up_axis_z([0, 0, 0, 1]) == 1.0
     half = np.sqrt(0.5)
     assert abs(up_axis_z([half, 0, 0, half])) < 1e-12
+
+
+def test_every_ending_has_its_own_journal_code_and_reads_back_from_it():
+    codes = [ending.code for ending in Ending]
+    assert len(set(codes)) == len(codes) == len(Ending)
+    assert all(isinstance(code, int) and 0 <= code < 128 for code in codes)  # the journal's int8
+    assert all(Ending.from_code(ending.code) is ending for ending in Ending)

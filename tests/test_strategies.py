@@ -100,7 +100,7 @@ def test_make_strategy_rejects_an_unknown_name_and_a_wrong_config():
 
 @pytest.mark.parametrize("ablate", [-1, 6, 2.5, True, "2"])
 def test_an_invalid_ablated_leg_is_rejected(ablate):
-    with pytest.raises(ValueError, match="leg index 0-5"):
+    with pytest.raises(ValueError, match="is not a leg; allowed: none or 0-5"):
         build(DecentralizedConfig(), ablate=ablate)
 
 

@@ -111,6 +111,19 @@ LIFTED_POSE[:, 2] = np.deg2rad(-90.0)
 LOCKED_TORQUE_FACTOR = 10.0
 
 
+def check_leg(leg, key: str = "leg", *, optional: bool = False) -> int | None:
+    """``leg`` as a leg index 0-5 (None when ``optional`` and it is None); else ValueError
+    naming ``key``: ``ablate=7 is not a leg; allowed: none or 0-5``. A bool is not a leg."""
+    if leg is None and optional:
+        return None
+    allowed = "none or 0-5" if optional else "0-5"
+    if isinstance(leg, bool) or not isinstance(leg, int | np.integer):
+        raise ValueError(f"{key}={leg!r} is not a leg; allowed: {allowed} (a leg index)")
+    if not 0 <= leg < N_LEGS:
+        raise ValueError(f"{key}={leg} is not a leg; allowed: {allowed}")
+    return int(leg)
+
+
 def leg_label(leg: int) -> str:
     """The name of a leg in every legend and table: ``"leg 2 (RA)"``."""
     return f"leg {leg} ({LEG_NAMES[leg]})"

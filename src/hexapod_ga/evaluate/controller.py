@@ -82,9 +82,8 @@ def check_failed_legs(
             leg, mode = pair
         except (TypeError, ValueError):
             raise ValueError(f"failed={pair!r} is not a (leg, mode) pair") from None
-        if isinstance(leg, bool) or not isinstance(leg, int | np.integer):
-            raise ValueError(f"failed leg={leg!r} is not allowed: a leg index 0-5")
-        if not 0 <= leg < robot.N_LEGS or int(leg) in seen:
+        leg = robot.check_leg(leg, "failed leg")
+        if leg in seen:
             raise ValueError(
                 f"failed leg={leg} is not allowed: a leg index 0-5, once, other than the "
                 f"disabled leg (ablate={ablate})"

@@ -56,12 +56,7 @@ def validate_genome(genome: np.ndarray) -> np.ndarray:
 
 def validate_ablation(ablate: int | None, mode: AblateMode | str) -> tuple[int | None, AblateMode]:
     """Check a disabled leg and mode; return them normalised, or raise ValueError."""
-    if ablate is not None:
-        if isinstance(ablate, bool) or not isinstance(ablate, int | np.integer):
-            raise ValueError(f"ablate={ablate!r} must be None or a leg index 0-5")
-        if not 0 <= ablate < robot.N_LEGS:
-            raise ValueError(f"ablate={ablate} is not a leg; allowed: none or 0-5")
-        ablate = int(ablate)
+    ablate = robot.check_leg(ablate, "ablate", optional=True)
     try:
         mode = AblateMode(mode)
     except ValueError:

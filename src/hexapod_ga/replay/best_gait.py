@@ -92,17 +92,9 @@ class Replay:
         return Engine(self.config.sim.engine).value
 
     def identity(self) -> dict[str, Any]:
-        """engine, fitness_name, scale, strategy, ablate, seed: the run's wildcards (the fitness's
-        name as ``fitness_name``: ``fitness`` is the gait's fitness in m)."""
-        cfg = self.config
-        return {
-            "engine": self.engine,
-            "fitness_name": FitnessName(cfg.fitness.name).value,
-            "scale": cfg.scale,
-            "strategy": cfg.strategy.name,
-            "ablate": str(cfg.ablate),
-            "seed": int(cfg.seed),
-        }
+        """The run's identity (``layout.run_identity``): its wildcards, the fitness's name as
+        ``fitness_name`` (``fitness`` is the gait's fitness in m)."""
+        return layout.run_identity(self.config)
 
 
 def replay(run_dir: Path | str) -> Replay:

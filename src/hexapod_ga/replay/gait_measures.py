@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 
 from hexapod_ga.config import robot
+from hexapod_ga.sim import simulator
 
 # The alternating tripod: {RP, RA, LM} against {RM, LP, LA} (the Webots sample gait, mantis.md).
 TRIPODS: tuple[tuple[int, ...], tuple[int, ...]] = ((0, 2, 4), (1, 3, 5))
@@ -301,8 +302,7 @@ def analyse_gait(
     contacts = _check_contacts(contacts)
     if dt <= 0 or frequency <= 0:
         raise ValueError(f"dt={dt} and frequency={frequency} must be > 0")
-    if disabled is not None and not 0 <= disabled < robot.N_LEGS:
-        raise ValueError(f"disabled={disabled} is not a leg; allowed: None or 0-5")
+    disabled = robot.check_leg(disabled, "disabled", optional=True)
     m = min_swing_steps(frequency, dt) if min_steps is None else int(min_steps)
     steps = touchdown_steps(contacts, m)
     duty = duty_factor(contacts)
@@ -373,9 +373,7 @@ def tilt_deg(base_orientation: np.ndarray) -> np.ndarray:
     Args:
         base_orientation: (W, 4) body orientation quaternions (x, y, z, w).
     """
-    q = np.asarray(base_orientation, dtype=float)
-    up_z = 1.0 - 2.0 * (q[:, 0] ** 2 + q[:, 1] ** 2)
-    return np.degrees(np.arccos(np.clip(up_z, -1.0, 1.0)))
+    return simulator.tilt_deg(simulator.up_axis_z(np.asarray(base_orientation, dtype=float)))
 
 
 def airborne_fraction(contacts: np.ndarray) -> float:

@@ -115,7 +115,7 @@ SCHEMA = pa.schema(
     ]
 )
 COLUMNS = tuple(SCHEMA.names)
-IDENTITY = COLUMNS[:6]  # the run's: the same in every row
+IDENTITY = COLUMNS[:6]  # the run's: the same in every row (layout.IDENTITY_COLUMNS)
 USAGE_ERROR = 2
 
 
@@ -265,18 +265,6 @@ def evaluate_tests(
 
 
 # -- the run folder ---------------------------------------------------------------------------
-def run_identity(cfg: RunConfig) -> dict[str, Any]:
-    """engine, fitness_name, scale, strategy, ablate, seed of a run."""
-    return {
-        "engine": Engine(cfg.sim.engine).value,
-        "fitness_name": str(getattr(cfg.fitness.name, "value", cfg.fitness.name)),
-        "scale": str(cfg.scale),
-        "strategy": str(cfg.strategy.name),
-        "ablate": str(cfg.ablate),
-        "seed": int(cfg.seed),
-    }
-
-
 def fraction_kept(fitness: float, own_fitness: float) -> float:
     """``fitness / own_fitness``; NaN when the own fitness is not positive (nothing to keep)."""
     if not own_fitness > 0:
@@ -391,7 +379,7 @@ def robustness_of_run(run_dir: Path | str) -> pa.Table:
             own,
             run.own_fitness,
         )
-    return robustness_table(run_identity(run.config), run.own_fitness, tests, fitnesses)
+    return robustness_table(layout.run_identity(run.config), run.own_fitness, tests, fitnesses)
 
 
 # -- command line -----------------------------------------------------------------------------

@@ -87,7 +87,7 @@ DISABLED_COLOUR = "#949494"
 DEFAULT_ENGINE = "pybullet"
 DEFAULT_FITNESS = "paper"
 # The fitness's name in the gaits frames: `fitness` is the replayed fitness (m) in gait.parquet.
-FITNESS_NAME = "fitness_name"
+FITNESS_NAME = layout.FITNESS_NAME
 
 
 # -- reading ------------------------------------------------------------------------------

@@ -62,7 +62,8 @@ from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
 from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
 from hexapod_ga.runfolder import atomic, layout  # noqa: E402
 
-RUN_KEYS = ["engine", "fitness_name", "strategy", "ablate", "seed"]
+# a run in robustness.parquet: its identity but the scale (one summary is of one scale)
+RUN_KEYS = [column for column in layout.IDENTITY_COLUMNS if column != "scale"]
 FIGURE_STEM = "robustness"
 FAMILY_LABELS = {
     robustness_tests.FINER_STEP: "finer step\n(1 ms)",

@@ -137,8 +137,7 @@ def evaluations_frame(
     frame["strategy"] = strategy
     frame["ablate"] = ablate
     frame["seed"] = np.int64(seed)
-    names = np.array([ending.value for ending in Ending])
-    frame["ended"] = names[records["ending"].astype(np.int64)]
+    frame["ended"] = [Ending.from_code(code).value for code in records["ending"]]
     frame["end_step"] = records["end_step"].astype(np.int64)
     frame["reused"] = records["reused"].astype(bool)
     return frame

@@ -89,16 +89,24 @@ class Ending(StrEnum):
 
     @property
     def code(self) -> int:
-        """A small integer for binary logs (the journal): the member's position."""
-        return _ENDING_CODE[self]
+        """The member's number in binary logs (the journal): :data:`ENDING_CODES`."""
+        return ENDING_CODES[self]
 
     @classmethod
     def from_code(cls, code: int) -> Ending:
-        return _ENDING_ORDER[int(code)]
+        return _ENDING_OF_CODE[int(code)]
 
 
-_ENDING_ORDER = tuple(Ending)
-_ENDING_CODE = {ending: code for code, ending in enumerate(_ENDING_ORDER)}
+# The journal stores an ending as this number: fixed here, never a member's position, so that a
+# new member changes no journal written before it.
+ENDING_CODES: dict[Ending, int] = {
+    Ending.window: 0,
+    Ending.tilt: 1,
+    Ending.contact: 2,
+    Ending.flight: 3,
+    Ending.unstable: 4,
+}
+_ENDING_OF_CODE = {code: ending for ending, code in ENDING_CODES.items()}
 
 
 @dataclass(frozen=True)
@@ -303,7 +311,7 @@ class EndCheck:
         if self.stop is None:
             return None
         if up_z < self.min_up:
-            tilt = float(np.degrees(np.arccos(np.clip(up_z, -1.0, 1.0))))
+            tilt = float(tilt_deg(up_z))
             return Ending.tilt, f"tilted {tilt:.1f} deg (limit {self.stop.tilt_limit_deg:g})"
         if not self.needs_contacts:
             return None
@@ -340,10 +348,17 @@ def ended_rollout(
     )
 
 
-def up_axis_z(quaternion_xyzw) -> float:
-    """The vertical component of a frame's z axis, from its (x, y, z, w) orientation."""
-    x, y = quaternion_xyzw[0], quaternion_xyzw[1]
+def up_axis_z(quaternion_xyzw):
+    """The vertical component of a frame's z axis (the cosine of its tilt), from its (x, y, z, w)
+    orientation: one quaternion (a float), or an array of them along the last axis."""
+    q = quaternion_xyzw
+    x, y = (q[..., 0], q[..., 1]) if isinstance(q, np.ndarray) else (q[0], q[1])
     return 1.0 - 2.0 * (x * x + y * y)
+
+
+def tilt_deg(up_z):
+    """The angle (deg) between a frame's z axis and the vertical, from :func:`up_axis_z`."""
+    return np.degrees(np.arccos(np.clip(up_z, -1.0, 1.0)))
 
 
 class TraceBuffer:

@@ -21,13 +21,12 @@ import abc
 import copy
 import dataclasses
 import enum
-import operator
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import GENOME_SHAPE, N_LEGS, standing_genome
+from hexapod_ga.config.robot import GENOME_SHAPE, N_LEGS, check_leg, standing_genome
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 
 _STANDING_GENOME = standing_genome()
@@ -45,19 +44,7 @@ def standing_chromosome(leg: int) -> np.ndarray:
 
 def check_ablate(ablate: int | None) -> int | None:
     """``ablate`` as ``None`` (all legs active) or a leg index 0-5; raises ValueError otherwise."""
-    if ablate is None:
-        return None
-    if isinstance(ablate, bool):
-        raise ValueError(f"ablate must be None or a leg index 0-{N_LEGS - 1}; got {ablate!r}")
-    try:
-        leg = operator.index(ablate)
-    except TypeError:
-        raise ValueError(
-            f"ablate must be None or a leg index 0-{N_LEGS - 1}; got {ablate!r}"
-        ) from None
-    if not 0 <= leg < N_LEGS:
-        raise ValueError(f"ablate must be None or a leg index 0-{N_LEGS - 1}; got {leg}")
-    return leg
+    return check_leg(ablate, "ablate", optional=True)
 
 
 @dataclass(frozen=True, eq=False)
