@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 from scipy import stats as scipy_stats
 from support import fabricate
+from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.report import aggregate, findings, labels, table
 
@@ -155,7 +156,7 @@ def summary(tmp_path_factory):
             budget=600,
             window=4.16,
         )
-        for strategy in labels.STRATEGIES
+        for strategy in SWEEP_STRATEGIES
         for ablate in CONDITIONS
         for seed in SEEDS
     ]

@@ -35,7 +35,7 @@ from support.report import (
     table_blocks,
     table_rows,
 )
-from support.workflow import SMOKE_PIPELINE, SNAKEFILE, SNAKEMAKE, snakemake
+from support.workflow import SMOKE_PIPELINE, SNAKEFILE, SNAKEMAKE, SWEEP_STRATEGIES, snakemake
 
 from hexapod_ga.report import aggregate, findings, labels, table
 from hexapod_ga.runfolder import atomic, layout
@@ -43,15 +43,15 @@ from hexapod_ga.runfolder import atomic, layout
 pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 CONDITIONS = ("none", "2")  # SMALL_SWEEP's
 FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
-RUNS = len(labels.STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
+RUNS = len(SWEEP_STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
 # The interrupted pipeline: one fitness (the default, the paper's) and one condition (leg 2
 # disabled), 6 runs: enough to stop it with runs complete, runs half done and runs not started.
-INTERRUPTED_RUNS = len(labels.STRATEGIES) * 2
+INTERRUPTED_RUNS = len(SWEEP_STRATEGIES) * 2
 COMMAND = ("--cores", "2", "--config", "scale=smoke", "conditions=[2]", "--", "reports/figures")
 # The engine's path through the pipeline needs no second condition: the leg-disabled one, which
 # also exercises the disabled leg's robustness tests, 6 runs.
 MUJOCO_CONDITIONS = ("2",)
-MUJOCO_RUNS = len(labels.STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
+MUJOCO_RUNS = len(SWEEP_STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
 MUJOCO_COMMAND = (
     "--cores",
     "2",
@@ -123,7 +123,7 @@ def check_figures_and_table(
     for fitness in fitnesses:
         assert f"Engine {engine}, fitness {fitness}, scale smoke" in text
         finals = pd.read_parquet(summary_dir(workdir, engine, fitness) / "finals.parquet")
-        runs = len(labels.STRATEGIES) * len(conditions) * 2
+        runs = len(SWEEP_STRATEGIES) * len(conditions) * 2
         assert len(finals) == runs and set(finals["engine"]) == {engine}
         assert set(finals["fitness"]) == {fitness}
         rows = blocks[labels.fitness_label(fitness)]
@@ -131,7 +131,7 @@ def check_figures_and_table(
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
         for ablate in conditions:
             cells = rows[labels.condition_label(ablate)]
-            for i, strategy in enumerate(labels.STRATEGIES):
+            for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(cells[2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}", (fitness, cells[2 * i])
@@ -204,7 +204,7 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
         for family, line in zip(robustness_tests.FAMILIES, block, strict=True):
             cells = line.removesuffix(r" \\").split(" & ")
             assert cells[0] == family
-            for j, strategy in enumerate(labels.STRATEGIES):
+            for j, strategy in enumerate(SWEEP_STRATEGIES):
                 assert f"{numbers.loc[family, f'{strategy}_median']:.2f}" in cells[1 + j]
         check_figure(smoke_pipeline / "reports" / "figures", f"pybullet/{fitness}/robustness")
     reports = smoke_pipeline / "reports"
@@ -237,12 +237,12 @@ def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeli
     assert list(blocks) == [labels.fitness_label(f) for f in FITNESSES]
     for fitness in FITNESSES:
         gaits = pd.read_parquet(summary_dir(smoke_pipeline, "pybullet", fitness) / "gaits.parquet")
-        assert set(gaits["strategy"]) == set(labels.STRATEGIES)
+        assert set(gaits["strategy"]) == set(SWEEP_STRATEGIES)
         assert set(gaits["engine"]) == {"pybullet"} and set(gaits["fitness_name"]) == {fitness}
         # each block's tripod index cells are its own fitness's numbers
         rows = blocks[labels.fitness_label(fitness)]
         for number in gaits.itertuples():
-            i = labels.STRATEGIES.index(number.strategy) * 3
+            i = SWEEP_STRATEGIES.index(number.strategy) * 3
             cell = rows[labels.condition_label(number.ablate)][i]
             if pd.notna(number.tripod_index_mean):
                 assert cell.startswith(f"${number.tripod_index_mean:.2f}"), (fitness, cell)

@@ -24,6 +24,7 @@ from support.report import (
     table_blocks,
     table_rows,
 )
+from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.config import robot
 from hexapod_ga.report import aggregate, figures, labels, stats, table
@@ -61,7 +62,7 @@ def fabricate_sweep(
             engine=engine,
             fitness=fitness,
         )
-        for strategy in labels.STRATEGIES
+        for strategy in SWEEP_STRATEGIES
         for ablate in conditions
         for seed in SEEDS
     ]
@@ -177,7 +178,7 @@ def test_finals_name_each_run_folder_and_meta_lists_every_run(summary, sweep):
     _, finals, meta = summary
     assert sorted(finals["run"]) == sorted(map(str, sweep))
     assert meta["seeds"] == list(SEEDS)
-    assert meta["strategies"] == list(labels.STRATEGIES)
+    assert meta["strategies"] == list(SWEEP_STRATEGIES)
     assert meta["conditions"] == list(labels.CONDITIONS)
     assert (meta["budget"], meta["window"], meta["scale"]) == (BUDGET, WINDOW, SCALE)
     assert (meta["engine"], meta["fitness"]) == (ENGINE, FITNESS)
@@ -432,7 +433,8 @@ def test_each_strategy_keeps_its_colour_in_every_figure(summary):
         colours = {
             line.get_label().split(" (n=")[0]: line.get_color() for line in fig.axes[0].lines
         }
-        assert colours == labels.STRATEGY_COLOURS
+        assert colours == {s: labels.STRATEGY_COLOURS[s] for s in SWEEP_STRATEGIES}
+        assert len(set(colours.values())) == len(colours)  # and no two strategies share one
         figures.plt.close(fig)
 
 
@@ -643,7 +645,7 @@ def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
         rows = blocks[name]
         assert list(rows) == [labels.condition_label(a) for a in labels.CONDITIONS]
         for ablate in labels.CONDITIONS:
-            for i, strategy in enumerate(labels.STRATEGIES):
+            for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(rows[labels.condition_label(ablate)][2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}"
@@ -756,7 +758,7 @@ def test_two_fitnesses_table_shows_each_fitnesss_numbers_in_its_own_block(fitnes
         _, finals, _ = read_summary(summaries[fitness])
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
         for ablate in FEW_CONDITIONS:
-            for i, strategy in enumerate(labels.STRATEGIES):
+            for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(blocks[name][labels.condition_label(ablate)][2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}"

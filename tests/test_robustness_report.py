@@ -14,7 +14,7 @@ import pytest
 from support import fabricate
 from support.gaits import fabricate_gaits
 from support.report import compile_together, pdf_pages
-from support.workflow import SNAKEMAKE, planned_jobs
+from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 
 from hexapod_ga.config import robot
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
@@ -25,7 +25,7 @@ from hexapod_ga.report import robustness_summary as report
 from hexapod_ga.runfolder import atomic, layout
 
 SCALE, ENGINE = "demo", "pybullet"
-STRATEGIES = labels.STRATEGIES
+STRATEGIES = SWEEP_STRATEGIES
 CONDITIONS = ("none", "2")
 SEEDS = (0, 1, 2)
 KEEPS = {"decentralized": 0.9, "coev": 0.7, "centralized": 0.6}  # made-up typical fraction kept
@@ -40,7 +40,7 @@ def fabricate_tests(run: Path, engine: str = ENGINE, reproduced: bool = True) ->
     disabled = None if ablate == "none" else int(ablate)
     tests = robustness_tests.robustness_tests(EvaluationSettings(ablate=disabled))
     rng = np.random.default_rng(
-        [seed, labels.STRATEGIES.index(strategy), labels.CONDITIONS.index(ablate)]
+        [seed, SWEEP_STRATEGIES.index(strategy), labels.CONDITIONS.index(ablate)]
     )
     own = float(best["fitness"])
     fitnesses = own * np.clip(rng.normal(KEEPS[strategy], 0.1, len(tests)), 0, None)

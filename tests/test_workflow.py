@@ -15,6 +15,7 @@ from support.report import CELL, compile_latex, table_blocks
 from support.workflow import (
     REPO,
     SLURM_PROFILE,
+    SWEEP_STRATEGIES,
     planned_jobs,
     snakemake,
 )
@@ -159,7 +160,7 @@ def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
         "figures": 1,
     }
     commands = evolve_commands(out.stdout)
-    for strategy in labels.STRATEGIES:
+    for strategy in SWEEP_STRATEGIES:
         for ablate in ("none", "2"):
             assert sum(f"strategy={strategy} ablate={ablate} " in c for c in commands) == 4
 

@@ -28,6 +28,7 @@ from hexapod_ga.config.settings import (
 from hexapod_ga.evolve.compose import register_configs
 from hexapod_ga.report import labels
 from hexapod_ga.runfolder import atomic, layout
+from support.workflow import SWEEP_STRATEGIES
 
 _LEVEL = {"decentralized": 12.0, "coev": 9.0, "centralized": 7.0}  # metres, made up
 _ENGINE_LEVEL = {"pybullet": 1.0, "mujoco": 0.8}  # made up, so that the engines' numbers differ
@@ -68,7 +69,7 @@ def _rng(engine: str, strategy: str, ablate: str, seed: int, fitness: str) -> np
     return np.random.default_rng(
         [
             seed,
-            labels.STRATEGIES.index(strategy),
+            SWEEP_STRATEGIES.index(strategy),
             labels.CONDITIONS.index(ablate),
             labels.ENGINES.index(engine),
             labels.FITNESSES.index(fitness),

@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import yaml
+
 from hexapod_ga.config import choices, robot
 
 REPO = robot.REPO_ROOT
@@ -64,3 +66,7 @@ SMOKE_PIPELINE = (
 
 # The engines: the tests that simulate run once in each
 ENGINES = list(choices.ENGINES)
+# The strategies of the default sweep (conf/sweep.yaml): the runs the tests make up or make
+SWEEP_STRATEGIES: tuple[str, ...] = tuple(
+    yaml.safe_load((robot.REPO_ROOT / "conf" / "sweep.yaml").read_text())["strategies"]
+)

@@ -194,28 +194,63 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     run_dir.mkdir(parents=True, exist_ok=True)
     # one process per run folder, until this one ends; RunFolderBusy if another runs it
     RunFolderLock.hold(run_dir)
-    manifest_path = run_dir / layout.MANIFEST
-    checkpoint_path = run_dir / layout.CHECKPOINT
-    outputs = [layout.EVALUATIONS, layout.GENERATIONS, layout.BEST, layout.MANIFEST]
-    if manifest_path.exists() and all((run_dir / name).exists() for name in outputs):
-        manifest = atomic.read_json(manifest_path)
-        if manifest.get("status") == "complete":
-            if manifest.get("config") != resolved_config:
-                raise RuntimeError(
-                    f"{run_dir} holds a complete run made with another configuration; "
-                    "choose another out= or remove the folder"
-                )
-            log.info("run already complete: %s (nothing to do)", run_dir)
-            Journal(run_dir / layout.JOURNAL).remove()  # left by a kill at the very end
-            checkpoint_path.unlink(missing_ok=True)
-            return run_dir
-
-    ablate = parse_ablate(cfg.ablate)
-    strategy = make_strategy(cfg.strategy, cfg.ga, ablate, _seeded_rng(cfg.seed))
+    if _already_complete(run_dir, resolved_config):
+        return run_dir
+    strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(cfg.seed))
     n_generations = generations_in_budget(cfg.budget, strategy.evaluations_per_generation)
     total = n_generations * strategy.evaluations_per_generation
     journal = Journal(run_dir / layout.JOURNAL)
+    state, manifest, resumed_records = _start_or_resume(
+        cfg, run_dir, resolved_config, strategy, journal, total
+    )
+    memo = GaitMemo() if cfg.reuse else None
+    if memo is not None and resumed_records is not None:
+        memo.add_records(resumed_records)
+    progress = Progress(total, state.evaluations, cfg.progress)
+    try:
+        _generations(
+            cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
+        )
+    except BaseException as exc:
+        progress.close()
+        interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
+        manifest.update(
+            status="failed",
+            error=("interrupted" if interrupted else repr(exc)) + "; resumable from checkpoint",
+            evaluations=state.evaluations,
+        )
+        atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
+        raise
+    progress.close()
+    _finish(cfg, run_dir, state, journal, manifest)
+    return run_dir
 
+
+def _already_complete(run_dir: Path, resolved_config: dict[str, Any]) -> bool:
+    """Whether the folder holds this run, complete (then the leftovers of a kill at its very end
+    go); RuntimeError if it holds a complete run of another configuration."""
+    outputs = [layout.EVALUATIONS, layout.GENERATIONS, layout.BEST, layout.MANIFEST]
+    if not all((run_dir / name).exists() for name in outputs):
+        return False
+    manifest = atomic.read_json(run_dir / layout.MANIFEST)
+    if manifest.get("status") != "complete":
+        return False
+    if manifest.get("config") != resolved_config:
+        raise RuntimeError(
+            f"{run_dir} holds a complete run made with another configuration; "
+            "choose another out= or remove the folder"
+        )
+    log.info("run already complete: %s (nothing to do)", run_dir)
+    Journal(run_dir / layout.JOURNAL).remove()
+    (run_dir / layout.CHECKPOINT).unlink(missing_ok=True)
+    return True
+
+
+def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
+    """The run's state, its manifest (written, status running) and, on resume with reuse, the
+    journal's committed records; from the checkpoint if there is one."""
+    manifest_path = run_dir / layout.MANIFEST
+    checkpoint_path = run_dir / layout.CHECKPOINT
     if checkpoint_path.exists():
         saved = atomic.read_checkpoint(checkpoint_path)  # atomic.DamagedRunFile if damaged
         if saved["config"] != resolved_config:
@@ -239,48 +274,42 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         manifest = new_manifest(resolved_config)
     manifest["status"] = "running"
     atomic.atomic_write_json(manifest_path, manifest)
+    return state, manifest, resumed_records
 
-    memo = GaitMemo() if cfg.reuse else None
-    if memo is not None and resumed_records is not None:
-        memo.add_records(resumed_records)
+
+def _generations(
+    cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
+):
+    """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget."""
     session_start = time.monotonic()
-    progress = Progress(total, state.evaluations, cfg.progress)
-    try:
-        with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
-            while strategy.generation < n_generations:
-                batch = strategy.ask()
-                result = evaluate_batch(evaluator, batch.genomes, memo)
-                _report_unstable(run_dir, state.evaluations, result)
-                strategy.tell(result.fitness)
-                _record_batch(state, batch, result, journal, session_start)
-                state.strategy = strategy.state()
-                atomic.atomic_write_pickle(
-                    checkpoint_path, {"config": resolved_config, "state": state}
-                )
-                progress.update(state.evaluations, len(result.fitness), state.best_fitness)
-    except BaseException as exc:
-        progress.close()
-        interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
-        manifest.update(
-            status="failed",
-            error=("interrupted" if interrupted else repr(exc)) + "; resumable from checkpoint",
-            evaluations=state.evaluations,
-        )
-        atomic.atomic_write_json(manifest_path, manifest)
-        raise
-    progress.close()
+    checkpoint_path = run_dir / layout.CHECKPOINT
+    with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
+        while strategy.generation < n_generations:
+            batch = strategy.ask()
+            result = evaluate_batch(evaluator, batch.genomes, memo)
+            _report_unstable(run_dir, state.evaluations, result)
+            strategy.tell(result.fitness)
+            _record_batch(state, batch, result, journal, session_start)
+            state.strategy = strategy.state()
+            atomic.atomic_write_pickle(checkpoint_path, {"config": resolved_config, "state": state})
+            progress.update(state.evaluations, len(result.fitness), state.best_fitness)
 
-    # Order matters for Snakemake, which takes a job as done when its declared outputs exist
-    # (evaluations, generations, best.json; the manifest is not declared, as it exists from the
-    # start): the manifest says complete before best.json, the last output, appears; the
-    # checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
+
+def _finish(cfg: RunConfig, run_dir: Path, state: RunState, journal: Journal, manifest) -> None:
+    """The run's tables, its manifest saying complete, best.json; then the journal and the
+    checkpoint go.
+
+    Order matters for Snakemake, which takes a job as done when its declared outputs exist
+    (evaluations, generations, best.json; the manifest is not declared, as it exists from the
+    start): the manifest says complete before best.json, the last output, appears; the
+    checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
+    """
     _write_tables(cfg, run_dir, state, journal)
     manifest.update(status="complete", finished=now(), evaluations=state.evaluations)
-    atomic.atomic_write_json(manifest_path, manifest)
+    atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
     _write_best(cfg, run_dir, state)
     journal.remove()
-    checkpoint_path.unlink(missing_ok=True)
-    return run_dir
+    (run_dir / layout.CHECKPOINT).unlink(missing_ok=True)
 
 
 def _report_unstable(run_dir: Path, first: int, result: BatchResult) -> None:

@@ -58,7 +58,7 @@ from scipy.spatial.transform import Rotation
 from hexapod_ga.config import robot
 from hexapod_ga.replay.gait_measures import TRIPOD_COLOURS, TRIPOD_OF_LEG, tilt_deg
 from hexapod_ga.runfolder import atomic
-from hexapod_ga.sim import Rollout
+from hexapod_ga.sim import Rollout, Traces
 from hexapod_ga.sim.simulator import Ending
 
 APPLICATION_ID = "hexapod_ga"
@@ -210,12 +210,22 @@ def log_gait(
         raise ValueError("the rollout has no traces: simulate it with record=True")
     urdf_path = Path(urdf_path)
     times = rr.TimeColumn(SIM_TIME, duration=traces.time)
-    n = len(traces.time)
 
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log_file_from_path(urdf_path, static=True)
+    _log_pose(rec, traces, times, urdf_path)
+    path = _log_path(rec, rollout)
+    _log_joints(rec, traces, times)
+    _log_contacts(rec, traces, times, info)
+    _log_tilt(rec, traces, times, info)
+    _log_ending(rec, rollout, path)
+    if generations is not None and len(generations):
+        _log_fitness_curve(rec, generations)
 
-    # The robot's pose: body link frame in the world, each joint from its measured angle.
+
+def _log_pose(rec: rr.RecordingStream, traces: Traces, times, urdf_path: Path) -> None:
+    """The robot's pose: body link frame in the world, each joint from its measured angle."""
+    n = len(traces.time)
     xyz, rpy = root_inertial_origin(urdf_path)
     position, quaternion = body_link_poses(traces.base_position, traces.base_orientation, xyz, rpy)
     rec.send_columns(
@@ -242,7 +252,9 @@ def log_gait(
             columns=joint.compute_transform_columns(angles.tolist(), clamp=False),
         )
 
-    # The body's path on the ground and its start.
+
+def _log_path(rec: rr.RecordingStream, rollout: Rollout) -> np.ndarray:
+    """The body's path on the ground and its start; returns the path."""
     path = np.asarray(rollout.gps, dtype=float).copy()
     path[:, 2] = 0.0
     rec.log("world/path", rr.LineStrips3D([path], radii=0.03, colors=[(40, 40, 40)]), static=True)
@@ -252,7 +264,11 @@ def log_gait(
         static=True,
     )
 
-    # Joint angles.
+    return path
+
+
+def _log_joints(rec: rr.RecordingStream, traces: Traces, times) -> None:
+    """Commanded and measured joint angles."""
     for leg in range(robot.N_LEGS):
         for joint in range(robot.N_JOINTS_PER_LEG):
             colour = JOINT_COLOURS[joint]
@@ -276,7 +292,10 @@ def log_gait(
                     columns=rr.Scalars.columns(scalars=series[:, leg, joint]),
                 )
 
-    # Foot contacts: 0/1 plots and a state timeline (footfall diagram).
+
+def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: RecordingInfo) -> None:
+    """Foot contacts: 0/1 plots and a state timeline (footfall diagram)."""
+    n = len(traces.time)
     contacts = np.asarray(traces.foot_contact, dtype=bool)
     for leg in range(robot.N_LEGS):
         label = robot.leg_label(leg) + (" disabled" if leg == info.disabled else "")
@@ -314,7 +333,10 @@ def log_gait(
             columns=rr.StateChange.columns(state=np.where(x[changes], "stance", "swing").tolist()),
         )
 
-    # The body's tilt, and why and where the evaluation ended.
+
+def _log_tilt(rec: rr.RecordingStream, traces: Traces, times, info: RecordingInfo) -> None:
+    """The body's tilt, and the fall limit beside it."""
+    n = len(traces.time)
     tilt = tilt_deg(traces.base_orientation)
     rec.log("body/tilt", rr.SeriesLines(colors=[(80, 80, 80)], names=["tilt"]), static=True)
     rec.send_columns("body/tilt", indexes=[times], columns=rr.Scalars.columns(scalars=tilt))
@@ -329,6 +351,12 @@ def log_gait(
             indexes=[times],
             columns=rr.Scalars.columns(scalars=np.full(n, info.tilt_limit_deg)),
         )
+
+
+def _log_ending(rec: rr.RecordingStream, rollout: Rollout, path: np.ndarray) -> None:
+    """Why and where the evaluation ended, at its last simulated step."""
+    traces = rollout.traces
+    n = len(traces.time)
     end_time = float(traces.time[-1]) if n else 0.0
     if rollout.ending is Ending.window:
         text, level = f"the window ran to its end ({end_time:.2f} s)", rr.TextLogLevel.INFO
@@ -347,33 +375,34 @@ def log_gait(
     rec.log("ending", rr.TextLog(text, level=level))
     rec.reset_time()
 
-    # The run's fitness curve.
-    if generations is not None and len(generations):
-        gen_values = generations["effective_generation"].to_numpy()
-        gen = rr.TimeColumn(GENERATION, sequence=gen_values)
-        for column, name, colour in (
-            ("fitness_mean", "mean", (1, 115, 178)),
-            ("fitness_max", "max", (222, 143, 5)),
-            ("best_so_far", "best so far", (2, 158, 115)),
-        ):
-            if column not in generations:
-                continue
-            entity = f"fitness/{column.removeprefix('fitness_')}"
-            values = generations[column].to_numpy(dtype=float)
-            rec.log(entity, rr.SeriesLines(colors=[colour], names=[name]), static=True)
-            rec.send_columns(entity, indexes=[gen], columns=rr.Scalars.columns(scalars=values))
-            if column != "best_so_far":  # max and mean as bars side by side, not overlapping
-                shift = -0.2 if column == "fitness_max" else 0.2
-                rec.log(
-                    f"fitness_bars/{name}",
-                    rr.BarChart(
-                        values,
-                        color=colour,
-                        abscissa=gen_values + shift,
-                        widths=np.full(len(values), 0.4),
-                    ),
-                    static=True,
-                )
+
+def _log_fitness_curve(rec: rr.RecordingStream, generations: pd.DataFrame) -> None:
+    """The run's fitness curve, on the timeline ``generation`` and as static bars."""
+    gen_values = generations["effective_generation"].to_numpy()
+    gen = rr.TimeColumn(GENERATION, sequence=gen_values)
+    for column, name, colour in (
+        ("fitness_mean", "mean", (1, 115, 178)),
+        ("fitness_max", "max", (222, 143, 5)),
+        ("best_so_far", "best so far", (2, 158, 115)),
+    ):
+        if column not in generations:
+            continue
+        entity = f"fitness/{column.removeprefix('fitness_')}"
+        values = generations[column].to_numpy(dtype=float)
+        rec.log(entity, rr.SeriesLines(colors=[colour], names=[name]), static=True)
+        rec.send_columns(entity, indexes=[gen], columns=rr.Scalars.columns(scalars=values))
+        if column != "best_so_far":  # max and mean as bars side by side, not overlapping
+            shift = -0.2 if column == "fitness_max" else 0.2
+            rec.log(
+                f"fitness_bars/{name}",
+                rr.BarChart(
+                    values,
+                    color=colour,
+                    abscissa=gen_values + shift,
+                    widths=np.full(len(values), 0.4),
+                ),
+                static=True,
+            )
 
 
 def recording_bytes(

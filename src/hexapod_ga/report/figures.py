@@ -184,35 +184,18 @@ def draw_final_best(ax: plt.Axes, finals: pd.DataFrame, meta: dict, legend: bool
     order = [labels.condition_label(a) for a in meta["conditions"]]
     strategies = meta["strategies"]
     palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
-    sns.stripplot(
-        data=frame,
+    output.dots_and_bars(
+        ax,
+        frame,
         x="condition",
         y="best_fitness_common",
-        hue="strategy",
         order=order,
-        hue_order=strategies,
+        strategies=strategies,
         palette=palette,
-        dodge=True,
         jitter=0.15,
         size=5,
-        legend=legend,
-        ax=ax,
-    )
-    sns.pointplot(
-        data=frame,
-        x="condition",
-        y="best_fitness_common",
-        hue="strategy",
-        order=order,
-        hue_order=strategies,
-        palette=palette,
-        dodge=0.8 - 0.8 / max(len(strategies), 1),
-        errorbar=None,
-        markers="_",
         markersize=16,
-        linestyle="none",
-        legend=False,
-        ax=ax,
+        legend=legend,
     )
     ax.set_xlabel("")
     ax.set_ylabel("best fitness (m)")

@@ -1,4 +1,5 @@
-"""How the report writes what people look at: figures as PDF and PNG, tables as booktabs LaTeX.
+"""How the report writes what people look at: figures as PDF and PNG, tables as booktabs LaTeX,
+and the pieces they share: the dot-and-bar panel, the number cells.
 
 Both are written atomically (``hexapod_ga.runfolder``) and carry no dates, so the same summary
 gives the same bytes.
@@ -11,7 +12,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pandas as pd
+import seaborn as sns
 
 from hexapod_ga.runfolder import atomic
 
@@ -99,3 +102,49 @@ def block_rows(
         for _, row in table.iterrows():
             body.append(" & ".join(cells(row)) + r" \\")
     return body
+
+
+def dots_and_bars(
+    ax: plt.Axes,
+    data: pd.DataFrame,
+    *,
+    x: str,
+    y: str,
+    order: Sequence[str],
+    strategies: Sequence[str],
+    palette: dict[str, str],
+    estimator: str = "mean",
+    jitter: float,
+    size: float,
+    markersize: float,
+    legend: bool = False,
+) -> None:
+    """One dot per run and a bar at the ``estimator`` over them, per ``x`` category and
+    strategy (side by side), on one axes: the final-best and the robustness figures' panels."""
+    common = dict(
+        data=data, x=x, y=y, hue="strategy", order=order, hue_order=strategies, palette=palette
+    )
+    sns.stripplot(**common, dodge=True, jitter=jitter, size=size, legend=legend, ax=ax)
+    sns.pointplot(
+        **common,
+        dodge=0.8 - 0.8 / max(len(strategies), 1),
+        estimator=estimator,
+        errorbar=None,
+        markers="_",
+        markersize=markersize,
+        linestyle="none",
+        legend=False,
+        ax=ax,
+    )
+
+
+def fixed(value: float | None) -> str | None:
+    """Two decimals, or None for a missing number."""
+    if value is None or not np.isfinite(value):
+        return None
+    return f"{value:.2f}"
+
+
+def p_value_cell(text: str) -> str:
+    """A p-value's text (``labels.p_value_text``) as a LaTeX cell: its ``<`` in math mode."""
+    return f"${text}$" if text.startswith("<") else text

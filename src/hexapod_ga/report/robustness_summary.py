@@ -236,17 +236,16 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
 
 
 def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
-    medians = {s: _fixed(row.get(f"{s}_median", np.nan)) for s in strategies}
+    medians = {s: output.fixed(row.get(f"{s}_median", np.nan)) for s in strategies}
     shown = [float(m) for m in medians.values() if m is not None]
-    best = _fixed(max(shown)) if shown else None
+    best = output.fixed(max(shown)) if shown else None
     cells = [row["family"]]
     for s in strategies:
         m = medians[s]
         cells.append("--" if m is None else (rf"$\mathbf{{{m}}}$" if m == best else f"${m}$"))
     if compare:
-        p = row["p_holm"]
-        p_text = "--" if not np.isfinite(p) else ("$<0.001$" if p < 0.001 else f"{p:.3f}")
-        cells += [p_text, _fixed(row["a12"]) or "--"]
+        p_text = output.p_value_cell(labels.p_value_text(row["p_holm"]))
+        cells += [p_text, output.fixed(row["a12"]) or "--"]
     return cells
 
 
@@ -280,12 +279,6 @@ def _caption(parts: Sequence[tuple[pd.DataFrame, dict]], compare: bool) -> str:
     return text
 
 
-def _fixed(value: float | None) -> str | None:
-    if value is None or not np.isfinite(value):
-        return None
-    return f"{value:.2f}"
-
-
 # -- the figure ---------------------------------------------------------------------------
 def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
     """Fraction kept per test family, strategies side by side, one dot per seed, one panel per
@@ -308,26 +301,18 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
     )
     for ax, ablate in zip(axes.flat, conditions, strict=False):
         one = fractions[fractions["ablate"] == ablate]
-        common = dict(
-            data=one,
+        output.dots_and_bars(
+            ax,
+            one,
             x="family_label",
             y="fraction_kept",
-            hue="strategy",
             order=order,
-            hue_order=strategies,
+            strategies=strategies,
             palette=palette,
-            legend=False,
-            ax=ax,
-        )
-        sns.stripplot(**common, dodge=True, jitter=0.12, size=4)
-        sns.pointplot(
-            **common,
-            dodge=0.8 - 0.8 / max(len(strategies), 1),
             estimator="median",
-            errorbar=None,
-            markers="_",
+            jitter=0.12,
+            size=4,
             markersize=14,
-            linestyle="none",
         )
         ax.axhline(1.0, color="grey", lw=0.8, ls="--", zorder=0)
         ax.set_title(labels.condition_label(ablate), fontsize="medium")

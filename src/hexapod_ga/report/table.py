@@ -138,16 +138,21 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
 
 def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
     """One condition's cells: its label, then per strategy fitness and g90, then the test."""
-    means = {s: _fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
+    means = {s: output.fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
     shown = [float(m) for m in means.values() if m is not None]
     best = max(shown) if shown else None
     cells = [labels.condition_label(row["ablate"])]
     for s in strategies:
         sd = row.get(f"{s}_sd", np.nan)
-        cells.append(_mean_sd(means[s], sd, bold=means[s] is not None and means[s] == _fixed(best)))
+        cells.append(
+            _mean_sd(means[s], sd, bold=means[s] is not None and means[s] == output.fixed(best))
+        )
         cells.append(_generations(row.get(f"{s}_g90", np.nan)))
     if compare:
-        cells += [_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
+        cells += [
+            output.p_value_cell(labels.p_value_text(row["p_holm"])),
+            output.fixed(row["a12"]) or "--",
+        ]
     return cells
 
 
@@ -209,17 +214,10 @@ def _sample(finals: pd.DataFrame, strategy: str, ablate: str) -> np.ndarray:
     return finals.loc[chosen, "best_fitness_common"].to_numpy(dtype=float)
 
 
-def _fixed(value: float | None) -> str | None:
-    """Two decimals, or None for a missing number."""
-    if value is None or not np.isfinite(value):
-        return None
-    return f"{value:.2f}"
-
-
 def _mean_sd(mean: str | None, sd: float, bold: bool) -> str:
     if mean is None:
         return "--"
-    sd_text = _fixed(sd)
+    sd_text = output.fixed(sd)
     if bold:
         mean = rf"\mathbf{{{mean}}}"
         sd_text = sd_text and rf"\mathbf{{{sd_text}}}"
@@ -230,12 +228,6 @@ def _generations(value: float) -> str:
     if not np.isfinite(value):
         return "--"
     return f"{value:g}"
-
-
-def _p_value(p: float) -> str:
-    """:func:`labels.p_value_text`, its ``<`` in math mode."""
-    text = labels.p_value_text(p)
-    return f"${text}$" if text.startswith("<") else text
 
 
 def main(argv: Sequence[str] | None = None) -> None:
