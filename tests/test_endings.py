@@ -18,7 +18,7 @@ from hexapod_ga.config import robot
 from hexapod_ga.config.settings import FallConfig, FitnessConfig, FitnessName
 from hexapod_ga.evaluate.fitness import FAILED_FITNESS, max_horizontal_distance
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator
-from hexapod_ga.replay.gait_measures import tilt_deg
+from hexapod_ga.replay.body_measures import tilt_deg
 from hexapod_ga.runfolder import layout
 from hexapod_ga.sim.simulator import (
     MAX_BODY_SPEED,

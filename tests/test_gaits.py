@@ -22,6 +22,7 @@ from support.gaits import (
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine
 from hexapod_ga.replay import best_gait, gait_measures
+from hexapod_ga.report import footfalls
 from hexapod_ga.report import gait_summary as report_gaits
 from hexapod_ga.runfolder import atomic
 
@@ -220,7 +221,7 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
 
     frame, contacts = report_gaits.read_runs([run])
     stem = f"footfall_{engine}_paper_paper_decentralized_ablate-none_seed-0"  # fitness, scale
-    bars = report_gaits.footfall_bars(contacts[stem], float(frame.loc[0, "control_step"]))
+    bars = footfalls.footfall_bars(contacts[stem], float(frame.loc[0, "control_step"]))
     # rasterise the bars the diagram draws, at 10 ms
     t = np.arange(0, 20.0, 0.01)
     down = np.array([[any(s <= x < s + d for s, d in bars[leg]) for x in t] for leg in range(6)])
@@ -230,7 +231,7 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
         for i in legs[1:]:
             assert np.corrcoef(down[legs[0]], down[i])[0, 1] > 0.7
 
-    written = report_gaits.write_footfall_figures(frame, contacts, tmp_path / "figures")
+    written = footfalls.write_footfall_figures(frame, contacts, tmp_path / "figures")
     assert sorted(p.name for p in written) == [f"{stem}.pdf", f"{stem}.png"]
     assert written[0].read_bytes().startswith(b"%PDF")
     assert written[1].read_bytes().startswith(b"\x89PNG")

@@ -21,7 +21,7 @@ from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine
 from hexapod_ga.evaluate import gait_evaluator
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator
-from hexapod_ga.replay import best_gait, recording
+from hexapod_ga.replay import best_gait, recording, viewer_layout
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.sim.simulator import MotorPlan
 
@@ -329,7 +329,7 @@ def test_recordings_made_in_parallel_use_streams_of_their_own(smoke_run, tmp_pat
     result = best_gait.replay(smoke_run)
 
     def write(i: int) -> Path:
-        info = recording.RecordingInfo(title=f"gait {i}", fitness=result.fitness, disabled=i)
+        info = viewer_layout.RecordingInfo(title=f"gait {i}", fitness=result.fitness, disabled=i)
         return recording.write_recording(
             tmp_path / f"{i}.rrd", result.rollout, info, recording_id=f"gait-{i}"
         )

@@ -23,7 +23,7 @@ from hexapod_ga.evaluate.gait_evaluator import (
     evaluation_settings,
 )
 from hexapod_ga.evolve.compose import compose_config, to_run_config
-from hexapod_ga.replay import robustness_tests
+from hexapod_ga.replay import robustness_command, robustness_tests
 from hexapod_ga.runfolder import atomic, layout
 
 LEGS = robot.LEG_NAMES
@@ -201,7 +201,7 @@ def make_run_folder(folder: Path, genome: np.ndarray, *overrides: str) -> Path:
 def tested_run(tmp_path_factory, random_genomes) -> Path:
     folder = tmp_path_factory.mktemp("run") / "run"
     make_run_folder(folder, random_genomes[5], "scale=smoke", "strategy=coev", "ablate=4", "seed=3")
-    assert robustness_tests.main([str(folder)]) == 0
+    assert robustness_command.main([str(folder)]) == 0
     return folder
 
 
@@ -238,7 +238,7 @@ def test_the_command_writes_one_row_per_test_with_the_runs_identity(tested_run, 
 @pytest.mark.sim
 def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, tmp_path):
     first = (tested_run / layout.ROBUSTNESS).read_bytes()
-    assert robustness_tests.main([str(tested_run)]) == 0
+    assert robustness_command.main([str(tested_run)]) == 0
     assert (tested_run / layout.ROBUSTNESS).read_bytes() == first
     assert not [p for p in tested_run.iterdir() if p.name.endswith(".tmp")]
 
@@ -246,7 +246,7 @@ def test_the_command_is_deterministic_and_leaves_no_temporary_file(tested_run, t
 @pytest.mark.slow  # real simulations
 @pytest.mark.sim
 def test_the_command_logs_each_test_as_it_goes(tested_run, capsys):
-    robustness_tests.main([str(tested_run)])
+    robustness_command.main([str(tested_run)])
     out = capsys.readouterr().out
     assert len(re.findall(r"^\[\d+/15\] ", out, re.M)) == 15
     assert "fail-RM-limp" in out and "wrote " in out
@@ -313,7 +313,7 @@ def _bad(tmp_path: Path, case: str) -> Path:
 def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, case, reason):
     folder = _bad(tmp_path, case)
     with pytest.raises(SystemExit) as exit_:
-        robustness_tests.main([str(folder)])
+        robustness_command.main([str(folder)])
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
@@ -324,6 +324,6 @@ def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, ca
 
 def test_a_usage_mistake_is_one_line_and_exit_2(capsys):
     with pytest.raises(SystemExit) as exit_:
-        robustness_tests.main(["a", "b"])
+        robustness_command.main(["a", "b"])
     assert exit_.value.code == 2
     assert capsys.readouterr().err.count("\n") == 1

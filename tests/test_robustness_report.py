@@ -19,7 +19,7 @@ from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 from hexapod_ga.config import robot
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
 from hexapod_ga.replay import robustness_tests
-from hexapod_ga.report import aggregate, labels, stats, table
+from hexapod_ga.report import aggregate, labels, robustness_figure, stats, table
 from hexapod_ga.report import gait_summary as report_gaits
 from hexapod_ga.report import robustness_summary as report
 from hexapod_ga.runfolder import atomic, layout
@@ -224,7 +224,7 @@ def test_two_engines_get_a_block_each():
 # -- the figure -------------------------------------------------------------------------------
 def test_figure_has_a_panel_per_condition_and_a_dot_per_seed_strategy_and_family(summary):
     rows, meta = summary
-    fig = report.robustness_figure(rows, meta)
+    fig = robustness_figure.robustness_figure(rows, meta)
     panels = [ax for ax in fig.axes if ax.get_visible()]
     assert [ax.get_title() for ax in panels] == [labels.condition_label(a) for a in CONDITIONS]
     for ax in panels:

@@ -3,7 +3,7 @@
 
 import sys
 
-from hexapod_ga.replay.robustness_tests import main
+from hexapod_ga.replay.robustness_command import main
 
 if __name__ == "__main__":
     sys.exit(main())

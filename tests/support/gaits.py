@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga.config import robot
-from hexapod_ga.replay import best_gait, gait_measures
+from hexapod_ga.replay import best_gait, body_measures, gait_measures
 from hexapod_ga.runfolder import atomic, layout
 
 DT, F = 0.032, 0.5
@@ -22,10 +22,10 @@ def contacts_of(phases, duty=0.5, frequency=F, steps=W):
     return gait_measures.synthetic_contacts(phases, duty, frequency, DT, steps)
 
 
-def upright_body(contacts, max_tilt_deg: float = 10.0) -> gait_measures.BodyMeasures:
+def upright_body(contacts, max_tilt_deg: float = 10.0) -> body_measures.BodyMeasures:
     """The body measures of a gait that ran its whole window upright (for made-up replays)."""
-    return gait_measures.BodyMeasures(
-        airborne_fraction=gait_measures.airborne_fraction(contacts),
+    return body_measures.BodyMeasures(
+        airborne_fraction=body_measures.airborne_fraction(contacts),
         max_tilt_deg=max_tilt_deg,
         ended="window",
         fell=False,

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import logging
 import math
-import sys
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -31,6 +30,7 @@ from hexapod_ga.config import robot
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig, parse_ablate
 from hexapod_ga.evaluate.gait_evaluator import Evaluation, evaluation_settings
 from hexapod_ga.evaluate.pool import Evaluator
+from hexapod_ga.evolve.progress import Progress
 from hexapod_ga.evolve.strategies import make_strategy
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
@@ -132,47 +132,6 @@ def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | N
         return memo.evaluate(evaluator, genomes)
     results = evaluator.evaluate(genomes)
     return BatchResult.of(results, [False] * len(results))
-
-
-class Progress:
-    """A progress bar on a terminal; plain log lines, at most every 10 s, elsewhere."""
-
-    def __init__(self, total: int, done: int, enabled: bool) -> None:
-        self.total, self.start_done = total, done
-        self.t0 = self.last = time.monotonic()
-        self.bar = None
-        self.enabled = enabled
-        if enabled and sys.stderr.isatty():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, initial=done, unit="eval", dynamic_ncols=True)
-
-    def update(self, done: int, n: int, best: float) -> None:
-        if not self.enabled:
-            return
-        if self.bar is not None:
-            self.bar.set_postfix(best=f"{best:.3f} m", refresh=False)
-            self.bar.update(n)
-            return
-        t = time.monotonic()
-        if t - self.last < 10 and done < self.total:
-            return
-        self.last = t
-        rate = (done - self.start_done) / max(t - self.t0, 1e-9)
-        left = (self.total - done) / rate if rate > 0 else float("nan")
-        log.info(
-            "%d/%d evaluations (%.0f%%), best %.3f m, %.2f evaluations/s, %.0f s left",
-            done,
-            self.total,
-            100 * done / self.total,
-            best,
-            rate,
-            left,
-        )
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
 
 
 def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:

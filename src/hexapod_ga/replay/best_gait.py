@@ -43,8 +43,9 @@ from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine, FitnessName, RunConfig, parse_ablate
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
 from hexapod_ga.evolve.compose import run_config_from_dict
-from hexapod_ga.replay import gait_measures
-from hexapod_ga.replay.recording import RecordingInfo, write_recording
+from hexapod_ga.replay import body_measures, gait_measures
+from hexapod_ga.replay.recording import write_recording
+from hexapod_ga.replay.viewer_layout import RecordingInfo
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.sim import Rollout, Traces
 from hexapod_ga.sim.simulator import Ending
@@ -75,7 +76,7 @@ class Replay:
     fitness: float
     rollout: Rollout
     measures: gait_measures.GaitMeasures
-    body: gait_measures.BodyMeasures
+    body: body_measures.BodyMeasures
 
     @property
     def matches(self) -> bool:
@@ -126,9 +127,9 @@ def replay(run_dir: Path | str) -> Replay:
         disabled=settings.ablate,
     )
     fell = fall.ending.fell
-    body = gait_measures.BodyMeasures(
-        airborne_fraction=gait_measures.airborne_fraction(rollout.traces.foot_contact),
-        max_tilt_deg=float(gait_measures.tilt_deg(rollout.traces.base_orientation).max()),
+    body = body_measures.BodyMeasures(
+        airborne_fraction=body_measures.airborne_fraction(rollout.traces.foot_contact),
+        max_tilt_deg=float(body_measures.tilt_deg(rollout.traces.base_orientation).max()),
         ended=rollout.ending.value,
         fell=fell,
         fall_time=fall.end_step * settings.sim.control_step if fell else float("nan"),
@@ -172,7 +173,7 @@ def gait_frame(
     identity: dict[str, Any],
     fitness: float,
     measures: gait_measures.GaitMeasures,
-    body: gait_measures.BodyMeasures,
+    body: body_measures.BodyMeasures,
 ) -> pd.DataFrame:
     """The ``gait.parquet`` row: the run's wildcards, the fitness, the measures, the body's."""
     row = {**identity, "fitness": float(fitness), **measures.to_row(), **body.to_row()}

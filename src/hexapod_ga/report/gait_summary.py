@@ -54,14 +54,13 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
 
-from hexapod_ga.config import robot  # noqa: E402
 from hexapod_ga.replay import gait_measures  # noqa: E402
 from hexapod_ga.report import labels, output  # noqa: E402
+from hexapod_ga.report.footfalls import FITNESS_NAME, write_footfall_figures  # noqa: E402
+from hexapod_ga.report.gait_runs import read_runs, read_summaries, write_summary  # noqa: E402
 from hexapod_ga.runfolder import atomic, layout  # noqa: E402
 
 # What `hexapod_ga.replay.best_gait` writes in each run folder (names kept in hexapod_ga.runfolder)
@@ -81,187 +80,6 @@ FALL_MEASURES: tuple[tuple[str, str, str], ...] = (
     ("max_tilt_deg", r"tilt ($^\circ$)", "{:.0f}"),
     ("fell", r"fell", "{}"),
 )
-DISABLED_COLOUR = "#949494"
-# gait.parquet written before replays named their engine is PyBullet's, the only engine then;
-# a run from before the fitness group was scored by the paper's fitness, the only one then.
-DEFAULT_ENGINE = "pybullet"
-DEFAULT_FITNESS = "paper"
-# The fitness's name in the gaits frames: `fitness` is the replayed fitness (m) in gait.parquet.
-FITNESS_NAME = layout.FITNESS_NAME
-
-
-# -- reading ------------------------------------------------------------------------------
-def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
-    """Every run's gait row (one frame) and contacts (by run key ``footfall_...`` stem)."""
-    rows: list[pd.DataFrame] = []
-    contacts: dict[str, pd.DataFrame] = {}
-    for run_dir in map(Path, run_dirs):
-        for name in (GAIT, CONTACTS):
-            if not (run_dir / name).is_file():
-                raise FileNotFoundError(
-                    f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
-                )
-        row = _with_engine(pd.read_parquet(run_dir / GAIT))
-        if FITNESS_NAME not in row:
-            row.insert(1, FITNESS_NAME, _fitness_of_run(run_dir))
-        row["run_dir"] = str(run_dir)
-        stem = footfall_stem(row.iloc[0])
-        if stem in contacts:
-            same = next(str(r.loc[0, "run_dir"]) for r in rows if footfall_stem(r.iloc[0]) == stem)
-            raise ValueError(f"{run_dir} and {same} are the same run ({stem})")
-        rows.append(row)
-        contacts[stem] = pd.read_parquet(run_dir / CONTACTS)
-    if not rows:
-        raise ValueError("no run folders given")
-    frame = pd.concat(rows, ignore_index=True)
-    frame["ablate"] = frame["ablate"].astype(str)
-    return frame, contacts
-
-
-def _with_engine(frame: pd.DataFrame) -> pd.DataFrame:
-    if "engine" not in frame:
-        frame.insert(0, "engine", DEFAULT_ENGINE)
-    return frame
-
-
-def _fitness_of_run(run_dir: Path) -> str:
-    """The run's fitness name, from its manifest's resolved config (the paper's if it has none)."""
-    manifest = run_dir / layout.MANIFEST
-    if not manifest.is_file():
-        return DEFAULT_FITNESS
-    fitness = atomic.read_json(manifest).get("config", {}).get("fitness", {})
-    return str(fitness.get("name", DEFAULT_FITNESS))
-
-
-def _setting(row: pd.Series) -> dict[str, str]:
-    """A gaits row's setting in the keys of :func:`labels.setting_label`."""
-    return {"engine": str(row["engine"]), "fitness": str(row[FITNESS_NAME])}
-
-
-def write_summary(
-    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
-) -> None:
-    """The gaits summary of a scale: one row per run, and every run's contacts in one table."""
-    atomic.atomic_write_parquet(Path(gaits_path), frame)
-    long = pd.concat(
-        [table.assign(run=stem) for stem, table in contacts.items()], ignore_index=True
-    )
-    atomic.atomic_write_parquet(Path(contacts_path), long)
-
-
-def read_summary(
-    gaits_path: Path | str, contacts_path: Path | str
-) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
-    """What ``write_summary`` wrote, as ``read_runs`` returns it."""
-    frame = _with_engine(pd.read_parquet(gaits_path))
-    if FITNESS_NAME not in frame:  # a summary from before the fitness group: the paper's
-        frame.insert(1, FITNESS_NAME, DEFAULT_FITNESS)
-    frame["ablate"] = frame["ablate"].astype(str)
-    long = pd.read_parquet(contacts_path)
-    contacts = {
-        stem: table.drop(columns="run").reset_index(drop=True)
-        for stem, table in long.groupby("run", sort=False)
-    }
-    return frame, contacts
-
-
-def read_summaries(
-    pairs: Sequence[Sequence[Path | str]],
-) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
-    """Several gaits summaries (e.g. one per setting), as one: ``(GAITS, CONTACTS)`` pairs."""
-    frames, contacts = [], {}
-    for gaits_path, contacts_path in pairs:
-        frame, more = read_summary(gaits_path, contacts_path)
-        repeated = sorted(set(contacts) & set(more))
-        if repeated:
-            raise ValueError(f"{gaits_path} repeats runs read before, e.g. {repeated[0]}")
-        frames.append(frame)
-        contacts.update(more)
-    if not frames:
-        raise ValueError("no gaits summaries given")
-    return pd.concat(frames, ignore_index=True), contacts
-
-
-def footfall_stem(row: pd.Series) -> str:
-    """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ..."""
-    return (
-        f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}_{row['strategy']}"
-        f"_ablate-{row['ablate']}_seed-{row['seed']}"
-    )
-
-
-def contact_matrix(contacts: pd.DataFrame) -> np.ndarray:
-    """(W, 6) bool from a ``contacts.parquet`` table (leg columns ``RP`` ... ``LA``)."""
-    return contacts[list(robot.LEG_NAMES)].to_numpy(dtype=bool)
-
-
-# -- footfall diagrams --------------------------------------------------------------------
-def footfall_bars(contacts: pd.DataFrame, dt: float) -> list[list[tuple[float, float]]]:
-    """Per leg, the (start, duration) bars of the diagram: the runs on the ground (s)."""
-    return gait_measures.stance_intervals(contact_matrix(contacts), dt)
-
-
-def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
-    """One gait's footfall diagram (see the module's table)."""
-    dt = float(row["control_step"])
-    bars = footfall_bars(contacts, dt)
-    disabled = None if row["ablate"] == "none" else int(row["ablate"])
-    duration = len(contacts) * dt
-    fig, ax = plt.subplots(figsize=(8.0, 3.2), layout="constrained")
-    for leg in range(robot.N_LEGS):
-        y = robot.N_LEGS - 1 - leg  # leg 0 at the top
-        colour = gait_measures.TRIPOD_COLOURS[gait_measures.TRIPOD_OF_LEG[leg]]
-        if leg == disabled:
-            colour = DISABLED_COLOUR
-            ax.axhspan(y - 0.45, y + 0.45, facecolor="none", edgecolor="0.6", hatch="//", lw=0)
-        ax.broken_barh(bars[leg], (y - 0.35, 0.7), facecolors=colour, edgecolor="none")
-    ticks = [
-        robot.leg_label(leg) + (" disabled" if leg == disabled else "")
-        for leg in range(robot.N_LEGS)
-    ]
-    ax.set_yticks(range(robot.N_LEGS), ticks[::-1])
-    ax.set_ylim(-0.6, robot.N_LEGS - 0.4)
-    ax.set_xlim(0, duration)
-    ax.set_xlabel("time in the evaluation window (s); bar: foot on the ground")
-    ax.grid(axis="y", visible=False)
-    tripod_names = [", ".join(robot.LEG_NAMES[leg] for leg in t) for t in gait_measures.TRIPODS]
-    handles = [
-        Patch(color=gait_measures.TRIPOD_COLOURS[i], label=f"tripod {'AB'[i]} ({tripod_names[i]})")
-        for i in range(2)
-    ]
-    if disabled is not None:
-        handles.append(Patch(facecolor=DISABLED_COLOUR, hatch="//", label="disabled leg"))
-    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
-    index = row["tripod_index"]
-    index_text = f"tripod index {index:.2f}" if np.isfinite(index) else "tripod index -- (short)"
-    ended = row.get("ended", "window")
-    ending = "" if ended in ("window", None) or pd.isna(ended) else f"; ended early: {ended}"
-    fig.suptitle(
-        f"{labels.setting_label(_setting(row))}, {row['scale']}, {row['strategy']}, "
-        f"{labels.condition_label(row['ablate'])}, seed {row['seed']}\n"
-        f"fitness {row['fitness']:.2f} m, {index_text}, duty factor "
-        f"{row['mean_duty_factor']:.2f}{ending}",
-        fontsize="medium",
-        x=0.01,
-        ha="left",
-    )
-    return fig
-
-
-def write_footfall_figures(
-    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], out: Path | str
-) -> list[Path]:
-    """Every run's footfall diagram into ``out`` (atomic writes); return the files."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for _, row in frame.iterrows():
-        stem = footfall_stem(row)
-        fig = footfall_figure(row, contacts[stem])
-        written += output.save_figure(fig, out, stem)
-    return written
-
-
 # -- the table ----------------------------------------------------------------------------
 SETTING_COLUMNS = ("engine", FITNESS_NAME)
 

@@ -1,0 +1,106 @@
+"""The gaits summary's input: every replayed run's ``gait.parquet`` and ``contacts.parquet``, read
+once, and the summary of a setting written and read back (:mod:`hexapod_ga.report.gait_summary`)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+
+from hexapod_ga.report.footfalls import FITNESS_NAME, footfall_stem
+from hexapod_ga.runfolder import atomic, layout
+
+# What `python -m hexapod_ga.replay` writes in each run folder
+GAIT, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
+
+# gait.parquet written before replays named their engine is PyBullet's, the only engine then;
+# a run from before the fitness group was scored by the paper's fitness, the only one then.
+DEFAULT_ENGINE = "pybullet"
+DEFAULT_FITNESS = "paper"
+
+
+def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """Every run's gait row (one frame) and contacts (by run key ``footfall_...`` stem)."""
+    rows: list[pd.DataFrame] = []
+    contacts: dict[str, pd.DataFrame] = {}
+    for run_dir in map(Path, run_dirs):
+        for name in (GAIT, CONTACTS):
+            if not (run_dir / name).is_file():
+                raise FileNotFoundError(
+                    f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
+                )
+        row = _with_engine(pd.read_parquet(run_dir / GAIT))
+        if FITNESS_NAME not in row:
+            row.insert(1, FITNESS_NAME, _fitness_of_run(run_dir))
+        row["run_dir"] = str(run_dir)
+        stem = footfall_stem(row.iloc[0])
+        if stem in contacts:
+            same = next(str(r.loc[0, "run_dir"]) for r in rows if footfall_stem(r.iloc[0]) == stem)
+            raise ValueError(f"{run_dir} and {same} are the same run ({stem})")
+        rows.append(row)
+        contacts[stem] = pd.read_parquet(run_dir / CONTACTS)
+    if not rows:
+        raise ValueError("no run folders given")
+    frame = pd.concat(rows, ignore_index=True)
+    frame["ablate"] = frame["ablate"].astype(str)
+    return frame, contacts
+
+
+def _with_engine(frame: pd.DataFrame) -> pd.DataFrame:
+    if "engine" not in frame:
+        frame.insert(0, "engine", DEFAULT_ENGINE)
+    return frame
+
+
+def _fitness_of_run(run_dir: Path) -> str:
+    """The run's fitness name, from its manifest's resolved config (the paper's if it has none)."""
+    manifest = run_dir / layout.MANIFEST
+    if not manifest.is_file():
+        return DEFAULT_FITNESS
+    fitness = atomic.read_json(manifest).get("config", {}).get("fitness", {})
+    return str(fitness.get("name", DEFAULT_FITNESS))
+
+
+def write_summary(
+    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
+) -> None:
+    """The gaits summary of a scale: one row per run, and every run's contacts in one table."""
+    atomic.atomic_write_parquet(Path(gaits_path), frame)
+    long = pd.concat(
+        [table.assign(run=stem) for stem, table in contacts.items()], ignore_index=True
+    )
+    atomic.atomic_write_parquet(Path(contacts_path), long)
+
+
+def read_summary(
+    gaits_path: Path | str, contacts_path: Path | str
+) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """What ``write_summary`` wrote, as ``read_runs`` returns it."""
+    frame = _with_engine(pd.read_parquet(gaits_path))
+    if FITNESS_NAME not in frame:  # a summary from before the fitness group: the paper's
+        frame.insert(1, FITNESS_NAME, DEFAULT_FITNESS)
+    frame["ablate"] = frame["ablate"].astype(str)
+    long = pd.read_parquet(contacts_path)
+    contacts = {
+        stem: table.drop(columns="run").reset_index(drop=True)
+        for stem, table in long.groupby("run", sort=False)
+    }
+    return frame, contacts
+
+
+def read_summaries(
+    pairs: Sequence[Sequence[Path | str]],
+) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """Several gaits summaries (e.g. one per setting), as one: ``(GAITS, CONTACTS)`` pairs."""
+    frames, contacts = [], {}
+    for gaits_path, contacts_path in pairs:
+        frame, more = read_summary(gaits_path, contacts_path)
+        repeated = sorted(set(contacts) & set(more))
+        if repeated:
+            raise ValueError(f"{gaits_path} repeats runs read before, e.g. {repeated[0]}")
+        frames.append(frame)
+        contacts.update(more)
+    if not frames:
+        raise ValueError("no gaits summaries given")
+    return pd.concat(frames, ignore_index=True), contacts
