@@ -4,6 +4,7 @@ tables built without pandas."""
 from __future__ import annotations
 
 import errno
+import hashlib
 import math
 import os
 import pickle
@@ -36,6 +37,13 @@ def test_a_checkpoint_reads_back_what_was_written(checkpoint):
     np.testing.assert_array_equal(saved["state"], STATE["state"])
 
 
+def with_header(payload: bytes) -> bytes:
+    """A payload behind the header atomic_write_pickle writes."""
+    return (
+        atomic.PICKLE_MAGIC + len(payload).to_bytes(8, "little") + hashlib.sha256(payload).digest()
+    ) + payload
+
+
 @pytest.mark.parametrize(
     ("damage", "problem"),
     [
@@ -45,9 +53,19 @@ def test_a_checkpoint_reads_back_what_was_written(checkpoint):
         (lambda data: b"\x00" * len(data), "not a file hexapod_ga wrote"),
         (lambda data: b"", "not a file hexapod_ga wrote"),
         (lambda data: pickle.dumps(STATE)[:-40], "not a file hexapod_ga wrote"),  # bare, cut
-        (lambda data: pickle.dumps([1, 2]), "no config and state in it"),
+        (lambda data: pickle.dumps(STATE), "without a header, as written by versions before"),
+        (lambda data: with_header(pickle.dumps([1, 2])), "no config and state in it"),
     ],
-    ids=["cut-in-half", "header-only", "one-bit-flipped", "zeros", "empty", "bare-cut", "other"],
+    ids=[
+        "cut-in-half",
+        "header-only",
+        "one-bit-flipped",
+        "zeros",
+        "empty",
+        "bare-cut",
+        "bare",
+        "other",
+    ],
 )
 def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, damage, problem):
     checkpoint.write_bytes(damage(checkpoint.read_bytes()))

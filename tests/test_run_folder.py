@@ -138,12 +138,15 @@ def test_a_damaged_file_gets_one_line_exit_2_and_nothing_written(
     assert snapshot(folder) == before  # no manifest update, no journal truncation, no outputs
 
 
-def test_a_checkpoint_written_before_the_header_still_resumes(tmp_path, alone):
-    # a bare pickle, as checkpoints were before the header: runs in progress keep resuming
+def test_a_checkpoint_without_a_header_gets_one_line_naming_its_version_and_exit_2(tmp_path):
     folder = killed_after_checkpoint(tmp_path, "old")
     checkpoint = folder / layout.CHECKPOINT
     bare = pickle.dumps(atomic.read_checkpoint(checkpoint), protocol=pickle.HIGHEST_PROTOCOL)
     checkpoint.write_bytes(bare)
-    resumed = evolve(*RUN, "out=old", cwd=tmp_path)
-    assert "resuming from checkpoint" in resumed.stdout + resumed.stderr
-    assert (folder / layout.EVALUATIONS).read_bytes() == alone
+    out = evolve(*RUN, "out=old", cwd=tmp_path, check=False)
+    assert out.returncode == 2
+    assert error_lines(out.stderr) == [
+        f"hexapod_ga: error: {Path('old') / layout.CHECKPOINT} is damaged (a checkpoint without a "
+        "header, as written by versions before 0.1.0: finish the run with that version); "
+        f"remove it and {layout.JOURNAL} to start the run again, or restore it from a backup"
+    ]

@@ -4,7 +4,7 @@ This module is the one place where the project fixes the order of the legs. Ever
 every log column and every figure legend takes the order and the names from here.
 
 Leg order (index: name), the order of the Webots Mantis controller, which the paper's
-"leg 0 ... leg 5" most likely follows (``shared/reference/mantis.md``):
+"leg 0 ... leg 5" most likely follows (``docs/model.md``; Webots' ``Mantis.proto``):
 
     =====  ====  ===============  ============================
     index  name  leg              coxa mount on the body (m)
@@ -35,14 +35,6 @@ REPO_ROOT = Path(__file__).resolve().parents[3]
 URDF_PATH = REPO_ROOT / "urdf" / "mantis.urdf"
 
 LEG_NAMES: tuple[str, ...] = ("RP", "RM", "RA", "LP", "LM", "LA")
-LEG_LONG_NAMES: tuple[str, ...] = (
-    "right rear",
-    "right middle",
-    "right front",
-    "left rear",
-    "left middle",
-    "left front",
-)
 JOINT_NAMES: tuple[str, ...] = ("coxa", "femur", "tibia")
 PARAM_NAMES: tuple[str, ...] = ("A", "phi", "O")
 
@@ -77,7 +69,6 @@ COXA_MOUNTS = np.array(
     ]
 )
 IS_RIGHT = np.array([True, True, True, False, False, False])
-IS_CORNER = np.array([True, False, True, True, False, True])
 
 # The standing pose (rad), chosen inside the paper's ranges: the Webots sample gait's offsets with
 # the tibia moved from -2.4 rad (outside the range) to -2.0 rad. Corner legs are splayed by 0.6 rad

@@ -1,8 +1,8 @@
 """Typed settings: Hydra structured configs, used as plain parameter objects by the science code.
 
 Each default names its source: [paper] the paper's words, [authors] the authors' public Webots
-code (``shared/reference/authors-implementation.md``), [mantis] the Webots Mantis model
-(``shared/reference/mantis.md``), [study] this project's own measurement (docs/physics-study.md),
+code (Webots; their choices are listed in ``docs/model.md``), [mantis] the Webots Mantis model
+(``docs/model.md``, from Webots' ``Mantis.proto``), [study] this project's own measurement (docs/physics-study.md),
 [choice] a choice made here where nothing else decides, with its reason in the docs.
 
 The dataclasses import nothing from Hydra: the simulator, the controller, the operators and the

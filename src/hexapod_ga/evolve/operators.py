@@ -11,7 +11,7 @@ strategy calls them.
 All functions are pure (they return new arrays and never modify their inputs) and vectorised (no
 Python loop over individuals). Randomness comes only from the ``numpy.random.Generator`` passed in.
 
-Sources of the choices (see ``shared/reference/authors-implementation.md``): roulette selection,
+Sources of the choices (the paper, and the authors' public Webots code): roulette selection,
 uniform crossover and single-point mutation are the paper's words; selection on raw fitness,
 uniform when all are zero, the top half surviving unchanged, crossover per joint triple and the
 per-joint mutation are the authors' code.

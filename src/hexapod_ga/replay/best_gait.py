@@ -54,10 +54,6 @@ RECORDING, GAIT_JSON = layout.RECORDING, layout.GAIT_JSON
 GAIT_PARQUET, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
 
 
-class ReplayMismatch(RuntimeError):
-    """The replayed fitness is not the logged one."""
-
-
 @dataclass(frozen=True)
 class Replay:
     """One replayed best gait.

@@ -146,12 +146,16 @@ def read_pickle(path: Path) -> Any:
         if hashlib.sha256(payload).digest() != data[_PICKLE_HEADER - 32 : _PICKLE_HEADER]:
             raise DamagedRunFile(path, "its data do not match its sha256: altered")
     elif data[:1] == b"\x80" and data[-1:] == pickle.STOP:
-        payload = data  # a bare pickle, as hexapod_ga wrote checkpoints before the header
+        raise DamagedRunFile(
+            path,
+            "a checkpoint without a header, as written by versions before 0.1.0: finish the run "
+            "with that version",
+        )
     else:
         raise DamagedRunFile(path, "not a file hexapod_ga wrote, or a truncated pickle")
     try:
         return pickle.loads(payload)
-    except Exception as exc:  # a bare pickle's only check: whether it loads at all
+    except Exception as exc:  # a header that checks out but a pickle this code cannot load
         raise DamagedRunFile(path, f"cannot be unpickled: {type(exc).__name__}") from None
 
 

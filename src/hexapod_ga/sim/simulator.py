@@ -216,7 +216,7 @@ def check_substeps(key: str, physics_step: float, control_step: float) -> int:
 
 
 # A body faster than this has blown up: the fastest evolved gaits throw the 236 kg body at up to
-# 4.9 m/s (shared/reference/walking-notes.md); 50 m/s is ten times that, far from any walk.
+# 4.9 m/s (docs/walking.md); 50 m/s is ten times that, far from any walk.
 MAX_BODY_SPEED = 50.0  # m/s
 
 
