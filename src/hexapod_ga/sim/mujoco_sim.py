@@ -246,21 +246,6 @@ class MujocoSimulator(Simulator):
         """Back to the saved standing state."""
         mujoco.mj_copyData(self.data, self.model, self.state)
 
-    def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
-        """Play a motor plan from the standing state.
-
-        Args:
-            plan: targets for settling + window steps and torque limits.
-            record: also return the per-step traces.
-            stop: end the evaluation at the first fall (None: only a blow-up ends it early).
-
-        Returns:
-            The GPS trace of the window up to where it ended, why it ended, and the traces if
-            asked for.
-        """
-        self.reset()
-        return self._play(plan, record, stop)
-
     def _touching(self) -> list[int]:
         """Indices (into ``self.links``, -1 for the body) of links touching the floor now."""
         d, n = self.data, self.data.ncon

@@ -180,21 +180,6 @@ class PyBulletSimulator(Simulator):
         """Back to the saved standing state."""
         p.restoreState(stateId=self.state, physicsClientId=self.client)
 
-    def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
-        """Play a motor plan from the standing state.
-
-        Args:
-            plan: targets for settling + window steps and torque limits.
-            record: also return the per-step traces (costs extra PyBullet queries).
-            stop: end the evaluation at the first fall (None: only a blow-up ends it early).
-
-        Returns:
-            The GPS trace of the window up to where it ended, why it ended, and the traces if
-            asked for.
-        """
-        self.reset()
-        return self._play(plan, record, stop)
-
     def _touching(self) -> list[int]:
         """Link indices of the robot in contact with the ground now (-1: the body)."""
         points = p.getContactPoints(self.robot, self.plane, physicsClientId=self.client)

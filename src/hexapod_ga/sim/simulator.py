@@ -159,19 +159,24 @@ class Simulator(ABC):
 
     link_names: tuple[str, ...]
 
-    @abstractmethod
     def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
         """Play a motor plan from the standing state.
 
         Args:
             plan: targets for settling + window steps and torque limits.
-            record: also return the per-step traces.
+            record: also return the per-step traces (costs the engine extra queries).
             stop: end the evaluation at the first fall (None: only a blow-up ends it early).
 
         Returns:
             The GPS trace of the window up to where it ended, why it ended, and the traces if
             asked for.
         """
+        self.reset()
+        return self._play(plan, record, stop)
+
+    @abstractmethod
+    def _play(self, plan: MotorPlan, record: bool, stop: StopRule | None = None) -> Rollout:
+        """Play a motor plan from the current state (:meth:`run` resets first)."""
 
     @abstractmethod
     def reset(self) -> None:
