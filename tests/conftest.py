@@ -40,7 +40,8 @@ def smoke_pipeline(tmp_path_factory):
 
 
 # -- the tiers: unit (no simulator), sim (simulators and the commands that run them),
-# pipeline (Snakemake, and the report's commands drawing every figure of a made-up sweep). A test is in the unit tier unless marked; a unit test that builds a
+# pipeline (Snakemake, and the report's commands drawing every figure of a made-up sweep). A
+# test is in the unit tier unless marked; a unit test that builds a
 # simulator fails, saying so.
 SIMULATOR_FIXTURES = {"evaluator", "reference_tripod"}
 

@@ -1,4 +1,5 @@
-"""Gait measures (hexapod_ga.replay.gait_measures) and the gaits report (hexapod_ga.report.gait_summary)."""
+"""Gait measures (hexapod_ga.replay.gait_measures) and the gaits report
+(hexapod_ga.report.gait_summary)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
 """The whole pipeline with the real physics at smoke scale, on the smallest sweep that still makes
-every kind of output (tests/support/workflow.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2 seeds):
+every kind of output (tests/support/workflow.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2
+seeds):
 under both fitnesses, every figure (each fitness's and their comparison), both tables with a
 block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C, started again
 with the same command; and the same smoke pipeline under MuJoCo (``engine=mujoco``).

@@ -1,4 +1,5 @@
-"""Replaying a run's best gait (hexapod_ga.replay.best_gait) and its rerun recording (.recording)."""
+"""Replaying a run's best gait (hexapod_ga.replay.best_gait) and its rerun recording
+(.recording)."""
 
 from __future__ import annotations
 

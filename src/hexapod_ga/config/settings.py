@@ -2,7 +2,8 @@
 
 Each default names its source: [paper] the paper's words, [authors] the authors' public Webots
 code (Webots; their choices are listed in ``docs/model.md``), [mantis] the Webots Mantis model
-(``docs/model.md``, from Webots' ``Mantis.proto``), [study] this project's own measurement (docs/physics-study.md),
+(``docs/model.md``, from Webots' ``Mantis.proto``), [study] this project's own measurement
+(docs/physics-study.md),
 [choice] a choice made here where nothing else decides, with its reason in the docs.
 
 The dataclasses import nothing from Hydra: the simulator, the controller, the operators and the
@@ -58,7 +59,8 @@ class DistanceKind(StrEnum):
 
 
 class FitnessName(StrEnum):
-    """Which fitness scores a gait (``hexapod_ga.evaluate.fitness``); the run folder's path carries it."""
+    """Which fitness scores a gait (``hexapod_ga.evaluate.fitness``); the run folder's path carries
+    it."""
 
     paper = "paper"  # [paper] the largest distance from the start over the whole window
     walking = "walking"  # [choice] the paper's distance up to the first fall (docs/walking.md)

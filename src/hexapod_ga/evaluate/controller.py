@@ -7,7 +7,8 @@ of the command of the step before. A disabled leg ignores its genes: it holds th
 (``locked``, its joints braked: ``robot.LOCKED_TORQUE_FACTOR`` times the motor torque), the lifted
 pose (``lifted``), or gets no motor torque at all (``limp``). Besides the leg disabled during
 evolution (``ablate``), more legs can be failed, each in its own mode (``failed``): the
-post-evolution robustness tests (``hexapod_ga.replay.robustness_tests``) fail a leg of an evolved gait.
+post-evolution robustness tests (``hexapod_ga.replay.robustness_tests``) fail a leg of an evolved
+gait.
 
 The commands are pure feed-forward (they do not depend on the measured angles), so the whole
 sequence is computed before the simulation starts, vectorised over joints.

@@ -12,7 +12,8 @@ import numpy as np
 from hexapod_ga.config.settings import DistanceKind, FitnessConfig
 
 # The fitness of an evaluation whose simulation blew up: the lowest a distance can be, so that
-# roulette selection never picks it (``hexapod_ga.evolve.operators.roulette``); the evaluation is marked
+# roulette selection never picks it (``hexapod_ga.evolve.operators.roulette``); the evaluation is
+# marked
 # ``unstable`` in the logs, so it is never mistaken for a gait that stood still.
 FAILED_FITNESS = 0.0
 

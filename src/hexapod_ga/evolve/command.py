@@ -6,7 +6,8 @@ Examples::
     python -m hexapod_ga strategy=decentralized seed=3 workers=2 scale=paper
     python -m hexapod_ga --cfg job                       # print the composed config
 
-The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config.settings``. A wrong key or
+The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config.settings``. A wrong
+key or
 value gets one line naming the key, the value and what is allowed, and exit code 2; so does a
 run folder that another process is running, or whose checkpoint or journal is damaged.
 """

@@ -12,9 +12,11 @@ anyway and says so). Then it writes, atomically, into the run folder:
 =====================  ======================================================================
 file                   what
 =====================  ======================================================================
-``best.rrd``           the rerun recording (``hexapod_ga.replay.recording``): the robot walking, joint
+``best.rrd``           the rerun recording (``hexapod_ga.replay.recording``): the robot
+                       walking, joint
                        angles, foot contacts, the run's fitness curve, a blueprint
-``gait.json``          the gait's measures (``hexapod_ga.replay.gait_measures``), the run it belongs to and
+``gait.json``          the gait's measures (``hexapod_ga.replay.gait_measures``), the run it
+                       belongs to and
                        the fitness check (NaN written as null)
 ``gait.parquet``       the same as one row: ``engine, scale, strategy, ablate, seed,
                        fitness``, then ``GaitMeasures.to_row()`` columns

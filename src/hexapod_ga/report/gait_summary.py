@@ -34,7 +34,8 @@ output                                                    what
 
 Command line (for a Snakemake rule)::
 
-    python -m hexapod_ga.report.gait_summary --runs data/runs/pybullet/paper/demo/*/ablate-*/seed-* \\
+    python -m hexapod_ga.report.gait_summary \\
+        --runs data/runs/pybullet/paper/demo/*/ablate-*/seed-* \\
         --figures reports/figures/gaits --table reports/gaits.tex \\
         --parquet data/summary/pybullet/paper/demo/gaits.parquet
 
@@ -72,7 +73,8 @@ MEASURES: tuple[tuple[str, str, str, bool], ...] = (
     ("mean_duty_factor", r"$\beta$", "{:.2f}", False),
     ("stride_frequency", r"$f_s$", "{:.2f}", False),
 )
-# How the runs fell (hexapod_ga.replay.best_gait, with the walking fitness's fall rule), where gait.parquet
+# How the runs fell (hexapod_ga.replay.best_gait, with the walking fitness's fall rule), where
+# gait.parquet
 # has them: (column, header, format); `fell` is a bool, shown as the seeds that fell of those
 # replayed.
 FALL_MEASURES: tuple[tuple[str, str, str], ...] = (

@@ -2,7 +2,8 @@
 table.
 
 A condition is the ``ablate`` value of a run: ``"none"`` or the index of the disabled leg as a
-string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.config.robot.leg_label` only. Engines
+string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.config.robot.leg_label` only.
+Engines
 are ``hexapod_ga.config.settings.Engine`` values, PyBullet (the reference) first; fitnesses are
 ``hexapod_ga.config.settings.FitnessName`` values, the paper's first.
 

@@ -1,7 +1,8 @@
 """How much of its fitness a best gait keeps after evolution: summary, figure, ``robustness.tex``.
 
 Reads what ``python -m hexapod_ga.robustness`` leaves in each run folder (``robustness.parquet``:
-one row per test of the run's best gait, ``hexapod_ga.replay.robustness_tests``) and the run's manifest;
+one row per test of the run's best gait, ``hexapod_ga.replay.robustness_tests``) and the run's
+manifest;
 nothing is simulated here. The summary step reads every run of a setting (engine, fitness) and
 scale once; the
 figure and the table read only the summaries.
@@ -148,7 +149,8 @@ def run_fractions(rows: pd.DataFrame) -> pd.DataFrame:
 
     Returns:
         Columns ``engine, strategy, ablate, seed, family, fraction_kept, tests`` (how many tests
-        the median is over), families in :data:`hexapod_ga.replay.robustness_tests.FAMILIES` order; the
+        the median is over), families in :data:`hexapod_ga.replay.robustness_tests.FAMILIES`
+        order; the
         ``own settings`` row is left out.
     """
     tested = rows[rows["family"].isin(robustness_tests.FAMILIES)]
@@ -261,7 +263,8 @@ def _caption(parts: Sequence[tuple[pd.DataFrame, dict]], compare: bool) -> str:
         text += (
             f" $p_\\mathrm{{Holm}}$: two-sided Mann--Whitney U test of {COMPARED[0]} against "
             f"{COMPARED[1]} on those run values, Holm-corrected across the "
-            f"{len(robustness_tests.FAMILIES)} families; $A_{{12}}$: Vargha--Delaney effect size, the "
+            f"{len(robustness_tests.FAMILIES)} families; $A_{{12}}$: Vargha--Delaney effect size, "
+            "the "
             f"probability that a {COMPARED[0]} gait keeps more than a {COMPARED[1]} gait."
         )
     for table, meta in parts:

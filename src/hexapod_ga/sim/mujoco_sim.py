@@ -170,7 +170,8 @@ class MujocoSimulator(Simulator):
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.body = m.body(BODY).id
-        # Actuators, joints' qpos/qvel addresses, in the project's joint order (hexapod_ga.config.robot).
+        # Actuators, joints' qpos/qvel addresses, in the project's joint order
+        # (hexapod_ga.config.robot).
         names = [
             robot.joint_name(leg, joint)
             for leg in range(robot.N_LEGS)
