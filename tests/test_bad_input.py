@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexapod_ga import robot
-from hexapod_ga.config import SimConfig
-from hexapod_ga.evaluation import EvaluationSettings, GaitEvaluator
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import SimConfig
+from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.sim import open_simulator
 
 
@@ -31,7 +31,7 @@ def test_ablated_leg_outside_0_to_5(leg):
 
 
 def test_ablated_leg_that_is_not_an_integer():
-    with pytest.raises(ValueError, match=r"ablate='2' must be None or a leg index 0-5"):
+    with pytest.raises(ValueError, match=r"ablate='2' is not a leg; allowed: none or 0-5"):
         EvaluationSettings(ablate="2")
 
 
@@ -42,12 +42,14 @@ def test_unknown_ablation_mode():
         EvaluationSettings(ablate=1, ablate_mode="broken")
 
 
+@pytest.mark.sim
 def test_missing_urdf(tmp_path):
     missing = tmp_path / "nowhere" / "mantis.urdf"
     with pytest.raises(FileNotFoundError, match=r"robot model not found: .*nowhere/mantis.urdf"):
         GaitEvaluator(EvaluationSettings(), urdf_path=missing)
 
 
+@pytest.mark.sim
 def test_physics_step_that_does_not_divide_the_control_step():
     with pytest.raises(ValueError, match=r"sim.physics_step=0.005 must divide"):
         open_simulator(SimConfig(physics_step=0.005))

@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import json
 
-import fabricate
 import numpy as np
 import pandas as pd
 import pytest
 from scipy import stats as scipy_stats
+from support import fabricate
+from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.report import aggregate, findings, labels, stats, table
 
@@ -189,7 +190,7 @@ def summary(tmp_path_factory):
             budget=600,
             window=4.16,
         )
-        for strategy in labels.STRATEGIES
+        for strategy in SWEEP_STRATEGIES
         for ablate in CONDITIONS
         for seed in SEEDS
     ]

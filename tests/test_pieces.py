@@ -15,11 +15,12 @@ import shutil
 from pathlib import Path
 
 import pytest
-from conftest import SMOKE_PIPELINE
+from support.workflow import SMOKE_PIPELINE
+from support.workflow import snakemake as run_snakemake
 
 from hexapod_ga.report import pieces
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 
 CONFIG = SMOKE_PIPELINE[SMOKE_PIPELINE.index("--config") + 1 : SMOKE_PIPELINE.index("--")]
 SEEDS = (0, 1)
@@ -27,9 +28,7 @@ SETTING = "pybullet/paper/smoke"
 
 
 def snakemake(*args: str, cwd: Path):
-    from test_workflow import snakemake as run  # the tests' Snakemake helper
-
-    return run(*args, cwd=cwd, timeout=1800)
+    return run_snakemake(*args, cwd=cwd, timeout=1800)
 
 
 def make_piece(whole: Path, folder: Path, seed: int) -> Path:

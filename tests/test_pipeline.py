@@ -1,5 +1,6 @@
 """The whole pipeline with the real physics at smoke scale, on the smallest sweep that still makes
-every kind of output (tests/conftest.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2 seeds):
+every kind of output (tests/support/workflow.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2
+seeds):
 under both fitnesses, every figure (each fitness's and their comparison), both tables with a
 block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C, started again
 with the same command; and the same smoke pipeline under MuJoCo (``engine=mujoco``).
@@ -25,9 +26,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from conftest import SMOKE_PIPELINE
 from PIL import Image
-from test_report import (
+from support.report import (
     CELL,
     FITNESS_COMPARISON_STEMS,
     compile_latex,
@@ -36,23 +36,23 @@ from test_report import (
     table_blocks,
     table_rows,
 )
-from test_workflow import SNAKEFILE, SNAKEMAKE, snakemake
+from support.workflow import SMOKE_PIPELINE, SNAKEFILE, SNAKEMAKE, SWEEP_STRATEGIES, snakemake
 
-from hexapod_ga import records
 from hexapod_ga.report import aggregate, findings, labels, table
+from hexapod_ga.runfolder import atomic, layout
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 CONDITIONS = ("none", "2")  # SMALL_SWEEP's
 FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
-RUNS = len(labels.STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
+RUNS = len(SWEEP_STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
 # The interrupted pipeline: one fitness (the default, the paper's) and one condition (leg 2
 # disabled), 6 runs: enough to stop it with runs complete, runs half done and runs not started.
-INTERRUPTED_RUNS = len(labels.STRATEGIES) * 2
+INTERRUPTED_RUNS = len(SWEEP_STRATEGIES) * 2
 COMMAND = ("--cores", "2", "--config", "scale=smoke", "conditions=[2]", "--", "reports/figures")
 # The engine's path through the pipeline needs no second condition: the leg-disabled one, which
 # also exercises the disabled leg's robustness tests, 6 runs.
 MUJOCO_CONDITIONS = ("2",)
-MUJOCO_RUNS = len(labels.STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
+MUJOCO_RUNS = len(SWEEP_STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
 MUJOCO_COMMAND = (
     "--cores",
     "2",
@@ -124,7 +124,7 @@ def check_figures_and_table(
     for fitness in fitnesses:
         assert f"Engine {engine}, fitness {fitness}, scale smoke" in text
         finals = pd.read_parquet(summary_dir(workdir, engine, fitness) / "finals.parquet")
-        runs = len(labels.STRATEGIES) * len(conditions) * 2
+        runs = len(SWEEP_STRATEGIES) * len(conditions) * 2
         assert len(finals) == runs and set(finals["engine"]) == {engine}
         assert set(finals["fitness"]) == {fitness}
         rows = blocks[labels.fitness_label(fitness)]
@@ -132,7 +132,7 @@ def check_figures_and_table(
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
         for ablate in conditions:
             cells = rows[labels.condition_label(ablate)]
-            for i, strategy in enumerate(labels.STRATEGIES):
+            for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(cells[2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}", (fitness, cells[2 * i])
@@ -174,37 +174,38 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
     """Every run's robustness.parquet, each setting's summary and figure, and robustness.tex:
     its cells are the summaries' medians, and it compiles with results.tex and gaits.tex in one
     document."""
-    from test_robustness_report import compile_together
+    from support.report import compile_together
 
-    from hexapod_ga import robustness
-    from hexapod_ga.report import robustness as robustness_report
+    from hexapod_ga.replay import robustness_tests
+    from hexapod_ga.report import robustness_summary as robustness_report
+    from hexapod_ga.runfolder import atomic, layout
 
     for run in run_folders(smoke_pipeline):
-        tests = pd.read_parquet(run / records.ROBUSTNESS)
-        disabled = records.read_json(run / records.MANIFEST)["config"]["ablate"] != "none"
+        tests = pd.read_parquet(run / layout.ROBUSTNESS)
+        disabled = atomic.read_json(run / layout.MANIFEST)["config"]["ablate"] != "none"
         # its own settings, 1 ms, the other engine, each working leg locked and limp, 2 frictions
         assert len(tests) == (15 if disabled else 17), run
-        assert set(tests["family"]) == {robustness.OWN, *robustness.FAMILIES}
-        own = tests[tests["family"] == robustness.OWN]
+        assert set(tests["family"]) == {robustness_tests.OWN, *robustness_tests.FAMILIES}
+        own = tests[tests["family"] == robustness_tests.OWN]
         assert own["fitness"].tolist() == own["own_fitness"].tolist(), run  # reproduced
         assert (tests["fitness_name"] == run.parts[-5]).all(), run  # the run's own fitness
     tex = smoke_pipeline / "reports" / "robustness.tex"
     text = tex.read_text()
     family_rows = [
-        line for line in text.splitlines() if line.split(" & ")[0] in robustness.FAMILIES
+        line for line in text.splitlines() if line.split(" & ")[0] in robustness_tests.FAMILIES
     ]
     for i, fitness in enumerate(FITNESSES):
         summary = summary_dir(smoke_pipeline, "pybullet", fitness)
         rows = pd.read_parquet(summary / "robustness.parquet")
-        meta = records.read_json(summary / "robustness.json")
+        meta = atomic.read_json(summary / "robustness.json")
         assert meta["fitness"] == fitness and meta["runs_tested"] == RUNS
         numbers = robustness_report.results(rows, meta).set_index("family")
-        n = len(robustness.FAMILIES)
+        n = len(robustness_tests.FAMILIES)
         block = family_rows[i * n : (i + 1) * n]  # the fitnesses' blocks, in FITNESSES' order
-        for family, line in zip(robustness.FAMILIES, block, strict=True):
+        for family, line in zip(robustness_tests.FAMILIES, block, strict=True):
             cells = line.removesuffix(r" \\").split(" & ")
             assert cells[0] == family
-            for j, strategy in enumerate(labels.STRATEGIES):
+            for j, strategy in enumerate(SWEEP_STRATEGIES):
                 assert f"{numbers.loc[family, f'{strategy}_median']:.2f}" in cells[1 + j]
         check_figure(smoke_pipeline / "reports" / "figures", f"pybullet/{fitness}/robustness")
     reports = smoke_pipeline / "reports"
@@ -217,15 +218,15 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
 def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeline, tmp_path):
     runs = run_folders(smoke_pipeline)
     assert len(runs) == len(FITNESSES) * RUNS
-    recordings = [run / records.RECORDING for run in runs]
+    recordings = [run / layout.RECORDING for run in runs]
     verified = subprocess.run(
         [str(RERUN), "rrd", "verify", *map(str, recordings)], capture_output=True, text=True
     )
     assert verified.returncode == 0, verified.stderr[-3000:]
     assert f"{len(recordings)} files verified without error" in verified.stdout + verified.stderr
     for run in runs:
-        gait = json.loads((run / records.GAIT_JSON).read_text())
-        best = json.loads((run / records.BEST).read_text())
+        gait = json.loads((run / layout.GAIT_JSON).read_text())
+        best = json.loads((run / layout.BEST).read_text())
         assert gait["fitness"] == best["fitness"], run
     footfalls = smoke_pipeline / "reports" / "figures" / "gaits"
     for fitness in FITNESSES:  # named by engine and fitness
@@ -237,12 +238,12 @@ def test_smoke_pipeline_replays_every_run_into_a_verified_recording(smoke_pipeli
     assert list(blocks) == [labels.fitness_label(f) for f in FITNESSES]
     for fitness in FITNESSES:
         gaits = pd.read_parquet(summary_dir(smoke_pipeline, "pybullet", fitness) / "gaits.parquet")
-        assert set(gaits["strategy"]) == set(labels.STRATEGIES)
+        assert set(gaits["strategy"]) == set(SWEEP_STRATEGIES)
         assert set(gaits["engine"]) == {"pybullet"} and set(gaits["fitness_name"]) == {fitness}
         # each block's tripod index cells are its own fitness's numbers
         rows = blocks[labels.fitness_label(fitness)]
         for number in gaits.itertuples():
-            i = labels.STRATEGIES.index(number.strategy) * 3
+            i = SWEEP_STRATEGIES.index(number.strategy) * 3
             cell = rows[labels.condition_label(number.ablate)][i]
             if pd.notna(number.tripod_index_mean):
                 assert cell.startswith(f"${number.tripod_index_mean:.2f}"), (fitness, cell)
@@ -271,14 +272,14 @@ def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
     unfinished = incomplete_outputs(workdir)
     complete, half_done = [], []
     for run in run_folders(workdir):
-        best = run.relative_to(workdir) / records.BEST
+        best = run.relative_to(workdir) / layout.BEST
         try:
-            status = records.read_json(run / records.MANIFEST).get("status")
+            status = atomic.read_json(run / layout.MANIFEST).get("status")
         except (OSError, json.JSONDecodeError):
             continue
-        if status == "complete" and (run / records.BEST).exists() and str(best) not in unfinished:
+        if status == "complete" and (run / layout.BEST).exists() and str(best) not in unfinished:
             complete.append(run)
-        elif (run / records.CHECKPOINT).exists():
+        elif (run / layout.CHECKPOINT).exists():
             half_done.append(run)
     return complete, half_done
 
@@ -320,8 +321,8 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
     assert len(complete) >= 2 and half_done
     before = {
         run: (
-            records.read_json(run / records.MANIFEST)["started"],
-            (run / records.EVALUATIONS).stat().st_mtime_ns,
+            atomic.read_json(run / layout.MANIFEST)["started"],
+            (run / layout.EVALUATIONS).stat().st_mtime_ns,
         )
         for run in complete
     }
@@ -329,18 +330,18 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
     again = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=TIMEOUT)
     assert again.returncode == 0, again.stderr[-5000:]
     for run, (started, mtime) in before.items():
-        assert records.read_json(run / records.MANIFEST)["started"] == started, f"{run} redone"
-        assert (run / records.EVALUATIONS).stat().st_mtime_ns == mtime, f"{run} rewritten"
+        assert atomic.read_json(run / layout.MANIFEST)["started"] == started, f"{run} redone"
+        assert (run / layout.EVALUATIONS).stat().st_mtime_ns == mtime, f"{run} rewritten"
     resumed = 0
     for run in half_done:
-        manifest = records.read_json(run / records.MANIFEST)
-        assert manifest["status"] == "complete" and not (run / records.CHECKPOINT).exists()
+        manifest = atomic.read_json(run / layout.MANIFEST)
+        assert manifest["status"] == "complete" and not (run / layout.CHECKPOINT).exists()
         resumed += bool(manifest["resumed"])
     assert resumed >= 1  # at least one run carried on from its checkpoint
     for run in run_folders(tmp_path):
         reference = smoke_pipeline / run.relative_to(tmp_path)
-        assert (run / records.EVALUATIONS).read_bytes() == (
-            reference / records.EVALUATIONS
+        assert (run / layout.EVALUATIONS).read_bytes() == (
+            reference / layout.EVALUATIONS
         ).read_bytes(), run
     assert len(run_folders(tmp_path)) == INTERRUPTED_RUNS
     # the table equals the one a summary of the uninterrupted pipeline's same runs gives (that
@@ -392,11 +393,11 @@ def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline
     runs = run_folders(mujoco_pipeline, "mujoco")
     assert len(runs) == MUJOCO_RUNS
     for run in runs:
-        manifest = records.read_json(run / records.MANIFEST)
+        manifest = atomic.read_json(run / layout.MANIFEST)
         assert manifest["config"]["sim"]["engine"] == "mujoco", run
         assert "engine=mujoco" in (run / "evolve.log").read_text().splitlines()[0], run
         # replayed in MuJoCo: the logged best fitness again, bit for bit
-        gait = json.loads((run / records.GAIT_JSON).read_text())
+        gait = json.loads((run / layout.GAIT_JSON).read_text())
         assert gait["run"]["engine"] == "mujoco" and gait["fitness_matches"] is True, run
     gaits = mujoco_pipeline / "reports" / "figures" / "gaits"
     assert len(sorted(gaits.glob("footfall_mujoco_paper_smoke_*.png"))) == MUJOCO_RUNS

@@ -5,18 +5,29 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
-import subprocess
 from pathlib import Path
 
-import fabricate
 import numpy as np
 import pandas as pd
 import pytest
 from PIL import Image
+from support import fabricate
+from support.report import (
+    CELL,
+    COMPARISON_STEMS,
+    FITNESS_COMPARISON_STEMS,
+    compile_latex,
+    expected_figure_stems,
+    figure_files,
+    pdf_pages,
+    table_blocks,
+    table_rows,
+)
+from support.workflow import SWEEP_STRATEGIES
 
-from hexapod_ga import records, robot
+from hexapod_ga.config import robot
 from hexapod_ga.report import aggregate, figures, labels, stats, table
+from hexapod_ga.runfolder import atomic, layout
 
 SEEDS = (0, 1, 2)
 BUDGET = 600  # decentralized, centralized and coev end at 600; coev with a leg disabled at 500
@@ -24,7 +35,6 @@ WINDOW = 5.0
 SCALE = "demo"
 ENGINE = "pybullet"
 FITNESS = "paper"
-LATEX_PACKAGES = "texlive-latex-base texlive-latex-recommended"
 
 
 def run_dir(
@@ -51,7 +61,7 @@ def fabricate_sweep(
             engine=engine,
             fitness=fitness,
         )
-        for strategy in labels.STRATEGIES
+        for strategy in SWEEP_STRATEGIES
         for ablate in conditions
         for seed in SEEDS
     ]
@@ -158,7 +168,7 @@ def test_common_evaluation_count_is_the_smallest_count_every_run_reached(summary
     assert (coev["evaluations"] == 500).all()
     assert (finals.loc[finals["strategy"] != "coev", "evaluations"] == 600).all()
     for row in finals.itertuples():
-        logged = pd.read_parquet(Path(row.run) / records.EVALUATIONS)
+        logged = pd.read_parquet(Path(row.run) / layout.EVALUATIONS)
         assert row.best_fitness_common == logged.loc[logged["evaluation"] < 500, "fitness"].max()
         assert row.best_fitness == logged["fitness"].max()
 
@@ -167,7 +177,7 @@ def test_finals_name_each_run_folder_and_meta_lists_every_run(summary, sweep):
     _, finals, meta = summary
     assert sorted(finals["run"]) == sorted(map(str, sweep))
     assert meta["seeds"] == list(SEEDS)
-    assert meta["strategies"] == list(labels.STRATEGIES)
+    assert meta["strategies"] == list(SWEEP_STRATEGIES)
     assert meta["conditions"] == list(labels.CONDITIONS)
     assert (meta["budget"], meta["window"], meta["scale"]) == (BUDGET, WINDOW, SCALE)
     assert (meta["engine"], meta["fitness"]) == (ENGINE, FITNESS)
@@ -189,8 +199,8 @@ def test_aggregation_reads_each_log_once_and_only_the_columns_it_needs(sweep, mo
 
     monkeypatch.setattr(aggregate.pd, "read_parquet", recording_read)
     aggregate.aggregate(sweep, SCALE)
-    evaluations = [cols for name, cols in reads if name == records.EVALUATIONS]
-    generations = [cols for name, cols in reads if name == records.GENERATIONS]
+    evaluations = [cols for name, cols in reads if name == layout.EVALUATIONS]
+    generations = [cols for name, cols in reads if name == layout.GENERATIONS]
     assert len(evaluations) == len(generations) == len(sweep)
     assert set(evaluations) == {("evaluation", "fitness")}
     assert set(generations) == {tuple(aggregate.CURVE_COLUMNS)}
@@ -201,8 +211,8 @@ def test_aggregation_refuses_a_run_that_is_not_complete(tmp_path):
         fabricate.fabricate_run(tmp_path / f"s{seed}", "coev", "none", seed, budget=600)
         for seed in range(2)
     ]
-    manifest = records.read_json(runs[1] / records.MANIFEST)
-    records.atomic_write_json(runs[1] / records.MANIFEST, dict(manifest, status="running"))
+    manifest = atomic.read_json(runs[1] / layout.MANIFEST)
+    atomic.atomic_write_json(runs[1] / layout.MANIFEST, dict(manifest, status="running"))
     with pytest.raises(
         aggregate.AggregationError, match=r"not complete(.|\n)*s1 \(status 'running'"
     ):
@@ -237,7 +247,7 @@ def test_aggregation_refuses_runs_of_another_engine_or_of_two(tmp_path):
     assert set(summary.finals["engine"]) == set(summary.curves["engine"]) == {"mujoco"}
     assert summary.meta["engine"] == "mujoco"
     # a MuJoCo run's physics step is MuJoCo's own, not PyBullet's sim.physics_step
-    manifest = records.read_json(mujoco / records.MANIFEST)
+    manifest = atomic.read_json(mujoco / layout.MANIFEST)
     assert summary.meta["physics_step"] == manifest["config"]["sim"]["mujoco"]["timestep"]
     assert summary.meta["physics_step"] != manifest["config"]["sim"]["physics_step"]
 
@@ -257,9 +267,9 @@ def test_aggregation_refuses_runs_of_another_fitness_or_of_two(tmp_path):
 
 def test_a_manifest_from_before_the_fitness_group_is_the_papers_fitness(tmp_path):
     run = fabricate.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
-    manifest = records.read_json(run / records.MANIFEST)
+    manifest = atomic.read_json(run / layout.MANIFEST)
     del manifest["config"]["fitness"]
-    records.atomic_write_json(run / records.MANIFEST, manifest)
+    atomic.atomic_write_json(run / layout.MANIFEST, manifest)
     summary = aggregate.aggregate([run], "smoke", "pybullet", "paper")
     assert summary.meta["fitness"] == "paper"
     assert summary.finals["fitness"].tolist() == ["paper"]
@@ -267,9 +277,9 @@ def test_a_manifest_from_before_the_fitness_group_is_the_papers_fitness(tmp_path
 
 def test_a_manifest_from_before_runs_named_their_engine_is_pybullets(tmp_path):
     run = fabricate.fabricate_run(tmp_path / "old", "coev", "none", 0, budget=600)
-    manifest = records.read_json(run / records.MANIFEST)
+    manifest = atomic.read_json(run / layout.MANIFEST)
     del manifest["config"]["sim"]["engine"]
-    records.atomic_write_json(run / records.MANIFEST, manifest)
+    atomic.atomic_write_json(run / layout.MANIFEST, manifest)
     summary = aggregate.aggregate([run], "smoke", "pybullet")
     assert summary.meta["engine"] == "pybullet"
     assert summary.finals["engine"].tolist() == ["pybullet"]
@@ -373,36 +383,8 @@ def test_generations_to_fraction_finds_the_first_crossing():
     assert np.isnan(stats.generations_to_fraction(x, np.zeros(4)))
 
 
-# -- figures ----------------------------------------------------------------------------------
-def expected_figure_stems(
-    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS, fitness: str = FITNESS
-) -> list[str]:
-    """One setting's figures, as paths in reports/figures/ without the suffix."""
-    stems = [
-        f"{kind}_ablate-{ablate}"
-        for ablate in conditions
-        for kind in ("mean-fitness", "max-fitness")
-    ]
-    stems += ["summary-grid", "final-best", "decentralized-vs-others"]
-    return [f"{engine}/{fitness}/{stem}" for stem in stems]
-
-
-COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
-FITNESS_COMPARISON_STEMS = ["fitnesses-final-best", "fitnesses-max-fitness"]
-
-
-def figure_files(folder: Path) -> list[str]:
-    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
-
-
-def pdf_pages(path: Path) -> int:
-    if shutil.which("pdfinfo"):
-        info = subprocess.run(["pdfinfo", str(path)], capture_output=True, text=True, check=True)
-        return int(re.search(r"^Pages:\s+(\d+)", info.stdout, re.M).group(1))
-    return len(re.findall(rb"/Type\s*/Page[^s]", path.read_bytes()))
-
-
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
+@pytest.mark.pipeline
 def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
     stems = expected_figure_stems()
     assert len(stems) == 17  # 7 conditions x (mean, max), the grid, final best, dec vs coev
@@ -420,6 +402,7 @@ def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
 
 
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
+@pytest.mark.pipeline
 def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
     curves, finals, meta = summary
     meta = dict(meta, conditions=["2"])
@@ -449,7 +432,8 @@ def test_each_strategy_keeps_its_colour_in_every_figure(summary):
         colours = {
             line.get_label().split(" (n=")[0]: line.get_color() for line in fig.axes[0].lines
         }
-        assert colours == labels.STRATEGY_COLOURS
+        assert colours == {s: labels.STRATEGY_COLOURS[s] for s in SWEEP_STRATEGIES}
+        assert len(set(colours.values())) == len(colours)  # and no two strategies share one
         figures.plt.close(fig)
 
 
@@ -462,19 +446,6 @@ def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
     np.testing.assert_allclose(line.get_xdata(), expected.index / 50)
     np.testing.assert_allclose(line.get_ydata(), expected.to_numpy())
     figures.plt.close(fig)
-
-
-# -- the table --------------------------------------------------------------------------------
-CELL = re.compile(r"\$(?:\\mathbf\{)?(?P<mean>[\d.]+)\}? \\pm (?:\\mathbf\{)?(?P<sd>[\d.]+)\}?\$")
-
-
-def table_rows(tex: str) -> dict[str, list[str]]:
-    body = tex.split(r"\midrule")[1].split(r"\bottomrule")[0]
-    rows = {}
-    for line in body.strip().splitlines():
-        cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
-        rows[cells[0]] = cells[1:]
-    return rows
 
 
 def test_table_cells_equal_mean_and_sd_recomputed_from_finals(results_tex, summary):
@@ -550,23 +521,6 @@ def test_table_without_coev_has_no_test_columns(summary):
     assert r"\begin{tabular}{lrrrr}" in tex
 
 
-def compile_latex(tex: Path, tmp_path: Path) -> subprocess.CompletedProcess:
-    if shutil.which("pdflatex") is None:
-        pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
-    shutil.copy(tex, tmp_path / "results.tex")
-    (tmp_path / "doc.tex").write_text(
-        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
-        "\\input{results.tex}\n\\end{document}\n"
-    )
-    return subprocess.run(
-        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-
-
 def test_results_tex_compiles_with_pdflatex_in_a_minimal_document(results_tex, tmp_path):
     out = compile_latex(results_tex, tmp_path)
     assert out.returncode == 0, out.stdout[-3000:]
@@ -621,22 +575,8 @@ def engines_tex(engine_summaries, tmp_path_factory) -> Path:
     return out
 
 
-def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
-    """The rows of a table with one block per setting, by its name in its heading (the engine's,
-    the fitness's, or both)."""
-    body = tex.split(r"\midrule", 1)[1].split(r"\bottomrule")[0]
-    blocks: dict[str, dict[str, list[str]]] = {}
-    for line in body.strip().splitlines():
-        heading = re.match(r"\\multicolumn\{\d+\}\{l\}\{\\textbf\{([^}]+)\}", line)
-        if heading:
-            rows = blocks.setdefault(heading[1], {})
-        elif line != r"\midrule":
-            cells = [c.strip() for c in line.removesuffix(r"\\").split(" & ")]
-            rows[cells[0]] = cells[1:]
-    return blocks
-
-
 @pytest.mark.slow  # draws every figure of the sweep: 5-20 s
+@pytest.mark.pipeline
 def test_two_engines_get_their_figures_each_and_the_comparison_side_by_side(engines_figure_dir):
     stems = [*(expected_figure_stems(e, FEW_CONDITIONS) for e in ENGINES)]
     stems = [*stems[0], *stems[1], *COMPARISON_STEMS]
@@ -699,7 +639,7 @@ def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
         rows = blocks[name]
         assert list(rows) == [labels.condition_label(a) for a in labels.CONDITIONS]
         for ablate in labels.CONDITIONS:
-            for i, strategy in enumerate(labels.STRATEGIES):
+            for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(rows[labels.condition_label(ablate)][2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}"
@@ -767,6 +707,7 @@ def fitness_report(tmp_path_factory) -> tuple[Path, Path, dict[str, dict[str, Pa
 
 
 @pytest.mark.slow  # draws every figure of two settings
+@pytest.mark.pipeline
 def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fitness_report):
     out, _, summaries = fitness_report
     stems = [
@@ -811,7 +752,7 @@ def test_two_fitnesses_table_shows_each_fitnesss_numbers_in_its_own_block(fitnes
         _, finals, _ = read_summary(summaries[fitness])
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
         for ablate in FEW_CONDITIONS:
-            for i, strategy in enumerate(labels.STRATEGIES):
+            for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(blocks[name][labels.condition_label(ablate)][2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}"

@@ -42,7 +42,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import records
+from hexapod_ga import runfolder as records
 from hexapod_ga.report import aggregate, labels, stats
 from hexapod_ga.report.table import COMPARED
 

@@ -1,6 +1,7 @@
-"""How the report writes what people look at: figures as PDF and PNG, tables as booktabs LaTeX.
+"""How the report writes what people look at: figures as PDF and PNG, tables as booktabs LaTeX,
+and the pieces they share: the dot-and-bar panel, the number cells.
 
-Both are written atomically (``hexapod_ga.records``) and carry no dates, so the same summary
+Both are written atomically (``hexapod_ga.runfolder``) and carry no dates, so the same summary
 gives the same bytes.
 """
 
@@ -14,8 +15,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+import seaborn as sns
 
-from hexapod_ga import records
+from hexapod_ga.runfolder import atomic
 
 FORMATS = ("pdf", "png")
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
@@ -41,7 +43,7 @@ def save_figure(fig: plt.Figure, out: Path, stem: str) -> list[Path]:
         buffer = io.BytesIO()
         fig.savefig(buffer, format=fmt, dpi=150, metadata=_METADATA[fmt])
         path = Path(out) / f"{stem}.{fmt}"
-        records.atomic_write_bytes(path, buffer.getvalue())
+        atomic.atomic_write_bytes(path, buffer.getvalue())
         written.append(path)
     plt.close(fig)
     return written
@@ -114,3 +116,50 @@ def block_rows(
         for _, row in table.iterrows():
             body.append(" & ".join(cells(row)) + r" \\")
     return body
+
+
+def dots_and_bars(
+    ax: plt.Axes,
+    data: pd.DataFrame,
+    *,
+    x: str,
+    y: str,
+    order: Sequence[str],
+    strategies: Sequence[str],
+    palette: dict[str, str],
+    estimator: str = "mean",
+    jitter: float,
+    size: float,
+    markersize: float,
+    legend: bool = False,
+) -> None:
+    """One dot per run and a bar at the ``estimator`` over them, per ``x`` category and
+    strategy (side by side), on one axes: the final-best and the robustness figures' panels."""
+    common = dict(
+        data=data, x=x, y=y, hue="strategy", order=order, hue_order=strategies, palette=palette
+    )
+    with fixed_jitter():
+        sns.stripplot(**common, dodge=True, jitter=jitter, size=size, legend=legend, ax=ax)
+    sns.pointplot(
+        **common,
+        dodge=0.8 - 0.8 / max(len(strategies), 1),
+        estimator=estimator,
+        errorbar=None,
+        markers="_",
+        markersize=markersize,
+        linestyle="none",
+        legend=False,
+        ax=ax,
+    )
+
+
+def fixed(value: float | None) -> str | None:
+    """Two decimals, or None for a missing number."""
+    if value is None or not np.isfinite(value):
+        return None
+    return f"{value:.2f}"
+
+
+def p_value_cell(text: str) -> str:
+    """A p-value's text (``labels.p_value_text``) as a LaTeX cell: its ``<`` in math mode."""
+    return f"${text}$" if text.startswith("<") else text

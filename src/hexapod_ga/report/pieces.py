@@ -4,16 +4,18 @@ A sweep too large for one sitting runs in pieces (by seeds, conditions or strate
 folder of its own, on any machine, each keeping its summaries (``snakemake ... -- summaries``).
 This module joins the summaries of one setting (engine, fitness, scale) from every piece into the
 summaries that one uninterrupted sweep of all their runs would have written, through the same
-functions (``aggregate.summary_of``, ``robustness.summary_of``, ``gaits.write_summary``): the
-tables, figures and findings drawn from them are byte for byte those of the uninterrupted sweep.
+functions (``aggregate.summary_of``, ``robustness_summary.summary_of``,
+``gait_runs.write_summary``): the tables, figures and findings drawn from them are byte for byte
+those of the uninterrupted sweep.
 
 It refuses, in one line naming what differs:
 
 - pieces of other settings: engine, fitness, scale, budget, window, physics or control step, any
   other key of the config that decides a run's numbers (``meta.json``'s ``settings``), or a
   strategy's own settings;
-- pieces made by other code (the runs' ``code_sha256``, ``hexapod_ga.records.code_hash``; for
-  runs that predate it, their git commit) or another environment (``environment.lock``);
+- pieces made by other code (the runs' ``code_sha256``,
+  ``hexapod_ga.runfolder.manifest.code_hash``; for runs that predate it, their git commit) or
+  another environment (``environment.lock``);
 - two pieces that hold the same run (engine, fitness, strategy, condition, seed);
 - a union that is not a whole sweep: every strategy and condition with the same seeds.
 
@@ -35,8 +37,8 @@ from typing import Any
 
 import pandas as pd
 
-from hexapod_ga import records
-from hexapod_ga.report import aggregate, gaits, robustness
+from hexapod_ga.report import aggregate, gait_runs, gait_summary, robustness_summary
+from hexapod_ga.runfolder import atomic
 
 # The files of one setting's summary folder (data/summary/{engine}/{fitness}/{scale}/).
 SUMMARY_FILES = {
@@ -68,7 +70,7 @@ class Piece:
     meta: dict[str, Any]
     gait_runs: pd.DataFrame
     contacts: dict[str, pd.DataFrame]
-    robustness: robustness.Summary | None
+    robustness: robustness_summary.Summary | None
 
 
 def read_piece(folder: Path, with_robustness: bool) -> Piece:
@@ -85,18 +87,18 @@ def read_piece(folder: Path, with_robustness: bool) -> Piece:
             )
     path = {name: folder / SUMMARY_FILES[name] for name in parts}
     try:
-        gait_runs, contacts = gaits.read_summary(path["gaits_runs"], path["gaits_contacts"])
+        gaits, contacts = gait_runs.read_summary(path["gaits_runs"], path["gaits_contacts"])
         return Piece(
             folder=folder,
             curves=pd.read_parquet(path["curves"]),
             finals=pd.read_parquet(path["finals"]),
-            meta=records.read_json(path["meta"]),
-            gait_runs=gait_runs,
+            meta=atomic.read_json(path["meta"]),
+            gait_runs=gaits,
             contacts=contacts,
             robustness=(
                 (
                     pd.read_parquet(path["robustness_runs"]),
-                    records.read_json(path["robustness_meta"]),
+                    atomic.read_json(path["robustness_meta"]),
                 )
                 if with_robustness
                 else None
@@ -145,7 +147,9 @@ def check_pieces(pieces: Sequence[Piece]) -> None:
     _check_whole_sweep(seen)
 
 
-def join(pieces: Sequence[Piece]) -> tuple[aggregate.Summary, tuple, robustness.Summary | None]:
+def join(
+    pieces: Sequence[Piece],
+) -> tuple[aggregate.Summary, tuple, robustness_summary.Summary | None]:
     """The summaries of the union of the pieces' runs: the fitness summary, the gaits summary
     ``(gait_runs, contacts)`` and the robustness summary (None without one)."""
     check_pieces(pieces)
@@ -163,31 +167,31 @@ def join(pieces: Sequence[Piece]) -> tuple[aggregate.Summary, tuple, robustness.
     summary = aggregate.summary_of(
         curves, finals, shared, pieces[0].meta["settings"], strategy_settings, runs
     )
-    gait_runs = pd.concat([piece.gait_runs for piece in pieces], ignore_index=True)
+    gaits = pd.concat([piece.gait_runs for piece in pieces], ignore_index=True)
     contacts: dict[str, pd.DataFrame] = {}
     for piece in pieces:
         contacts |= piece.contacts
     tests = None
     if all(piece.robustness is not None for piece in pieces):
         tests = _join_robustness(pieces)
-    return summary, (gait_runs, contacts), tests
+    return summary, (gaits, contacts), tests
 
 
-def write(folder: Path, summary, gait_summary, tests) -> None:
+def write(folder: Path, summary, gaits_and_contacts, tests) -> None:
     """Write the joined summaries into ``folder`` (atomic, file by file), with the gaits table's
     numbers as the gaits summary step writes them."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = {name: folder / file for name, file in SUMMARY_FILES.items()}
     aggregate.write_summary(summary, path["curves"], path["finals"], path["meta"])
-    gait_runs, contacts = gait_summary
-    gaits.write_summary(gait_runs, contacts, path["gaits_runs"], path["gaits_contacts"])
-    gaits.write_table(gait_runs, parquet=path["gaits_parquet"])
+    gaits, contacts = gaits_and_contacts
+    gait_runs.write_summary(gaits, contacts, path["gaits_runs"], path["gaits_contacts"])
+    gait_summary.write_table(gaits, parquet=path["gaits_parquet"])
     if tests is not None:
-        robustness.write_summary(tests, path["robustness_runs"], path["robustness_meta"])
+        robustness_summary.write_summary(tests, path["robustness_runs"], path["robustness_meta"])
 
 
-def _join_robustness(pieces: Sequence[Piece]) -> robustness.Summary:
+def _join_robustness(pieces: Sequence[Piece]) -> robustness_summary.Summary:
     metas = [piece.robustness[1] for piece in pieces]
     for piece, meta in zip(pieces[1:], metas[1:], strict=True):
         for key in aggregate.SHARED_SETTINGS:
@@ -205,7 +209,7 @@ def _join_robustness(pieces: Sequence[Piece]) -> robustness.Summary:
     rows = rows.iloc[sorted(range(len(rows)), key=lambda i: ranks[i])].reset_index(drop=True)
     shared = {key: metas[0][key] for key in aggregate.SHARED_SETTINGS}
     runs = [run for meta in metas for run in meta["runs"]]
-    return robustness.summary_of(rows, shared, runs)
+    return robustness_summary.summary_of(rows, shared, runs)
 
 
 def _finals_at(finals: pd.DataFrame, curves: pd.DataFrame, common: int) -> pd.DataFrame:
@@ -285,10 +289,10 @@ def main(argv: Sequence[str] | None = None) -> None:
     args = parser.parse_args(argv)
     try:
         pieces = [read_piece(folder, not args.no_robustness) for folder in args.pieces]
-        summary, gait_summary, tests = join(pieces)
+        summary, gaits_and_contacts, tests = join(pieces)
     except JoinError as error:
         parser.exit(2, f"{parser.prog}: error: {error}\n")
-    write(args.out, summary, gait_summary, tests)
+    write(args.out, summary, gaits_and_contacts, tests)
     print(
         f"joined {len(pieces)} pieces, {len(summary.finals)} runs, into {args.out} (common "
         f"evaluation count {summary.meta['common_evaluations']})"

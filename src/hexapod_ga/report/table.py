@@ -33,8 +33,8 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import records
 from hexapod_ga.report import aggregate, labels, output, stats
+from hexapod_ga.runfolder import atomic
 
 CONVERGENCE_FRACTION = 0.9
 COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
@@ -137,16 +137,21 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
 
 def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
     """One condition's cells: its label, then per strategy fitness and g90, then the test."""
-    means = {s: _fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
+    means = {s: output.fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
     shown = [float(m) for m in means.values() if m is not None]
     best = max(shown) if shown else None
     cells = [labels.condition_label(row["ablate"])]
     for s in strategies:
         sd = row.get(f"{s}_sd", np.nan)
-        cells.append(_mean_sd(means[s], sd, bold=means[s] is not None and means[s] == _fixed(best)))
+        cells.append(
+            _mean_sd(means[s], sd, bold=means[s] is not None and means[s] == output.fixed(best))
+        )
         cells.append(_generations(row.get(f"{s}_g90", np.nan)))
     if compare:
-        cells += [labels.latex_p_value(row["p_holm"]), _fixed(row["a12"]) or "--"]
+        cells += [
+            output.p_value_cell(labels.p_value_text(row["p_holm"])),
+            output.fixed(row["a12"]) or "--",
+        ]
     return cells
 
 
@@ -208,17 +213,10 @@ def _sample(finals: pd.DataFrame, strategy: str, ablate: str) -> np.ndarray:
     return finals.loc[chosen, "best_fitness_common"].to_numpy(dtype=float)
 
 
-def _fixed(value: float | None) -> str | None:
-    """Two decimals, or None for a missing number."""
-    if value is None or not np.isfinite(value):
-        return None
-    return f"{value:.2f}"
-
-
 def _mean_sd(mean: str | None, sd: float, bold: bool) -> str:
     if mean is None:
         return "--"
-    sd_text = _fixed(sd)
+    sd_text = output.fixed(sd)
     if bold:
         mean = rf"\mathbf{{{mean}}}"
         sd_text = sd_text and rf"\mathbf{{{sd_text}}}"
@@ -238,7 +236,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     out = args.out
     parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]
     out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(out, to_latex(parts).encode())
+    atomic.atomic_write_bytes(out, to_latex(parts).encode())
     settings = "; ".join(labels.setting_label(meta) for _, meta in parts)
     print(f"wrote {out} ({settings})")
 

@@ -39,11 +39,11 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from hexapod_ga import robot
-from hexapod_ga.config import MujocoCone, MujocoIntegrator, SimConfig
-from hexapod_ga.controller import MotorPlan
-from hexapod_ga.sim.base import (
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import MujocoCone, MujocoIntegrator, SimConfig
+from hexapod_ga.sim.simulator import (
     EndCheck,
+    MotorPlan,
     Rollout,
     Simulator,
     StopRule,
@@ -170,7 +170,8 @@ class MujocoSimulator(Simulator):
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.body = m.body(BODY).id
-        # Actuators, joints' qpos/qvel addresses, in the project's joint order (hexapod_ga.robot).
+        # Actuators, joints' qpos/qvel addresses, in the project's joint order
+        # (hexapod_ga.config.robot).
         names = [
             robot.joint_name(leg, joint)
             for leg in range(robot.N_LEGS)
@@ -245,21 +246,6 @@ class MujocoSimulator(Simulator):
     def reset(self) -> None:
         """Back to the saved standing state."""
         mujoco.mj_copyData(self.data, self.model, self.state)
-
-    def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
-        """Play a motor plan from the standing state.
-
-        Args:
-            plan: targets for settling + window steps and torque limits.
-            record: also return the per-step traces.
-            stop: end the evaluation at the first fall (None: only a blow-up ends it early).
-
-        Returns:
-            The GPS trace of the window up to where it ended, why it ended, and the traces if
-            asked for.
-        """
-        self.reset()
-        return self._play(plan, record, stop)
 
     def _touching(self) -> list[int]:
         """Indices (into ``self.links``, -1 for the body) of links touching the floor now."""

@@ -1,0 +1,224 @@
+"""Typed settings: Hydra structured configs, used as plain parameter objects by the science code.
+
+Each default names its source: [paper] the paper's words, [authors] the authors' public Webots
+code (Webots; their choices are listed in ``docs/model.md``), [mantis] the Webots Mantis model
+(``docs/model.md``, from Webots' ``Mantis.proto``), [study] this project's own measurement
+(docs/physics-study.md),
+[choice] a choice made here where nothing else decides, with its reason in the docs.
+
+The dataclasses import nothing from Hydra: the simulator, the controller, the operators and the
+strategies take them as ordinary arguments (``OmegaConf.to_object`` turns a composed config into
+these instances).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+from typing import Any
+
+from omegaconf import MISSING
+
+
+class Engine(StrEnum):
+    """Which physics engine simulates the Mantis (``hexapod_ga.sim``)."""
+
+    pybullet = "pybullet"  # the reference engine
+    mujoco = "mujoco"  # the second engine: faster, and a cross-check of the conclusions
+
+
+class MujocoIntegrator(StrEnum):
+    """MuJoCo's numerical integrators (``mjtIntegrator``)."""
+
+    euler = "euler"  # semi-implicit Euler; MuJoCo's default
+    implicitfast = "implicitfast"  # velocity-dependent forces (the motors' kv) implicit
+    implicit = "implicit"  # as implicitfast, with the full (non-symmetric) derivatives
+    rk4 = "rk4"  # fourth-order Runge-Kutta
+
+
+class MujocoCone(StrEnum):
+    """MuJoCo's friction cone (``mjtCone``)."""
+
+    pyramidal = "pyramidal"  # MuJoCo's default
+    elliptic = "elliptic"
+
+
+class AblateMode(StrEnum):
+    """What a disabled leg does."""
+
+    locked = "locked"  # [authors] its motors hold the standing pose
+    limp = "limp"  # no motor torque: the joints swing free
+    lifted = "lifted"  # folded up off the ground and held there
+
+
+class DistanceKind(StrEnum):
+    """Which displacement the fitness measures."""
+
+    euclidean = "euclidean"  # [paper] horizontal Euclidean distance from the start
+    forward = "forward"  # displacement along +x only (the paper also says "on the X-axis")
+
+
+class FitnessName(StrEnum):
+    """Which fitness scores a gait (``hexapod_ga.evaluate.fitness``); the run folder's path carries
+    it."""
+
+    paper = "paper"  # [paper] the largest distance from the start over the whole window
+    walking = "walking"  # [choice] the paper's distance up to the first fall (docs/walking.md)
+
+
+class MutationKind(StrEnum):
+    """Which mutation operator makes children (``hexapod_ga.evolve.operators``).
+
+    With ``per_joint``, set ``ga.mutation.probability=0.1`` for the authors' rate.
+    """
+
+    single_point = "single_point"  # [paper] one number of each child leg chromosome
+    per_joint = "per_joint"  # [authors] each joint w.p. `probability`: A, phi and O all perturbed
+
+
+@dataclass
+class MujocoConfig:
+    """MuJoCo's own physics settings (``sim.engine=mujoco``); see docs/mujoco.md. Times in s."""
+
+    timestep: float = 0.002  # [study] cheapest step keeping the 1 ms ranking (rho >= 0.95)
+    integrator: MujocoIntegrator = MujocoIntegrator.implicitfast  # [study]
+    iterations: int = 50  # [study] constraint solver iterations (MuJoCo's default is 100)
+    contact_timeconst: float = 0.02  # [study] solref[0], contact stiffness as a time constant
+    contact_dampratio: float = 1.0  # [study] solref[1]: critical damping, MuJoCo's default
+    cone: MujocoCone = MujocoCone.pyramidal  # [study] friction cone
+    motor_damping: float = 3000.0  # [study] kv (N m s/rad): how hard the servo holds gain*error
+    armature: float = 0.5  # [study] kg m^2 of rotor inertia per joint (PyBullet has none)
+
+
+@dataclass
+class SimConfig:
+    """Simulation settings. Times in seconds."""
+
+    engine: Engine = Engine.pybullet  # [choice] the reference; see docs/mujoco.md for mujoco
+    control_step: float = 0.032  # [paper] one "timestep"
+    physics_step: float = 0.008  # [study] PyBullet: cheapest step keeping the 1 ms ranking
+    solver_iterations: int = 50  # [study] PyBullet
+    window: float = 20.0  # [paper] evaluation window
+    settle_steps: int = 10  # [authors] control steps before the window starts
+    gravity: float = 9.81  # [paper] standard gravity
+    friction: float = 1.0  # [choice] lateral Coulomb friction, "moderate grip" (rubber on concrete)
+    motor_gain: float = 10.0  # [mantis] Webots P-gain: joint velocity = gain * error
+    max_velocity: float = 10.0  # [mantis] rad/s
+    settle_time: float = 3.0  # [choice] seconds the standing pose settles once, before saveState
+    mujoco: MujocoConfig = field(default_factory=MujocoConfig)
+
+
+@dataclass
+class ControllerConfig:
+    frequency: float = 0.5  # [authors] Hz, shared by all joints (the paper: "fixed")
+    max_step_change_deg: float = 5.0  # [paper] per control step
+
+
+@dataclass
+class FallConfig:
+    """What ends an evaluation under the walking fitness: the robot has fallen (docs/walking.md).
+
+    Checked at the end of every control step of the window.
+    """
+
+    tilt_limit_deg: float = 45.0  # [study] the body's up axis this far from the vertical
+    body_contact: bool = True  # [choice] any link other than a foot touching the ground
+    max_flight_time: float | None = (
+        None  # [study] s with all six feet off the ground; None: no limit
+    )
+
+
+@dataclass
+class FitnessConfig:
+    """The fitness group (``conf/fitness/``): ``fitness=paper`` (default) or ``fitness=walking``."""
+
+    name: FitnessName = FitnessName.paper
+    distance: DistanceKind = DistanceKind.euclidean  # [paper]
+    height_weight: float = 0.0  # [paper] 0; the authors' code used 0.2 x mean body height
+    fall: FallConfig = field(default_factory=FallConfig)  # used by the walking fitness only
+
+    @property
+    def stops_at_fall(self) -> bool:
+        """Whether an evaluation ends at the first control step where the robot has fallen."""
+        return FitnessName(self.name) is FitnessName.walking
+
+
+@dataclass
+class MutationConfig:
+    kind: MutationKind = MutationKind.single_point  # [paper]
+    probability: float = 1.0  # per child leg chromosome (single_point) or per joint (per_joint)
+    size: float = 0.05  # [authors] rad, half-width of the uniform perturbation
+
+
+@dataclass
+class InitConfig:
+    """[authors] initial ranges (rad); offsets are then clipped into each joint's range."""
+
+    amplitude: tuple[float, float] = (0.0, 0.5)
+    phase: tuple[float, float] = (0.0, 6.283185307179586)
+    offset: tuple[float, float] = (-0.5, 0.5)
+
+
+@dataclass
+class GAConfig:
+    population_size: int = 50  # [paper] per leg
+    elite_fraction: float = 0.5  # [authors] top half survives; 0 gives pure roulette
+    mutation: MutationConfig = field(default_factory=MutationConfig)
+    init: InitConfig = field(default_factory=InitConfig)
+
+
+@dataclass
+class StrategyConfig:
+    name: str = MISSING
+
+
+# A run's folder, fixed by its identity: ``RunConfig.out``'s default, and the workflow's path
+# (``hexapod_ga.runfolder.layout``).
+RUN_DIR = "data/runs/{engine}/{fitness}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
+
+
+@dataclass
+class RunConfig:
+    """The whole configuration of one run (``python -m hexapod_ga``)."""
+
+    strategy: Any = MISSING
+    scale: str = MISSING  # set by the scale group: smoke, demo, study or paper
+    budget: int = MISSING  # evaluations (simulated gaits) per run
+    ablate: str = "none"  # "none" or a leg index 0-5 (see hexapod_ga.config.robot)
+    ablate_mode: AblateMode = AblateMode.locked
+    seed: int = 0
+    workers: int = 1
+    out: str = RUN_DIR.format(
+        engine="${sim.engine}",
+        fitness="${fitness.name}",
+        scale="${scale}",
+        strategy="${strategy.name}",
+        ablate="${ablate}",
+        seed="${seed}",
+    )
+    progress: bool = True
+    reuse: bool = True  # [choice] a gait bit-identical to one already simulated gets its fitness
+    sim: SimConfig = field(default_factory=SimConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    ga: GAConfig = field(default_factory=GAConfig)
+
+
+def parse_ablate(ablate: str) -> int | None:
+    """``RunConfig.ablate`` as a leg: ``"none"`` -> None, ``"2"`` -> 2 (the value is validated
+    when the config is read)."""
+    return None if str(ablate) == "none" else int(ablate)
+
+
+EFFECTIVE_GENERATION = 50  # [paper] evaluations in one effective generation
+
+
+def whole_steps(step: float, control_step: float) -> int | None:
+    """How many steps of ``step`` seconds make one control step; None unless that is a whole
+    number >= 1 (to 1e-9). Both engines' physics steps must divide the control step."""
+    if not step > 0:
+        return None
+    n = control_step / step
+    if abs(n - round(n)) > 1e-9 or round(n) < 1:
+        return None
+    return int(round(n))

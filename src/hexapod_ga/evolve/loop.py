@@ -1,0 +1,364 @@
+"""The run loop, the same for every strategy: ask -> evaluate -> tell, log, checkpoint, resume.
+
+The budget is counted in evaluations (simulated gaits). A strategy spends it in whole generations
+up to the budget: ``budget // evaluations_per_generation`` generations (a budget that is a
+multiple of 1500 is met exactly by all three strategies, with or without a disabled leg). After
+every batch the run appends the batch's evaluations to the journal and saves a checkpoint; the
+same command on a folder with a checkpoint resumes from it and finishes with outputs bit-identical
+to those of a run never interrupted (``generations.parquet``'s ``wall_time`` aside).
+
+Exact reuse (``reuse=true``, the default): a gait whose 54 numbers are bit-identical to one the run
+has already simulated is given that evaluation's fitness and ending instead of a new simulation
+(an evaluation is deterministic, so the number is the same); it still counts against the budget,
+as in the paper, and ``evaluations.parquet`` marks it (``reused``). The memo is rebuilt from the
+journal on resume.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hexapod_ga.config import robot
+from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig, parse_ablate
+from hexapod_ga.evaluate.gait_evaluator import Evaluation, evaluation_settings
+from hexapod_ga.evaluate.pool import Evaluator
+from hexapod_ga.evolve.progress import Progress
+from hexapod_ga.evolve.strategies import make_strategy
+from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
+from hexapod_ga.runfolder.lock import RunFolderLock
+from hexapod_ga.runfolder.manifest import new_manifest, now
+from hexapod_ga.sim.simulator import Ending
+
+log = logging.getLogger("hexapod_ga")
+
+
+def evaluations_per_generation(cfg: RunConfig) -> int:
+    """How many evaluations one generation of the configured strategy takes."""
+    strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(0))
+    return strategy.evaluations_per_generation
+
+
+def generations_in_budget(budget: int, evaluations_per_generation: int) -> int:
+    return budget // evaluations_per_generation
+
+
+@dataclass
+class RunState:
+    """Everything a checkpoint holds."""
+
+    strategy: dict[str, Any]
+    evaluations: int = 0
+    generation_rows: list[dict[str, Any]] = field(default_factory=list)
+    best_fitness: float = -math.inf
+    best_genome: np.ndarray | None = None
+    best_evaluation: int = -1
+    best_generation: int = -1
+    wall_time: float = 0.0  # seconds spent in earlier sessions of this run
+
+
+def _seeded_rng(seed: int) -> np.random.Generator:
+    # one stream for the strategy; SeedSequence keeps room for more streams later
+    return np.random.default_rng(np.random.SeedSequence(seed))
+
+
+@dataclass
+class BatchResult:
+    """A batch's evaluations, in the batch's order: (n,) arrays."""
+
+    fitness: np.ndarray
+    ending: np.ndarray  # Ending.code
+    end_step: np.ndarray
+    reused: np.ndarray
+    detail: list[str]
+
+    @classmethod
+    def of(cls, results: list[Evaluation], reused: list[bool]) -> BatchResult:
+        return cls(
+            fitness=np.array([r.fitness for r in results], dtype=float),
+            ending=np.array([r.ending.code for r in results], dtype=np.int8),
+            end_step=np.array([r.end_step for r in results], dtype=np.int32),
+            reused=np.array(reused, dtype=bool),
+            detail=[r.detail for r in results],
+        )
+
+
+class GaitMemo:
+    """The evaluations of a run by the exact bytes of their genomes (54 float64 numbers)."""
+
+    def __init__(self) -> None:
+        self._known: dict[bytes, Evaluation] = {}
+
+    def add_records(self, records_: np.ndarray) -> None:
+        """Learn the evaluations of journal records (on resume)."""
+        for rec in records_:
+            self._known.setdefault(
+                rec["genome"].tobytes(),
+                Evaluation(
+                    float(rec["fitness"]), Ending.from_code(rec["ending"]), int(rec["end_step"])
+                ),
+            )
+
+    def evaluate(self, evaluator: Evaluator, genomes: np.ndarray) -> BatchResult:
+        """Simulate the gaits not seen before (each once), and take the rest from the memo."""
+        genomes = np.ascontiguousarray(genomes, dtype=np.float64)
+        keys = [g.tobytes() for g in genomes]
+        first: dict[bytes, int] = {}
+        for i, key in enumerate(keys):
+            if key not in self._known and key not in first:
+                first[key] = i
+        simulated = evaluator.evaluate(genomes[list(first.values())]) if first else []
+        self._known.update(zip(first, simulated, strict=True))
+        reused = [first.get(key) != i for i, key in enumerate(keys)]
+        # a reused evaluation repeats the numbers, not the log line of its simulation
+        results = [
+            replace(self._known[key], detail="") if again else self._known[key]
+            for key, again in zip(keys, reused, strict=True)
+        ]
+        return BatchResult.of(results, reused)
+
+
+def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | None) -> BatchResult:
+    """A batch's evaluations: through the memo, or every gait simulated (``reuse=false``)."""
+    if memo is not None:
+        return memo.evaluate(evaluator, genomes)
+    results = evaluator.evaluate(genomes)
+    return BatchResult.of(results, [False] * len(results))
+
+
+def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
+    """Evolve gaits as ``cfg`` says, in ``run_dir``; resume if a checkpoint is there.
+
+    Args:
+        cfg: the validated configuration.
+        run_dir: the run folder.
+        resolved_config: the config as a plain dict, for the manifest.
+
+    Returns:
+        The run folder.
+
+    Raises:
+        RunFolderBusy: another process runs the folder.
+        atomic.DamagedRunFile: the checkpoint or the journal is damaged.
+    """
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    # one process per run folder, until this one ends; RunFolderBusy if another runs it
+    RunFolderLock.hold(run_dir)
+    if _already_complete(run_dir, resolved_config):
+        return run_dir
+    strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(cfg.seed))
+    n_generations = generations_in_budget(cfg.budget, strategy.evaluations_per_generation)
+    total = n_generations * strategy.evaluations_per_generation
+    journal = Journal(run_dir / layout.JOURNAL)
+    state, manifest, resumed_records = _start_or_resume(
+        cfg, run_dir, resolved_config, strategy, journal, total
+    )
+    memo = GaitMemo() if cfg.reuse else None
+    if memo is not None and resumed_records is not None:
+        memo.add_records(resumed_records)
+    progress = Progress(total, state.evaluations, cfg.progress)
+    try:
+        _generations(
+            cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
+        )
+    except BaseException as exc:
+        progress.close()
+        interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
+        manifest.update(
+            status="failed",
+            error=("interrupted" if interrupted else repr(exc)) + "; resumable from checkpoint",
+            evaluations=state.evaluations,
+        )
+        atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
+        raise
+    progress.close()
+    _finish(cfg, run_dir, state, journal, manifest)
+    return run_dir
+
+
+def _already_complete(run_dir: Path, resolved_config: dict[str, Any]) -> bool:
+    """Whether the folder holds this run, complete (then the leftovers of a kill at its very end
+    go); RuntimeError if it holds a complete run of another configuration."""
+    outputs = [layout.EVALUATIONS, layout.GENERATIONS, layout.BEST, layout.MANIFEST]
+    if not all((run_dir / name).exists() for name in outputs):
+        return False
+    manifest = atomic.read_json(run_dir / layout.MANIFEST)
+    if manifest.get("status") != "complete":
+        return False
+    if manifest.get("config") != resolved_config:
+        raise RuntimeError(
+            f"{run_dir} holds a complete run made with another configuration; "
+            "choose another out= or remove the folder"
+        )
+    log.info("run already complete: %s (nothing to do)", run_dir)
+    Journal(run_dir / layout.JOURNAL).remove()
+    (run_dir / layout.CHECKPOINT).unlink(missing_ok=True)
+    return True
+
+
+def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
+    """The run's state, its manifest (written, status running) and, on resume with reuse, the
+    journal's committed records; from the checkpoint if there is one."""
+    manifest_path = run_dir / layout.MANIFEST
+    checkpoint_path = run_dir / layout.CHECKPOINT
+    if checkpoint_path.exists():
+        saved = atomic.read_checkpoint(checkpoint_path)  # atomic.DamagedRunFile if damaged
+        if saved["config"] != resolved_config:
+            raise RuntimeError(
+                f"{run_dir} holds a checkpoint of a run with another configuration; "
+                "choose another out= or remove the folder"
+            )
+        state: RunState = saved["state"]
+        strategy.restore(state.strategy)
+        journal.truncate(state.evaluations)
+        resumed_records = journal.read() if cfg.reuse else None
+        manifest = atomic.read_json(manifest_path) if manifest_path.exists() else None
+        if manifest is None:
+            manifest = new_manifest(resolved_config)
+        manifest["resumed"].append({"at": now(), "evaluations": state.evaluations})
+        log.info("resuming from checkpoint at %d/%d evaluations", state.evaluations, total)
+    else:
+        state = RunState(strategy=strategy.state())
+        journal.truncate(0)
+        resumed_records = None
+        manifest = new_manifest(resolved_config)
+    manifest["status"] = "running"
+    atomic.atomic_write_json(manifest_path, manifest)
+    return state, manifest, resumed_records
+
+
+def _generations(
+    cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
+):
+    """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget."""
+    session_start = time.monotonic()
+    checkpoint_path = run_dir / layout.CHECKPOINT
+    with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
+        while strategy.generation < n_generations:
+            batch = strategy.ask()
+            result = evaluate_batch(evaluator, batch.genomes, memo)
+            _report_unstable(run_dir, state.evaluations, result)
+            strategy.tell(result.fitness)
+            _record_batch(state, batch, result, journal, session_start)
+            state.strategy = strategy.state()
+            atomic.atomic_write_pickle(checkpoint_path, {"config": resolved_config, "state": state})
+            progress.update(state.evaluations, len(result.fitness), state.best_fitness)
+
+
+def _finish(cfg: RunConfig, run_dir: Path, state: RunState, journal: Journal, manifest) -> None:
+    """The run's tables, its manifest saying complete, best.json; then the journal and the
+    checkpoint go.
+
+    Order matters for Snakemake, which takes a job as done when its declared outputs exist
+    (evaluations, generations, best.json; the manifest is not declared, as it exists from the
+    start): the manifest says complete before best.json, the last output, appears; the
+    checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
+    """
+    _write_tables(cfg, run_dir, state, journal)
+    manifest.update(status="complete", finished=now(), evaluations=state.evaluations)
+    atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
+    _write_best(cfg, run_dir, state)
+    journal.remove()
+    (run_dir / layout.CHECKPOINT).unlink(missing_ok=True)
+
+
+def _report_unstable(run_dir: Path, first: int, result: BatchResult) -> None:
+    """A log line for each simulation that blew up (failed, fitness 0), naming the run."""
+    unstable = Ending.unstable.code
+    for i in np.flatnonzero((result.ending == unstable) & ~result.reused):
+        log.warning(
+            "%s: evaluation %d blew up (%s); failed with fitness %g, not scored",
+            run_dir,
+            first + int(i),
+            result.detail[i],
+            result.fitness[i],
+        )
+
+
+def _record_batch(state: RunState, batch, result: BatchResult, journal, session_start) -> None:
+    first = state.evaluations
+    fitness = result.fitness
+    journal.append(
+        journal_records(
+            first,
+            batch.generation,
+            batch.scored_leg,
+            fitness,
+            batch.genomes,
+            result.ending,
+            result.end_step,
+            result.reused,
+        )
+    )
+    best = int(np.argmax(fitness))
+    if fitness[best] > state.best_fitness:
+        state.best_fitness = float(fitness[best])
+        state.best_genome = np.array(batch.genomes[best])
+        state.best_evaluation = first + best
+        state.best_generation = batch.generation
+    wall = state.wall_time + (time.monotonic() - session_start)
+    running_best = state.generation_rows[-1]["best_so_far"] if state.generation_rows else -np.inf
+    fell = np.isin(result.ending, [e.code for e in Ending if e.fell])
+    unstable = result.ending == Ending.unstable.code
+    for start in range(0, len(fitness), EFFECTIVE_GENERATION):
+        part = slice(start, start + EFFECTIVE_GENERATION)
+        chunk = fitness[part]
+        running_best = max(running_best, float(chunk.max()))
+        done = first + start + len(chunk)
+        state.generation_rows.append(
+            {
+                "effective_generation": (first + start) // EFFECTIVE_GENERATION,
+                "evaluations": done,
+                "generation": batch.generation,
+                "fitness_mean": float(chunk.mean()),
+                "fitness_max": float(chunk.max()),
+                "fitness_min": float(chunk.min()),
+                "fitness_std": float(chunk.std(ddof=0)),
+                "best_so_far": running_best,
+                "wall_time": wall,
+                "fell": int(fell[part].sum()),
+                "unstable": int(unstable[part].sum()),
+                "reused": int(result.reused[part].sum()),
+            }
+        )
+    state.evaluations = first + len(fitness)
+
+
+def _write_tables(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:
+    strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
+    evaluations = evaluations_frame(
+        journal.read()[: state.evaluations], strategy_name, ablate, seed, EFFECTIVE_GENERATION
+    )
+    atomic.atomic_write_parquet(run_dir / layout.EVALUATIONS, evaluations)
+    generations = pd.DataFrame(state.generation_rows)
+    generations["strategy"] = strategy_name
+    generations["ablate"] = ablate
+    generations["seed"] = np.int64(seed)
+    atomic.atomic_write_parquet(run_dir / layout.GENERATIONS, generations)
+
+
+def _write_best(cfg: RunConfig, run_dir: Path, state: RunState) -> None:
+    strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
+    atomic.atomic_write_json(
+        run_dir / layout.BEST,
+        {
+            "fitness": state.best_fitness,
+            "genome": np.asarray(state.best_genome).tolist(),
+            "genome_layout": "legs x joints x (A, phi, O); legs " + " ".join(robot.LEG_NAMES),
+            "evaluation": state.best_evaluation,
+            "generation": state.best_generation,
+            "effective_generation": state.best_evaluation // EFFECTIVE_GENERATION,
+            "strategy": strategy_name,
+            "ablate": ablate,
+            "seed": seed,
+        },
+    )

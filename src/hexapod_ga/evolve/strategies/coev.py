@@ -1,0 +1,127 @@
+"""Cooperative coevolution: each leg's individuals are flown with the other legs' collaborators.
+
+Six populations of leg chromosomes (a disabled leg's is skipped entirely). Every individual of an
+active leg is flown in a gait whose other legs are the current collaborators, one chromosome per
+leg; the individual's fitness is that gait's fitness. A generation therefore simulates
+``population_size`` gaits per active leg: 300, or 250 with a disabled leg.
+
+Collaborators (``CoevConfig.collaborators``):
+
+- ``previous`` [paper] "the highest-performing individuals from the previous generation": one
+  batch per generation holds all the gaits of every active leg (legs in order 0-5); after
+  ``tell()`` each leg's collaborator becomes the best individual of its pass and every leg
+  reproduces.
+- ``current`` [authors] legs in turn: one batch per active leg; after ``tell()`` for a leg, its
+  collaborator becomes the best of its pass at once (the next leg already flies with it) and the
+  leg reproduces. ``generation`` increments after the last active leg.
+
+The first collaborators are one random member of each population.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import ClassVar
+
+import numpy as np
+
+from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.evolve.operators import next_generation, random_chromosomes
+from hexapod_ga.evolve.strategies.strategy import (
+    Batch,
+    Strategy,
+    register_strategy,
+    standing_chromosome,
+)
+
+
+class Collaborators(StrEnum):
+    previous = "previous"  # [paper] the best of the previous generation
+    current = "current"  # [authors] a leg's best is updated as soon as its pass is done
+
+
+@dataclass
+class CoevConfig(StrategyConfig):
+    name: str = "coev"
+    collaborators: Collaborators = Collaborators.previous
+
+
+@register_strategy
+class CooperativeCoevolution(Strategy):
+    """Cooperative coevolution of six leg populations.
+
+    Attributes:
+        populations: ``(6, n, 3, 3)`` leg chromosomes; a disabled leg's population holds its
+            standing chromosome and never evolves.
+        collaborators: ``(6, 3, 3)`` the chromosome each leg contributes to the other legs'
+            gaits; a disabled leg's is its standing chromosome.
+    """
+
+    name: ClassVar[str] = "coev"
+    report_order: ClassVar[int] = 1
+    colour: ClassVar[str] = "#de8f05"  # seaborn's colour-blind palette
+    config_type: ClassVar[type] = CoevConfig
+    state_attributes: ClassVar[tuple[str, ...]] = ("populations", "collaborators", "_leg_cursor")
+
+    def __init__(
+        self,
+        config: CoevConfig,
+        ga: GAConfig,
+        ablate: int | None,
+        rng: np.random.Generator,
+    ) -> None:
+        super().__init__(config, ga, ablate, rng)
+        self.collaborator_mode = Collaborators(config.collaborators)
+        n = self.population_size
+        self.populations = random_chromosomes((N_LEGS, n), ga.init, rng)
+        first = rng.integers(0, n, size=N_LEGS)
+        self.collaborators = self.populations[np.arange(N_LEGS), first]
+        if self.ablate is not None:
+            self.populations[self.ablate] = standing_chromosome(self.ablate)
+            self.collaborators[self.ablate] = standing_chromosome(self.ablate)
+        # Index into active_legs of the leg flown next (``current`` mode only).
+        self._leg_cursor = 0
+
+    @property
+    def evaluations_per_generation(self) -> int:
+        return self.population_size * len(self.active_legs)
+
+    def _legs_to_fly(self) -> tuple[int, ...]:
+        if self.collaborator_mode is Collaborators.previous:
+            return self.active_legs
+        return (self.active_legs[self._leg_cursor],)
+
+    def _propose(self) -> Batch:
+        n = self.population_size
+        legs = self._legs_to_fly()
+        genomes = np.broadcast_to(self.collaborators, (len(legs), n, *self.collaborators.shape))
+        genomes = genomes.copy()  # (legs, n, 6, 3, 3)
+        for block, leg in enumerate(legs):
+            genomes[block, :, leg] = self.populations[leg]
+        return Batch(
+            genomes=genomes.reshape(len(legs) * n, *self.collaborators.shape),
+            scored_leg=np.repeat(legs, n),
+            generation=self.generation,
+        )
+
+    def _update(self, batch: Batch, fitness: np.ndarray) -> None:
+        legs = self._legs_to_fly()
+        leg_fitness = fitness.reshape(len(legs), self.population_size)
+        populations = self.populations.copy()
+        collaborators = self.collaborators.copy()
+        for block, leg in enumerate(legs):
+            collaborators[leg] = self.populations[leg, np.argmax(leg_fitness[block])]
+            populations[leg] = next_generation(
+                self.populations[leg], leg_fitness[block], self.ga, self.rng
+            ).population
+        self.populations = populations
+        self.collaborators = collaborators
+        if self.collaborator_mode is Collaborators.previous:
+            self.generation += 1
+        else:
+            self._leg_cursor += 1
+            if self._leg_cursor == len(self.active_legs):
+                self._leg_cursor = 0
+                self.generation += 1

@@ -1,0 +1,107 @@
+"""The manifest of a run: its resolved config, git state, lock hash, versions, host, times."""
+
+from __future__ import annotations
+
+import datetime as dt
+import hashlib
+import importlib.metadata
+import platform
+import socket
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+from hexapod_ga.config import robot
+
+PACKAGES = (
+    "hexapod_ga",
+    "pybullet",
+    "mujoco",
+    "cma",
+    "numpy",
+    "scipy",
+    "pandas",
+    "pyarrow",
+    "hydra-core",
+    "omegaconf",
+    "snakemake",
+    "seaborn",
+    "matplotlib",
+    "rerun-sdk",
+)
+
+
+def now() -> str:
+    return dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+
+
+def git_state(repo: Path = robot.REPO_ROOT) -> dict[str, Any]:
+    def git(*args: str) -> str | None:
+        try:
+            out = subprocess.run(
+                ["git", "-C", str(repo), *args], capture_output=True, text=True, timeout=10
+            )
+        except (OSError, subprocess.TimeoutExpired):
+            return None
+        return out.stdout.strip() if out.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return {"commit": commit, "dirty": None if status is None else bool(status)}
+
+
+def environment_lock_hash(repo: Path = robot.REPO_ROOT) -> str | None:
+    lock = repo / "environment.lock"
+    return hashlib.sha256(lock.read_bytes()).hexdigest() if lock.exists() else None
+
+
+# The package's folders whose code does not decide a run's result (it reads finished runs).
+NOT_RESULT_CODE = ("report",)
+
+
+def code_hash() -> str:
+    """SHA-256 of the code that decides a run's result: every ``.py`` file of the package (its
+    path in the package and its bytes, in path order) but the report's, and the robot's URDF.
+    Runs with the same code hash, config and environment lock give the same numbers; joining
+    pieces of a sweep (``hexapod_ga.report.pieces``) compares it."""
+    package = Path(__file__).resolve().parents[1]
+    files = sorted(
+        path
+        for path in package.rglob("*.py")
+        if path.relative_to(package).parts[0] not in NOT_RESULT_CODE
+    )
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0")
+        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    digest.update(b"urdf\0" + hashlib.sha256(robot.URDF_PATH.read_bytes()).digest())
+    return digest.hexdigest()
+
+
+def package_versions() -> dict[str, str | None]:
+    versions: dict[str, str | None] = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def new_manifest(config: dict[str, Any]) -> dict[str, Any]:
+    return {
+        "status": "running",
+        "config": config,
+        "command": [sys.executable, "-m", "hexapod_ga", *sys.argv[1:]],
+        "git": git_state(),
+        "environment_lock_sha256": environment_lock_hash(),
+        "code_sha256": code_hash(),
+        "packages": package_versions(),
+        "python": sys.version.split()[0],
+        "host": {"name": socket.gethostname(), "platform": platform.platform()},
+        "started": now(),
+        "resumed": [],
+        "finished": None,
+        "evaluations": 0,
+    }
