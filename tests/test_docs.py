@@ -15,6 +15,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 README = REPO / "README.md"
+PACKAGE = "src/hexapod_ga/"  # a module's path in the package, as docs/architecture.md names it
 DOCS = sorted((REPO / "docs").glob("*.md"))  # not docs/results/: a study's page is its record
 PAGES = [README, *DOCS]
 CONFIGURATION = REPO / "docs" / "configuration.md"
@@ -116,11 +117,11 @@ def is_output(path: str) -> bool:
 
 
 def resolves(path: str, files: list[str], base: Path) -> bool:
-    """A path exists in the repository: relative to the repository or to the page's folder, as
-    a file or a folder, with ``{...}``, ``…`` and ``*`` as wildcards; a bare name is found
-    anywhere in the tree."""
-    pattern = re.sub(r"\{[^}]*\}|…", "*", path.rstrip("/"))
-    prefixes = ["", f"{base.relative_to(REPO).as_posix()}/" if base != REPO else ""]
+    """A path exists in the repository: relative to the repository, to the page's folder or to
+    the package (``evolve/loop.py``), as a file or a folder, with ``{...}``, ``…`` and ``*`` as
+    wildcards; a bare name is found anywhere in the tree."""
+    pattern = re.sub(r"\{[^}]*\}|<[^>]*>|…", "*", path.rstrip("/"))
+    prefixes = ["", f"{base.relative_to(REPO).as_posix()}/" if base != REPO else "", PACKAGE]
     for prefix in prefixes:
         full = prefix + pattern
         for file in files:
@@ -173,13 +174,8 @@ def test_the_docs_speak_of_the_project_not_of_how_it_was_made(page):
 
 
 def register_configs():
-    """The function that stores the schemas in Hydra's ConfigStore, wherever it lives."""
-    for module in ("hexapod_ga.cli_config", "hexapod_ga.config", "hexapod_ga.cli"):
-        try:
-            return importlib.import_module(module).register_configs
-        except (ImportError, AttributeError):
-            continue
-    raise AssertionError("no register_configs in the package")
+    """The function that stores the schemas in Hydra's ConfigStore."""
+    return importlib.import_module("hexapod_ga.evolve.compose").register_configs
 
 
 def leaf_keys(node, prefix="") -> set[str]:
