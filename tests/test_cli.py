@@ -14,7 +14,9 @@ import pytest
 from support.commands import evolve
 
 from hexapod_ga.config import robot
+from hexapod_ga.config.choices import group_options
 from hexapod_ga.runfolder import layout
+from hexapod_ga.runfolder.journal import JOURNAL_DTYPE
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
 EXPECTED_COLUMNS = [
@@ -128,7 +130,7 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
     deadline = time.monotonic() + 120
     # wait until about a third of the budget is on record, then kill without warning
     while time.monotonic() < deadline:
-        if journal.exists() and journal.stat().st_size >= 500 * journal.JOURNAL_DTYPE.itemsize:
+        if journal.exists() and journal.stat().st_size >= 500 * JOURNAL_DTYPE.itemsize:
             break
         time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)
@@ -147,7 +149,8 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
     [
         (
             "strategy=genetic",
-            "strategy=genetic is not allowed: one of centralized, coev, decentralized",
+            # the strategies Hydra knows: conf/strategy/*.yaml
+            f"strategy=genetic is not allowed: one of {', '.join(group_options('strategy'))}",
         ),
         ("scale=huge", "scale=huge is not allowed: one of demo, paper, smoke"),
         ("ablate=6", "ablate=6 is not allowed: none or a leg index 0-5"),

@@ -321,6 +321,6 @@ def test_a_tested_run_is_tested_again_only_when_the_code_that_decides_it_changes
         source.write("# an edit\n")
     assert planned() == {}
     # the controller does: the gait is tested again, and nothing else runs
-    with open(tmp_path / "repo/src/hexapod_ga/controller.py", "a") as source:
+    with open(tmp_path / "repo/src/hexapod_ga/evaluate/controller.py", "a") as source:
         source.write("# an edit\n")
     assert planned() == {"robustness": 1}

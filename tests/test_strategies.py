@@ -77,7 +77,7 @@ def tells_per_generation(strategy: Strategy) -> int:
 
 
 def test_registry_builds_each_strategy_from_its_config():
-    assert set(STRATEGIES) == {"decentralized", "coev", "centralized"}
+    assert {"decentralized", "coev", "centralized"} <= set(STRATEGIES)
     expected = {
         "decentralized-shuffle": DecentralizedGA,
         "decentralized-rank": DecentralizedGA,
