@@ -44,12 +44,16 @@ def smoke_pipeline(tmp_path_factory):
 # test is in the unit tier unless marked; a unit test that builds a
 # simulator fails, saying so.
 SIMULATOR_FIXTURES = {"evaluator", "reference_tripod"}
+# the report's commands over whole made-up sweeps of a second engine or fitness (test_report.py)
+REPORT_PIPELINE_FIXTURES = {"engine_summaries", "engines_tex", "fitness_report"}
 
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if SIMULATOR_FIXTURES & set(item.fixturenames):
             item.add_marker(pytest.mark.sim)
+        if REPORT_PIPELINE_FIXTURES & set(item.fixturenames):
+            item.add_marker(pytest.mark.pipeline)
         if not any(item.get_closest_marker(tier) for tier in ("sim", "pipeline")):
             item.add_marker(pytest.mark.unit)
 
