@@ -1,0 +1,133 @@
+"""CMA-ES over whole gaits: the ``cma`` package's ask/tell, in the joint ranges.
+
+One search distribution over the numbers of every working leg (54, or 45 with a leg
+disabled), each number scaled into [0, 1] by its range: the amplitude in [0, half the joint's
+range], the phase in [0, 2 pi], the offset in the joint's range (``robot.JOINT_LOWER`` ..
+``JOINT_UPPER``). ``cma`` keeps the samples inside those bounds; the gait is then repaired as
+every strategy's is (``operators.repair``: a phase of 2 pi wraps to 0). A generation asks for
+``ga.population_size`` gaits (50), so a budget stays whole generations; the fitness is
+maximised (``cma`` minimises its negative). A disabled leg keeps its standing chromosome.
+
+``cma`` samples with ``randn``, numpy's global generator by default: here a generator of the
+strategy's own, seeded from its ``rng``, that the search distribution holds (and so the
+checkpoint, with it). Whatever else ``cma`` draws from numpy's global generator comes from a
+state of this strategy's own too: set before each ``ask`` and ``tell`` and kept after them, so
+nothing else that uses the global generator changes a run, and the checkpoint holds it
+(``state_attributes``): a killed run resumes bit-identically. The first mean is drawn as the GAs'
+first gaits are (``random_chromosomes`` with ``ga.init``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import cma
+import numpy as np
+
+from hexapod_ga.config.robot import (
+    AMPLITUDE,
+    CHROMOSOME_SHAPE,
+    JOINT_LOWER,
+    JOINT_UPPER,
+    N_LEGS,
+    OFFSET,
+    PHASE,
+)
+from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.evolve.operators import random_chromosomes, repair
+from hexapod_ga.evolve.strategies.strategy import (
+    Batch,
+    Strategy,
+    register_strategy,
+    standing_chromosome,
+)
+
+
+@dataclass
+class CmaesConfig(StrategyConfig):
+    name: str = "cmaes"
+    sigma0: float = 0.3  # [choice] initial step size, in units of each number's range
+
+
+def chromosome_bounds() -> tuple[np.ndarray, np.ndarray]:
+    """(3, 3) lower and upper bounds of one leg chromosome's numbers (rad)."""
+    low, high = np.zeros(CHROMOSOME_SHAPE), np.zeros(CHROMOSOME_SHAPE)
+    high[:, AMPLITUDE] = (JOINT_UPPER - JOINT_LOWER) / 2
+    high[:, PHASE] = 2 * np.pi
+    low[:, OFFSET], high[:, OFFSET] = JOINT_LOWER, JOINT_UPPER
+    return low, high
+
+
+@register_strategy
+class CMAES(Strategy):
+    """CMA-ES over whole gaits, ``population_size`` gaits per generation.
+
+    Attributes:
+        es: the ``cma.CMAEvolutionStrategy`` in the scaled coordinates.
+        _numpy_state: numpy's global generator state that ``cma`` draws from.
+        _asked: ``(n, d)`` the pending batch's scaled samples, as ``cma`` gave them.
+    """
+
+    name: ClassVar[str] = "cmaes"
+    report_order: ClassVar[int] = 3
+    colour: ClassVar[str] = "#cc78bc"  # seaborn's colour-blind palette
+    config_type: ClassVar[type] = CmaesConfig
+    state_attributes: ClassVar[tuple[str, ...]] = ("es", "_numpy_state", "_asked")
+
+    def __init__(
+        self, config: CmaesConfig, ga: GAConfig, ablate: int | None, rng: np.random.Generator
+    ) -> None:
+        super().__init__(config, ga, ablate, rng)
+        low, high = chromosome_bounds()
+        legs = list(self.active_legs)
+        self._low = np.broadcast_to(low, (len(legs), *CHROMOSOME_SHAPE)).reshape(-1)
+        self._span = np.broadcast_to(high - low, (len(legs), *CHROMOSOME_SHAPE)).reshape(-1)
+        first = random_chromosomes(N_LEGS, ga.init, rng)[legs].reshape(-1)
+        samples = np.random.RandomState(int(rng.integers(2**32)))
+        self._numpy_state = np.random.RandomState(int(rng.integers(2**32))).get_state()
+        options = {
+            "randn": samples.randn,
+            "popsize": self.population_size,
+            "bounds": [0.0, 1.0],
+            "seed": np.nan,  # cma must not reseed the global generator: its state is ours
+            "verbose": -9,
+            "verb_disp": 0,
+            "verb_log": 0,
+        }
+        self.es = self._drawing(
+            lambda: cma.CMAEvolutionStrategy(
+                (first - self._low) / self._span, config.sigma0, options
+            )
+        )
+        self._asked: np.ndarray | None = None
+
+    @property
+    def evaluations_per_generation(self) -> int:
+        return self.population_size
+
+    def _drawing(self, draw):
+        """``draw()`` with numpy's global generator in this strategy's state, which it keeps."""
+        # the legacy global generator on purpose: it is the one cma draws from
+        outside = np.random.get_state()  # noqa: NPY002
+        np.random.set_state(self._numpy_state)  # noqa: NPY002
+        try:
+            return draw()
+        finally:
+            self._numpy_state = np.random.get_state()  # noqa: NPY002
+            np.random.set_state(outside)  # noqa: NPY002
+
+    def _propose(self) -> Batch:
+        self._asked = np.array(self._drawing(self.es.ask))
+        numbers = self._low + self._asked * self._span
+        genomes = np.empty((len(numbers), N_LEGS, *CHROMOSOME_SHAPE))
+        genomes[:, list(self.active_legs)] = numbers.reshape(len(numbers), -1, *CHROMOSOME_SHAPE)
+        if self.ablate is not None:
+            genomes[:, self.ablate] = standing_chromosome(self.ablate)
+        return Batch(repair(genomes), np.full(len(genomes), -1), self.generation)
+
+    def _update(self, batch: Batch, fitness: np.ndarray) -> None:
+        asked = self._asked
+        self._drawing(lambda: self.es.tell(list(asked), list(-fitness)))
+        self._asked = None
+        self.generation += 1
