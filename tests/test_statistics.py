@@ -73,19 +73,39 @@ def test_three_seeds_cannot_reach_five_percent_in_brown_forsythe():
     assert stats.MIN_SPREAD_SEEDS > 3
 
 
+def brown_forsythe_p(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Brown-Forsythe p-values of many pairs at once, shape ``(pairs, n)`` each: the one-way
+    ANOVA of the absolute deviations from each sample's median (Levene's test about the
+    median), vectorised for the rejection-rate measurement."""
+    z = [np.abs(x - np.median(x, axis=1, keepdims=True)) for x in (a, b)]
+    n = a.shape[1]
+    means = [d.mean(axis=1) for d in z]
+    grand = (means[0] + means[1]) / 2
+    between = n * ((means[0] - grand) ** 2 + (means[1] - grand) ** 2)
+    within = sum(((d - m[:, None]) ** 2).sum(axis=1) for d, m in zip(z, means, strict=True))
+    f = between / (within / (2 * n - 2))
+    return scipy_stats.f.sf(f, 1, 2 * n - 2)
+
+
+def test_the_vectorised_brown_forsythe_is_scipys():
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(size=(20, 5)), rng.normal(0, 3, size=(20, 5))
+    expected = [scipy_stats.levene(x, y, center="median").pvalue for x, y in zip(a, b, strict=True)]
+    np.testing.assert_allclose(brown_forsythe_p(a, b), expected, rtol=1e-10)
+
+
 def test_four_seeds_reject_equal_variances_too_often():
     # Under equal variances, Brown-Forsythe at 4 per sample rejects at the 5 % level about
-    # 6.5 % of the time (20,000 pairs: 6.5 +- 0.2 %), at 5 about 0.6 %: 5 is the smallest
+    # 6.5 % of the time (200,000 pairs: 6.5 +- 0.06 %), at 5 about 0.6 %: 5 is the smallest
     # sample at which it does not claim more than it may.
     rng = np.random.default_rng(0)
 
-    def rejection_rate(n: int, pairs: int = 20_000) -> float:
-        draws = rng.normal(size=(pairs, 2, n))
-        p = [scipy_stats.levene(x, y, center="median").pvalue for x, y in draws]
-        return float(np.mean(np.array(p) < 0.05))
+    def rejection_rate(n: int, pairs: int = 200_000) -> float:
+        a, b = rng.normal(size=(pairs, n)), rng.normal(size=(pairs, n))
+        return float(np.mean(brown_forsythe_p(a, b) < 0.05))
 
     four, five = rejection_rate(4), rejection_rate(5)
-    assert 0.058 < four < 0.072
+    assert 0.062 < four < 0.068
     assert five < 0.05
     assert stats.MIN_SPREAD_SEEDS == 5
 
