@@ -25,7 +25,7 @@ a p-value, the reason it was not tested (:data:`TOO_FEW_SEEDS`, :data:`CANNOT_BE
 - Brown-Forsythe: at fewer than :data:`MIN_SPREAD_SEEDS` values per sample it does not measure
   what it claims (2 per sample: the deviations from the median are equal, the statistic is
   infinite and p is 0; 3: a structural zero caps F at 4, below the 5 % point 7.71 of F(1, 4);
-  4: it rejects 6.5 % of equal-variance normal pairs at the 5 % level, docs/statistics.md):
+  4: it rejects 6.6 % of equal-variance normal pairs at the 5 % level, docs/statistics.md):
   too few seeds. Deviations constant within both samples: cannot be tested.
 """
 
