@@ -96,7 +96,7 @@ def test_the_vectorised_brown_forsythe_is_scipys():
 
 def test_four_seeds_reject_equal_variances_too_often():
     # Under equal variances, Brown-Forsythe at 4 per sample rejects at the 5 % level about
-    # 6.6 % of the time (200,000 pairs: 6.5 +- 0.06 %), at 5 about 0.6 %: 5 is the smallest
+    # 6.6 % of the time (200,000 pairs: 6.6 +- 0.06 %), at 5 about 0.6 %: 5 is the smallest
     # sample at which it does not claim more than it may.
     rng = np.random.default_rng(0)
 
