@@ -38,7 +38,7 @@ from support.report import (
 )
 from support.workflow import SMOKE_PIPELINE, SNAKEFILE, SNAKEMAKE, SWEEP_STRATEGIES, snakemake
 
-from hexapod_ga.report import aggregate, findings, labels, table
+from hexapod_ga.report import aggregate, command_line, findings, labels, table
 from hexapod_ga.runfolder import atomic, layout
 
 pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
@@ -157,7 +157,7 @@ def test_smoke_pipeline_reports_its_findings_from_the_summaries(smoke_pipeline):
     found = (smoke_pipeline / "reports" / "findings.md").read_text()
     parts = []
     for fitness in FITNESSES:
-        curves, finals, meta = aggregate.read_summaries(
+        curves, finals, meta = command_line.read_summaries(
             *(
                 [summary_dir(smoke_pipeline, "pybullet", fitness) / name]
                 for name in ("curves.parquet", "finals.parquet", "meta.json")

@@ -53,9 +53,9 @@ import pyarrow.parquet as pq
 
 from hexapod_ga import runfolder as records
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, Engine, FitnessName
-from hexapod_ga.report import labels
+from hexapod_ga.report import labels, run_order, shared_config
 
-KEYS = ["engine", "fitness", "strategy", "ablate", "seed"]
+KEYS = run_order.KEYS
 CURVE_COLUMNS = [
     "effective_generation",
     "evaluations",
@@ -74,11 +74,6 @@ SHARED_SETTINGS = {
     "control_step": ("sim", "control_step"),
 }
 MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
-# The config keys that name a run within its sweep (the strategy's settings are shared by that
-# strategy's runs only), and those that do not decide its numbers (workers: a run is
-# bit-identical whatever their number).
-RUN_IDENTITY_KEYS = ("strategy", "ablate", "seed", "out")
-NOT_RESULT_KEYS = ("workers", "progress", "reuse")
 # A manifest written before runs named their engine is PyBullet's, the only engine then; one
 # written before the fitness group is the paper's fitness, the only one then (as
 # `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes them).
@@ -260,8 +255,8 @@ def aggregate(
         pd.concat(curves, ignore_index=True),
         pd.DataFrame(finals),
         shared,
-        settings=shared_config(runs),
-        strategy_settings=strategy_configs(runs),
+        settings=_config(shared_config.shared_config, runs),
+        strategy_settings=_config(shared_config.strategy_configs, runs),
         runs=[_run_record(run) for run in runs],
     )
 
@@ -286,8 +281,10 @@ def summary_of(
         strategy_settings: each strategy's settings (:func:`strategy_configs`).
         runs: every run's record (:func:`_run_record`), in any order.
     """
-    curves_frame = _canonical_order(curves, ["effective_generation"])
-    finals_frame = _canonical_order(finals, []).astype({"seed": "int64", "evaluations": "int64"})
+    curves_frame = run_order.canonical_order(curves, ["effective_generation"])
+    finals_frame = run_order.canonical_order(finals, []).astype(
+        {"seed": "int64", "evaluations": "int64"}
+    )
     common = min(int(run["evaluations"]) for run in runs)
     strategies = labels.ordered(finals_frame["strategy"], labels.STRATEGIES)
     meta = {
@@ -300,59 +297,17 @@ def summary_of(
         "seeds": sorted(int(s) for s in finals_frame["seed"].unique()),
         "settings": settings,
         "strategy_settings": {name: strategy_settings[name] for name in strategies},
-        "runs": sorted_records(runs),
+        "runs": run_order.sorted_records(runs),
     }
     return Summary(curves=curves_frame, finals=finals_frame, meta=meta)
 
 
-def result_config(run: RunFolder) -> dict[str, Any]:
-    """The run's resolved config without the keys that name the run or do not decide its
-    numbers (:data:`RUN_IDENTITY_KEYS`, :data:`NOT_RESULT_KEYS`)."""
-    dropped = (*RUN_IDENTITY_KEYS, *NOT_RESULT_KEYS)
-    return {key: value for key, value in run.config.items() if key not in dropped}
-
-
-def shared_config(runs: Sequence[RunFolder]) -> dict[str, Any]:
-    """The config every run shares (:func:`result_config`); AggregationError naming the first
-    key on which two runs differ."""
-    first = result_config(runs[0])
-    for run in runs[1:]:
-        key = first_difference(first, result_config(run))
-        if key is not None:
-            raise AggregationError(f"the runs disagree on {key}: {runs[0].path} and {run.path}")
-    return first
-
-
-def strategy_configs(runs: Sequence[RunFolder]) -> dict[str, Any]:
-    """Each strategy's settings (its config group), shared by its runs; AggregationError naming
-    the first key on which two runs of a strategy differ."""
-    by_strategy: dict[str, tuple[RunFolder, dict[str, Any]]] = {}
-    for run in _sorted_runs(runs):
-        settings = run.config.get("strategy", {})
-        name = run.key[2]
-        if name in by_strategy:
-            first, shared = by_strategy[name]
-            key = first_difference(shared, settings)
-            if key is not None:
-                raise AggregationError(
-                    f"the {name} runs disagree on strategy.{key}: {first.path} and {run.path}"
-                )
-        else:
-            by_strategy[name] = (run, settings)
-    return {name: settings for name, (_, settings) in by_strategy.items()}
-
-
-def first_difference(a: Any, b: Any, prefix: str = "") -> str | None:
-    """The dotted path of the first key at which two configs (nested dicts) differ, or None."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        for key in [*a, *(k for k in b if k not in a)]:
-            if key not in a or key not in b:
-                return f"{prefix}{key}"
-            found = first_difference(a[key], b[key], f"{prefix}{key}.")
-            if found is not None:
-                return found
-        return None
-    return None if a == b else prefix.rstrip(".") or "(the whole config)"
+def _config(read, runs: Sequence[RunFolder]) -> dict[str, Any]:
+    """What ``read`` (of :mod:`shared_config`) finds the runs share; AggregationError if not."""
+    try:
+        return read(runs)
+    except shared_config.ConfigMismatch as error:
+        raise AggregationError(str(error)) from error
 
 
 def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> None:
@@ -362,57 +317,6 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
     records.atomic_write_parquet(Path(curves), summary.curves)
     records.atomic_write_parquet(Path(finals), summary.finals)
     records.atomic_write_json(Path(meta), summary.meta)
-
-
-def summaries_from_command_line(
-    prog: str,
-    description: str,
-    out_help: str,
-    argv: Sequence[str] | None = None,
-    options: dict[str, dict[str, Any]] | None = None,
-) -> tuple[list[tuple[pd.DataFrame, pd.DataFrame, dict]], argparse.Namespace]:
-    """The command line the report steps share (``table``, ``findings``, ``figures``): one
-    ``--curves``, ``--finals`` and ``--meta`` file per setting and an ``--out``, and a step's own
-    ``options`` (flag -> ``add_argument`` keywords); returns the summaries
-    (:func:`read_summaries`) and the parsed arguments. Files that do not pair up exit with one
-    line (argparse's usage error, exit 2)."""
-    parser = argparse.ArgumentParser(prog=prog, description=description)
-    parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--out", required=True, type=Path, help=out_help)
-    for flag, keywords in (options or {}).items():
-        parser.add_argument(flag, **keywords)
-    args = parser.parse_args(argv)
-    try:
-        return read_summaries(args.curves, args.finals, args.meta), args
-    except ValueError as error:
-        parser.error(str(error))
-
-
-def read_summaries(
-    curves: Sequence[Path], finals: Sequence[Path], metas: Sequence[Path]
-) -> list[tuple[pd.DataFrame, pd.DataFrame, dict]]:
-    """Each setting's ``(curves, finals, meta)``: engines in :data:`labels.ENGINES` order, and
-    within an engine fitnesses in :data:`labels.FITNESSES` order.
-
-    Raises:
-        ValueError: the three lists differ in length, or two summaries are of one setting
-            (engine and fitness).
-    """
-    if not len(curves) == len(finals) == len(metas):
-        raise ValueError(
-            f"one curves, finals and meta file per setting (engine and fitness): got "
-            f"{len(curves)}, {len(finals)} and {len(metas)}"
-        )
-    summaries = [
-        (pd.read_parquet(c), pd.read_parquet(f), records.read_json(m))
-        for c, f, m in zip(curves, finals, metas, strict=True)
-    ]
-    settings = [labels.setting(meta) for _, _, meta in summaries]
-    if len(set(settings)) != len(settings):
-        raise ValueError(f"two summaries of one engine and fitness: {', '.join(map(str, metas))}")
-    return sorted(summaries, key=lambda summary: labels.setting_rank(labels.setting(summary[2])))
 
 
 def _shared_value(runs: list[RunFolder], name: str, keys: tuple[str, ...]) -> Any:
@@ -438,46 +342,6 @@ def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:
             raise AggregationError(f"{run.path}: manifest config has no {'.'.join(keys)}")
         value = value[k]
     return value
-
-
-def _sort_frame_key(column: pd.Series) -> pd.Series:
-    if column.name in labels.AXIS_ORDER:
-        return column.map(_rank(labels.AXIS_ORDER[str(column.name)]))
-    if column.name == "strategy":
-        return column.map(_rank(labels.STRATEGIES))
-    if column.name == "ablate":
-        return column.map(_rank(labels.CONDITIONS))
-    return column
-
-
-def _rank(order: tuple[str, ...]) -> dict[str, int]:
-    return {name: i for i, name in enumerate(order)}
-
-
-def _canonical_order(frame: pd.DataFrame, extra: list[str]) -> pd.DataFrame:
-    return frame.sort_values([*KEYS, *extra], key=_sort_frame_key, kind="stable").reset_index(
-        drop=True
-    )
-
-
-def _sorted_runs(runs: Sequence[RunFolder]) -> list[RunFolder]:
-    return sorted(runs, key=lambda run: run_rank(*run.key[2:]))
-
-
-def run_rank(strategy: str, ablate: str, seed: int) -> tuple[int, int, int]:
-    """A run's place in the canonical order: strategies, then conditions as :mod:`labels` lists
-    them (unknown names last), then seeds."""
-    strategies, conditions = _rank(labels.STRATEGIES), _rank(labels.CONDITIONS)
-    return (
-        strategies.get(strategy, len(strategies)),
-        conditions.get(str(ablate), len(conditions)),
-        int(seed),
-    )
-
-
-def sorted_records(runs: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Run records (``meta.json``'s ``runs``) in the canonical order."""
-    return sorted(runs, key=lambda r: run_rank(r["strategy"], r["ablate"], r["seed"]))
 
 
 def _run_record(run: RunFolder) -> dict[str, Any]:

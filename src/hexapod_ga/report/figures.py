@@ -60,7 +60,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from hexapod_ga.report import aggregate, findings, labels, output, stats  # noqa: E402
+from hexapod_ga.report import command_line, findings, labels, output, stats  # noqa: E402
 
 
 class Metric(NamedTuple):
@@ -380,7 +380,7 @@ def _footer(fig: plt.Figure, *metas: dict) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    summaries, args = aggregate.summaries_from_command_line(
+    summaries, args = command_line.summaries_from_command_line(
         "python -m hexapod_ga.report.figures", __doc__.split("\n\n")[0], "folder to draw into", argv
     )
     out = args.out

@@ -43,7 +43,7 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import runfolder as records
-from hexapod_ga.report import aggregate, labels, stats
+from hexapod_ga.report import command_line, labels, stats
 from hexapod_ga.report.table import COMPARED
 
 CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common count, and of each anchor count
@@ -174,47 +174,48 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
         "tied, or equal deviations from the median). Fitness in metres, mean ± s.d. over seeds.",
     ]
     for ahead_table, spread_table, meta in parts:
-        strategies, others = meta["strategies"], opponents(meta)
         lines += ["", f"## {labels.setting_label(meta)}", "", labels.provenance(meta) + ".", ""]
-        lines += [
-            "**Ahead?** Best fitness found after each number of evaluations; against each other "
-            "strategy, A12 (p_Holm): verdict:",
-            "",
-            _row(["condition", "evaluations", *strategies, *(f"against {o}" for o in others)]),
-            _row(["---"] * (len(strategies) + len(others) + 2)),
-        ]
-        for (ablate, evaluations), rows in ahead_table.groupby(
-            ["ablate", "evaluations"], sort=False
-        ):
-            first = rows.iloc[0]
-            cells = [labels.condition_label(ablate), f"{evaluations:,}"]
-            cells += [_mean_sd_text(first, s) for s in strategies]
-            cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0]) for o in others]
-            lines.append(_row(cells))
-        common = meta["common_evaluations"]
-        lines += [
-            "",
-            f"**Variance.** S.d. over seeds of the best fitness after {common:,} evaluations; "
-            f"against each other strategy, the ratio {DECENTRALIZED} / other (p_Holm): verdict:",
-            "",
-            _row(
-                [
-                    "condition",
-                    *(f"s.d. {s}" for s in strategies),
-                    *(f"against {o}" for o in others),
-                ]
-            ),
-            _row(["---"] * (len(strategies) + len(others) + 1)),
-        ]
-        for ablate, rows in spread_table.groupby("ablate", sort=False):
-            first = rows.iloc[0]
-            cells = [labels.condition_label(ablate)]
-            cells += [_number(first.get(f"{s}_sd", np.nan)) for s in strategies]
-            cells += [
-                _comparison_text(rows[rows["opponent"] == o].iloc[0], "sd_ratio") for o in others
-            ]
-            lines.append(_row(cells))
+        lines += _ahead_lines(ahead_table, meta) + [""] + _spread_lines(spread_table, meta)
     return "\n".join(lines) + "\n"
+
+
+def _ahead_lines(ahead_table: pd.DataFrame, meta: dict) -> list[str]:
+    """The "ahead?" table of a setting: a row per condition and evaluation count."""
+    strategies, others = meta["strategies"], opponents(meta)
+    lines = [
+        "**Ahead?** Best fitness found after each number of evaluations; against each other "
+        "strategy, A12 (p_Holm): verdict:",
+        "",
+        _row(["condition", "evaluations", *strategies, *(f"against {o}" for o in others)]),
+        _row(["---"] * (len(strategies) + len(others) + 2)),
+    ]
+    for (ablate, evaluations), rows in ahead_table.groupby(["ablate", "evaluations"], sort=False):
+        first = rows.iloc[0]
+        cells = [labels.condition_label(ablate), f"{evaluations:,}"]
+        cells += [_mean_sd_text(first, s) for s in strategies]
+        cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0]) for o in others]
+        lines.append(_row(cells))
+    return lines
+
+
+def _spread_lines(spread_table: pd.DataFrame, meta: dict) -> list[str]:
+    """The variance table of a setting: a row per condition."""
+    strategies, others = meta["strategies"], opponents(meta)
+    lines = [
+        f"**Variance.** S.d. over seeds of the best fitness after {meta['common_evaluations']:,} "
+        f"evaluations; against each other strategy, the ratio {DECENTRALIZED} / other "
+        "(p_Holm): verdict:",
+        "",
+        _row(["condition", *(f"s.d. {s}" for s in strategies), *(f"against {o}" for o in others)]),
+        _row(["---"] * (len(strategies) + len(others) + 1)),
+    ]
+    for ablate, rows in spread_table.groupby("ablate", sort=False):
+        first = rows.iloc[0]
+        cells = [labels.condition_label(ablate)]
+        cells += [_number(first.get(f"{s}_sd", np.nan)) for s in strategies]
+        cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0], "sd_ratio") for o in others]
+        lines.append(_row(cells))
+    return lines
 
 
 def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
@@ -333,7 +334,7 @@ def _mean_sd_text(row: pd.Series, strategy: str) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    summaries, args = aggregate.summaries_from_command_line(
+    summaries, args = command_line.summaries_from_command_line(
         "python -m hexapod_ga.report.findings",
         __doc__.split("\n\n")[0],
         "findings.md to write",

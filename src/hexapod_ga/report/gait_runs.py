@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from hexapod_ga.report import aggregate, labels
+from hexapod_ga.report import labels, run_order
 from hexapod_ga.report.footfalls import FITNESS_NAME, footfall_stem
 from hexapod_ga.runfolder import atomic, layout
 
@@ -67,11 +67,11 @@ def write_summary(
     frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
 ) -> None:
     """The gaits summary of a scale: one row per run, and every run's contacts in one table,
-    the runs in the canonical order (``aggregate.run_rank``), however they were read."""
+    the runs in the canonical order (``run_order.run_rank``), however they were read."""
 
     def rank(row: pd.Series) -> tuple:
         setting = (str(row["engine"]), str(row[FITNESS_NAME]))
-        return labels.setting_rank(setting), aggregate.run_rank(
+        return labels.setting_rank(setting), run_order.run_rank(
             row["strategy"], row["ablate"], row["seed"]
         )
 

@@ -37,7 +37,14 @@ from typing import Any
 
 import pandas as pd
 
-from hexapod_ga.report import aggregate, gait_runs, gait_summary, robustness_summary
+from hexapod_ga.report import (
+    aggregate,
+    gait_runs,
+    gait_summary,
+    robustness_summary,
+    run_order,
+    shared_config,
+)
 from hexapod_ga.runfolder import atomic
 
 # The files of one setting's summary folder (data/summary/{engine}/{fitness}/{scale}/).
@@ -117,13 +124,13 @@ def check_pieces(pieces: Sequence[Piece]) -> None:
         for key in SHARED_KEYS:
             mine, theirs = first.meta.get(key), piece.meta.get(key)
             if mine != theirs:
-                where = aggregate.first_difference(mine, theirs) if key == "settings" else None
+                where = shared_config.first_difference(mine, theirs) if key == "settings" else None
                 name = f"settings.{where}" if where else key
                 raise JoinError(f"the pieces differ in {name}: {first.folder} and {piece.folder}")
         for strategy, settings in piece.meta.get("strategy_settings", {}).items():
             other = first.meta.get("strategy_settings", {}).get(strategy)
             if other is not None and other != settings:
-                where = aggregate.first_difference(other, settings)
+                where = shared_config.first_difference(other, settings)
                 raise JoinError(
                     f"the pieces differ in the {strategy} settings (strategy.{where}): "
                     f"{first.folder} and {piece.folder}"
@@ -202,7 +209,7 @@ def _join_robustness(pieces: Sequence[Piece]) -> robustness_summary.Summary:
                 )
     rows = pd.concat([piece.robustness[0] for piece in pieces], ignore_index=True)
     ranks = [
-        aggregate.run_rank(s, a, seed)
+        run_order.run_rank(s, a, seed)
         for s, a, seed in zip(rows["strategy"], rows["ablate"], rows["seed"], strict=True)
     ]
     # the runs in the canonical order, each run's rows in the order its tests ran

@@ -57,7 +57,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from hexapod_ga.replay import robustness_tests  # noqa: E402
-from hexapod_ga.report import aggregate, labels, output, stats  # noqa: E402
+from hexapod_ga.report import aggregate, labels, output, run_order, stats  # noqa: E402
 from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
 from hexapod_ga.runfolder import atomic, layout  # noqa: E402
 
@@ -86,7 +86,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
     runs = [aggregate.open_run(Path(p)) for p in run_dirs]
     shared = aggregate.check_runs(runs, scale, engine, fitness)
     frames = []
-    for run in aggregate._sorted_runs(runs):
+    for run in run_order.sorted_runs(runs):
         path = run.path / layout.ROBUSTNESS
         if not path.is_file():
             raise aggregate.AggregationError(
@@ -116,9 +116,9 @@ def summary_of(rows: pd.DataFrame, shared: dict, runs: Sequence[dict]) -> Summar
     """
     order = {name: i for i, name in enumerate(dict.fromkeys(rows["test"]))}
     rows = rows.assign(_test=rows["test"].map(order))
-    rows = rows.sort_values(
-        [*RUN_KEYS, "_test"], key=aggregate._sort_frame_key, kind="stable"
-    ).drop(columns="_test")
+    rows = rows.sort_values([*RUN_KEYS, "_test"], key=run_order.sort_frame_key, kind="stable").drop(
+        columns="_test"
+    )
     rows = rows.reset_index(drop=True)
     own = rows[rows["family"] == robustness_tests.OWN]
     reproduced = own["fitness"].to_numpy() == own["own_fitness"].to_numpy()
@@ -131,7 +131,7 @@ def summary_of(rows: pd.DataFrame, shared: dict, runs: Sequence[dict]) -> Summar
         "tests": list(order),
         "runs_tested": len(runs),
         "runs_reproduced": int(reproduced.sum()),
-        "runs": aggregate.sorted_records(runs),
+        "runs": run_order.sorted_records(runs),
     }
     return rows, meta
 
@@ -172,7 +172,7 @@ def run_fractions(rows: pd.DataFrame) -> pd.DataFrame:
     frame = grouped.agg(fraction_kept="median", tests="size").reset_index()
     rank = {family: i for i, family in enumerate(robustness_tests.FAMILIES)}
     frame = frame.assign(_family=frame["family"].map(rank))
-    frame = frame.sort_values([*RUN_KEYS, "_family"], key=aggregate._sort_frame_key, kind="stable")
+    frame = frame.sort_values([*RUN_KEYS, "_family"], key=run_order.sort_frame_key, kind="stable")
     return frame.drop(columns="_family").reset_index(drop=True)
 
 

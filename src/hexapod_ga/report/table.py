@@ -33,7 +33,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from hexapod_ga.report import aggregate, labels, output, stats
+from hexapod_ga.report import command_line, labels, output, stats
 from hexapod_ga.runfolder import atomic
 
 CONVERGENCE_FRACTION = 0.9
@@ -230,7 +230,7 @@ def _generations(value: float) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    summaries, args = aggregate.summaries_from_command_line(
+    summaries, args = command_line.summaries_from_command_line(
         "python -m hexapod_ga.report.table", __doc__.split("\n\n")[0], "results.tex to write", argv
     )
     out = args.out
