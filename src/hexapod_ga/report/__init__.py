@@ -3,27 +3,27 @@
 Each step is a module with a command line that a Snakemake rule calls
 (``workflow/rules/report.smk``); see ``docs/pipeline.md``.
 
-====================  =======================================================================
-module                what
-====================  =======================================================================
-``aggregate``         every run folder of an engine, fitness and scale, read once, into
-                      ``data/summary/{engine}/{fitness}/{scale}/``
-``run_order``         the canonical order of runs, in which every summary lists them
-``shared_config``     the config a sweep's runs share, and where two configs differ
-``pieces``            the summaries of a sweep's pieces, joined into those of one sweep
-``command_line``      the table, findings and figures steps' shared command line
-``figures``           ``reports/figures/``: fitness over time per condition, grid, final best,
-                      per engine and fitness; two engines or fitnesses side by side
-``table``             ``reports/results.tex``: final best per condition and strategy, tests
-``findings``          ``reports/findings.md``: the paper's claims put to the summaries
-``gait_runs``         every run's gait measures and contacts, read once (the gaits summary)
-``gait_summary``      ``reports/gaits.tex`` and ``gaits.parquet``
-``footfalls``         the footfall diagrams
-``robustness_summary`` every run's robustness tests read once; ``reports/robustness.tex``
-``robustness_figure`` the fraction kept per test family, ``reports/figures/{engine}/{fitness}/``
-``stats``             Mann-Whitney U, Brown-Forsythe, Holm, A12, bands, convergence; each test
-                      done only where its seeds can support it
-``labels``            names, order and colours of engines, fitnesses, strategies, conditions
-``output``            figures as PDF and PNG, booktabs tables, written atomically
-====================  =======================================================================
+========================  ===================================================================
+module                    what
+========================  ===================================================================
+``aggregate``             every run folder of an engine, fitness and scale, read once, into
+                          ``data/summary/{engine}/{fitness}/{scale}/``
+``run_order``             the canonical order of runs, in which every summary lists them
+``shared_config``         the config a sweep's runs share, and where two configs differ
+``pieces``                the summaries of a sweep's pieces, joined into those of one sweep
+``command_line``          the table, findings and figures steps' shared command line
+``figures``               ``reports/figures/``: fitness over time per condition, grid, final best,
+                          per engine and fitness; two engines or fitnesses side by side
+``table``                 ``reports/results.tex``: final best per condition and strategy, tests
+``findings``              ``reports/findings.md``: the paper's claims put to the summaries
+``gait_runs``             every run's gait measures and contacts, read once (the gaits summary)
+``gait_summary``          ``reports/gaits.tex`` and ``gaits.parquet``
+``footfalls``             the footfall diagrams
+``robustness_summary``    every run's robustness tests read once; ``reports/robustness.tex``
+``robustness_figure``     the fraction kept per test family, ``reports/figures/{engine}/{fitness}/``
+``stats``                 Mann-Whitney U, Brown-Forsythe, Holm, A12, bands, convergence; each test
+                          done only where its seeds can support it
+``labels``                names, order and colours of engines, fitnesses, strategies, conditions
+``output``                figures as PDF and PNG, booktabs tables, written atomically
+========================  ===================================================================
 """
