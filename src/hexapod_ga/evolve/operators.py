@@ -57,6 +57,12 @@ def _check_probability(probability: float, what: str) -> None:
         raise ValueError(f"{what} must be in [0, 1]; got {probability}")
 
 
+def _check_mutation(probability: float, size: float) -> None:
+    _check_probability(probability, "mutation probability")
+    if size < 0:
+        raise ValueError(f"mutation size must be >= 0; got {size}")
+
+
 def repair(chromosomes: np.ndarray) -> np.ndarray:
     """Moves chromosomes back into the valid parameter space.
 
@@ -211,9 +217,7 @@ def mutate_single_point(
         ``(..., 3, 3)`` mutated and repaired chromosomes.
     """
     chromosomes = _as_chromosomes(chromosomes)
-    _check_probability(probability, "mutation probability")
-    if size < 0:
-        raise ValueError(f"mutation size must be >= 0; got {size}")
+    _check_mutation(probability, size)
     prefix = chromosomes.shape[:-2]
     mutated = rng.random(prefix) < probability
     position = rng.integers(0, CHROMOSOME_SIZE, size=prefix)
@@ -242,9 +246,7 @@ def mutate_per_joint(
         ``(..., 3, 3)`` mutated and repaired chromosomes.
     """
     chromosomes = _as_chromosomes(chromosomes)
-    _check_probability(probability, "mutation probability")
-    if size < 0:
-        raise ValueError(f"mutation size must be >= 0; got {size}")
+    _check_mutation(probability, size)
     mutated = rng.random(chromosomes.shape[:-1]) < probability
     delta = rng.uniform(-size, size, size=chromosomes.shape)
     return repair(chromosomes + np.where(mutated[..., None], delta, 0.0))
