@@ -152,7 +152,7 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
             # the strategies Hydra knows: conf/strategy/*.yaml
             f"strategy=genetic is not allowed: one of {', '.join(group_options('strategy'))}",
         ),
-        ("scale=huge", "scale=huge is not allowed: one of demo, paper, smoke"),
+        ("scale=huge", f"scale=huge is not allowed: one of {', '.join(group_options('scale'))}"),
         ("ablate=6", "ablate=6 is not allowed: none or a leg index 0-5"),
         ("fitness=running", "fitness=running is not allowed: one of paper, walking"),
         (

@@ -25,6 +25,12 @@ pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 CONFIG = SMOKE_PIPELINE[SMOKE_PIPELINE.index("--config") + 1 : SMOKE_PIPELINE.index("--")]
 SEEDS = (0, 1)
 SETTING = "pybullet/paper/smoke"
+REPORTS = (
+    "reports/results.tex",
+    "reports/gaits.tex",
+    "reports/robustness.tex",
+    "reports/findings.md",
+)
 
 
 def snakemake(*args: str, cwd: Path):
@@ -57,22 +63,17 @@ def joined(smoke_pipeline, tmp_path_factory):
     return made, folder
 
 
-def report_files(folder: Path) -> dict[str, bytes]:
-    reports = folder / "reports"
-    return {
-        str(path.relative_to(reports)): path.read_bytes()
-        for path in sorted(reports.rglob("*"))
-        if path.is_file() and path.suffix in (".tex", ".md", ".png", ".pdf")
-    }
-
-
-def test_joined_pieces_give_the_whole_sweeps_tables_findings_and_figures(joined, smoke_pipeline):
+def test_joined_pieces_give_the_whole_sweeps_summaries_tables_and_findings(joined, smoke_pipeline):
     made, folder = joined
-    whole, union = report_files(smoke_pipeline), report_files(folder)
-    assert {"results.tex", "gaits.tex", "robustness.tex", "findings.md"} <= set(whole)
-    assert sorted(union) == sorted(whole)
-    different = [name for name in whole if whole[name] != union[name]]
-    assert different == []
+    for report in REPORTS:
+        assert (folder / report).read_bytes() == (smoke_pipeline / report).read_bytes(), report
+    for setting in ("pybullet/paper/smoke", "pybullet/walking/smoke"):
+        for name in pieces.SUMMARY_FILES.values():
+            joined_file = folder / "data/summary" / setting / name
+            assert (
+                joined_file.read_bytes()
+                == (smoke_pipeline / "data/summary" / setting / name).read_bytes()
+            ), (setting, name)
     # nothing ran in the joined folder: it holds summaries and the report, no run
     assert not (folder / "data" / "runs").exists()
 

@@ -259,9 +259,10 @@ def test_a_bad_fitness_is_one_line_naming_the_key_the_value_and_the_choices(tmp_
 
 def test_a_strategy_outside_the_registry_stops_the_sweep_naming_the_registered_ones(tmp_path):
     out = snakemake("-n", "--config", "strategies=[coev,nope]", cwd=tmp_path)
-    assert out.returncode != 0
+    assert out.returncode == 2
     allowed = ", ".join(strategy_names())
-    assert f"strategies: nope is not allowed: one of {allowed}" in out.stdout + out.stderr
+    errors = [line for line in out.stderr.splitlines() if "error" in line]
+    assert errors == [f"snakemake: error: strategies=[coev,nope] is not allowed: one of {allowed}"]
 
 
 def test_dry_run_with_the_slurm_profile_uses_its_threads_and_resources(tmp_path):

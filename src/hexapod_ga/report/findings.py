@@ -53,7 +53,10 @@ FIGURE_STEM = "decentralized-vs-others"
 
 
 def opponents(meta: dict) -> list[str]:
-    """The strategies decentralized is compared with: every other strategy of the setting."""
+    """The strategies decentralized is compared with: every other strategy of the setting (none
+    if decentralized is not among them)."""
+    if DECENTRALIZED not in meta["strategies"]:
+        return []
     return [s for s in meta["strategies"] if s != DECENTRALIZED]
 
 
@@ -175,6 +178,9 @@ def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str
     ]
     for ahead_table, spread_table, meta in parts:
         lines += ["", f"## {labels.setting_label(meta)}", "", labels.provenance(meta) + ".", ""]
+        if not opponents(meta):
+            lines.append(f"Nothing to compare: {DECENTRALIZED} and another strategy are needed.")
+            continue
         lines += _ahead_lines(ahead_table, meta) + [""] + _spread_lines(spread_table, meta)
     return "\n".join(lines) + "\n"
 
