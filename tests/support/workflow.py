@@ -44,7 +44,7 @@ def planned_jobs(output: str) -> dict[str, int]:
     return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
 
 
-# The smallest sweep that still makes every kind of output (issue 14): the smoke scale, its 2
+# The smallest sweep that still makes every kind of output: the smoke scale, its 2
 # seeds, all 3 strategies, all legs working and one leg disabled; passed with --config, so that
 # conf/sweep.yaml stays the one sweep file. The pipeline tests run on it.
 SMALL_SWEEP = ("scale=smoke", "conditions=[none,2]")
