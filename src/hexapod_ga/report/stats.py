@@ -217,13 +217,10 @@ def location_tests(
     return _family(samples, reason, lambda a, b: mann_whitney_u(a, b)[1])
 
 
-def spread_tests(
-    pairs: Sequence[tuple[np.ndarray, np.ndarray]], alpha: float = ALPHA
-) -> FamilyTests:
+def spread_tests(pairs: Sequence[tuple[np.ndarray, np.ndarray]]) -> FamilyTests:
     """Brown-Forsythe tests of equal variances of each pair ``(a, b)``, Holm-corrected, each done
     only with :data:`MIN_SPREAD_SEEDS` values per sample and deviations from the median that
-    vary within a sample (``alpha`` is the family's level; the test's own p is continuous)."""
-    del alpha  # every gated comparison can reach any level; kept for a uniform signature
+    vary within a sample (its p is continuous: a gated comparison can reach any level)."""
 
     def reason(a: np.ndarray, b: np.ndarray) -> str:
         if min(a.size, b.size) < MIN_SPREAD_SEEDS:
