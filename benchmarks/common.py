@@ -1,4 +1,5 @@
-"""Shared pieces of the benchmark scripts: the fixed set of gaits they all evaluate.
+"""Shared pieces of the benchmark scripts: the fixed set of gaits they all evaluate, and their
+command line (one line and exit code 2 for a mistake, as every command of the project).
 
 The benchmarks are scripts (``python benchmarks/NAME.py``), not a package: Python puts a script's
 own folder first on ``sys.path``, so they import this module as ``common`` from any directory.
@@ -6,10 +7,14 @@ own folder first on ``sys.path``, so they import this module as ``common`` from 
 
 from __future__ import annotations
 
+import argparse
+from pathlib import Path
+
 import numpy as np
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.settings import InitConfig
+from hexapod_ga.config.settings import InitConfig, SimConfig
+from hexapod_ga.config.usage import Check, CommandParser
 from hexapod_ga.evolve.operators import random_chromosomes
 
 
@@ -20,3 +25,30 @@ def benchmark_gaits(n_random: int = 20, seed: int = 2024) -> list[tuple[str, np.
     for i, genome in enumerate(random_chromosomes((n_random, robot.N_LEGS), InitConfig(), rng)):
         gaits.append((f"random-{i:02d}", genome))
     return gaits
+
+
+def benchmark_parser(script: str, doc: str | None) -> CommandParser:
+    """The command line of a benchmark script, whose every mistake is one line and exit code 2
+    (``benchmarks/NAME.py: error: --repeats=0 is not allowed: an integer >= 1``)."""
+    return CommandParser(
+        f"benchmarks/{Path(script).name}",
+        description=doc,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+
+
+# An evaluation window (s): at least one control step
+WINDOW = Check(
+    f"a number of seconds >= one control step ({SimConfig.control_step:g})",
+    float,
+    lambda seconds: SimConfig.control_step <= seconds < float("inf"),
+)
+
+
+def run_folder(*files: str) -> Check:
+    """A run folder holding ``files`` (e.g. ``best.json``)."""
+    return Check(
+        f"a run folder with {', '.join(files)}",
+        Path,
+        lambda folder: all((folder / name).is_file() for name in files),
+    )

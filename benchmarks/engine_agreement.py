@@ -19,16 +19,16 @@ Run: ``python benchmarks/engine_agreement.py [--random 50] [--no-variants]`` (ab
 
 from __future__ import annotations
 
-import argparse
 import time
 from dataclasses import replace
 
 import numpy as np
-from common import benchmark_gaits
+from common import benchmark_gaits, benchmark_parser
 from scipy.stats import spearmanr
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine, MujocoCone, SimConfig
+from hexapod_ga.config.usage import integer
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 NUDGE = 1e-7  # rad, added to every gait's first phase for the sensitivity check
@@ -75,13 +75,11 @@ def rho(a: np.ndarray, b: np.ndarray) -> float:
     return float(spearmanr(a, b).statistic)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("--random", type=int, default=50, help="number of random genomes")
+def main(argv: list[str] | None = None) -> None:
+    parser = benchmark_parser(__file__, __doc__)
+    parser.add_argument("--random", type=integer(2), default=50, help="number of random genomes")
     parser.add_argument("--no-variants", action="store_true", help="skip the MuJoCo variants")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     named = benchmark_gaits(args.random)
     names, gaits = [n for n, _ in named], [g for _, g in named]
 

@@ -11,14 +11,14 @@ Run: ``python benchmarks/engine_throughput.py [--gaits 10] [--repeats 5]``.
 
 from __future__ import annotations
 
-import argparse
 import time
 from dataclasses import replace
 
 import numpy as np
-from common import benchmark_gaits
+from common import benchmark_gaits, benchmark_parser
 
 from hexapod_ga.config.settings import Engine, SimConfig
+from hexapod_ga.config.usage import integer
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evolve.compose import compose_config, to_run_config
 
@@ -38,13 +38,11 @@ def engines() -> dict[str, SimConfig]:
     }
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("--gaits", type=int, default=10, help="gaits per round")
-    parser.add_argument("--repeats", type=int, default=5, help="rounds")
-    args = parser.parse_args()
+def main(argv: list[str] | None = None) -> None:
+    parser = benchmark_parser(__file__, __doc__)
+    parser.add_argument("--gaits", type=integer(1), default=10, help="gaits per round")
+    parser.add_argument("--repeats", type=integer(1), default=5, help="rounds")
+    args = parser.parse_args(argv)
     genomes = [g for _, g in benchmark_gaits(args.gaits - 1)]
     settings = engines()
     for name, sim in settings.items():

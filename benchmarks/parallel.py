@@ -13,15 +13,16 @@ Run: ``python benchmarks/parallel.py [--workers 2] [--window 5] [--batch 50] [--
 
 from __future__ import annotations
 
-import argparse
 import multiprocessing as mp
 import time
 from dataclasses import replace
 
 import numpy as np
+from common import WINDOW, benchmark_parser
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import InitConfig, SimConfig
+from hexapod_ga.config.usage import integer
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evaluate.pool import Evaluator
 from hexapod_ga.evolve.operators import random_chromosomes
@@ -37,15 +38,17 @@ def _independent(settings, genomes, start, done) -> None:
         done.wait()
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+def main(argv: list[str] | None = None) -> None:
+    parser = benchmark_parser(__file__, __doc__)
+    parser.add_argument(
+        "--workers", type=integer(2), default=2, help="the pool's processes, against one"
     )
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--window", type=float, default=5.0, help="evaluation window (s)")
-    parser.add_argument("--batch", type=int, default=50, help="gaits per batch (a generation)")
-    parser.add_argument("--repeats", type=int, default=8, help="alternating rounds")
-    args = parser.parse_args()
+    parser.add_argument("--window", type=WINDOW, default=5.0, help="evaluation window (s)")
+    parser.add_argument(
+        "--batch", type=integer(1), default=50, help="gaits per batch (a generation)"
+    )
+    parser.add_argument("--repeats", type=integer(1), default=8, help="alternating rounds")
+    args = parser.parse_args(argv)
     settings = EvaluationSettings(sim=replace(SimConfig(), window=args.window))
     batches = random_chromosomes(
         (args.repeats, args.batch, robot.N_LEGS), InitConfig(), np.random.default_rng(0)

@@ -15,15 +15,15 @@ Run: ``python benchmarks/physics_study.py [--engine pybullet|mujoco] [--random 2
 
 from __future__ import annotations
 
-import argparse
 import time
 from dataclasses import replace
 
 import numpy as np
-from common import benchmark_gaits
+from common import WINDOW, benchmark_gaits, benchmark_parser
 from scipy.stats import spearmanr
 
 from hexapod_ga.config.settings import Engine, MujocoConfig, MujocoIntegrator, SimConfig
+from hexapod_ga.config.usage import integer, one_of
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 PYBULLET = [  # (physics step in ms, solver iterations); the first is the reference
@@ -83,16 +83,16 @@ def measure(sim: SimConfig, gaits) -> tuple[np.ndarray, float, float]:
     return values, wall / len(gaits), cpu / len(gaits)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("--engine", choices=[e.value for e in Engine], default="pybullet")
-    parser.add_argument("--random", type=int, default=20, help="number of random genomes")
+def main(argv: list[str] | None = None) -> None:
+    parser = benchmark_parser(__file__, __doc__)
     parser.add_argument(
-        "--window", type=float, default=20.0, help="evaluation window in s (the paper's: 20)"
+        "--engine", type=one_of([e.value for e in Engine]), default="pybullet", help="the engine"
     )
-    args = parser.parse_args()
+    parser.add_argument("--random", type=integer(2), default=20, help="number of random genomes")
+    parser.add_argument(
+        "--window", type=WINDOW, default=20.0, help="evaluation window in s (the paper's: 20)"
+    )
+    args = parser.parse_args(argv)
     gaits = benchmark_gaits(args.random)
     if args.engine == Engine.pybullet:
         settings = [pybullet_setting(*row) for row in PYBULLET]

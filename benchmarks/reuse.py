@@ -14,7 +14,6 @@ Run: ``python benchmarks/reuse.py [--rounds 1] [-- strategy=centralized scale=de
 
 from __future__ import annotations
 
-import argparse
 import subprocess
 import sys
 import tempfile
@@ -22,6 +21,10 @@ import time
 from pathlib import Path
 
 import pandas as pd
+from common import benchmark_parser, run_folder
+
+from hexapod_ga.config.usage import UsageError, integer
+from hexapod_ga.evolve.compose import compose_config, to_run_config
 
 DEFAULT_OVERRIDES = ["strategy=centralized", "scale=demo", "seed=0"]
 
@@ -40,16 +43,24 @@ def start(overrides: list[str], reuse: bool, out: Path) -> tuple[subprocess.Pope
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    parser = benchmark_parser(__file__, __doc__)
+    parser.add_argument(
+        "--rounds", type=integer(1), default=1, help="pairs of runs, one after another"
     )
-    parser.add_argument("--rounds", type=int, default=1, help="pairs of runs, one after another")
-    parser.add_argument("--reference", type=Path, help="a run folder to compare columns with")
+    parser.add_argument(
+        "--reference",
+        type=run_folder("evaluations.parquet"),
+        help="a run folder to compare columns with",
+    )
     parser.add_argument(
         "overrides", nargs="*", help=f"run overrides (default: {DEFAULT_OVERRIDES})"
     )
     args = parser.parse_args(argv)
     overrides = args.overrides or DEFAULT_OVERRIDES
+    try:  # the runs' configuration, checked as the run command checks it, before they start
+        to_run_config(compose_config(overrides))
+    except UsageError as error:
+        parser.refuse(error)
     print(f"python -m hexapod_ga {' '.join(overrides)}, reuse=true and reuse=false side by side")
     with tempfile.TemporaryDirectory(prefix="reuse-benchmark-") as tmp:
         for round_ in range(args.rounds):

@@ -32,6 +32,8 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
+from hexapod_ga.config.usage import Check, CommandParser, UsageError, integer
+
 REPO = Path(__file__).resolve().parents[1]
 # hexapod_ga.runfolder' names, not imported: this process never chooses which code is timed
 RUN_FILES = ("manifest.json", "best.json")
@@ -88,22 +90,31 @@ def copy_run(run_dir: Path, to: Path) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    parser = CommandParser(
+        "benchmarks/robustness_cost.py",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument(
-        "--run", type=Path, required=True, metavar="RUN_DIR", help="a complete run folder"
+        "--run",
+        type=Check(
+            f"a complete run folder (with {', '.join(RUN_FILES)})",
+            Path,
+            lambda folder: all((folder / name).is_file() for name in RUN_FILES),
+        ),
+        required=True,
+        metavar="RUN_DIR",
+        help="a complete run folder",
     )
-    parser.add_argument("--repeats", type=int, default=5, metavar="N", help="timed rounds (5)")
+    parser.add_argument(
+        "--repeats", type=integer(1), default=5, metavar="N", help="timed rounds (5)"
+    )
     parser.add_argument(
         "--reference", type=Path, metavar="DIR", help="a checkout of the code to compare with"
     )
     args = parser.parse_args(argv)
-    missing = [name for name in RUN_FILES if not (args.run / name).is_file()]
-    if missing:
-        parser.error(f"--run {args.run} has no {', '.join(missing)}")
     if args.reference is not None and not (args.reference / "src" / "hexapod_ga").is_dir():
-        parser.error(f"--reference {args.reference} has no src/hexapod_ga")
+        parser.refuse(UsageError("--reference", args.reference, "a checkout with src/hexapod_ga"))
 
     with tempfile.TemporaryDirectory(prefix="robustness-cost-") as tmp:
         codes = {"this": REPO}

@@ -13,14 +13,14 @@ Run: ``python benchmarks/throughput.py [--repeats 3] [sim.window overrides as --
 
 from __future__ import annotations
 
-import argparse
 import time
 from dataclasses import replace
 
 import pybullet as p
-from common import benchmark_gaits
+from common import WINDOW, benchmark_gaits, benchmark_parser
 
 from hexapod_ga.config.settings import SimConfig
+from hexapod_ga.config.usage import integer
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 
@@ -44,14 +44,14 @@ def bare_loop(evaluator: GaitEvaluator, targets: list[list[float]], forces: list
             p.stepSimulation(physicsClientId=cid)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+def main(argv: list[str] | None = None) -> None:
+    parser = benchmark_parser(__file__, __doc__)
+    parser.add_argument("--repeats", type=integer(1), default=3, help="rounds over the gaits")
+    parser.add_argument(
+        "--random", type=integer(0), default=10, help="random gaits besides the tripod"
     )
-    parser.add_argument("--repeats", type=int, default=3, help="rounds over the gaits")
-    parser.add_argument("--random", type=int, default=10, help="random gaits besides the tripod")
-    parser.add_argument("--window", type=float, default=20.0, help="evaluation window (s)")
-    args = parser.parse_args()
+    parser.add_argument("--window", type=WINDOW, default=20.0, help="evaluation window (s)")
+    args = parser.parse_args(argv)
     sim = replace(SimConfig(), window=args.window)
     gaits = benchmark_gaits(args.random)
     totals = {"project": [0.0, 0.0], "bare": [0.0, 0.0]}

@@ -14,16 +14,16 @@ Run: ``python benchmarks/walking_cost.py [--rounds 3] [--random 50] [--scale pap
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
-from common import benchmark_gaits
+from common import benchmark_gaits, benchmark_parser, run_folder
 
 from hexapod_ga.config.settings import FitnessConfig, FitnessName, SimConfig
+from hexapod_ga.config.usage import integer, one_of
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 SCALES = {  # window (s), PyBullet physics step (s): the paper's defaults and the demo's
@@ -46,14 +46,22 @@ def best_gaits(folders: list[Path]) -> list[tuple[str, np.ndarray]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    parser = benchmark_parser(__file__, __doc__)
+    parser.add_argument("--rounds", type=integer(1), default=3, help="rounds over all gaits (3)")
+    parser.add_argument("--random", type=integer(0), default=50, help="seeded random genomes (50)")
+    parser.add_argument(
+        "--scale", type=one_of(sorted(SCALES)), default="paper", help="window, step"
     )
-    parser.add_argument("--rounds", type=int, default=3, help="rounds over all gaits (3)")
-    parser.add_argument("--random", type=int, default=50, help="seeded random genomes (50)")
-    parser.add_argument("--scale", choices=sorted(SCALES), default="paper", help="window, step")
-    parser.add_argument("--engine", choices=["pybullet", "mujoco"], default="pybullet")
-    parser.add_argument("--runs", nargs="*", type=Path, default=[], help="run folders' best gaits")
+    parser.add_argument(
+        "--engine", type=one_of(["pybullet", "mujoco"]), default="pybullet", help="the engine"
+    )
+    parser.add_argument(
+        "--runs",
+        nargs="*",
+        type=run_folder("best.json"),
+        default=[],
+        help="run folders' best gaits",
+    )
     args = parser.parse_args(argv)
 
     window, physics_step = SCALES[args.scale]

@@ -178,8 +178,13 @@ def test_a_replay_that_does_not_match_fails_and_writes_nothing(smoke_run, tmp_pa
 
 
 def test_replay_of_a_folder_without_a_run_says_what_is_missing(tmp_path, capsys):
-    assert best_gait.main([str(tmp_path)]) == 1
-    assert "manifest.json is missing" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_:
+        best_gait.main([str(tmp_path)])
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err == (
+        f"hexapod_ga.replay: error: RUN_DIR={tmp_path} is not allowed: a complete run folder "
+        "(it has no manifest.json)\n"
+    )
 
 
 # -- the recording ----------------------------------------------------------------------------

@@ -317,7 +317,7 @@ def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, ca
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
-    assert err.startswith(f"python -m hexapod_ga.robustness: error: RUN_DIR={folder} ")
+    assert err.startswith(f"hexapod_ga.robustness: error: RUN_DIR={folder} ")
     assert f"is not allowed: a complete run folder ({reason}" in err
     assert not (folder / layout.ROBUSTNESS).exists()
 

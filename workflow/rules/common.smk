@@ -9,7 +9,8 @@ import sys
 import jsonschema
 import yaml
 
-from hexapod_ga.config import choices
+from hexapod_ga.config import choices, usage
+from hexapod_ga.config.usage import shown
 from hexapod_ga.evolve.strategies import strategy_names
 from hexapod_ga.report import pieces as sweep_pieces
 from hexapod_ga.report.pieces import SUMMARY_FILES
@@ -25,18 +26,8 @@ STRATEGY_CHOICES = strategy_names()
 
 def refuse(message):
     """A user's mistake in the sweep's config: one line, `snakemake: error: ...`, exit 2, before
-    any job is planned."""
-    print(f"snakemake: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def shown(value):
-    """A config value as it is written on the command line: `[none,7]`, `huge`."""
-    if isinstance(value, list):
-        return f"[{','.join(map(str, value))}]"
-    if isinstance(value, dict):
-        return "{" + ",".join(f"{k}: {shown(v)}" for k, v in value.items()) + "}"
-    return "" if value is None else str(value)
+    any job is planned (the one formatter of every command, hexapod_ga.config.usage)."""
+    usage.refuse("snakemake", message)
 
 
 def check_sweep(config):

@@ -1,15 +1,17 @@
-"""``python -m hexapod_ga [key=value ...]``: evolve gaits of the Mantis, one run.
+"""``python -m hexapod_ga [key=value ...]``, or ``hexapod-ga``: evolve gaits of the Mantis, one run.
 
 Examples::
 
     python -m hexapod_ga strategy=coev ablate=2          # the demo scale, a few minutes
     python -m hexapod_ga strategy=decentralized seed=3 workers=2 scale=paper
+    python -m hexapod_ga --help                          # what it does, the main keys
     python -m hexapod_ga --cfg job                       # print the composed config
 
-The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config.settings``. A wrong
-key or
-value gets one line naming the key, the value and what is allowed, and exit code 2; so does a
-run folder that another process is running, or whose checkpoint or journal is damaged.
+The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config.settings``. Every
+check that can refuse a command runs before anything is written, Hydra's ``.hydra/`` and log
+included, for each run of a ``-m`` sweep too: a wrong key or value, a run folder that holds a run
+of another configuration, that another process is running, or whose manifest, checkpoint or
+journal is damaged, gets one line naming the key, the value and what is allowed, and exit code 2.
 """
 
 from __future__ import annotations
@@ -22,47 +24,31 @@ from omegaconf import DictConfig
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig
+from hexapod_ga.config.usage import UsageError, refuse
 from hexapod_ga.evolve.compose import (
     CONF_DIR,
-    ConfigError,
     check_out_dir,
     compose_config,
+    parse_overrides,
     register_configs,
     to_run_config,
 )
 from hexapod_ga.runfolder import atomic, lock
+from hexapod_ga.runfolder.occupancy import Occupancy, check_occupancy
 
 log = logging.getLogger("hexapod_ga")
-USAGE_ERROR = 2
-# Hydra flags after which the pre-check must not second-guess Hydra (help, multirun, info, ...)
-HYDRA_FLAGS = {
-    "-h",
-    "--help",
-    "--hydra-help",
-    "-c",
-    "--cfg",
-    "-m",
-    "--multirun",
-    "-i",
-    "--info",
-    "--shell-completion",
-    "-sc",
-    "-p",
-    "--package",
-    "--version",
-    "-cp",
-    "-cn",
-    "--config-path",
-    "--config-name",
-    "-cd",
-    "--config-dir",
-    "--resolve",
-}
+PROGRAM = "hexapod_ga"
+MULTIRUN = {"-m", "--multirun"}
+HELP = {"-h", "--help"}
 
 
-def _fail(error: ConfigError | lock.RunFolderBusy | atomic.DamagedRunFile) -> None:
-    print(f"hexapod_ga: error: {error}", file=sys.stderr)
-    sys.exit(USAGE_ERROR)
+def _fail(error: UsageError | lock.RunFolderBusy | atomic.DamagedRunFile) -> None:
+    """One line and exit code 2; a run folder's trouble is named by the key that chose it."""
+    if isinstance(error, atomic.DamagedRunFile):
+        error = UsageError("out", error.path.parent, str(error))
+    elif isinstance(error, lock.RunFolderBusy):
+        error = UsageError("out", error.run_dir, str(error))
+    refuse(PROGRAM, error)
 
 
 def describe(cfg: RunConfig) -> str:
@@ -92,13 +78,34 @@ def _checked(cfg: DictConfig) -> tuple[RunConfig, dict]:
     run_cfg, resolved = to_run_config(cfg)
     per_generation = evaluations_per_generation(run_cfg)
     if run_cfg.budget < per_generation:
-        raise ConfigError(
+        raise UsageError(
             "budget",
             run_cfg.budget,
             f"at least one {run_cfg.strategy.name} generation ({per_generation} evaluations)",
         )
-    check_out_dir(run_cfg.out)
     return run_cfg, resolved
+
+
+def check_run(overrides: list[str]) -> tuple[RunConfig, dict, Occupancy]:
+    """Every check of one run, before anything is written: the configuration, then what its run
+    folder holds (read only), then the folder made if needed and locked for this process.
+
+    Raises:
+        UsageError, lock.RunFolderBusy, atomic.DamagedRunFile: the command is refused.
+    """
+    run_cfg, resolved = _checked(compose_config(overrides))
+    occupancy = check_occupancy(run_cfg.out, resolved)
+    check_out_dir(run_cfg.out)
+    # before Hydra writes .hydra/ and evolve.log into a folder another process may own
+    lock.RunFolderLock.hold(run_cfg.out)
+    return run_cfg, resolved, occupancy
+
+
+def sweep_jobs(overrides: list[str]) -> list[list[str]]:
+    """The overrides of each run of a ``-m`` sweep, as Hydra's basic sweeper splits them."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+
+    return BasicSweeper.split_arguments(parse_overrides(overrides), None)[0]
 
 
 register_configs()
@@ -110,12 +117,13 @@ def _evolve(cfg: DictConfig) -> None:
 
     try:
         run_cfg, resolved = _checked(cfg)
-    except ConfigError as error:
+        check_out_dir(run_cfg.out)
+    except UsageError as error:
         _fail(error)
     log.info(describe(run_cfg))
     try:
         run_dir = run(run_cfg, run_cfg.out, resolved)
-    except (lock.RunFolderBusy, atomic.DamagedRunFile) as error:
+    except (UsageError, lock.RunFolderBusy, atomic.DamagedRunFile) as error:
         _fail(error)
     log.info(
         "hexapod_ga: outputs in %s/ (evaluations.parquet, generations.parquet, best.json, "
@@ -125,12 +133,30 @@ def _evolve(cfg: DictConfig) -> None:
 
 
 def main() -> None:
+    """The command line: checks first (each run of a ``-m`` sweep), then Hydra's run."""
     argv = sys.argv[1:]
-    if not HYDRA_FLAGS.intersection(argv):
-        try:
-            run_cfg, _ = _checked(compose_config(argv))
-            # before Hydra writes .hydra/ and evolve.log into a folder another process may own
-            lock.RunFolderLock.hold(run_cfg.out)
-        except (ConfigError, lock.RunFolderBusy) as error:
-            _fail(error)
+    flags = {arg for arg in argv if arg.startswith("-")}
+    overrides = [arg for arg in argv if not arg.startswith("-")]
+    try:
+        if not flags:
+            run_cfg, resolved, occupancy = check_run(overrides)
+            if occupancy is Occupancy.complete:
+                _finished(run_cfg, resolved)
+                return
+        elif flags <= MULTIRUN:
+            for job in sweep_jobs(overrides):
+                check_run(job)
+        elif flags <= HELP:
+            compose_config(overrides)  # a help page of a configuration that composes
+    except (UsageError, lock.RunFolderBusy, atomic.DamagedRunFile) as error:
+        _fail(error)
     _evolve()
+
+
+def _finished(run_cfg: RunConfig, resolved: dict) -> None:
+    """A complete run of this configuration: nothing to do, and nothing written, Hydra's files
+    included (a kill at the run's very end leaves a journal and checkpoint, which go)."""
+    from hexapod_ga.evolve.loop import run
+
+    run(run_cfg, run_cfg.out, resolved)
+    print(f"run already complete: {run_cfg.out} (nothing to do)")

@@ -1,37 +1,44 @@
 """From command-line overrides to a checked ``RunConfig``: Hydra composition and value checks.
 
-A user's mistake gets one line that names the key, the value and what is allowed
-(``ConfigError``); ``__main__`` turns it into exit code 2. Hydra's structured configs catch wrong
-types and unknown keys when the config is composed; ``check_run_config`` catches values that have
-the right type but are not allowed (``ablate=6``, ``seed=-1``, ``workers=0``, ...).
+A user's mistake gets one line that names the key, the value as typed and what is allowed
+(``UsageError``, :mod:`hexapod_ga.config.usage`); the command turns it into exit code 2. Before
+composing, every override's key is checked against the schema (a key the schema does not have is
+refused, ``+key=...`` included) and every group's choice against ``conf/``; Hydra's structured
+configs then catch wrong types, which are said in the schema's words (``an integer >= 0``, ``true
+or false``), not OmegaConf's; ``check_run_config`` catches values that have the right type but are
+not allowed (``ablate=6``, ``seed=-1``, ``workers=0``, ...).
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from hexapod_ga.config.choices import CONDITIONS, CONF_DIR, group_options
+from hexapod_ga.config import robot
+from hexapod_ga.config.choices import CONDITIONS, CONF_DIR, ENGINES, FITNESSES, group_options
 from hexapod_ga.config.settings import (
+    AblateMode,
     Engine,
     FitnessConfig,
     RunConfig,
     SimConfig,
     whole_steps,
 )
+from hexapod_ga.config.usage import UsageError
 from hexapod_ga.evolve.strategies import STRATEGIES
 
 GROUPS = ("strategy", "fitness", "scale")
-
-
-class ConfigError(ValueError):
-    """A configuration value a user gave that is not allowed."""
-
-    def __init__(self, key: str, value: Any, allowed: str) -> None:
-        self.key, self.value, self.allowed = key, value, allowed
-        super().__init__(f"{key}={value} is not allowed: {allowed}")
+# What a key allows, where the schema's type alone does not say it: the same words for a value of
+# the wrong type (seed=abc) and for one of the right type that is not allowed (seed=-1)
+ALLOWED = {
+    "ablate": f"none or a leg index 0-{robot.N_LEGS - 1}",
+    "seed": "an integer >= 0",
+    "workers": "an integer >= 1",
+    "budget": "a positive number of evaluations",
+}
 
 
 def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
@@ -47,13 +54,30 @@ def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
         raise ValueError(f"sim.engine={engine} is not known; allowed: {allowed}") from None
 
 
+def choices(name: str) -> str:
+    """``${choices:NAME}`` in ``conf/`` (the help page): the names a key may take, from where
+    they are defined (the strategies' registry, ``conf/scale/``, the settings, the robot)."""
+    names = {
+        "strategy": list(STRATEGIES),
+        "scale": group_options("scale"),
+        "fitness": list(FITNESSES),
+        "engine": list(ENGINES),
+        "ablate_mode": [mode.value for mode in AblateMode],
+        "legs": [f"{leg} {label}" for leg, label in enumerate(robot.LEG_NAMES)],
+    }
+    return ", ".join(names[name])
+
+
 def register_configs() -> None:
-    """Store the schemas in Hydra's ConfigStore and the ``by_engine`` resolver (idempotent)."""
+    """Store the schemas in Hydra's ConfigStore and the resolvers of ``conf/`` (idempotent)."""
     # imported here: the commands that only rebuild a run's config (replay, robustness) spend
     # no 0.3 s on importing Hydra
     from hydra.core.config_store import ConfigStore
 
     OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
+    OmegaConf.register_new_resolver("choices", choices, replace=True)
+    # hydra.sweep.subdir: a -m sweep's run folder, wherever the sweep's own folder is
+    OmegaConf.register_new_resolver("absolute", os.path.abspath, replace=True)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     for name, strategy in STRATEGIES.items():  # conf/strategy/<name>.yaml names <name>_schema
@@ -61,37 +85,137 @@ def register_configs() -> None:
     cs.store(group="fitness", name="fitness_schema", node=FitnessConfig)
 
 
-def check_group_choices(overrides: list[str]) -> None:
-    """Unknown ``strategy=``/``scale=`` choices, caught before Hydra's longer message."""
+def default_strategy() -> str:
+    """The strategy ``conf/config.yaml`` chooses when no ``strategy=`` is given."""
+    defaults = OmegaConf.load(CONF_DIR / "config.yaml").defaults
+    return next(e["strategy"] for e in defaults if isinstance(e, DictConfig) and "strategy" in e)
+
+
+def schema(strategy: str) -> DictConfig:
+    """Every key a run of ``strategy`` has, with its type: the schema, no ``conf/`` values."""
+    node = OmegaConf.structured(RunConfig)
+    node.strategy = OmegaConf.structured(STRATEGIES[strategy].config_type)
+    return node
+
+
+def parse_overrides(overrides: list[str]) -> list[Any]:
+    """Hydra's parse of the overrides; ``UsageError`` naming the one that is not Hydra syntax."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
-    try:
-        parsed = OverridesParser.create().parse_overrides(overrides)
-    except Exception as exc:  # Hydra's parse error: name the override that failed
-        raise ConfigError("override", " ".join(overrides), f"not Hydra syntax ({exc})") from None
+    parser = OverridesParser.create()
+    for text in overrides:
+        try:
+            parser.parse_overrides([text])
+        except Exception as exc:  # Hydra's parse error, several lines: keep its first
+            key, _, value = text.partition("=")
+            first = str(exc).strip().splitlines()[0]
+            raise UsageError(key, value, f"KEY=VALUE in Hydra's syntax ({first})") from None
+    return parser.parse_overrides(overrides)
+
+
+def _typed(override: Any) -> tuple[str, str]:
+    """An override's key and value as the user typed them (``+foo``, ``[1,2]``)."""
+    key, _, value = override.input_line.partition("=")
+    return key, value
+
+
+def unknown_key(key: str, node: DictConfig) -> str:
+    """What is allowed in place of a key the schema does not have: the keys beside it."""
+    parent, _, _ = key.rpartition(".")
+    where = f"{parent}'s keys are" if parent else "the keys are"
+    return f"not a key of the configuration; {where} {', '.join(map(str, node.keys()))}"
+
+
+def check_overrides(overrides: list[str]) -> None:
+    """Every override's key is in the schema (or Hydra's own) and every group's choice in
+    ``conf/``, before Hydra composes: ``UsageError`` otherwise."""
+    parsed = parse_overrides(overrides)
+    strategy = default_strategy()
     for override in parsed:
-        key = override.key_or_group
-        if key in GROUPS and override.value_type is not None:
-            value = override.value()
-            options = group_options(key)
-            if isinstance(value, str) and value not in options:
-                raise ConfigError(key, value, "one of " + ", ".join(options))
+        key, value = _typed(override)
+        name = override.key_or_group
+        if name == "hydra" or name.startswith(("hydra.", "hydra/")):
+            continue  # Hydra's own keys: Hydra checks them
+        if override.is_delete():
+            raise UsageError(key, value, "a key of the run's configuration cannot be removed")
+        if name in GROUPS and override.value_type is not None and not override.is_sweep_override():
+            options = group_options(name)
+            if not isinstance(override.value(), str) or override.value() not in options:
+                raise UsageError(key, value, "one of " + ", ".join(options))
+            if name == "strategy":
+                strategy = override.value()
+    for override in parsed:
+        key, value = _typed(override)
+        name = override.key_or_group
+        if name in GROUPS or name == "hydra" or name.startswith(("hydra.", "hydra/")):
+            continue
+        _check_key(key, value, name, schema(strategy))
+        if override.is_add():
+            raise UsageError(key, value, f"{name} is already a key: set it with {name}={value}")
 
 
-def _explain(exc: BaseException) -> ConfigError:
-    """Turn an OmegaConf/Hydra composition error into a ConfigError."""
+def _check_key(key: str, value: str, name: str, root: DictConfig) -> None:
+    """``name`` (dotted) is a key of the schema ``root``; ``UsageError`` naming the keys beside
+    the first part that is not."""
+    node: Any = root
+    parts = name.split(".")
+    for i, part in enumerate(parts):
+        if not isinstance(node, DictConfig):
+            raise UsageError(key, value, f"{'.'.join(parts[:i])} has no keys below it")
+        if part not in list(node.keys()):  # `in node` is False for a key whose value is missing
+            raise UsageError(key, value, unknown_key(".".join(parts[: i + 1]), node))
+        node = node._get_node(part)
+
+
+def allowed_value(key: str, strategy: str) -> str:
+    """What a key allows, in the schema's words: ``ALLOWED``'s, else its type's."""
+    from omegaconf.nodes import BooleanNode, EnumNode, FloatNode, IntegerNode, StringNode
+
+    if key in ALLOWED:
+        return ALLOWED[key]
+    node = _node(schema(strategy), key)
+    optional = " or null" if node is not None and node._is_optional() else ""
+    if isinstance(node, EnumNode):
+        return "one of " + ", ".join(member.value for member in node.enum_type) + optional
+    kinds = {
+        BooleanNode: "true or false",
+        IntegerNode: "an integer",
+        FloatNode: "a number",
+        StringNode: "a string",
+    }
+    for kind, words in kinds.items():
+        if isinstance(node, kind):
+            return words + optional
+    if isinstance(node, DictConfig):
+        return f"a group of keys ({', '.join(map(str, node.keys()))}), each set on its own"
+    return "a value of the schema's type (python -m hexapod_ga --cfg job shows every key)"
+
+
+def _node(root: DictConfig, key: str) -> Any:
+    node: Any = root
+    for part in key.split("."):
+        node = node._get_node(part) if isinstance(node, DictConfig) else None
+    return node
+
+
+def _explain(exc: BaseException, overrides: list[str]) -> UsageError:
+    """Turn an OmegaConf/Hydra composition error into a UsageError, in the schema's words."""
     from omegaconf.errors import OmegaConfBaseException
 
     cause: BaseException | None = exc
     while cause is not None and not isinstance(cause, OmegaConfBaseException):
         cause = cause.__cause__ or cause.__context__
+    typed = dict(text.partition("=")[::2] for text in overrides)
+    strategy = typed.get("strategy", default_strategy())
     if isinstance(cause, OmegaConfBaseException):
-        key = getattr(cause, "full_key", None) or "config"
+        key = str(getattr(cause, "full_key", None) or "config")
+        value = typed.get(key, getattr(cause, "value", None))
+        if strategy in STRATEGIES and _node(schema(strategy), key) is not None:
+            return UsageError(key, value, allowed_value(key, strategy))
         msg = str(getattr(cause, "msg", None) or cause).splitlines()[0]
-        value = getattr(cause, "value", None)
-        return ConfigError(str(key), "?" if value is None else value, msg)
+        return UsageError(key, value, msg)
     first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-    return ConfigError("config", "?", first)
+    return UsageError("config", " ".join(overrides), first)
 
 
 def compose_config(overrides: list[str]) -> DictConfig:
@@ -99,12 +223,12 @@ def compose_config(overrides: list[str]) -> DictConfig:
     from hydra import compose, initialize_config_dir
 
     register_configs()
-    check_group_choices(overrides)
+    check_overrides(overrides)
     try:
         with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
             return compose(config_name="config", overrides=overrides)
     except Exception as exc:
-        raise _explain(exc) from None
+        raise _explain(exc, overrides) from None
 
 
 def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
@@ -113,14 +237,14 @@ def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
         resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
         run_cfg = OmegaConf.to_object(cfg)
     except Exception as exc:
-        raise _explain(exc) from None
+        raise _explain(exc, []) from None
     check_run_config(run_cfg)
     return run_cfg, resolved
 
 
 def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
     if not ok:
-        raise ConfigError(key, value, allowed)
+        raise UsageError(key, value, allowed)
 
 
 def check_run_config(cfg: RunConfig) -> None:
@@ -136,10 +260,10 @@ def check_run_config(cfg: RunConfig) -> None:
 def _check_run(cfg: RunConfig) -> None:
     name = cfg.strategy.name
     _require(name in STRATEGIES, "strategy.name", name, "one of " + ", ".join(STRATEGIES))
-    _require(str(cfg.ablate) in CONDITIONS, "ablate", cfg.ablate, "none or a leg index 0-5")
-    _require(cfg.seed >= 0, "seed", cfg.seed, "an integer >= 0")
-    _require(cfg.workers >= 1, "workers", cfg.workers, "an integer >= 1")
-    _require(cfg.budget > 0, "budget", cfg.budget, "a positive number of evaluations")
+    _require(str(cfg.ablate) in CONDITIONS, "ablate", cfg.ablate, ALLOWED["ablate"])
+    _require(cfg.seed >= 0, "seed", cfg.seed, ALLOWED["seed"])
+    _require(cfg.workers >= 1, "workers", cfg.workers, ALLOWED["workers"])
+    _require(cfg.budget > 0, "budget", cfg.budget, ALLOWED["budget"])
 
 
 def _require_whole_steps(key: str, step: float, control_step: float) -> None:
@@ -215,7 +339,7 @@ def _check_fitness(cfg: RunConfig) -> None:
 
 
 def check_out_dir(out: str) -> Path:
-    """The run folder, made if needed; ConfigError if it cannot be written."""
+    """The run folder, made if needed; UsageError if it cannot be written."""
     from hexapod_ga.runfolder.atomic import check_writable
 
     path = Path(out)
@@ -223,7 +347,7 @@ def check_out_dir(out: str) -> Path:
         check_writable(path)
     except OSError as exc:
         reason = exc.strerror or str(exc)
-        raise ConfigError(
+        raise UsageError(
             "out", out, f"a folder that can be created and written ({reason})"
         ) from None
     return path

@@ -36,6 +36,7 @@ from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
 from hexapod_ga.runfolder.lock import RunFolderLock
 from hexapod_ga.runfolder.manifest import new_manifest, now
+from hexapod_ga.runfolder.occupancy import Occupancy, check_occupancy, read_manifest
 from hexapod_ga.sim.simulator import Ending
 
 log = logging.getLogger("hexapod_ga")
@@ -147,13 +148,16 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
 
     Raises:
         RunFolderBusy: another process runs the folder.
-        atomic.DamagedRunFile: the checkpoint or the journal is damaged.
+        UsageError: the folder holds a run of another configuration.
+        atomic.DamagedRunFile: the manifest, the checkpoint or the journal is damaged.
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     # one process per run folder, until this one ends; RunFolderBusy if another runs it
     RunFolderLock.hold(run_dir)
-    if _already_complete(run_dir, resolved_config):
+    # UsageError if the folder holds a run of another configuration, as the command checked
+    if check_occupancy(run_dir, resolved_config) is Occupancy.complete:
+        _clear_leftovers(run_dir)
         return run_dir
     strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(cfg.seed))
     n_generations = generations_in_budget(cfg.budget, strategy.evaluations_per_generation)
@@ -185,24 +189,11 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     return run_dir
 
 
-def _already_complete(run_dir: Path, resolved_config: dict[str, Any]) -> bool:
-    """Whether the folder holds this run, complete (then the leftovers of a kill at its very end
-    go); RuntimeError if it holds a complete run of another configuration."""
-    outputs = [layout.EVALUATIONS, layout.GENERATIONS, layout.BEST, layout.MANIFEST]
-    if not all((run_dir / name).exists() for name in outputs):
-        return False
-    manifest = atomic.read_json(run_dir / layout.MANIFEST)
-    if manifest.get("status") != "complete":
-        return False
-    if manifest.get("config") != resolved_config:
-        raise RuntimeError(
-            f"{run_dir} holds a complete run made with another configuration; "
-            "choose another out= or remove the folder"
-        )
+def _clear_leftovers(run_dir: Path) -> None:
+    """A complete run's folder, with the journal and checkpoint of a kill at its very end gone."""
     log.info("run already complete: %s (nothing to do)", run_dir)
     Journal(run_dir / layout.JOURNAL).remove()
     (run_dir / layout.CHECKPOINT).unlink(missing_ok=True)
-    return True
 
 
 def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
@@ -211,17 +202,12 @@ def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
     manifest_path = run_dir / layout.MANIFEST
     checkpoint_path = run_dir / layout.CHECKPOINT
     if checkpoint_path.exists():
-        saved = atomic.read_checkpoint(checkpoint_path)  # atomic.DamagedRunFile if damaged
-        if saved["config"] != resolved_config:
-            raise RuntimeError(
-                f"{run_dir} holds a checkpoint of a run with another configuration; "
-                "choose another out= or remove the folder"
-            )
+        saved = atomic.read_checkpoint(checkpoint_path)  # its config checked by check_occupancy
         state: RunState = saved["state"]
         strategy.restore(state.strategy)
         journal.truncate(state.evaluations)
         resumed_records = journal.read() if cfg.reuse else None
-        manifest = atomic.read_json(manifest_path) if manifest_path.exists() else None
+        manifest = read_manifest(run_dir)
         if manifest is None:
             manifest = new_manifest(resolved_config)
         manifest["resumed"].append({"at": now(), "evaluations": state.evaluations})

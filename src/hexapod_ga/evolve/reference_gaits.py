@@ -7,22 +7,24 @@ window. A quick check that the model, the controller and the simulator are sound
 
 from __future__ import annotations
 
-import argparse
 import time
 
 import numpy as np
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import InitConfig
+from hexapod_ga.config.usage import CommandParser, integer
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evolve.operators import random_chromosomes
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--random", type=int, default=20, help="number of random genomes")
-    parser.add_argument("--seed", type=int, default=7)
-    args = parser.parse_args()
+def main(argv: list[str] | None = None) -> None:
+    parser = CommandParser(
+        "hexapod_ga.demo", prog="python -m hexapod_ga.demo", description=__doc__.splitlines()[0]
+    )
+    parser.add_argument("--random", type=integer(1), default=20, help="number of random genomes")
+    parser.add_argument("--seed", type=integer(0), default=7, help="their random seed")
+    args = parser.parse_args(argv)
     settings = EvaluationSettings()
     with GaitEvaluator(settings) as evaluator:
         t0 = time.perf_counter()

@@ -29,7 +29,6 @@ file                   what
 
 from __future__ import annotations
 
-import argparse
 import math
 import subprocess
 import sys
@@ -43,9 +42,10 @@ import pandas as pd
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine, FitnessName, RunConfig, parse_ablate
-from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
-from hexapod_ga.evolve.compose import run_config_from_dict
+from hexapod_ga.config.usage import CommandParser
+from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator
 from hexapod_ga.replay import body_measures, gait_measures
+from hexapod_ga.replay.finished_run import RunFolderError, read_generations, read_run, refusal
 from hexapod_ga.replay.recording import write_recording
 from hexapod_ga.replay.viewer_layout import RecordingInfo
 from hexapod_ga.runfolder import atomic, layout
@@ -67,6 +67,7 @@ class Replay:
         rollout: the replayed rollout, with traces.
         measures: the gait's measures.
         body: flight, tilt and whether (and why) it fell.
+        generations: the run's ``generations.parquet``, if it has one.
     """
 
     config: RunConfig
@@ -75,6 +76,7 @@ class Replay:
     rollout: Rollout
     measures: gait_measures.GaitMeasures
     body: body_measures.BodyMeasures
+    generations: pd.DataFrame | None = None  # the run's generations.parquet, for the recording
 
     @property
     def matches(self) -> bool:
@@ -103,15 +105,9 @@ def replay(run_dir: Path | str) -> Replay:
     manifest from before runs named their engine gets the default, PyBullet, the only engine
     then).
     """
-    run_dir = Path(run_dir)
-    for name in (layout.MANIFEST, layout.BEST):
-        if not (run_dir / name).is_file():
-            raise FileNotFoundError(f"{run_dir / name} is missing: is {run_dir} a complete run?")
-    manifest = atomic.read_json(run_dir / layout.MANIFEST)
-    best = atomic.read_json(run_dir / layout.BEST)
-    cfg = run_config_from_dict(manifest["config"])
-    settings = evaluation_settings(cfg)
-    genome = np.asarray(best["genome"], dtype=float)
+    run = read_run(run_dir)  # RunFolderError if it is not a complete run
+    generations = read_generations(run_dir)  # read now: a damaged one stops the replay here
+    cfg, settings, genome = run.config, run.settings, run.genome
     with GaitEvaluator(settings) as evaluator:
         fitness, rollout = evaluator.rollout(genome, record=True)
         fall = rollout
@@ -133,7 +129,7 @@ def replay(run_dir: Path | str) -> Replay:
         fall_time=fall.end_step * settings.sim.control_step if fell else float("nan"),
         fall_reason=fall.detail if fell else "",
     )
-    return Replay(cfg, float(best["fitness"]), float(fitness), rollout, measures, body)
+    return Replay(cfg, run.own_fitness, float(fitness), rollout, measures, body, generations)
 
 
 def contacts_frame(traces: Traces) -> pd.DataFrame:
@@ -196,8 +192,6 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
         f"{ident['engine']} {ident['fitness_name']} {ident['scale']} {ident['strategy']} "
         f"ablate-{ident['ablate']} seed-{ident['seed']}"
     )
-    generations_path = run_dir / layout.GENERATIONS
-    generations = pd.read_parquet(generations_path) if generations_path.is_file() else None
     paths = {
         "recording": run_dir / RECORDING,
         "gait_json": run_dir / GAIT_JSON,
@@ -214,7 +208,7 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
             tilt_limit_deg=result.config.fitness.fall.tilt_limit_deg,
             ending_note=ending_note(result.rollout, result.config.sim.control_step),
         ),
-        generations,
+        result.generations,
     )
     atomic.atomic_write_json(paths["gait_json"], gait_record(result))
     atomic.atomic_write_parquet(
@@ -230,8 +224,10 @@ def open_viewer(path: Path) -> subprocess.Popen:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.replay", description=__doc__.split("\n\n")[0]
+    parser = CommandParser(
+        "hexapod_ga.replay",
+        prog="python -m hexapod_ga.replay",
+        description=__doc__.split("\n\n")[0],
     )
     parser.add_argument("run_dir", type=Path, help="a complete run folder")
     parser.add_argument("--open", action="store_true", help="open best.rrd in the rerun viewer")
@@ -243,9 +239,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         result = replay(args.run_dir)
-    except (FileNotFoundError, KeyError, ValueError) as exc:
-        print(f"replay: {exc}", file=sys.stderr)
-        return 1
+    except RunFolderError as exc:
+        parser.refuse(refusal(args.run_dir, exc))
     fitness, logged = result.fitness, result.logged_fitness
     print(f"replayed {args.run_dir}: fitness {fitness!r} m (best.json {logged!r})")
     if result.matches:
@@ -257,7 +252,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             "does not reproduce the run"
         )
         if not args.no_check:
-            print(f"replay: {message}; nothing written (--no-check writes anyway)", file=sys.stderr)
+            print(
+                f"{parser.program}: {message}; nothing written (--no-check writes anyway)",
+                file=sys.stderr,
+            )
             return 1
         print(f"warning: {message}; writing anyway (--no-check)", file=sys.stderr)
     paths = write_outputs(args.run_dir, result)

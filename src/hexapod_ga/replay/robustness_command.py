@@ -3,19 +3,18 @@ into ``robustness.parquet`` (:mod:`hexapod_ga.replay.robustness_tests`)."""
 
 from __future__ import annotations
 
-import argparse
 import logging
 import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from hexapod_ga.config.usage import CommandParser
 from hexapod_ga.replay import robustness_tests
+from hexapod_ga.replay.finished_run import RunFolderError, refusal
 from hexapod_ga.replay.robustness_tests import (
     OUTPUT,
     OWN,
-    USAGE_ERROR,
-    RunFolderError,
     log,
     median_kept,
     robustness_of_run,
@@ -23,16 +22,9 @@ from hexapod_ga.replay.robustness_tests import (
 from hexapod_ga.runfolder import atomic
 
 
-# -- command line -----------------------------------------------------------------------------
-class _Parser(argparse.ArgumentParser):
-    """argparse, with a usage mistake reported on one line (and exit code 2)."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(USAGE_ERROR, f"{self.prog}: error: {message}\n")
-
-
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = _Parser(
+    parser = CommandParser(
+        "hexapod_ga.robustness",
         prog="python -m hexapod_ga.robustness",
         description=robustness_tests.__doc__.split("\n\n")[0]
         + " Writes robustness.parquet into the run folder.",
@@ -48,11 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         table = robustness_of_run(args.run_dir)
     except RunFolderError as exc:
-        parser.exit(
-            USAGE_ERROR,
-            f"{parser.prog}: error: RUN_DIR={args.run_dir} is not allowed: a complete run "
-            f"folder ({exc})\n",
-        )
+        parser.refuse(refusal(args.run_dir, exc))
     finally:
         log.removeHandler(handler)
     path = args.run_dir / OUTPUT

@@ -71,14 +71,13 @@ import numpy as np
 import pyarrow as pa
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.settings import AblateMode, Engine, MujocoConfig, RunConfig, SimConfig
+from hexapod_ga.config.settings import AblateMode, Engine, MujocoConfig, SimConfig
 from hexapod_ga.evaluate.gait_evaluator import (
     EvaluationSettings,
     GaitEvaluator,
-    evaluation_settings,
     validate_genome,
 )
-from hexapod_ga.evolve.compose import run_config_from_dict
+from hexapod_ga.replay.finished_run import read_run
 from hexapod_ga.runfolder import atomic, layout
 
 log = logging.getLogger("hexapod_ga.replay.robustness_tests")
@@ -114,7 +113,6 @@ SCHEMA = pa.schema(
 )
 COLUMNS = tuple(SCHEMA.names)
 IDENTITY = COLUMNS[:6]  # the run's: the same in every row (layout.IDENTITY_COLUMNS)
-USAGE_ERROR = 2
 
 
 @dataclass(frozen=True)
@@ -303,46 +301,6 @@ def median_kept(table: pa.Table) -> float:
         if family != OWN and value is not None and not math.isnan(value)
     ]
     return statistics.median(kept) if kept else math.nan
-
-
-class RunFolderError(ValueError):
-    """The folder given is not a complete run; the message says why."""
-
-
-@dataclass(frozen=True)
-class RunToTest:
-    """What the tests need of a run folder: its config, settings, best genome and fitness."""
-
-    config: RunConfig
-    settings: EvaluationSettings
-    genome: np.ndarray
-    own_fitness: float
-
-
-def read_run(run_dir: Path | str) -> RunToTest:
-    """Read a complete run folder's manifest and best gait; RunFolderError if it is not one."""
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise RunFolderError("no such folder")
-    for name in (layout.MANIFEST, layout.BEST):
-        if not (run_dir / name).is_file():
-            raise RunFolderError(f"it has no {name}")
-    try:
-        manifest = atomic.read_json(run_dir / layout.MANIFEST)
-        best = atomic.read_json(run_dir / layout.BEST)
-    except ValueError as exc:
-        raise RunFolderError(f"unreadable JSON ({exc})") from None
-    if manifest.get("status") != "complete":
-        raise RunFolderError(f"its manifest's status is {manifest.get('status')!r}, not 'complete'")
-    try:
-        cfg = run_config_from_dict(manifest["config"])
-        settings = evaluation_settings(cfg)
-        genome = validate_genome(np.asarray(best["genome"], dtype=float))
-        own_fitness = float(best["fitness"])
-    except Exception as exc:  # a manifest or best.json this code cannot read: say what
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise RunFolderError(f"its manifest or best.json cannot be read ({first})") from None
-    return RunToTest(cfg, settings, genome, own_fitness)
 
 
 def robustness_of_run(run_dir: Path | str) -> pa.Table:

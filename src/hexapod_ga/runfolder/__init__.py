@@ -8,11 +8,12 @@ module          what
 ``journal``     the append-only evaluation journal and ``evaluations.parquet`` from it
 ``lock``        one process per folder: ``flock`` on ``.lock``
 ``manifest``    resolved config, git state, lock hash, versions, host, times
+``occupancy``   what a folder holds and whether a configuration may run in it (read only)
 ==============  ==========================================================================
 
-May import: ``hexapod_ga.config``, ``hexapod_ga.sim`` (the ``Ending`` names of the journal's
-codes). The run loop (``hexapod_ga.evolve``) writes through it; the replay and the report read
-and write through it.
+May import: ``hexapod_ga.config`` (its ``usage``: a folder a command refuses),
+``hexapod_ga.sim`` (the ``Ending`` names of the journal's codes). The run loop
+(``hexapod_ga.evolve``) writes through it; the replay and the report read and write through it.
 """
 
 from hexapod_ga.runfolder.atomic import (
@@ -46,6 +47,7 @@ from hexapod_ga.runfolder.layout import (
 )
 from hexapod_ga.runfolder.lock import RunFolderBusy, RunFolderLock
 from hexapod_ga.runfolder.manifest import new_manifest, now
+from hexapod_ga.runfolder.occupancy import Occupancy, check_occupancy, read_manifest
 
 __all__ = [
     "BEST",
@@ -59,6 +61,7 @@ __all__ = [
     "JOURNAL_DTYPE",
     "LOCK",
     "MANIFEST",
+    "Occupancy",
     "RECORDING",
     "ROBUSTNESS",
     "DamagedRunFile",
@@ -71,6 +74,7 @@ __all__ = [
     "atomic_write_parquet",
     "atomic_write_pickle",
     "atomic_write_table",
+    "check_occupancy",
     "check_writable",
     "evaluations_frame",
     "journal_records",
@@ -78,6 +82,7 @@ __all__ = [
     "now",
     "read_checkpoint",
     "read_json",
+    "read_manifest",
     "read_pickle",
     "run_identity",
 ]

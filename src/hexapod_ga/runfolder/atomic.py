@@ -22,7 +22,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL
+from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, MANIFEST
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -35,6 +35,7 @@ _START_AGAIN = "remove it and {other} to start the run again"
 REMEDIES = {
     CHECKPOINT: _START_AGAIN.format(other=JOURNAL) + ", or restore it from a backup",
     JOURNAL: _START_AGAIN.format(other=CHECKPOINT),
+    MANIFEST: "restore it from a backup, or remove the run folder and run the run again",
 }
 
 
@@ -176,6 +177,25 @@ def check_writable(folder: Path) -> None:
     os.unlink(tmp)
 
 
+def read_parquet(path: Path) -> pd.DataFrame:
+    """A Parquet table of a run folder; ``DamagedRunFile`` if it is not one (cut short, ...)."""
+    import pandas as pd  # imported here: the robustness command imports this module, not pandas
+
+    try:
+        return pd.read_parquet(path)
+    except (pa.ArrowException, OSError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise DamagedRunFile(path, f"not a Parquet table hexapod_ga wrote ({first})") from None
+
+
 def read_json(path: Path) -> Any:
-    with open(path) as f:
-        return json.load(f)
+    """A JSON file of a run folder or a summary; ``DamagedRunFile`` if it is not JSON (cut short,
+    overwritten, not text)."""
+    try:
+        return json.loads(Path(path).read_bytes().decode())
+    except UnicodeDecodeError:
+        raise DamagedRunFile(path, "not text, so not the JSON hexapod_ga wrote") from None
+    except json.JSONDecodeError as exc:
+        raise DamagedRunFile(
+            path, f"not valid JSON, cut short or overwritten: {exc.msg} at line {exc.lineno}"
+        ) from None

@@ -1,0 +1,92 @@
+"""What a run folder holds, and whether a configuration may run in it; read only.
+
+The run command checks a folder with :func:`check_occupancy` before it, or Hydra, writes anything
+in it: a folder holding a run of another configuration (complete, in progress, or stopped before
+its first checkpoint) is refused with one line, and left byte for byte as it was; so is a folder
+whose manifest or checkpoint is damaged. The run loop checks again once it holds the folder's
+lock.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from pathlib import Path
+from typing import Any
+
+from hexapod_ga.config.usage import UsageError
+from hexapod_ga.runfolder.atomic import DamagedRunFile, read_checkpoint, read_json
+from hexapod_ga.runfolder.layout import CHECKPOINT, MANIFEST, RUN_FILES
+
+# Keys of the resolved configuration that do not change a run's numbers: a run may be resumed or
+# asked for again with others (more workers, no progress line, the folder named another way)
+NOT_RESULT_KEYS = ("out", "progress", "workers")
+
+
+def result_config(config: dict[str, Any]) -> dict[str, Any]:
+    """A resolved configuration without :data:`NOT_RESULT_KEYS`."""
+    return {key: value for key, value in config.items() if key not in NOT_RESULT_KEYS}
+
+
+class Occupancy(StrEnum):
+    """What a run folder holds, for the configuration that asks."""
+
+    empty = "empty"  # no run: a new one starts
+    in_progress = "in progress"  # this run, stopped with a checkpoint: it resumes
+    complete = "complete"  # this run, complete: nothing to do
+
+
+def difference(held: Any, asked: Any, key: str = "") -> str:
+    """The first key where two resolved configurations differ, e.g. ``strategy.name is coev
+    there, decentralized here``."""
+    if isinstance(held, dict) and isinstance(asked, dict):
+        for name in [*held, *(k for k in asked if k not in held)]:
+            if held.get(name) != asked.get(name):
+                return difference(held.get(name), asked.get(name), f"{key}.{name}".lstrip("."))
+    return f"{key or 'the configuration'} is {held} there, {asked} here"
+
+
+def read_manifest(run_dir: Path) -> dict[str, Any] | None:
+    """The folder's ``manifest.json`` (None if it has none); ``DamagedRunFile`` if it is not a
+    manifest that hexapod_ga wrote."""
+    path = Path(run_dir) / MANIFEST
+    if not path.is_file():
+        return None
+    manifest = read_json(path)
+    if not isinstance(manifest, dict) or not isinstance(manifest.get("config"), dict):
+        raise DamagedRunFile(path, "not a manifest of hexapod_ga: it has no config")
+    return manifest
+
+
+def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
+    """What ``run_dir`` holds for the resolved ``config``.
+
+    Raises:
+        UsageError: the folder holds a run of another configuration (key ``out``).
+        DamagedRunFile: its manifest or checkpoint is damaged.
+    """
+    run_dir = Path(run_dir)
+    manifest = read_manifest(run_dir)
+    checkpoint_path = run_dir / CHECKPOINT
+    checkpoint = read_checkpoint(checkpoint_path) if checkpoint_path.exists() else None
+    complete = (
+        manifest is not None
+        and manifest.get("status") == "complete"
+        and all((run_dir / name).exists() for name in RUN_FILES.values())
+    )
+    held = [
+        (CHECKPOINT, checkpoint and checkpoint["config"], "a run in progress"),
+        (MANIFEST, manifest and manifest["config"], "a complete run" if complete else "a run"),
+    ]
+    asked = result_config(config)
+    for name, held_config, what in held:
+        if held_config is not None and result_config(held_config) != asked:
+            raise UsageError(
+                "out",
+                run_dir,
+                f"it holds {what} ({name}) of another configuration "
+                f"({difference(result_config(held_config), asked)}); choose another out= or "
+                "remove the folder",
+            )
+    if complete:
+        return Occupancy.complete
+    return Occupancy.in_progress if checkpoint is not None else Occupancy.empty
