@@ -6,6 +6,8 @@ module         what
 ``robot``      the Mantis: leg order, joint names and ranges, the genome's shape, the poses
 ``settings``   the typed settings (Hydra structured configs) and their enums
 ``choices``    the names a sweep may take: engines, fitnesses, scales (``conf/scale/``)
+``project``    where ``conf/`` and ``urdf/`` are: the source checkout, or the installed package
+``usage``      a user's mistake in one line and exit code 2, for every command
 =============  ==========================================================================
 
 May import: nothing of hexapod_ga (numpy and omegaconf only).

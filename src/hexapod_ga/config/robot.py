@@ -27,11 +27,11 @@ One leg's chromosome is ``genome[leg]``, shape ``(3, 3)``: 9 numbers.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-REPO_ROOT = Path(__file__).resolve().parents[3]
+from hexapod_ga.config.project import PROJECT_ROOT
+
+REPO_ROOT = PROJECT_ROOT  # conf/ and urdf/ are under it: the checkout, or the installed package's
 URDF_PATH = REPO_ROOT / "urdf" / "mantis.urdf"
 
 LEG_NAMES: tuple[str, ...] = ("RP", "RM", "RA", "LP", "LM", "LA")
