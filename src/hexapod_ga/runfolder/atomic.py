@@ -197,5 +197,7 @@ def read_json(path: Path) -> Any:
         raise DamagedRunFile(path, "not text, so not the JSON hexapod_ga wrote") from None
     except json.JSONDecodeError as exc:
         raise DamagedRunFile(
-            path, f"not valid JSON, cut short or overwritten: {exc.msg} at line {exc.lineno}"
+            path,
+            f"not valid JSON, cut short or overwritten: {exc.msg}: line {exc.lineno} column "
+            f"{exc.colno}",
         ) from None
