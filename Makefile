@@ -1,11 +1,13 @@
 # The two commands of the README, and the lock. Everything runs inside .venv, made here.
-#   make run    set up, then run the whole experiment at the demo scale (Snakemake)
+#   make run    set up, then run the whole experiment at the demo scale (Snakemake, with the
+#               local profile workflow/profiles/default)
 #   make test   set up, then the import contract (lint-imports) and every test (the system
 #               packages they need installed first)
 #   make test-unit      the unit tier: no simulator, no workflow (under a minute)
 #   make test-sim       the simulation tier: simulators, and the command lines that run them
 #   make test-pipeline  the pipeline tier: Snakemake, dry and real, and every figure drawn
-#   make test-fast  the tests not marked slow, for the edit loop (under 2 minutes)
+#   make test-fast  the tests marked neither slow nor system, for the edit loop (under 2 minutes;
+#               no Debian packages, so no root)
 #   make sizes      the longest modules and functions of src/ (limits: 400 and 60 lines)
 #   make system     install the Debian packages the tests need, if any is missing
 #   make lock   regenerate environment.lock from pyproject.toml
@@ -31,7 +33,8 @@ system:
 	.ci/system-packages.sh
 
 run: setup
-	$(BIN)/snakemake --cores $(CORES) --config scale=$(SCALE) -- reports/figures
+	$(BIN)/snakemake --cores $(CORES) --workflow-profile workflow/profiles/default \
+		--config scale=$(SCALE) -- reports/figures
 
 test: setup system
 	$(BIN)/lint-imports
@@ -46,8 +49,8 @@ test-sim: setup
 test-pipeline: setup system
 	$(BIN)/python -m pytest -m pipeline
 
-test-fast: setup system
-	$(BIN)/python -m pytest -m "not slow"
+test-fast: setup
+	$(BIN)/python -m pytest -m "not slow and not system"
 
 lint: setup
 	$(BIN)/ruff format --check .

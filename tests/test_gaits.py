@@ -265,6 +265,7 @@ def test_gaits_table_holds_mean_and_sd_over_seeds(fake_sweep, tmp_path):
     assert back.loc[0, "tripod_index_mean"] > back.loc[1, "tripod_index_mean"]
 
 
+@pytest.mark.system  # pdflatex
 def test_gaits_tex_compiles_with_pdflatex_in_a_minimal_document(fake_sweep, tmp_path):
     if shutil.which("pdflatex") is None:
         pytest.fail(
@@ -419,6 +420,7 @@ def test_gaits_of_two_fitnesses_get_a_block_each_and_footfalls_named_by_fitness(
     assert r"\textbf{PyBullet" not in text  # one engine: the blocks name the fitness only
 
 
+@pytest.mark.system  # pdflatex
 def test_fall_measures_are_tabulated_per_condition_and_strategy_where_replays_have_them(
     tmp_path,
 ):

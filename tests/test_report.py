@@ -521,6 +521,7 @@ def test_table_without_coev_has_no_test_columns(summary):
     assert r"\begin{tabular}{lrrrr}" in tex
 
 
+@pytest.mark.system  # pdflatex
 def test_results_tex_compiles_with_pdflatex_in_a_minimal_document(results_tex, tmp_path):
     out = compile_latex(results_tex, tmp_path)
     assert out.returncode == 0, out.stdout[-3000:]
@@ -648,6 +649,7 @@ def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
     assert blocks["PyBullet"] != blocks["MuJoCo"]
 
 
+@pytest.mark.system  # pdflatex
 def test_two_engines_table_caption_names_both_and_compiles(engines_tex, tmp_path):
     tex = engines_tex.read_text()
     caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)

@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 from hexapod_ga.config import robot
 
 
+@pytest.mark.system  # check_urdf
 def test_check_urdf_accepts_the_model():
     check_urdf = shutil.which("check_urdf")
     assert check_urdf, "check_urdf missing: install Debian's liburdfdom-tools (.ci/run does)"

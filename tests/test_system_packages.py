@@ -165,6 +165,7 @@ def test_the_makefile_runs_it_before_the_tests():
     makefile = (robot.REPO_ROOT / "Makefile").read_text()
     assert re.search(r"^system:\n\t\.ci/system-packages\.sh$", makefile, re.M)
     assert re.search(r"^test: .*\bsystem\b", makefile, re.M)
-    assert re.search(r"^test-fast: .*\bsystem\b", makefile, re.M)
+    # the fast tier needs none of them: it leaves out the tests marked system
+    assert re.search(r"^test-fast: setup\n\t.*-m \"not slow and not system\"", makefile, re.M)
     assert ".ci/system-packages.sh" in (robot.REPO_ROOT / ".ci" / "run").read_text()
     assert os.access(SCRIPT, os.X_OK)
