@@ -1,5 +1,9 @@
 # The workflow's index: the sweep config, the rules, the default target. See docs/pipeline.md.
+# The sweep's config is conf/sweep.yaml (Snakemake's, beside Hydra's run configs in conf/, which
+# conf/README.md tells apart), checked against workflow/schemas/sweep.schema.yaml.
 #
+#   make run                                              # the demo sweep, as below, with the
+#                                                         # local profile workflow/profiles/default
 #   snakemake --cores 2 reports/figures                   # the demo sweep, figures and table
 #   snakemake --cores 2 reports/figures --config scale=smoke
 #   snakemake --profile workflow/profiles/slurm --config scale=paper   # on a SLURM cluster
@@ -11,6 +15,7 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
+# the sweep: which runs to make (Snakemake's config, not Hydra's)
 configfile: os.path.join(workflow.basedir, "conf", "sweep.yaml")
 
 

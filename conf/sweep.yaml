@@ -1,3 +1,5 @@
+# Snakemake's config, not Hydra's: the Snakefile loads it (`configfile:`); Hydra's run configs
+# are config.yaml and the groups beside it (conf/README.md).
 # The sweep of the Snakemake workflow: which runs it makes, nothing else. Every algorithm and
 # simulation parameter (budget, window, population, ...) lives in Hydra's conf/ and is chosen
 # there by `scale`. Validated against workflow/schemas/sweep.schema.yaml.
@@ -20,7 +22,7 @@ fitness: paper
 # docs/results/budget/), paper.
 scale: demo
 
-# The strategies compared (src/hexapod_ga/strategies/).
+# The strategies compared (src/hexapod_ga/evolve/strategies/).
 strategies:
   - decentralized
   - coev
@@ -33,7 +35,7 @@ conditions: ["none", "0", "1", "2", "3", "4", "5"]
 # Whether every run's best gait is tested after its evolution (hexapod_ga.robustness: a 1 ms
 # physics step, the other engine, each leg failed, other ground friction) and reported
 # (reports/robustness.tex, the robustness figures). It adds about a tenth to the demo's wall time
-# (README, "Measured figures"); `--config robustness=false` leaves it out.
+# (docs/measurements.md); `--config robustness=false` leaves it out.
 robustness: true
 
 # The pieces of a sweep run apart, to join instead of running: each a folder holding a piece's

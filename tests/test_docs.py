@@ -33,6 +33,7 @@ OUTPUT_PATTERNS = (
     ".venv/*",  # made by `make setup`
     ".snakemake/*",  # Snakemake's own state
     "report.html",  # `snakemake --report`
+    "multirun/*",  # Hydra's record of a `-m` sweep (docs/configuration.md)
 )
 # The file names inside a run folder, a summary folder and reports/ (docs/pipeline.md).
 OUTPUT_FILE_NAMES = {
@@ -42,6 +43,7 @@ OUTPUT_FILE_NAMES = {
     "manifest.json",
     ".hydra/",
     "evolve.log",
+    "multirun.yaml",
     ".lock",
     "checkpoint.pkl",
     "evaluations.journal",
@@ -233,3 +235,12 @@ def test_the_license_and_the_citation_agree_with_pyproject():
     (paper,) = citation["references"]
     assert paper["title"] in README.read_text().replace("\n", " ")
     assert [a["family-names"] for a in paper["authors"]] == ["Parker", "Asaro", "O'Connor"]
+
+
+def test_make_run_is_the_command_the_development_page_gives_with_the_local_profile():
+    makefile = (REPO / "Makefile").read_text()
+    recipe = re.search(r"^run: setup\n((?:\t.*\n)+)", makefile, re.M).group(1)
+    command = " ".join(recipe.replace("\\\n", " ").split()).replace("$(BIN)/", "")
+    assert "--workflow-profile workflow/profiles/default " in command
+    assert (REPO / "workflow" / "profiles" / "default" / "config.yaml").is_file()
+    assert f"`{command}`" in (REPO / "docs" / "development.md").read_text()

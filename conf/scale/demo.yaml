@@ -1,6 +1,6 @@
 # @package _global_
 # A laptop's scale: the whole sweep (42 runs and their replays) in under half an hour on 2 cores
-# from a fresh clone (README, "Scales"). What fits depends on the engine's speed, so the budget and
+# from a fresh clone (README, "The knobs"). What fits depends on the engine's speed, so the budget and
 # the window are chosen per engine with ${by_engine:${sim.engine},<pybullet>,<mujoco>}:
 # - PyBullet: 600 evaluations (two coevolution generations; 500 with a leg disabled) of a 4.16 s
 #   window (130 control steps, 2.08 gait cycles at 0.5 Hz: enough for the gait measures, which
@@ -11,7 +11,7 @@
 # - MuJoCo: the same 600 evaluations of the paper's 20 s window, at an 8 ms timestep with 40 ms
 #   contacts, about 8x cheaper than PyBullet's default at rho 0.84 against MuJoCo's 1 ms
 #   (docs/mujoco.md). Measured, this sweep takes about 32-34 min on 2 cores, just over the half hour
-#   (README, "Measured figures"); a window of about 17 s would fit.
+#   (docs/measurements.md); a window of about 17 s would fit.
 scale: demo
 budget: 600
 sim:
