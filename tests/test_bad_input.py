@@ -88,7 +88,7 @@ def _benchmark(name):
 def _doors():
     from hexapod_ga.evolve import reference_gaits
     from hexapod_ga.replay import best_gait, robustness_command
-    from hexapod_ga.report import aggregate
+    from hexapod_ga.report import aggregate, robustness_summary
 
     return {
         "hexapod_ga": _run,
@@ -96,6 +96,7 @@ def _doors():
         "hexapod_ga.robustness": robustness_command.main,
         "hexapod_ga.demo": reference_gaits.main,
         "hexapod_ga.report.aggregate": aggregate.main,
+        "hexapod_ga.report.robustness_summary": robustness_summary.main,
         **{f"benchmarks/{name}.py": _benchmark(name) for name in BENCHMARK_NAMES},
     }
 
@@ -120,6 +121,7 @@ AGGREGATE = [
     "--finals=f.parquet",
     "--meta=m.json",
 ]
+ROBUSTNESS_SUMMARY = ["--engine=pybullet", "--scale=smoke", "--summary-out", "r.parquet", "r.json"]
 DAMAGED = (
     "{cut}/manifest.json is damaged (not valid JSON, cut short or overwritten: {damage}); "
     "restore it from a backup, or remove the run folder and run the run again"
@@ -161,6 +163,7 @@ BAD_INPUTS = [
     ("hexapod_ga.demo", ["--seed", "x"], "--seed=x is not allowed: an integer >= 0"),
     ("hexapod_ga.demo", ["--random"], "--random= is not allowed: an integer >= 1 (expected one argument)"),
     ("hexapod_ga.report.aggregate", [*AGGREGATE, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
+    ("hexapod_ga.report.robustness_summary", [*ROBUSTNESS_SUMMARY, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
     ("benchmarks/throughput.py", ["--repeats", "0"], "--repeats=0 is not allowed: an integer >= 1"),
     ("benchmarks/throughput.py", ["--window", "0.01"], "--window=0.01 is not allowed: a number of seconds >= one control step (0.032)"),
     ("benchmarks/engine_throughput.py", ["--gaits", "0"], "--gaits=0 is not allowed: an integer >= 1"),
@@ -215,7 +218,8 @@ def test_a_folder_of_another_run_is_left_byte_for_byte_as_it_was(run_folders, mo
 
 
 @pytest.mark.parametrize("program", ["hexapod_ga", "hexapod_ga.replay", "hexapod_ga.robustness",
-                                     "hexapod_ga.report.aggregate"])  # fmt: skip
+                                     "hexapod_ga.report.aggregate",
+                                     "hexapod_ga.report.robustness_summary"])  # fmt: skip
 def test_a_cut_manifest_is_named_with_what_to_do_at_every_command_that_reads_it(
     run_folders, tmp_path, monkeypatch, capsys, program
 ):
@@ -224,6 +228,7 @@ def test_a_cut_manifest_is_named_with_what_to_do_at_every_command_that_reads_it(
     argv = {
         "hexapod_ga": ["scale=smoke", f"out={cut}"],
         "hexapod_ga.report.aggregate": [*AGGREGATE, cut],
+        "hexapod_ga.report.robustness_summary": [*ROBUSTNESS_SUMMARY, cut],
     }.get(program, [cut])
     with pytest.raises(SystemExit) as exit_:
         _doors()[program](argv)

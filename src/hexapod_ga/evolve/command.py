@@ -45,7 +45,7 @@ HELP = {"-h", "--help"}
 def _fail(error: UsageError | lock.RunFolderBusy | atomic.DamagedRunFile) -> None:
     """One line and exit code 2; a run folder's trouble is named by the key that chose it."""
     if isinstance(error, atomic.DamagedRunFile):
-        error = UsageError("out", error.path.parent, str(error))
+        error = error.as_usage("out")
     elif isinstance(error, lock.RunFolderBusy):
         error = UsageError("out", error.run_dir, str(error))
     refuse(PROGRAM, error)

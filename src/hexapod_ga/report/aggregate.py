@@ -53,7 +53,7 @@ import pyarrow.parquet as pq
 
 from hexapod_ga import runfolder as records
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, Engine, FitnessName
-from hexapod_ga.config.usage import UsageError, refuse
+from hexapod_ga.config.usage import refuse
 from hexapod_ga.report import labels, run_order, shared_config
 
 KEYS = run_order.KEYS
@@ -388,7 +388,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
     except records.DamagedRunFile as error:  # a run folder's file: one line, exit 2
-        refuse(PROGRAM, UsageError("RUN_DIR", error.path.parent, str(error)))
+        refuse(PROGRAM, error.as_usage())
     write_summary(summary, args.curves, args.finals, args.meta)
     print(
         f"aggregated {len(summary.finals)} runs of engine {args.engine}, fitness {args.fitness}, "

@@ -58,6 +58,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from hexapod_ga.config.usage import refuse  # noqa: E402
 from hexapod_ga.replay import gait_measures  # noqa: E402
 from hexapod_ga.report import labels, output  # noqa: E402
 from hexapod_ga.report.footfalls import FITNESS_NAME, write_footfall_figures  # noqa: E402
@@ -317,6 +318,8 @@ def main(argv: Sequence[str] | None = None) -> None:
             else:
                 run_dirs = args.runs
             frame, contacts = read_runs(run_dirs)
+    except atomic.DamagedRunFile as error:  # a run folder's file: one line, exit 2
+        refuse("hexapod_ga.report.gait_summary", error.as_usage())
     except ValueError as error:
         parser.error(str(error))
     if args.summary_out is not None:

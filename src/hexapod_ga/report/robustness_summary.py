@@ -56,6 +56,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from hexapod_ga.config.usage import refuse  # noqa: E402
 from hexapod_ga.replay import robustness_tests  # noqa: E402
 from hexapod_ga.report import aggregate, labels, output, run_order, stats  # noqa: E402
 from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
@@ -329,6 +330,8 @@ def main(argv: Sequence[str] | None = None) -> None:
             summary = summarise(args.runs, args.scale, args.engine, args.fitness)
         except aggregate.AggregationError as error:
             parser.exit(1, f"robustness summary: {error}\n")
+        except atomic.DamagedRunFile as error:  # a run folder's file: one line, exit 2
+            refuse("hexapod_ga.report.robustness_summary", error.as_usage())
         write_summary(summary, *args.summary_out)
         print(
             f"summarised the tests of {summary[1]['runs_tested']} runs into {args.summary_out[0]}"

@@ -22,6 +22,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from hexapod_ga.config.usage import UsageError
 from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, MANIFEST
 
 if TYPE_CHECKING:
@@ -52,6 +53,10 @@ class DamagedRunFile(ValueError):
         self.path, self.problem = Path(path), problem
         self.remedy = remedy or REMEDIES.get(self.path.name, "restore it from a backup")
         super().__init__(f"{path} is damaged ({problem}); {self.remedy}")
+
+    def as_usage(self, key: str = "RUN_DIR") -> UsageError:
+        """The command's one line for it: ``KEY=<run folder> is not allowed: <this>``."""
+        return UsageError(key, self.path.parent, str(self))
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
