@@ -96,6 +96,22 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
     assert json.loads((run_dir / layout.MANIFEST).read_text())["finished"] == manifest["finished"]
 
 
+def test_a_multirun_puts_each_runs_hydra_record_and_log_in_its_run_folder(tmp_path):
+    overrides = ["scale=smoke", "budget=50", "seed=0,1", "out=sweep/seed-${seed}", "progress=false"]
+    command = [sys.executable, "-m", "hexapod_ga", "-m", *overrides]  # Hydra: flags first
+    out = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    for seed in (0, 1):
+        run_dir = tmp_path / "sweep" / f"seed-{seed}"
+        assert (run_dir / layout.BEST).is_file()
+        assert (run_dir / "evolve.log").is_file()
+        overrides = (run_dir / ".hydra" / "overrides.yaml").read_text()
+        assert f"seed={seed}" in overrides
+    # Hydra's record of the whole sweep, and nothing else, goes to multirun/
+    (record,) = (tmp_path / "multirun").rglob("*.*")
+    assert record.name == "multirun.yaml"
+
+
 def small(*extra: str) -> list[str]:
     return ["scale=smoke", "budget=300", *extra]
 

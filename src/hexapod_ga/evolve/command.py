@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import sys
+from pathlib import Path
 
 import hydra
 from omegaconf import DictConfig
@@ -87,18 +88,46 @@ def _checked(cfg: DictConfig) -> tuple[RunConfig, dict]:
 
 
 def check_run(overrides: list[str]) -> tuple[RunConfig, dict, Occupancy]:
-    """Every check of one run, before anything is written: the configuration, then what its run
-    folder holds (read only), then the folder made if needed and locked for this process.
+    """Every check of one run that reads: the configuration, then what its run folder holds.
+    Nothing is written (:func:`claim` comes after every run is checked).
 
     Raises:
-        UsageError, lock.RunFolderBusy, atomic.DamagedRunFile: the command is refused.
+        UsageError, atomic.DamagedRunFile: the command is refused.
     """
     run_cfg, resolved = _checked(compose_config(overrides))
-    occupancy = check_occupancy(run_cfg.out, resolved)
+    return run_cfg, resolved, check_occupancy(run_cfg.out, resolved)
+
+
+def claim(run_cfg: RunConfig) -> None:
+    """The run folder made if needed and locked for this process, before Hydra writes
+    ``.hydra/`` and ``evolve.log`` into a folder another process may own.
+
+    Raises:
+        UsageError, lock.RunFolderBusy: the folder cannot be written, or another process runs it.
+    """
     check_out_dir(run_cfg.out)
-    # before Hydra writes .hydra/ and evolve.log into a folder another process may own
     lock.RunFolderLock.hold(run_cfg.out)
-    return run_cfg, resolved, occupancy
+
+
+def check_sweep(jobs: list[list[str]]) -> list[RunConfig]:
+    """Every run of a ``-m`` sweep checked, then each folder claimed; two runs of the sweep may
+    not share a folder."""
+    checked = [check_run(job)[0] for job in jobs]
+    folders: dict[Path, list[str]] = {}
+    for run_cfg, job in zip(checked, jobs, strict=True):
+        folders.setdefault(Path(run_cfg.out).resolve(), []).append(" ".join(job))
+    for run_cfg in checked:
+        shared = folders[Path(run_cfg.out).resolve()]
+        if len(shared) > 1:
+            raise UsageError(
+                "out",
+                run_cfg.out,
+                f"one folder for each run of the sweep, not for {len(shared)} ({shared[0]}; "
+                f"{shared[1]}); the default out= gives each its own",
+            )
+    for run_cfg in checked:
+        claim(run_cfg)
+    return checked
 
 
 def sweep_jobs(overrides: list[str]) -> list[list[str]]:
@@ -140,12 +169,12 @@ def main() -> None:
     try:
         if not flags:
             run_cfg, resolved, occupancy = check_run(overrides)
+            claim(run_cfg)
             if occupancy is Occupancy.complete:
                 _finished(run_cfg, resolved)
                 return
         elif flags <= MULTIRUN:
-            for job in sweep_jobs(overrides):
-                check_run(job)
+            check_sweep(sweep_jobs(overrides))
         elif flags <= HELP:
             compose_config(overrides)  # a help page of a configuration that composes
     except (UsageError, lock.RunFolderBusy, atomic.DamagedRunFile) as error:
