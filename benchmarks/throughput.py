@@ -16,7 +16,6 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
-import pybullet as p
 from common import WINDOW, benchmark_gaits, benchmark_parser
 
 from hexapod_ga.config.settings import SimConfig
@@ -25,6 +24,9 @@ from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 
 
 def bare_loop(evaluator: GaitEvaluator, targets: list[list[float]], forces: list[float]) -> None:
+    # imported here, once the command line is checked: PyBullet prints its banner on stderr
+    import pybullet as p
+
     sim = evaluator.simulator
     cid, body, joints = sim.client, sim.robot, sim.joint_ids
     kp, kd = sim._position_gains, sim._velocity_gains

@@ -3,6 +3,7 @@ command (one line, exit code 2, nothing written)."""
 
 from __future__ import annotations
 
+import subprocess
 import sys
 
 import numpy as np
@@ -238,3 +239,41 @@ def test_a_cut_manifest_is_named_with_what_to_do_at_every_command_that_reads_it(
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert f"{cut}/manifest.json is damaged" in err and "restore it from a backup" in err
+
+
+# one row of each command, started as a user starts it: what a process prints outside Python's
+# own stderr (PyBullet's banner, imported too early) would be a second line
+STARTED = {
+    "hexapod_ga": ["-m", "hexapod_ga", "seed=abc"],
+    "hexapod_ga.replay": ["-m", "hexapod_ga.replay", "{cut}"],
+    "hexapod_ga.robustness": ["-m", "hexapod_ga.robustness", "{cut}"],
+    "hexapod_ga.demo": ["-m", "hexapod_ga.demo", "--random", "-3"],
+    "hexapod_ga.report.aggregate": ["-m", "hexapod_ga.report.aggregate", *AGGREGATE, "{cut}"],
+    "hexapod_ga.report.robustness_summary": [
+        "-m", "hexapod_ga.report.robustness_summary", *ROBUSTNESS_SUMMARY, "{cut}",
+    ],
+    **{
+        f"benchmarks/{name}.py": [str(robot.REPO_ROOT / "benchmarks" / f"{name}.py"), "--bogus"]
+        for name in BENCHMARK_NAMES
+    },
+}  # fmt: skip
+
+
+def test_every_command_is_started_in_the_table():
+    assert set(STARTED) == set(_doors())
+
+
+@pytest.mark.slow  # a process a command, 14 of them: about 40 s
+@pytest.mark.parametrize("program", sorted(STARTED))
+def test_a_command_started_as_a_user_does_prints_one_line_and_exits_2(
+    run_folders, tmp_path, program
+):
+    argv = [arg.format(**run_folders.paths) for arg in STARTED[program]]
+    out = subprocess.run(
+        [sys.executable, *argv], cwd=tmp_path, capture_output=True, text=True, timeout=120
+    )
+    assert out.returncode == 2
+    assert len(out.stderr.splitlines()) == 1, out.stderr
+    assert out.stderr.startswith(f"{program}: error: ")
+    assert " is not allowed: " in out.stderr
+    assert not list(tmp_path.iterdir())
