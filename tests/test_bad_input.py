@@ -134,6 +134,7 @@ BAD_INPUTS = [
     ("hexapod_ga", ["+foo=1"], f"+foo=1 is not allowed: not a key of the configuration; the keys are {TOP_KEYS}"),
     ("hexapod_ga", ["foo=1"], f"foo=1 is not allowed: not a key of the configuration; the keys are {TOP_KEYS}"),
     ("hexapod_ga", ["sim.foo=1"], f"sim.foo=1 is not allowed: not a key of the configuration; sim's keys are {SIM_KEYS}"),
+    ("hexapod_ga", ["hydra.foo=1"], "hydra.foo=1 is not allowed: a key of Hydra's own configuration (Key 'foo' not in 'HydraConf')"),
     ("hexapod_ga", ["+seed=3"], "+seed=3 is not allowed: seed is already a key: set it with seed=3"),
     ("hexapod_ga", ["seed=abc"], "seed=abc is not allowed: an integer >= 0"),
     ("hexapod_ga", ["seed=-1"], "seed=-1 is not allowed: an integer >= 0"),

@@ -192,9 +192,12 @@ def allowed_value(key: str, strategy: str) -> str:
 
 
 def _node(root: DictConfig, key: str) -> Any:
+    """The schema's node of a dotted key; None if the schema has no such key."""
     node: Any = root
     for part in key.split("."):
-        node = node._get_node(part) if isinstance(node, DictConfig) else None
+        if not isinstance(node, DictConfig) or part not in list(node.keys()):
+            return None
+        node = node._get_node(part)
     return node
 
 
@@ -207,6 +210,11 @@ def _explain(exc: BaseException, overrides: list[str]) -> UsageError:
         cause = cause.__cause__ or cause.__context__
     typed = dict(text.partition("=")[::2] for text in overrides)
     strategy = typed.get("strategy", default_strategy())
+    hydra_keys = [key for key in typed if key.lstrip("+~").startswith("hydra")]
+    if hydra_keys and str(getattr(cause, "full_key", "")).startswith("hydra"):
+        first = str(getattr(cause, "msg", None) or cause).splitlines()[0]
+        key = hydra_keys[0]
+        return UsageError(key, typed[key], f"a key of Hydra's own configuration ({first})")
     if isinstance(cause, OmegaConfBaseException):
         key = str(getattr(cause, "full_key", None) or "config")
         value = typed.get(key, getattr(cause, "value", None))
