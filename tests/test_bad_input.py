@@ -154,6 +154,7 @@ BAD_INPUTS = [
     ("hexapod_ga", ["scale=smoke", "out={complete}"], "out={complete} is not allowed: it holds a complete run (manifest.json) of another configuration (strategy.name is coev there, decentralized here); choose another out= or remove the folder"),
     ("hexapod_ga", ["scale=smoke", "seed=4", "out={half}"], "out={half} is not allowed: it holds a run in progress (checkpoint.pkl) of another configuration (seed is 0 there, 4 here); choose another out= or remove the folder"),
     ("hexapod_ga", ["scale=smoke", "out={cut}"], "out={cut} is not allowed: " + DAMAGED),
+    ("hexapod_ga", ["scale=smoke", "out={cut_journal}"], "out={cut_journal} is not allowed: {cut_journal}/evaluations.journal is damaged (cut short: 10 whole records where checkpoint.pkl counts 50); remove it and checkpoint.pkl to start the run again"),
     ("hexapod_ga", ["-m", "scale=smoke", "seed=0,4", "out={half}"], "out={half} is not allowed: it holds a run in progress (checkpoint.pkl) of another configuration (seed is 0 there, 4 here); choose another out= or remove the folder"),
     ("hexapod_ga", ["-m", "scale=smoke", "seed=7,8", "out={empty}/sweep"], "out={empty}/sweep is not allowed: one folder for each run of the sweep, not for 2 (scale=smoke seed=7 out={empty}/sweep; scale=smoke seed=8 out={empty}/sweep); the default out= gives each its own"),
     ("hexapod_ga.replay", [], "RUN_DIR= is not allowed: a complete run folder (required)"),

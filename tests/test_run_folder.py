@@ -69,7 +69,8 @@ def test_two_runs_on_one_folder_one_runs_the_other_exits_2_naming_the_folder_and
     (_, stdout, stderr) = next(r for r in results.values() if r[0] == 2)
     lines = error_lines(stderr)
     assert lines == [
-        f"hexapod_ga: error: shared is being run by another process (pid {winner}); "
+        "hexapod_ga: error: out=shared is not allowed: "
+        f"shared is being run by another process (pid {winner}); "
         "wait for it or choose another out="
     ]
     assert "Traceback" not in stderr
@@ -132,7 +133,9 @@ def test_a_damaged_file_gets_one_line_exit_2_and_nothing_written(
     assert out.returncode == 2, out.stderr
     lines = error_lines(out.stderr)
     assert len(lines) == 1, out.stderr
-    assert lines[0].startswith(f"hexapod_ga: error: run/{name} is damaged (")
+    assert lines[0].startswith(
+        f"hexapod_ga: error: out=run is not allowed: run/{name} is damaged ("
+    )
     assert problem in lines[0] and remedy in lines[0]
     assert "Traceback" not in out.stderr
     assert snapshot(folder) == before  # no manifest update, no journal truncation, no outputs
@@ -146,7 +149,8 @@ def test_a_checkpoint_without_a_header_gets_one_line_naming_its_version_and_exit
     out = evolve(*RUN, "out=old", cwd=tmp_path, check=False)
     assert out.returncode == 2
     assert error_lines(out.stderr) == [
-        f"hexapod_ga: error: {Path('old') / layout.CHECKPOINT} is damaged (a checkpoint without a "
+        f"hexapod_ga: error: out=old is not allowed: {Path('old') / layout.CHECKPOINT} is damaged "
+        "(a checkpoint without a "
         "header, as written by versions before 0.1.0: finish the run with that version); "
         f"remove it and {layout.JOURNAL} to start the run again, or restore it from a backup"
     ]

@@ -1,5 +1,6 @@
 """Run folders for the tests of the commands' refusals, made without a simulation: a complete run,
-a run killed after a checkpoint, a complete run whose manifest is cut short, an empty folder.
+a run killed after a checkpoint, a complete run whose manifest is cut short, a killed run whose
+journal is cut short, an empty folder.
 
 Each holds what a real one holds (the manifest and checkpoint the run loop writes, Hydra's
 ``.hydra/`` files and log, the lock file); the tables are placeholders, as no refusal reads them.
@@ -9,15 +10,19 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import os
 import shutil
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from hexapod_ga.config import robot
 from hexapod_ga.evolve.compose import compose_config, to_run_config
 from hexapod_ga.evolve.loop import RunState
 from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal, journal_records
 from hexapod_ga.runfolder.manifest import new_manifest, now
 
 BENCHMARKS = robot.REPO_ROOT / "benchmarks"
@@ -26,7 +31,9 @@ BENCHMARKS = robot.REPO_ROOT / "benchmarks"
 @dataclass(frozen=True)
 class RunFolders:
     root: Path
-    paths: dict[str, str]  # complete, half, cut, empty; and damage: the cut manifest's problem
+    # complete, half, cut, cut_journal (half's, its journal cut short), empty; and damage: the
+    # cut manifest's problem
+    paths: dict[str, str]
 
 
 def _hydra_files(folder: Path, overrides: list[str]) -> None:
@@ -60,7 +67,9 @@ def half_run(folder: Path, *overrides: str) -> None:
     atomic.atomic_write_json(folder / layout.MANIFEST, new_manifest(resolved))
     state = RunState(strategy={}, evaluations=50)
     atomic.atomic_write_pickle(folder / layout.CHECKPOINT, {"config": resolved, "state": state})
-    (folder / layout.JOURNAL).write_bytes(bytes(range(256)) * 4)
+    genomes = np.repeat(robot.standing_genome()[None], 50, axis=0)
+    records = journal_records(0, 0, np.full(50, -1), np.zeros(50), genomes, 0, 130, False)
+    Journal(folder / layout.JOURNAL).append(records)
 
 
 def cut_manifest(folder: Path) -> str:
@@ -75,11 +84,14 @@ def cut_manifest(folder: Path) -> str:
 
 
 def make_run_folders(root: Path) -> RunFolders:
-    paths = {name: root / name for name in ("complete", "half", "cut", "empty")}
+    names = ("complete", "half", "cut", "cut_journal", "empty")
+    paths = {name: root / name for name in names}
     complete_run(paths["complete"], "strategy=coev", "scale=smoke")
     half_run(paths["half"], "scale=smoke")
     shutil.copytree(paths["complete"], paths["cut"])
     damage = cut_manifest(paths["cut"])
+    shutil.copytree(paths["half"], paths["cut_journal"])
+    os.truncate(paths["cut_journal"] / layout.JOURNAL, 10 * JOURNAL_DTYPE.itemsize + 7)
     paths["empty"].mkdir()
     return RunFolders(root, {name: str(path) for name, path in paths.items()} | {"damage": damage})
 

@@ -41,19 +41,18 @@ class Journal:
     def __init__(self, path: Path) -> None:
         self.path = Path(path)
 
-    def truncate(self, n_records: int) -> None:
-        """Keep the first ``n_records`` (creating the file if needed), drop anything after.
+    def check(self, n_records: int) -> None:
+        """That the journal holds the ``n_records`` the checkpoint counts; reads, writes nothing.
 
         Raises:
-            DamagedRunFile: the journal is missing, holds fewer records than ``n_records`` (the
-                checkpoint's count), or its first ``n_records`` are not evaluations 0 .. n-1.
+            DamagedRunFile: the journal is missing (with records counted), holds fewer records
+                than ``n_records``, or its first ``n_records`` are not evaluations 0 .. n-1.
         """
         if not self.path.exists():
             if n_records:
                 raise DamagedRunFile(
                     self.path, f"missing, and {CHECKPOINT} counts {n_records} evaluations in it"
                 )
-            self.path.touch()
             return
         size = self.path.stat().st_size
         if size < n_records * JOURNAL_DTYPE.itemsize:
@@ -67,6 +66,17 @@ class Journal:
             raise DamagedRunFile(
                 self.path, f"its records are not the evaluations 0-{n_records - 1} in order"
             )
+
+    def truncate(self, n_records: int) -> None:
+        """Keep the first ``n_records`` (creating the file if needed), drop anything after.
+
+        Raises:
+            DamagedRunFile: as :meth:`check`.
+        """
+        self.check(n_records)
+        if not self.path.exists():
+            self.path.touch()
+            return
         # whatever a crash left beyond the checkpoint's count was never committed: drop it
         os.truncate(self.path, n_records * JOURNAL_DTYPE.itemsize)
 

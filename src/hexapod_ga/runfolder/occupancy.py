@@ -3,8 +3,8 @@
 The run command checks a folder with :func:`check_occupancy` before it, or Hydra, writes anything
 in it: a folder holding a run of another configuration (complete, in progress, or stopped before
 its first checkpoint) is refused with one line, and left byte for byte as it was; so is a folder
-whose manifest or checkpoint is damaged. The run loop checks again once it holds the folder's
-lock.
+whose manifest, checkpoint or journal is damaged. The run loop checks again once it holds the
+folder's lock.
 """
 
 from __future__ import annotations
@@ -15,7 +15,8 @@ from typing import Any
 
 from hexapod_ga.config.usage import UsageError
 from hexapod_ga.runfolder.atomic import DamagedRunFile, read_checkpoint, read_json
-from hexapod_ga.runfolder.layout import CHECKPOINT, MANIFEST, RUN_FILES
+from hexapod_ga.runfolder.journal import Journal
+from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, MANIFEST, RUN_FILES
 
 # Keys of the resolved configuration that do not change a run's numbers: a run may be resumed or
 # asked for again with others (more workers, no progress line, the folder named another way)
@@ -62,7 +63,7 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
 
     Raises:
         UsageError: the folder holds a run of another configuration (key ``out``).
-        DamagedRunFile: its manifest or checkpoint is damaged.
+        DamagedRunFile: its manifest, checkpoint or journal is damaged.
     """
     run_dir = Path(run_dir)
     manifest = read_manifest(run_dir)
@@ -89,4 +90,8 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
             )
     if complete:
         return Occupancy.complete
-    return Occupancy.in_progress if checkpoint is not None else Occupancy.empty
+    if checkpoint is None:
+        return Occupancy.empty
+    # a resume reads the journal's committed records: damaged, it is named now
+    Journal(run_dir / JOURNAL).check(int(getattr(checkpoint["state"], "evaluations", 0)))
+    return Occupancy.in_progress
