@@ -22,7 +22,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-import cma
 import numpy as np
 
 from hexapod_ga.config.robot import (
@@ -95,6 +94,10 @@ class CMAES(Strategy):
             "verb_disp": 0,
             "verb_log": 0,
         }
+        # imported here, not with the module: cma imports scipy.stats and matplotlib, seconds
+        # that every run, replay and report job would otherwise pay to load the strategies
+        import cma
+
         self.es = self._drawing(
             lambda: cma.CMAEvolutionStrategy(
                 (first - self._low) / self._span, config.sigma0, options
