@@ -14,6 +14,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 SCALE ?= demo
+# The suite's workers (pytest-xdist): tests sharing a pipeline stay on one (tests/conftest.py)
+TEST_WORKERS ?= 2
+PYTEST := $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 .PHONY: setup system run test test-unit test-sim test-pipeline test-fast lint sizes lock clean
 
@@ -35,19 +38,19 @@ run: setup
 
 test: setup system
 	$(BIN)/lint-imports
-	$(BIN)/python -m pytest
+	$(PYTEST)
 
 test-unit: setup
-	$(BIN)/python -m pytest -m unit
+	$(PYTEST) -m unit
 
 test-sim: setup
-	$(BIN)/python -m pytest -m sim
+	$(PYTEST) -m sim
 
 test-pipeline: setup system
-	$(BIN)/python -m pytest -m pipeline
+	$(PYTEST) -m pipeline
 
 test-fast: setup system
-	$(BIN)/python -m pytest -m "not slow"
+	$(PYTEST) -m "not slow"
 
 lint: setup
 	$(BIN)/ruff format --check .

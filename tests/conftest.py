@@ -50,12 +50,34 @@ REPORT_PIPELINE_FIXTURES = {"engine_summaries", "engines_tex", "fitness_report"}
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
+        group = worker_group(item)
+        if group is not None:
+            item.add_marker(pytest.mark.xdist_group(group))
         if SIMULATOR_FIXTURES & set(item.fixturenames):
             item.add_marker(pytest.mark.sim)
         if REPORT_PIPELINE_FIXTURES & set(item.fixturenames):
             item.add_marker(pytest.mark.pipeline)
         if not any(item.get_closest_marker(tier) for tier in ("sim", "pipeline")):
             item.add_marker(pytest.mark.unit)
+
+
+# -- workers: `make test` runs the suite on 2 pytest-xdist workers (`--dist loadgroup`). A
+# session or module fixture is built once in every worker that runs a test asking for it, so
+# the tests that share a costly one (a pipeline, a cluster) go to the same worker.
+SHARED_BY_MODULES = "smoke_pipeline"  # a session fixture that tests of several modules share
+
+
+def worker_group(item) -> str | None:
+    """The worker group of a test: the shared smoke pipeline's, its module's if it uses a module
+    or session fixture of its own module, or none (any worker)."""
+    if SHARED_BY_MODULES in item.fixturenames:
+        return SHARED_BY_MODULES
+    module = getattr(item, "module", None)
+    for definitions in item._fixtureinfo.name2fixturedefs.values():
+        definition = definitions[-1]
+        if definition.scope != "function" and definition.func.__module__ == module.__name__:
+            return module.__name__
+    return None
 
 
 class SimulatorInUnitTest(AssertionError):

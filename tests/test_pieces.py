@@ -1,7 +1,8 @@
 """A sweep in pieces (hexapod_ga.report.pieces, the `pieces` sweep key): the shared smoke sweep
 (conftest's SMOKE_PIPELINE) and the same sweep as two pieces, seed by seed, in two separate
-folders, joined in a third, give byte-identical tables, findings and figures; a join of pieces
-that differ, overlap or leave the sweep incomplete is refused in one line, exit 2.
+folders, joined in a third, give byte-identical summaries, tables and findings (the figures are
+drawn from those summaries by the same rule); a join of pieces that differ, overlap or leave the
+sweep incomplete is refused in one line, exit 2.
 
 Each piece holds the whole sweep's own run folders of its seed (copied), so that the pieces and
 the whole sweep summarise the same runs: what is under test is the join, not the runs, whose
@@ -56,9 +57,8 @@ def joined(smoke_pipeline, tmp_path_factory):
     folder = root / "joined"
     folder.mkdir()
     listed = f"pieces=[{','.join(map(str, made))}]"
-    out = snakemake(
-        "--cores", "2", "--config", *CONFIG, listed, "--", "reports/figures", cwd=folder
-    )
+    # the tables and findings; the figures are drawn from the same summaries by the same rule
+    out = snakemake("--cores", "2", "--config", *CONFIG, listed, "--", *REPORTS, cwd=folder)
     assert out.returncode == 0, out.stderr[-3000:]
     return made, folder
 

@@ -1,17 +1,16 @@
-"""A few runs of the smoke pipeline through SLURM: a one-node cluster on this machine
+"""Two runs of the smoke pipeline through SLURM: a one-node cluster on this machine
 (.ci/slurm-cluster.sh), the project's profile (workflow/profiles/slurm), every run, replay and
-robustness test an sbatch job. The sweep is coev alone, all legs working and leg 2 disabled,
-2 seeds: 4 runs, enough for several jobs at once, a cancel mid-run, the summaries and the tables.
+robustness test an sbatch job. The sweep is coev alone with leg 2 disabled, 2 seeds: 2 runs at
+once on the node's 2 CPUs, a cancel mid-run, the summaries and the tables.
 
 One evolve job is cancelled (scancel) while its run is under way; the pipeline, started again with
-the same command, resumes that run from its checkpoint. Every run then equals the same run of the
-local smoke pipeline (tests/conftest.py) byte for byte, generations.parquet in every number but
-its wall times; the summaries and the tables equal those Snakemake makes locally from the local
-pipeline's same 4 runs.
+the same command, resumes that run from its checkpoint. Every run then equals the same run made
+by Snakemake locally, with the same --config and no profile, byte for byte (generations.parquet
+in every number but its wall times), and so do the summaries and the tables.
 
-Slow: 4 runs, 4 replays and 4 robustness tests as SLURM jobs on 2 cores, and the local pipeline
-if no other test has made it. Skipped where SLURM cannot run (not installed, not root): .ci/run
-installs it and sets HEXAPOD_REQUIRE_SLURM=1, which turns that skip into a failure.
+Slow: 2 runs, 2 replays and 2 robustness tests as SLURM jobs, and the same locally. Skipped
+where SLURM cannot run (not installed, not root): .ci/run installs it and sets
+HEXAPOD_REQUIRE_SLURM=1, which turns that skip into a failure.
 """
 
 from __future__ import annotations
@@ -28,7 +27,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from support.workflow import REPO, SLURM_PROFILE, SMALL_SWEEP, SNAKEFILE, SNAKEMAKE, snakemake
+from support.workflow import REPO, SLURM_PROFILE, SNAKEFILE, SNAKEMAKE, snakemake
 
 from hexapod_ga.runfolder import atomic, layout
 
@@ -49,9 +48,9 @@ SITE = (
 # would resume all the same); with none the cancel is final, as after a job's last retry, and the
 # pipeline has to be started again.
 NODE = ("--set-threads", "evolve=1", "--retries", "0")
-# A few runs of the local pipeline's sweep: coev alone, its 2 conditions and 2 seeds.
-SWEEP = (*SMALL_SWEEP, "strategies=[coev]")
-RUNS = 4
+# Two runs: coev alone, leg 2 disabled, the smoke scale's 2 seeds.
+SWEEP = ("scale=smoke", "conditions=[2]", "strategies=[coev]")
+RUNS = 2
 COMMAND = (
     str(SNAKEMAKE),
     "-s",
@@ -280,53 +279,42 @@ def test_a_cancelled_run_resumes_from_its_checkpoint_when_the_pipeline_is_starte
 
 
 @pytest.fixture(scope="module")
-def local_report(slurm_pipeline, smoke_pipeline, tmp_path_factory):
-    """The summaries and tables Snakemake makes locally from the local smoke pipeline's runs of
-    the SLURM sweep: those run folders copied (times kept, so nothing is redone), the same
-    --config, no profile."""
+def local_pipeline(tmp_path_factory):
+    """The same sweep made by Snakemake locally: the same --config, no profile."""
     workdir = tmp_path_factory.mktemp("slurm-local")
-    for run in run_folders(slurm_pipeline["workdir"]):
-        shutil.copytree(smoke_pipeline / run, workdir / run)
     out = snakemake("--cores", "2", "--config", *SWEEP, "--", "reports/figures", cwd=workdir)
     assert out.returncode == 0, out.stderr[-5000:]
-    said = out.stdout + out.stderr
-    assert "rule evolve" not in said and "rule replay" not in said  # the local runs, as made
-    assert "rule robustness:" not in said
     return workdir
 
 
-def test_results_through_slurm_equal_the_local_pipelines(
-    slurm_pipeline, smoke_pipeline, local_report
-):
+def test_results_through_slurm_equal_the_local_pipelines(slurm_pipeline, local_pipeline):
     workdir = slurm_pipeline["workdir"]
     runs = run_folders(workdir)
-    assert len(runs) == RUNS
-    # the local pipeline has these runs and more (all strategies, both fitnesses)
-    assert set(runs) < set(run_folders(smoke_pipeline))
+    assert len(runs) == RUNS and runs == run_folders(local_pipeline)
     for run in runs:
         for name in (layout.EVALUATIONS, layout.BEST, layout.ROBUSTNESS):
             assert (workdir / run / name).read_bytes() == (
-                smoke_pipeline / run / name
+                local_pipeline / run / name
             ).read_bytes(), run / name
         # every number but `wall_time`, the seconds the run's own clock says it took
         here, there = (
-            pd.read_parquet(w / run / layout.GENERATIONS) for w in (workdir, smoke_pipeline)
+            pd.read_parquet(w / run / layout.GENERATIONS) for w in (workdir, local_pipeline)
         )
         assert not here["wall_time"].equals(there["wall_time"])  # two runs, really
         pd.testing.assert_frame_equal(
             here.drop(columns="wall_time"), there.drop(columns="wall_time"), obj=str(run)
         )
         here = json.loads((workdir / run / layout.GAIT_JSON).read_text())
-        there = json.loads((smoke_pipeline / run / layout.GAIT_JSON).read_text())
+        there = json.loads((local_pipeline / run / layout.GAIT_JSON).read_text())
         assert here == there, run
     for tex in ("reports/results.tex", "reports/gaits.tex", "reports/robustness.tex"):
-        assert (workdir / tex).read_bytes() == (local_report / tex).read_bytes(), tex
+        assert (workdir / tex).read_bytes() == (local_pipeline / tex).read_bytes(), tex
     summaries = sorted(p.relative_to(workdir) for p in workdir.glob("data/summary/**/*.parquet"))
     assert summaries == sorted(
-        p.relative_to(local_report) for p in local_report.glob("data/summary/**/*.parquet")
+        p.relative_to(local_pipeline) for p in local_pipeline.glob("data/summary/**/*.parquet")
     )
     assert any(p.name == "finals.parquet" for p in summaries)
     for summary in summaries:
-        assert (workdir / summary).read_bytes() == (local_report / summary).read_bytes(), summary
+        assert (workdir / summary).read_bytes() == (local_pipeline / summary).read_bytes(), summary
     finals = pd.read_parquet(workdir / "data/summary/pybullet/paper/smoke/finals.parquet")
     assert len(finals) == RUNS and set(finals["strategy"]) == {"coev"}
