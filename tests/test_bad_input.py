@@ -128,7 +128,7 @@ DAMAGED = (
     "restore it from a backup, or remove the run folder and run the run again"
 )
 # (program, argv, the line after "PROGRAM: error: "); {complete}, {half}, {cut} and {empty}
-# are run folders: a complete coev run, a decentralized run killed after its first checkpoint,
+# are run folders: a complete coev run (whose tables are placeholders, not Parquet), a decentralized run killed after its first checkpoint,
 # a complete run whose manifest.json is cut short, and an empty folder.
 BAD_INPUTS = [
     ("hexapod_ga", ["+foo=1"], f"+foo=1 is not allowed: not a key of the configuration; the keys are {TOP_KEYS}"),
@@ -168,6 +168,7 @@ BAD_INPUTS = [
     ("hexapod_ga.demo", ["--seed", "x"], "--seed=x is not allowed: an integer >= 0"),
     ("hexapod_ga.demo", ["--random"], "--random= is not allowed: an integer >= 1 (expected one argument)"),
     ("hexapod_ga.report.aggregate", [*AGGREGATE, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
+    ("hexapod_ga.report.aggregate", [*AGGREGATE, "{complete}"], "RUN_DIR={complete} is not allowed: {complete}/evaluations.parquet is damaged (not a Parquet table hexapod_ga wrote (Parquet file size is 17 bytes, smaller than the size reported by footer's (543517794bytes))); restore it from a backup"),
     ("hexapod_ga.report.robustness_summary", [*ROBUSTNESS_SUMMARY, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
     ("benchmarks/throughput.py", ["--repeats", "0"], "--repeats=0 is not allowed: an integer >= 1"),
     ("benchmarks/throughput.py", ["--window", "0.01"], "--window=0.01 is not allowed: a number of seconds >= one control step (0.032)"),

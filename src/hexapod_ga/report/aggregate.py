@@ -49,7 +49,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import pyarrow.parquet as pq
 
 from hexapod_ga import runfolder as records
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, Engine, FitnessName
@@ -128,7 +127,7 @@ def open_run(path: Path) -> RunFolder:
         raise AggregationError(f"{path}: no {records.MANIFEST}; is this a run folder?")
     manifest = records.read_json(manifest_path)
     evaluations_path = path / records.EVALUATIONS
-    n = pq.ParquetFile(evaluations_path).metadata.num_rows if evaluations_path.exists() else 0
+    n = records.parquet_rows(evaluations_path) if evaluations_path.exists() else 0
     return RunFolder(path=path, manifest=manifest, evaluations=n)
 
 
@@ -238,9 +237,9 @@ def aggregate(
 
     curves, finals = [], []
     for run in runs:
-        generations = pd.read_parquet(run.path / records.GENERATIONS, columns=CURVE_COLUMNS)
-        evaluations = pd.read_parquet(
-            run.path / records.EVALUATIONS, columns=["evaluation", "fitness"]
+        generations = records.read_parquet(run.path / records.GENERATIONS, CURVE_COLUMNS)
+        evaluations = records.read_parquet(
+            run.path / records.EVALUATIONS, ["evaluation", "fitness"]
         )
         curve, final = summarise_run(run.key, generations, evaluations, common)
         best = records.read_json(run.path / records.BEST)

@@ -31,7 +31,7 @@ def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, p
                 raise FileNotFoundError(
                     f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
                 )
-        row = _with_engine(pd.read_parquet(run_dir / GAIT))
+        row = _with_engine(atomic.read_parquet(run_dir / GAIT))
         if FITNESS_NAME not in row:
             row.insert(1, FITNESS_NAME, _fitness_of_run(run_dir))
         row["run_dir"] = str(run_dir)
@@ -40,7 +40,7 @@ def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, p
             same = next(str(r.loc[0, "run_dir"]) for r in rows if footfall_stem(r.iloc[0]) == stem)
             raise ValueError(f"{run_dir} and {same} are the same run ({stem})")
         rows.append(row)
-        contacts[stem] = pd.read_parquet(run_dir / CONTACTS)
+        contacts[stem] = atomic.read_parquet(run_dir / CONTACTS)
     if not rows:
         raise ValueError("no run folders given")
     frame = pd.concat(rows, ignore_index=True)

@@ -93,7 +93,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
             raise aggregate.AggregationError(
                 f"{path} is missing: run `python -m hexapod_ga.robustness {run.path}`"
             )
-        frame = pd.read_parquet(path)
+        frame = atomic.read_parquet(path)
         keys = set(zip(*(frame[k] for k in RUN_KEYS), strict=True))
         if keys != {run.key}:
             raise aggregate.AggregationError(

@@ -25,8 +25,10 @@ from hexapod_ga.runfolder.atomic import (
     atomic_write_pickle,
     atomic_write_table,
     check_writable,
+    parquet_rows,
     read_checkpoint,
     read_json,
+    read_parquet,
     read_pickle,
 )
 from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal, evaluations_frame, journal_records
@@ -80,8 +82,10 @@ __all__ = [
     "journal_records",
     "new_manifest",
     "now",
+    "parquet_rows",
     "read_checkpoint",
     "read_json",
+    "read_parquet",
     "read_manifest",
     "read_pickle",
     "run_identity",

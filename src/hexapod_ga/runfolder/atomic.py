@@ -182,15 +182,29 @@ def check_writable(folder: Path) -> None:
     os.unlink(tmp)
 
 
-def read_parquet(path: Path) -> pd.DataFrame:
-    """A Parquet table of a run folder; ``DamagedRunFile`` if it is not one (cut short, ...)."""
+def read_parquet(path: Path, columns: list[str] | None = None) -> pd.DataFrame:
+    """A Parquet table of a run folder (its ``columns``, or all); ``DamagedRunFile`` if it is not
+    one (cut short, overwritten, without those columns)."""
     import pandas as pd  # imported here: the robustness command imports this module, not pandas
 
     try:
-        return pd.read_parquet(path)
+        return pd.read_parquet(path, columns=columns)
     except (pa.ArrowException, OSError) as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise DamagedRunFile(path, f"not a Parquet table hexapod_ga wrote ({first})") from None
+        raise _not_parquet(path, exc) from None
+
+
+def parquet_rows(path: Path) -> int:
+    """The number of rows of a run folder's Parquet table, from its footer; ``DamagedRunFile`` if
+    it is not one."""
+    try:
+        return pq.ParquetFile(path).metadata.num_rows
+    except (pa.ArrowException, OSError) as exc:
+        raise _not_parquet(path, exc) from None
+
+
+def _not_parquet(path: Path, exc: Exception) -> DamagedRunFile:
+    first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return DamagedRunFile(path, f"not a Parquet table hexapod_ga wrote ({first})")
 
 
 def read_json(path: Path) -> Any:
