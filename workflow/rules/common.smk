@@ -12,8 +12,7 @@ import yaml
 from hexapod_ga.config import choices, usage
 from hexapod_ga.config.usage import shown
 from hexapod_ga.evolve.strategies import strategy_names
-from hexapod_ga.report import pieces as sweep_pieces
-from hexapod_ga.report.pieces import SUMMARY_FILES
+from hexapod_ga.report.summary_layout import SUMMARY_FILES
 from hexapod_ga.runfolder import layout
 
 SWEEP_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "sweep.schema.yaml")
@@ -150,6 +149,8 @@ FITNESSES = [name for name in FITNESS_CHOICES if name in config["fitness"]]
 def check_pieces():
     """A sweep in pieces: every configured setting's pieces join (hexapod_ga.report.pieces), or
     one line saying what keeps them apart, before anything is planned."""
+    from hexapod_ga.report import pieces as sweep_pieces  # only for pieces: pandas and plotting
+
     for engine in ENGINES:
         for fitness in FITNESSES:
             setting = SETTING.format(engine=engine, fitness=fitness, scale=config["scale"])
@@ -195,7 +196,7 @@ RUN_FILES = layout.RUN_FILES
 REPLAY_FILES = layout.REPLAY_FILES
 ROBUSTNESS_FILE = layout.ROBUSTNESS_FILE
 # One summary per setting (engine, fitness, scale); the tables and figures read those of the
-# configured engines and fitnesses. Its file names: hexapod_ga.report.pieces.SUMMARY_FILES.
+# configured engines and fitnesses. Its file names: hexapod_ga.report.summary_layout.SUMMARY_FILES.
 SUMMARY_DIR = f"data/summary/{SETTING}"
 SUMMARY = {name: f"{SUMMARY_DIR}/{SUMMARY_FILES[name]}" for name in ("curves", "finals", "meta")}
 GAITS_SUMMARY = {

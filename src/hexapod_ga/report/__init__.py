@@ -11,6 +11,7 @@ module                    what
 ``run_order``             the canonical order of runs, in which every summary lists them
 ``shared_config``         the config a sweep's runs share, and where two configs differ
 ``pieces``                the summaries of a sweep's pieces, joined into those of one sweep
+``summary_layout``        the file names of a setting's summary folder
 ``command_line``          the table, findings and figures steps' shared command line
 ``figures``               ``reports/figures/``: fitness over time per condition, grid, final best,
                           per engine and fitness; two engines or fitnesses side by side

@@ -45,19 +45,9 @@ from hexapod_ga.report import (
     run_order,
     shared_config,
 )
+from hexapod_ga.report.summary_layout import SUMMARY_FILES
 from hexapod_ga.runfolder import atomic
 
-# The files of one setting's summary folder (data/summary/{engine}/{fitness}/{scale}/).
-SUMMARY_FILES = {
-    "curves": "curves.parquet",
-    "finals": "finals.parquet",
-    "meta": "meta.json",
-    "gaits_runs": "gait_runs.parquet",
-    "gaits_contacts": "contacts.parquet",
-    "gaits_parquet": "gaits.parquet",
-    "robustness_runs": "robustness.parquet",
-    "robustness_meta": "robustness.json",
-}
 ROBUSTNESS_PARTS = ("robustness_runs", "robustness_meta")
 # meta.json's keys every piece of a sweep must share.
 SHARED_KEYS = (*aggregate.SHARED_SETTINGS, "effective_generation", "settings")
