@@ -16,7 +16,9 @@ from hexapod_ga.evolve.operators import random_chromosomes
 def benchmark_gaits(n_random: int = 20, seed: int = 2024) -> list[tuple[str, np.ndarray]]:
     """The reference tripod and ``n_random`` seeded random genomes, drawn as the GA draws them."""
     rng = np.random.default_rng(seed)
-    gaits = [("tripod", robot.reference_tripod_genome())]
-    for i, genome in enumerate(random_chromosomes((n_random, robot.N_LEGS), InitConfig(), rng)):
+    gaits = [("tripod", robot.mantis().reference_gait())]
+    for i, genome in enumerate(
+        random_chromosomes((n_random, robot.mantis().legs), InitConfig(), rng)
+    ):
         gaits.append((f"random-{i:02d}", genome))
     return gaits

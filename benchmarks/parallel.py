@@ -48,7 +48,7 @@ def main() -> None:
     args = parser.parse_args()
     settings = EvaluationSettings(sim=replace(SimConfig(), window=args.window))
     batches = random_chromosomes(
-        (args.repeats, args.batch, robot.N_LEGS), InitConfig(), np.random.default_rng(0)
+        (args.repeats, args.batch, robot.mantis().legs), InitConfig(), np.random.default_rng(0)
     )
     seconds = {1: 0.0, args.workers: 0.0, "independent": 0.0}
     round_ratios, ceiling_ratios = [], []

@@ -25,7 +25,7 @@ def evaluator(request):
 @pytest.fixture(scope="session")
 def random_genomes() -> np.ndarray:
     """20 seeded random genomes, drawn as the GA's initial population is."""
-    return random_chromosomes((20, robot.N_LEGS), InitConfig(), np.random.default_rng(7))
+    return random_chromosomes((20, robot.mantis().legs), InitConfig(), np.random.default_rng(7))
 
 
 @pytest.fixture(scope="session")

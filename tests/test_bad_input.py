@@ -18,7 +18,7 @@ def test_genome_of_the_wrong_shape(evaluator):
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_genome_with_a_non_finite_value(evaluator, bad):
-    genome = robot.standing_genome()
+    genome = robot.mantis().standing_genome()
     genome[2, 1, robot.PHASE] = bad
     with pytest.raises(ValueError, match=r"non-finite value .* at RA femur phi"):
         evaluator.fitness(genome)

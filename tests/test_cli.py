@@ -16,7 +16,7 @@ from support.commands import evolve
 from hexapod_ga.config import robot
 from hexapod_ga.config.choices import group_options
 from hexapod_ga.runfolder import layout
-from hexapod_ga.runfolder.journal import JOURNAL_DTYPE
+from hexapod_ga.runfolder.journal import journal_dtype
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
 EXPECTED_COLUMNS = [
@@ -25,7 +25,7 @@ EXPECTED_COLUMNS = [
     "effective_generation",
     "fitness",
     "scored_leg",
-    *robot.genome_column_names(),
+    *robot.mantis().genome_column_names(),
     "strategy",
     "ablate",
     "seed",
@@ -130,7 +130,7 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
     deadline = time.monotonic() + 120
     # wait until about a third of the budget is on record, then kill without warning
     while time.monotonic() < deadline:
-        if journal.exists() and journal.stat().st_size >= 500 * JOURNAL_DTYPE.itemsize:
+        if journal.exists() and journal.stat().st_size >= 500 * journal_dtype().itemsize:
             break
         time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)

@@ -14,13 +14,13 @@ import pandas as pd
 import pytest
 from support.commands import evolve, start
 
-from hexapod_ga.config.robot import JOINT_LOWER, JOINT_UPPER, OFFSET, PHASE, standing_genome
+from hexapod_ga.config.robot import JOINT_LOWER, JOINT_UPPER, OFFSET, PHASE, mantis
 from hexapod_ga.config.settings import GAConfig
 from hexapod_ga.evolve.compose import compose_config, to_run_config
 from hexapod_ga.evolve.strategies import make_strategy
 from hexapod_ga.evolve.strategies.cmaes import CmaesConfig
 from hexapod_ga.runfolder import layout
-from hexapod_ga.runfolder.journal import JOURNAL_DTYPE
+from hexapod_ga.runfolder.journal import journal_dtype
 
 
 def cmaes(seed: int = 0, ablate: int | None = None):
@@ -36,7 +36,7 @@ def test_a_generation_is_fifty_whole_gaits_inside_the_joint_ranges():
         genomes[..., OFFSET] <= JOINT_UPPER
     )
     assert np.all((genomes[..., PHASE] >= 0) & (genomes[..., PHASE] < 2 * np.pi))
-    assert np.all(genomes[:, 2] == standing_genome()[2])  # the disabled leg stands
+    assert np.all(genomes[:, 2] == mantis().standing_genome()[2])  # the disabled leg stands
     assert len({g.tobytes() for g in genomes}) == 50
 
 
@@ -55,7 +55,7 @@ def test_the_same_seed_asks_the_same_gaits_whatever_else_uses_numpys_global_gene
 
 def test_it_moves_towards_the_fitter_gaits():
     strategy = cmaes()
-    target = standing_genome()
+    target = mantis().standing_genome()
     for _ in range(15):
         genomes = strategy.ask().genomes
         strategy.tell(1.0 / (1.0 + np.abs(genomes - target).sum(axis=(1, 2, 3))))
@@ -98,7 +98,7 @@ def test_a_run_killed_mid_way_resumes_to_the_bytes_of_an_uninterrupted_run(tmp_p
     journal = tmp_path / "killed" / layout.JOURNAL
     deadline = time.monotonic() + 300
     while proc.poll() is None and time.monotonic() < deadline:  # 4 of its 10 generations done
-        if journal.exists() and journal.stat().st_size >= 200 * JOURNAL_DTYPE.itemsize:
+        if journal.exists() and journal.stat().st_size >= 200 * journal_dtype().itemsize:
             break
         time.sleep(0.02)
     os.kill(proc.pid, signal.SIGKILL)

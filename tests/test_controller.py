@@ -23,7 +23,7 @@ def plan(genome, **kw):
 
 
 def test_oscillator_is_the_papers_equation():
-    genome = np.zeros(robot.GENOME_SHAPE)
+    genome = np.zeros(robot.mantis().genome_shape)
     genome[2, 1] = [0.3, 1.0, 0.4]  # RA femur: A, phi, O
     t = np.array([0.0, 0.25, 1.3])
     angles = oscillator_angles(genome, t, 0.5)
@@ -44,12 +44,12 @@ def test_commands_stay_in_range_and_change_at_most_five_degrees(random_genomes):
         targets = plan(genome).targets.reshape(-1, 6, 3)
         assert np.all(targets >= robot.JOINT_LOWER - 1e-12)
         assert np.all(targets <= robot.JOINT_UPPER + 1e-12)
-        steps = np.diff(np.concatenate([robot.STANDING_POSE[None], targets]), axis=0)
+        steps = np.diff(np.concatenate([robot.mantis().standing_pose[None], targets]), axis=0)
         assert np.abs(steps).max() <= FIVE_DEG + 1e-12
 
 
 def test_settling_moves_from_standing_towards_the_gaits_start():
-    genome = robot.standing_genome()
+    genome = robot.mantis().standing_genome()
     genome[:, 1, robot.OFFSET] = 0.5  # femurs 0.3 rad below standing
     p = plan(genome, settle_steps=10)
     femur = p.targets.reshape(-1, 6, 3)[:, 0, 1]
@@ -63,7 +63,7 @@ def test_disabled_leg_ignores_its_genes(mode, random_genomes):
     b[4] = random_genomes[1][4]
     pa, pb = plan(a, ablate=4, ablate_mode=mode), plan(b, ablate=4, ablate_mode=mode)
     np.testing.assert_array_equal(pa.targets, pb.targets)
-    held = robot.LIFTED_POSE if mode is AblateMode.lifted else robot.STANDING_POSE
+    held = robot.mantis().lifted_pose if mode is AblateMode.lifted else robot.mantis().standing_pose
     np.testing.assert_allclose(pa.targets.reshape(-1, 6, 3)[-1, 4], held[4])
     torque = pa.max_torque.reshape(6, 3)
     rated = np.tile(robot.JOINT_MAX_TORQUE, (6, 1))
@@ -97,7 +97,7 @@ def test_recorded_trace_keeps_the_controllers_promises(evaluator, random_genomes
         error = np.rad2deg(np.abs(tr.measured - tr.commanded))
         assert np.sqrt(np.mean(error**2)) < 5.0
         assert np.percentile(error, 95) < 15.0
-    _, rollout = evaluator.rollout(robot.reference_tripod_genome(), record=True)
+    _, rollout = evaluator.rollout(robot.mantis().reference_gait(), record=True)
     tr = rollout.traces
     assert np.rad2deg(np.abs(tr.measured - tr.commanded)).max() < 10.0
 
@@ -118,7 +118,7 @@ def test_a_failed_leg_on_top_of_the_disabled_one_keeps_each_legs_own_mode(random
     pa, pb = plan(a, **kw), plan(b, **kw)
     np.testing.assert_array_equal(pa.targets, pb.targets)
     last = pa.targets.reshape(-1, 6, 3)[-1]
-    np.testing.assert_allclose(last[[1, 4]], robot.STANDING_POSE[[1, 4]])
+    np.testing.assert_allclose(last[[1, 4]], robot.mantis().standing_pose[[1, 4]])
     torque = pa.max_torque.reshape(6, 3)
     rated = np.tile(robot.JOINT_MAX_TORQUE, (6, 1))
     assert np.all(torque[1] == 0)  # limp

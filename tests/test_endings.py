@@ -95,7 +95,7 @@ def test_the_walking_stop_rule_counts_flight_in_whole_control_steps():
 # -- in both engines ----------------------------------------------------------------------------
 @pytest.mark.slow  # real simulations in both engines
 def test_the_reference_tripod_never_falls_its_walking_fitness_is_its_paper_fitness(evaluator):
-    tripod = robot.reference_tripod_genome()
+    tripod = robot.mantis().reference_gait()
     paper, whole = evaluator.rollout(tripod)
     walking, walked = evaluator.rollout(tripod, fitness=WALKING)
     assert walked.ending is Ending.window and walked.end_step == evaluator.settings.window_steps
@@ -140,10 +140,10 @@ def test_a_falling_gait_stops_at_its_fall_with_the_distance_and_trace_up_to_ther
 
 def bang_bang(torque: float, steps: int = 40) -> MotorPlan:
     """Every joint thrown from one end of its range to the other each control step."""
-    targets = np.tile(robot.STANDING_POSE.reshape(-1), (steps, 1))
-    targets[0::2] = np.tile(robot.JOINT_LOWER, robot.N_LEGS)
-    targets[1::2] = np.tile(robot.JOINT_UPPER, robot.N_LEGS)
-    return MotorPlan(targets, np.full(robot.N_JOINTS, torque), 2)
+    targets = np.tile(robot.mantis().standing_pose.reshape(-1), (steps, 1))
+    targets[0::2] = np.tile(robot.JOINT_LOWER, robot.mantis().legs)
+    targets[1::2] = np.tile(robot.JOINT_UPPER, robot.mantis().legs)
+    return MotorPlan(targets, np.full(robot.mantis().n_joints, torque), 2)
 
 
 # What makes each engine blow up: PyBullet's motors with an absurd gain and no velocity cap
@@ -173,12 +173,12 @@ def blown_evaluator(request, monkeypatch):
 @pytest.mark.sim
 def test_each_engine_reports_a_blow_up_and_the_evaluation_is_failed_not_scored(blown_evaluator):
     evaluator, said = blown_evaluator
-    result = evaluator.evaluate(robot.reference_tripod_genome())
+    result = evaluator.evaluate(robot.mantis().reference_gait())
     assert result.ending is Ending.unstable and said in result.detail
     assert result.fitness == FAILED_FITNESS
     assert 1 <= result.end_step < 38
     # the same under the walking fitness: a blow-up is never taken for a fall
-    fitness, rollout = evaluator.rollout(robot.reference_tripod_genome(), fitness=WALKING)
+    fitness, rollout = evaluator.rollout(robot.mantis().reference_gait(), fitness=WALKING)
     assert rollout.ending is Ending.unstable and fitness == FAILED_FITNESS
 
 

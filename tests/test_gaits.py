@@ -97,29 +97,33 @@ def test_stance_intervals_are_the_runs_on_the_ground_in_seconds():
 
 # -- tripod index -----------------------------------------------------------------------------
 def test_exact_alternating_tripod_has_index_1():
-    assert gait_measures.analyse_gait(contacts_of(TRIPOD_PHASES), DT, F).tripod_index > 0.99
+    assert gait_measures.analyse_gait(contacts_of(TRIPOD_PHASES), DT, F).alternation_index > 0.99
 
 
 def test_all_legs_in_phase_has_index_0():
     m = gait_measures.analyse_gait(contacts_of([0.2] * 6), DT, F)
     assert np.allclose(m.rhythmicity, 1.0, atol=1e-3)  # rhythmic legs in phase: no tripod
-    assert m.tripod_index < 0.3
-    assert gait_measures.tripod_index(np.full(6, 0.2), np.ones(6)) == 0.0  # (6 - 9) / 15 < 0 -> 0
+    assert m.alternation_index < 0.3
+    assert (
+        gait_measures.alternation_index(np.full(6, 0.2), np.ones(6)) == 0.0
+    )  # (6 - 9) / 15 < 0 -> 0
 
 
 def test_tripod_index_follows_its_formula_for_tripods_a_little_off_half_a_cycle():
     phase = np.array([0.0, 0.4, 0.0, 0.4, 0.0, 0.4])
     expected = (6 + 9 * np.cos(2 * np.pi * 0.1)) / 15
-    assert gait_measures.tripod_index(phase, np.ones(6)) == pytest.approx(expected)
+    assert gait_measures.alternation_index(phase, np.ones(6)) == pytest.approx(expected)
     # weights: halving one leg's rhythm scales its 5 pairs
     rhythm = np.ones(6)
     rhythm[0] = 0.5
     pairs0 = 2 * 1 + 3 * np.cos(2 * np.pi * 0.1)  # leg 0: 2 within, 3 across
-    assert gait_measures.tripod_index(phase, rhythm) == pytest.approx(expected - 0.5 * pairs0 / 15)
+    assert gait_measures.alternation_index(phase, rhythm) == pytest.approx(
+        expected - 0.5 * pairs0 / 15
+    )
 
 
 def test_legs_that_never_lift_pull_the_index_to_0():
-    assert gait_measures.analyse_gait(np.ones((W, 6), bool), DT, F).tripod_index == 0.0
+    assert gait_measures.analyse_gait(np.ones((W, 6), bool), DT, F).alternation_index == 0.0
 
 
 def test_a_disabled_leg_is_left_out_of_the_index_and_the_means():
@@ -127,8 +131,8 @@ def test_a_disabled_leg_is_left_out_of_the_index_and_the_means():
     contacts[:, 2] = True  # a locked leg standing all the time
     with_leg = gait_measures.analyse_gait(contacts, DT, F)
     without = gait_measures.analyse_gait(contacts, DT, F, disabled=2)
-    assert with_leg.tripod_index < 0.75
-    assert without.tripod_index > 0.99
+    assert with_leg.alternation_index < 0.75
+    assert without.alternation_index > 0.99
     assert without.duty_factor[2] == 1.0  # still reported
     assert without.mean_duty_factor == pytest.approx(np.mean(without.duty_factor[[0, 1, 3, 4, 5]]))
 
@@ -138,14 +142,14 @@ def test_phases_are_relative_to_the_first_working_leg_when_leg_0_is_disabled():
     assert m.phase_reference == 1
     assert m.relative_phase[1] == 0.0
     assert m.relative_phase[2] == pytest.approx(0.5, abs=F * DT)
-    assert m.tripod_index > 0.99
+    assert m.alternation_index > 0.99
 
 
 def test_a_window_shorter_than_two_cycles_has_no_tripod_index():
     m = gait_measures.analyse_gait(
         contacts_of(TRIPOD_PHASES, steps=100), DT, F
     )  # 3.2 s: 1.6 cycles
-    assert np.isnan(m.tripod_index)
+    assert np.isnan(m.alternation_index)
     assert np.isfinite(m.mean_duty_factor)
 
 
@@ -161,14 +165,14 @@ def test_measures_flatten_to_one_record_with_a_column_per_leg():
     assert row["disabled"] == "3" and row["steps"] == W
     assert row["duration"] == pytest.approx(20.0)
     for name in ("duty_factor", "touchdowns", "stride_frequency", "phase", "rhythmicity"):
-        assert [f"{name}_{leg}" in row for leg in robot.LEG_NAMES] == [True] * 6
+        assert [f"{name}_{leg}" in row for leg in robot.mantis().leg_names] == [True] * 6
 
 
 # -- simulated gaits ----------------------------------------------------------------------
 @pytest.fixture(scope="session")
 def reference_tripod(evaluator):
     """The Webots sample tripod, 20 s with the default settings, with traces."""
-    fitness, rollout = evaluator.rollout(robot.reference_tripod_genome(), record=True)
+    fitness, rollout = evaluator.rollout(robot.mantis().reference_gait(), record=True)
     return fitness, rollout
 
 
@@ -180,22 +184,22 @@ def test_reference_tripod_has_tripod_index_above_0_9(reference_tripod, evaluator
         rollout.traces.foot_contact, s.sim.control_step, s.controller.frequency
     )
     assert m.steps == 625
-    assert m.tripod_index >= 0.9, m
+    assert m.alternation_index >= 0.9, m
     assert m.gait_stride_frequency == pytest.approx(s.controller.frequency, rel=0.05)
     assert np.all((m.duty_factor > 0.35) & (m.duty_factor < 0.65))
 
 
 @pytest.mark.slow
 def test_a_gait_with_all_legs_in_phase_gets_a_low_index(evaluator):
-    genome = robot.reference_tripod_genome()
-    for leg in gait_measures.TRIPODS[1]:  # tripod B moves as tripod A does
+    genome = robot.mantis().reference_gait()
+    for leg in robot.mantis().alternating_sets[1]:  # tripod B moves as tripod A does
         genome[leg, :, robot.PHASE] = np.mod(genome[leg, :, robot.PHASE] + np.pi, 2 * np.pi)
     _, rollout = evaluator.rollout(genome, record=True)
     s = evaluator.settings
     m = gait_measures.analyse_gait(
         rollout.traces.foot_contact, s.sim.control_step, s.controller.frequency
     )
-    assert m.tripod_index < 0.3, m
+    assert m.alternation_index < 0.3, m
 
 
 @pytest.mark.slow
@@ -226,9 +230,9 @@ def test_footfall_diagram_of_the_reference_tripod_shows_the_tripods_alternating(
     # rasterise the bars the diagram draws, at 10 ms
     t = np.arange(0, 20.0, 0.01)
     down = np.array([[any(s <= x < s + d for s, d in bars[leg]) for x in t] for leg in range(6)])
-    tripod = [down[list(legs)].mean(axis=0) for legs in gait_measures.TRIPODS]
+    tripod = [down[list(legs)].mean(axis=0) for legs in robot.mantis().alternating_sets]
     assert np.corrcoef(tripod[0], tripod[1])[0, 1] < -0.8  # the tripods alternate
-    for legs in gait_measures.TRIPODS:  # and the legs of a tripod step together
+    for legs in robot.mantis().alternating_sets:  # and the legs of a tripod step together
         for i in legs[1:]:
             assert np.corrcoef(down[legs[0]], down[i])[0, 1] > 0.7
 

@@ -122,15 +122,15 @@ def test_replay_writes_the_contacts_and_the_gait_measures(replayed):
     sim = manifest["config"]["sim"]
     steps = int(round(sim["window"] / sim["control_step"]))
     contacts = pd.read_parquet(run / best_gait.CONTACTS)
-    assert list(contacts.columns) == ["step", "time", *robot.LEG_NAMES]
+    assert list(contacts.columns) == ["step", "time", *robot.mantis().leg_names]
     assert len(contacts) == steps
     np.testing.assert_allclose(contacts["time"], (np.arange(steps) + 1) * sim["control_step"])
-    assert all(contacts[leg].dtype == bool for leg in robot.LEG_NAMES)
+    assert all(contacts[leg].dtype == bool for leg in robot.mantis().leg_names)
     gait = pd.read_parquet(run / best_gait.GAIT_PARQUET)
     assert len(gait) == 1 and gait.loc[0, "steps"] == steps
     np.testing.assert_allclose(
-        [gait.loc[0, f"duty_factor_{leg}"] for leg in robot.LEG_NAMES],
-        contacts[list(robot.LEG_NAMES)].mean().to_numpy(),
+        [gait.loc[0, f"duty_factor_{leg}"] for leg in robot.mantis().leg_names],
+        contacts[list(robot.mantis().leg_names)].mean().to_numpy(),
     )
 
 
@@ -150,7 +150,7 @@ def test_replay_simulates_with_the_runs_own_engine(tmp_path, monkeypatch, engine
         del manifest["config"]["sim"]["engine"]
         atomic.atomic_write_json(run / layout.MANIFEST, manifest)
 
-    def open_simulator(sim, urdf_path=robot.URDF_PATH):
+    def open_simulator(sim, mantis=None, urdf_path=None):
         raise SimulatorOpened(sim)
 
     monkeypatch.setattr(gait_evaluator, "open_simulator", open_simulator)
@@ -202,7 +202,7 @@ def test_recording_holds_the_robot_joints_contacts_fitness_and_a_blueprint(repla
     contacts = pd.read_parquet(run / best_gait.CONTACTS)
     steps = len(contacts)
     # the robot: every URDF link drawn, every moving joint animated per step
-    tree = rr.urdf.UrdfTree.from_file_path(robot.URDF_PATH)
+    tree = rr.urdf.UrdfTree.from_file_path(robot.mantis().urdf_path)
     links = [tree.root_link().name] + [j.child_link for j in tree.joints()]
     for link in links:
         assert any(k.startswith(f"static:/mantis/visual_geometries/{link}/") for k in entities), (
@@ -213,7 +213,7 @@ def test_recording_holds_the_robot_joints_contacts_fitness_and_a_blueprint(repla
             assert len(entities[f"/transforms/{joint.name}"]) == steps
     assert len(entities["/transforms/body"]) == steps
     # joint angles: commanded and measured, one row per control step
-    for leg in range(robot.N_LEGS):
+    for leg in range(robot.mantis().legs):
         for joint in range(robot.N_JOINTS_PER_LEG):
             for kind in ("commanded", "measured"):
                 frame = entities["/" + recording.joint_entity(leg, joint, kind)]
@@ -222,7 +222,7 @@ def test_recording_holds_the_robot_joints_contacts_fitness_and_a_blueprint(repla
                     frame["sim_time"].dt.total_seconds(), contacts["time"], atol=1e-9
                 )
     # foot contacts, as 0/1 and as footfall states, equal contacts.parquet
-    for leg, name in enumerate(robot.LEG_NAMES):
+    for leg, name in enumerate(robot.mantis().leg_names):
         np.testing.assert_array_equal(scalars(entities[f"/contacts/{name}"]), contacts[name])
         states = entities["/" + recording.footfall_entity(leg)]
         changes = np.flatnonzero(np.diff(contacts[name].to_numpy().astype(int))) + 1

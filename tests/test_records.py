@@ -18,7 +18,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from hexapod_ga.runfolder import atomic, layout, lock
-from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal
+from hexapod_ga.runfolder.journal import Journal, journal_dtype
 from hexapod_ga.runfolder.lock import RunFolderLock
 
 STATE = {"config": {"seed": 3}, "state": np.arange(100.0)}
@@ -83,7 +83,7 @@ def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, d
 def journal_with(path, n: int) -> Journal:
     journal = Journal(path)
     journal.truncate(0)
-    rows = np.zeros(n, dtype=JOURNAL_DTYPE)  # only the evaluation numbers matter here
+    rows = np.zeros(n, dtype=journal_dtype())  # only the evaluation numbers matter here
     rows["evaluation"] = np.arange(n)
     rows["fitness"] = np.arange(n) * 0.5
     journal.append(rows)
@@ -112,7 +112,7 @@ def test_a_journal_shorter_than_the_checkpoint_or_missing_is_damaged(tmp_path):
 def test_a_journal_whose_records_are_out_of_order_is_damaged(tmp_path):
     journal = journal_with(tmp_path / layout.JOURNAL, 10)
     data = bytearray(journal.path.read_bytes())
-    data[: JOURNAL_DTYPE.itemsize] = b"\xff" * JOURNAL_DTYPE.itemsize
+    data[: journal_dtype().itemsize] = b"\xff" * journal_dtype().itemsize
     journal.path.write_bytes(bytes(data))
     with pytest.raises(atomic.DamagedRunFile, match=r"not the evaluations 0-9 in order") as e:
         journal.truncate(10)

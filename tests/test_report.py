@@ -25,7 +25,7 @@ from support.report import (
 )
 from support.workflow import SWEEP_STRATEGIES
 
-from hexapod_ga.config import robot
+from hexapod_ga.config import choices, robot
 from hexapod_ga.report import aggregate, figures, labels, stats, table
 from hexapod_ga.runfolder import atomic, layout
 
@@ -46,7 +46,7 @@ def run_dir(
 def fabricate_sweep(
     root: Path,
     engine: str = ENGINE,
-    conditions: tuple[str, ...] = labels.CONDITIONS,
+    conditions: tuple[str, ...] = choices.conditions(6),
     fitness: str = FITNESS,
 ) -> list[Path]:
     return [
@@ -178,7 +178,7 @@ def test_finals_name_each_run_folder_and_meta_lists_every_run(summary, sweep):
     assert sorted(finals["run"]) == sorted(map(str, sweep))
     assert meta["seeds"] == list(SEEDS)
     assert meta["strategies"] == list(SWEEP_STRATEGIES)
-    assert meta["conditions"] == list(labels.CONDITIONS)
+    assert meta["conditions"] == list(choices.conditions(6))
     assert (meta["budget"], meta["window"], meta["scale"]) == (BUDGET, WINDOW, SCALE)
     assert (meta["engine"], meta["fitness"]) == (ENGINE, FITNESS)
     assert len(meta["runs"]) == 63
@@ -417,7 +417,8 @@ def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     fig = figures.condition_figure(curves, "2", "fitness_max", meta)
     ax = fig.axes[0]
     assert ax.get_title() == (
-        f"Maximum fitness over time in PyBullet, paper fitness ({robot.leg_label(2)} disabled)"
+        "Maximum fitness over time in PyBullet, paper fitness "
+        f"({robot.mantis().leg_label(2)} disabled)"
     )
     footer = " ".join(t.get_text() for t in fig.texts)
     assert "engine pybullet, fitness paper, scale demo" in footer and "3 seeds" in footer
@@ -451,9 +452,9 @@ def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
 def test_table_cells_equal_mean_and_sd_recomputed_from_finals(results_tex, summary):
     _, finals, meta = summary
     rows = table_rows(results_tex.read_text())
-    assert list(rows) == [labels.condition_label(a) for a in labels.CONDITIONS]
+    assert list(rows) == [labels.condition_label(a) for a in choices.conditions(6)]
     grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
-    for ablate in labels.CONDITIONS:
+    for ablate in choices.conditions(6):
         cells = rows[labels.condition_label(ablate)]
         means = {}
         for i, strategy in enumerate(meta["strategies"]):
@@ -475,7 +476,7 @@ def test_table_prints_no_p_value_that_three_seeds_over_seven_conditions_cannot_s
     _, finals, _ = summary
     text = results_tex.read_text()
     rows = table_rows(text)
-    for ablate in labels.CONDITIONS:
+    for ablate in choices.conditions(6):
         dec = finals[(finals["strategy"] == "decentralized") & (finals["ablate"] == ablate)]
         coev = finals[(finals["strategy"] == "coev") & (finals["ablate"] == ablate)]
         x, y = dec["best_fitness_common"].to_numpy(), coev["best_fitness_common"].to_numpy()
@@ -531,7 +532,7 @@ def test_results_tex_compiles_with_pdflatex_in_a_minimal_document(results_tex, t
 def test_one_engines_table_has_no_engine_blocks(results_tex):
     tex = results_tex.read_text()
     assert r"\textbf{PyBullet}" not in tex and "MuJoCo" not in tex
-    assert len(table_rows(tex)) == len(labels.CONDITIONS)
+    assert len(table_rows(tex)) == len(choices.conditions(6))
 
 
 # -- two engines, side by side ----------------------------------------------------------------
@@ -612,14 +613,14 @@ def test_comparison_of_max_fitness_has_one_row_per_engine_and_column_per_conditi
 ):
     summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
     fig = figures.comparison_max_fitness_figure(summaries)
-    axes = np.array(fig.axes).reshape(len(ENGINES), len(labels.CONDITIONS))
+    axes = np.array(fig.axes).reshape(len(ENGINES), len(choices.conditions(6)))
     assert axes[0, 0].get_ylabel().startswith("PyBullet")
     assert axes[1, 0].get_ylabel().startswith("MuJoCo")
     assert [ax.get_title() for ax in axes[0]] == [
-        labels.condition_label(a) for a in labels.CONDITIONS
+        labels.condition_label(a) for a in choices.conditions(6)
     ]
     for row, (curves, _, _) in enumerate(summaries):
-        ax = axes[row, labels.CONDITIONS.index("3")]
+        ax = axes[row, choices.conditions(6).index("3")]
         line = next(ln for ln in ax.lines if ln.get_label().startswith("decentralized"))
         rows = curves[(curves["strategy"] == "decentralized") & (curves["ablate"] == "3")]
         np.testing.assert_allclose(
@@ -637,8 +638,8 @@ def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
         _, finals, _ = read_summary(engine_summaries[engine])
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
         rows = blocks[name]
-        assert list(rows) == [labels.condition_label(a) for a in labels.CONDITIONS]
-        for ablate in labels.CONDITIONS:
+        assert list(rows) == [labels.condition_label(a) for a in choices.conditions(6)]
+        for ablate in choices.conditions(6):
             for i, strategy in enumerate(SWEEP_STRATEGIES):
                 match = CELL.fullmatch(rows[labels.condition_label(ablate)][2 * i])
                 values = grouped.get_group((ablate, strategy))

@@ -32,7 +32,7 @@ class CountingEvaluator:
 
 def test_memo_simulates_each_new_gait_once_and_gives_repeats_the_same_numbers():
     rng = np.random.default_rng(3)
-    a, b, c = rng.random((3, *robot.GENOME_SHAPE))
+    a, b, c = rng.random((3, *robot.mantis().genome_shape))
     evaluator, memo = CountingEvaluator(), GaitMemo()
     first = evaluate_batch(evaluator, np.stack([a, b, a]), memo)
     assert evaluator.simulated == 2 and first.reused.tolist() == [False, False, True]
@@ -80,7 +80,7 @@ def test_reuse_changes_no_number_of_the_run_and_marks_the_repeats(with_and_witho
     assert 0.3 < reused["reused"].mean() < 0.6
     pd.testing.assert_frame_equal(reused.drop(columns="reused"), simulated.drop(columns="reused"))
     # each reused gait is a repeat of an earlier evaluation of the run, with its numbers
-    genome = robot.genome_column_names()
+    genome = robot.mantis().genome_column_names()
     first = reused[~reused["reused"]].drop_duplicates(genome).set_index(genome)
     repeats = reused[reused["reused"]].set_index(genome)
     assert repeats.index.isin(first.index).all()

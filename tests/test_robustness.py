@@ -26,7 +26,7 @@ from hexapod_ga.evolve.compose import compose_config, to_run_config
 from hexapod_ga.replay import robustness_command, robustness_tests
 from hexapod_ga.runfolder import atomic, layout
 
-LEGS = robot.LEG_NAMES
+LEGS = robot.mantis().leg_names
 
 
 def run_config(*overrides: str):

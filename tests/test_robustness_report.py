@@ -16,7 +16,7 @@ from support.gaits import fabricate_gaits
 from support.report import compile_together, pdf_pages
 from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 
-from hexapod_ga.config import robot
+from hexapod_ga.config import choices, robot
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
 from hexapod_ga.replay import robustness_tests
 from hexapod_ga.report import aggregate, labels, robustness_figure, stats, table
@@ -40,7 +40,7 @@ def fabricate_tests(run: Path, engine: str = ENGINE, reproduced: bool = True) ->
     disabled = None if ablate == "none" else int(ablate)
     tests = robustness_tests.robustness_tests(EvaluationSettings(ablate=disabled))
     rng = np.random.default_rng(
-        [seed, SWEEP_STRATEGIES.index(strategy), labels.CONDITIONS.index(ablate)]
+        [seed, SWEEP_STRATEGIES.index(strategy), choices.conditions(6).index(ablate)]
     )
     own = float(best["fitness"])
     fitnesses = own * np.clip(rng.normal(KEEPS[strategy], 0.1, len(tests)), 0, None)

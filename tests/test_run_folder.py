@@ -110,7 +110,7 @@ def garbage(path: Path) -> None:
 
 
 def journal_cut_short(path: Path) -> None:
-    os.truncate(path, 10 * journal.JOURNAL_DTYPE.itemsize + 7)  # 10 whole records and a piece
+    os.truncate(path, 10 * journal.journal_dtype().itemsize + 7)  # 10 whole records and a piece
 
 
 @pytest.mark.parametrize(

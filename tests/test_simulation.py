@@ -14,7 +14,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.sim]
 
 
 def test_standing_genome_stands_still(evaluator):
-    fitness, rollout = evaluator.rollout(robot.standing_genome(), record=True)
+    fitness, rollout = evaluator.rollout(robot.mantis().standing_genome(), record=True)
     tr = rollout.traces
     assert tr.base_position[:, 2].min() >= 0.4  # body's centre at least 0.4 m up
     moved = np.linalg.norm(tr.base_position - rollout.gps[0], axis=1)
@@ -24,7 +24,7 @@ def test_standing_genome_stands_still(evaluator):
 
 
 def test_reference_tripod_walks_and_beats_random_gaits(evaluator, random_genomes):
-    tripod = evaluator.fitness(robot.reference_tripod_genome())
+    tripod = evaluator.fitness(robot.mantis().reference_gait())
     randoms = np.array([evaluator.fitness(g) for g in random_genomes])
     print(f"tripod {tripod:.3f} m; median of 20 random genomes {np.median(randoms):.3f} m")
     assert tripod >= 2.0
@@ -32,7 +32,7 @@ def test_reference_tripod_walks_and_beats_random_gaits(evaluator, random_genomes
 
 
 def test_tripod_walks_forward_in_alternating_tripods(evaluator):
-    fitness, rollout = evaluator.rollout(robot.reference_tripod_genome(), record=True)
+    fitness, rollout = evaluator.rollout(robot.mantis().reference_gait(), record=True)
     displacement = rollout.gps[-1] - rollout.gps[0]
     assert displacement[0] > 0.9 * fitness  # mostly along +x
     contact = rollout.traces.foot_contact[125:]  # after the first 4 s

@@ -13,7 +13,7 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from hexapod_ga.config.robot import PHASE, standing_genome
+from hexapod_ga.config.robot import PHASE, mantis
 from hexapod_ga.config.settings import GAConfig, InitConfig, StrategyConfig
 from hexapod_ga.evolve.operators import random_chromosomes
 from hexapod_ga.evolve.strategies import (
@@ -118,7 +118,7 @@ def test_a_user_strategy_registers_with_one_class():
             return 2
 
         def _propose(self) -> Batch:
-            return Batch(np.stack([standing_genome()] * 2), [-1, -1], self.generation)
+            return Batch(np.stack([mantis().standing_genome()] * 2), [-1, -1], self.generation)
 
         def _update(self, batch, fitness) -> None:
             self.generation += 1
@@ -189,7 +189,7 @@ def test_tell_checks_the_fitness_and_leaves_the_strategy_unchanged_on_error(conf
 @pytest.mark.parametrize("ablate", [0, 3, 5])
 def test_a_disabled_leg_stands_in_every_asked_genome(config, ablate):
     strategy = build(config, ablate=ablate, seed=ablate)
-    standing = standing_genome()[ablate]
+    standing = mantis().standing_genome()[ablate]
     batches = run(strategy, 4 * tells_per_generation(strategy))
     for batch in batches:
         assert np.all(batch.genomes[:, ablate] == standing)

@@ -9,7 +9,7 @@
 # - 15,000 evaluations per run: 300 x 50 = 50 x 300, every strategy's generations whole with all
 #   legs working.
 scale: budget
-budget: 15000
+budget: ${whole_budget:15000,${robot.legs}}
 sim:
   window: 4.16
   physics_step: 0.008   # PyBullet's (its default)

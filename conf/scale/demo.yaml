@@ -13,7 +13,7 @@
 #   (docs/mujoco.md). Measured, this sweep takes about 32-34 min on 2 cores, just over the half hour
 #   (README, "Measured figures"); a window of about 17 s would fit.
 scale: demo
-budget: 600
+budget: ${whole_budget:600,${robot.legs}}
 sim:
   window: ${by_engine:${sim.engine},4.16,20.0}
   physics_step: 0.016   # PyBullet's

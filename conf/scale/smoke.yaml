@@ -3,7 +3,7 @@
 # 30 x 50 = 5 x 300 = 6 x 250) of a 0.32 s window (10 control steps) after 2 settling steps, at a
 # 16 ms physics step. Gaits barely move in 0.32 s: this scale checks the machinery, not the science.
 scale: smoke
-budget: 1500
+budget: ${whole_budget:1500,${robot.legs}}
 sim:
   window: 0.32
   settle_steps: 2

@@ -19,7 +19,7 @@
 #   (30 x 50 = 5 x 300 = 6 x 250); 5 coevolution generations with all legs, 6 with a leg
 #   disabled; 2.5 times the demo's.
 scale: study
-budget: 1500
+budget: ${whole_budget:1500,${robot.legs}}
 sim:
   window: 4.16
   physics_step: 0.008   # PyBullet's (its default)

@@ -12,7 +12,7 @@
 # - 1500 evaluations per run, the first study's: 30 x 50 = 5 x 300 = 6 x 250, every strategy's
 #   generations whole.
 scale: window
-budget: 1500
+budget: ${whole_budget:1500,${robot.legs}}
 sim:
   window: 20.0
   physics_step: 0.008   # PyBullet's (its default)

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from hexapod_ga.config import robot
+from hexapod_ga.config import choices, robot
 from hexapod_ga.config.settings import (
     EFFECTIVE_GENERATION,
     Engine,
@@ -40,7 +40,7 @@ def scale_settings(scale: str, engine: str = Engine.pybullet.value) -> dict[str,
     engine (a scale may choose them by engine, with ``${by_engine:...}``)."""
     register_configs()  # the resolvers conf/ uses
     settings = OmegaConf.merge(
-        {"sim": {"engine": engine}},
+        {"sim": {"engine": engine}, "robot": {"legs": robot.SIX_LEGS}},
         OmegaConf.load(robot.REPO_ROOT / "conf" / "scale" / f"{scale}.yaml"),
     )
     sim = settings.get("sim", {})
@@ -54,7 +54,7 @@ def scale_settings(scale: str, engine: str = Engine.pybullet.value) -> dict[str,
 def generation_size(strategy: str, ablate: str) -> int:
     """Evaluations per generation of a strategy (the engine's rule)."""
     if strategy == "coev":
-        legs = robot.N_LEGS - (ablate != "none")
+        legs = robot.mantis().legs - (ablate != "none")
         return legs * EFFECTIVE_GENERATION
     return EFFECTIVE_GENERATION
 
@@ -70,7 +70,7 @@ def _rng(engine: str, strategy: str, ablate: str, seed: int, fitness: str) -> np
         [
             seed,
             SWEEP_STRATEGIES.index(strategy),
-            labels.CONDITIONS.index(ablate),
+            choices.conditions(6).index(ablate),
             labels.ENGINES.index(engine),
             labels.FITNESSES.index(fitness),
         ]
@@ -96,11 +96,11 @@ def synthetic_logs(
     progress = 1.0 - np.exp(-(evaluation + 1) / max(budget / 4, 1))
     fitness = np.maximum(0.0, level * progress * rng.uniform(0.2, 1.0, n) + rng.normal(0.0, 0.2, n))
     if strategy == "coev":
-        legs = [leg for leg in range(robot.N_LEGS) if str(leg) != ablate]
+        legs = [leg for leg in range(robot.mantis().legs) if str(leg) != ablate]
         scored_leg = np.asarray(legs, dtype=np.int64)[(evaluation % size) // EFFECTIVE_GENERATION]
     else:
         scored_leg = np.full(n, -1, dtype=np.int64)
-    genomes = rng.uniform(-1.0, 1.0, (n, robot.GENOME_SIZE))
+    genomes = rng.uniform(-1.0, 1.0, (n, robot.mantis().genome_size))
     columns: dict[str, Any] = {
         "evaluation": evaluation,
         "generation": evaluation // size,
@@ -108,7 +108,7 @@ def synthetic_logs(
         "fitness": fitness,
         "scored_leg": scored_leg,
     }
-    columns.update(dict(zip(robot.genome_column_names(), genomes.T, strict=True)))
+    columns.update(dict(zip(robot.mantis().genome_column_names(), genomes.T, strict=True)))
     evaluations = pd.DataFrame(columns)
     evaluations["strategy"] = strategy
     evaluations["ablate"] = ablate
@@ -135,7 +135,7 @@ def synthetic_logs(
     best_index = int(np.argmax(fitness))
     best = {
         "fitness": float(fitness[best_index]),
-        "genome": genomes[best_index].reshape(robot.GENOME_SHAPE).tolist(),
+        "genome": genomes[best_index].reshape(robot.mantis().genome_shape).tolist(),
         "evaluation": best_index,
         "generation": int(best_index // size),
         "effective_generation": int(best_index // EFFECTIVE_GENERATION),

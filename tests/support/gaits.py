@@ -50,7 +50,7 @@ def fake_run_folder(folder, identity, fitness, contacts, dt=DT, frequency=F, fal
     atomic.atomic_write_parquet(folder / best_gait.GAIT_PARQUET, frame)
     time = (np.arange(len(contacts)) + 1) * dt
     frame = pd.DataFrame({"step": np.arange(len(contacts)), "time": time})
-    for leg, name in enumerate(robot.LEG_NAMES):
+    for leg, name in enumerate(robot.mantis().leg_names):
         frame[name] = contacts[:, leg]
     atomic.atomic_write_parquet(folder / best_gait.CONTACTS, frame)
     return folder

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from hexapod_ga.report import labels
+from hexapod_ga.config import choices
 
 ENGINE = "pybullet"
 FITNESS = "paper"
@@ -18,7 +18,9 @@ LATEX_PACKAGES = "texlive-latex-base texlive-latex-recommended"
 
 # -- figures ----------------------------------------------------------------------------------
 def expected_figure_stems(
-    engine: str = ENGINE, conditions: tuple[str, ...] = labels.CONDITIONS, fitness: str = FITNESS
+    engine: str = ENGINE,
+    conditions: tuple[str, ...] = choices.conditions(6),
+    fitness: str = FITNESS,
 ) -> list[str]:
     """One setting's figures, as paths in reports/figures/ without the suffix."""
     stems = [

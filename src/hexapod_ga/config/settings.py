@@ -13,11 +13,14 @@ these instances).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
 from omegaconf import MISSING
+
+from hexapod_ga.config.robot import SIX_LEGS
 
 
 class Engine(StrEnum):
@@ -172,9 +175,22 @@ class StrategyConfig:
     name: str = MISSING
 
 
+@dataclass
+class RobotConfig:
+    """Which Mantis evolves (``hexapod_ga.config.robot``; docs/model.md)."""
+
+    legs: int = SIX_LEGS  # [mantis] six; 4 or 8: the Mantis with a leg pair fewer or more
+
+
 # A run's folder, fixed by its identity: ``RunConfig.out``'s default, and the workflow's path
-# (``hexapod_ga.runfolder.layout``).
-RUN_DIR = "data/runs/{engine}/{fitness}/{scale}/{strategy}/ablate-{ablate}/seed-{seed}"
+# (``hexapod_ga.runfolder.layout``). ``{legs}`` is ``legs_folder(legs)``: nothing for the
+# six-legged Mantis, so that its runs keep the paths they had before the leg count was a key.
+RUN_DIR = "data/runs/{engine}/{fitness}/{scale}/{legs}{strategy}/ablate-{ablate}/seed-{seed}"
+
+
+def legs_folder(legs: int) -> str:
+    """The run folder's path segment of a leg count: ``""`` for six legs, ``"legs-8/"``."""
+    return "" if int(legs) == SIX_LEGS else f"legs-{int(legs)}/"
 
 
 @dataclass
@@ -184,7 +200,7 @@ class RunConfig:
     strategy: Any = MISSING
     scale: str = MISSING  # set by the scale group: smoke, demo, study or paper
     budget: int = MISSING  # evaluations (simulated gaits) per run
-    ablate: str = "none"  # "none" or a leg index 0-5 (see hexapod_ga.config.robot)
+    ablate: str = "none"  # "none" or a leg index 0 to robot.legs - 1 (hexapod_ga.config.robot)
     ablate_mode: AblateMode = AblateMode.locked
     seed: int = 0
     workers: int = 1
@@ -192,12 +208,14 @@ class RunConfig:
         engine="${sim.engine}",
         fitness="${fitness.name}",
         scale="${scale}",
+        legs="${legs_folder:${robot.legs}}",
         strategy="${strategy.name}",
         ablate="${ablate}",
         seed="${seed}",
     )
     progress: bool = True
     reuse: bool = True  # [choice] a gait bit-identical to one already simulated gets its fitness
+    robot: RobotConfig = field(default_factory=RobotConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     fitness: FitnessConfig = field(default_factory=FitnessConfig)
@@ -211,6 +229,15 @@ def parse_ablate(ablate: str) -> int | None:
 
 
 EFFECTIVE_GENERATION = 50  # [paper] evaluations in one effective generation
+
+
+def whole_budget(budget: int, legs: int) -> int:
+    """The budget nearest ``budget`` that is whole coevolution generations of ``legs`` legs
+    (``legs`` x 50 evaluations; a tie goes up), hence whole generations of every strategy with
+    all legs working: a scale's budget at ``robot.legs`` (``conf/scale/*.yaml``). 1500 stays
+    1500 on six legs and becomes 1600 on four (1500 / 200 = 7.5) and on eight (3.75 x 400)."""
+    generation = int(legs) * EFFECTIVE_GENERATION
+    return max(1, math.floor(int(budget) / generation + 0.5)) * generation
 
 
 def whole_steps(step: float, control_step: float) -> int | None:

@@ -1,14 +1,14 @@
 """The central pattern generator: joint commands of a gait, step by step.
 
-For each of the 18 joints, ``theta(t) = A * sin(2*pi*f*t + phi) + O`` with one shared frequency f
-(the paper's equation 1). Each control step's command is clipped to the joint's range (the paper's
-ranges, ``robot.JOINT_LOWER``/``JOINT_UPPER``) and then to within ``max_step_change_deg`` (5 deg)
-of the command of the step before. A disabled leg ignores its genes: it holds the standing pose
-(``locked``, its joints braked: ``robot.LOCKED_TORQUE_FACTOR`` times the motor torque), the lifted
-pose (``lifted``), or gets no motor torque at all (``limp``). Besides the leg disabled during
-evolution (``ablate``), more legs can be failed, each in its own mode (``failed``): the
-post-evolution robustness tests (``hexapod_ga.replay.robustness_tests``) fail a leg of an evolved
-gait.
+For each of the N x 3 joints (18 on six legs), ``theta(t) = A * sin(2*pi*f*t + phi) + O`` with one
+shared frequency f (the paper's equation 1). Each control step's command is clipped to the joint's
+range (the paper's ranges, ``robot.JOINT_LOWER``/``JOINT_UPPER``) and then to within
+``max_step_change_deg`` (5 deg) of the command of the step before. A disabled leg ignores its genes:
+it holds the standing pose (``locked``, its joints braked: ``robot.LOCKED_TORQUE_FACTOR`` times the
+motor torque), the lifted pose (``lifted``), or gets no motor torque at all (``limp``). Besides the
+leg disabled during evolution (``ablate``), more legs can be failed, each in its own mode
+(``failed``): the post-evolution robustness tests (``hexapod_ga.replay.robustness_tests``) fail a
+leg of an evolved gait.
 
 The commands are pure feed-forward (they do not depend on the measured angles), so the whole
 sequence is computed before the simulation starts, vectorised over joints.
@@ -31,12 +31,12 @@ def oscillator_angles(genome: np.ndarray, times: np.ndarray, frequency: float) -
     """Unclipped joint angles ``A sin(2 pi f t + phi) + O``.
 
     Args:
-        genome: (6, 3, 3) amplitudes, phases, offsets (rad).
+        genome: (N, 3, 3) amplitudes, phases, offsets (rad).
         times: (T,) seconds.
         frequency: Hz.
 
     Returns:
-        (T, 6, 3) angles (rad).
+        (T, N, 3) angles (rad).
     """
     amplitude = genome[..., robot.AMPLITUDE]
     phase = genome[..., robot.PHASE]
@@ -65,17 +65,21 @@ def rate_limit(desired: np.ndarray, start: np.ndarray, max_change: float) -> np.
 
 
 def check_failed_legs(
-    failed: tuple[tuple[int, AblateMode | str], ...], ablate: int | None = None
+    failed: tuple[tuple[int, AblateMode | str], ...],
+    ablate: int | None = None,
+    mantis: robot.Mantis | None = None,
 ) -> tuple[tuple[int, AblateMode], ...]:
     """Check legs failed on top of the disabled one; return them with their modes as enums.
 
     Args:
-        failed: ``(leg, mode)`` pairs, leg 0-5, each leg at most once.
+        failed: ``(leg, mode)`` pairs, leg 0 to N-1, each leg at most once.
         ablate: the leg disabled during evolution (None: none), which cannot fail again.
+        mantis: the robot (the six-legged Mantis by default).
 
     Raises:
         ValueError: naming the pair that is not allowed and what is.
     """
+    mantis = robot.mantis() if mantis is None else mantis
     checked: list[tuple[int, AblateMode]] = []
     seen = set() if ablate is None else {ablate}
     for pair in failed:
@@ -83,11 +87,11 @@ def check_failed_legs(
             leg, mode = pair
         except (TypeError, ValueError):
             raise ValueError(f"failed={pair!r} is not a (leg, mode) pair") from None
-        leg = robot.check_leg(leg, "failed leg")
+        leg = mantis.check_leg(leg, "failed leg")
         if leg in seen:
             raise ValueError(
-                f"failed leg={leg} is not allowed: a leg index 0-5, once, other than the "
-                f"disabled leg (ablate={ablate})"
+                f"failed leg={leg} is not allowed: a leg index 0-{mantis.legs - 1}, once, other "
+                f"than the disabled leg (ablate={ablate})"
             )
         try:
             mode = AblateMode(mode)
@@ -99,9 +103,11 @@ def check_failed_legs(
     return tuple(checked)
 
 
-def _disable(desired: np.ndarray, max_torque: np.ndarray, leg: int, mode: AblateMode) -> None:
-    """Make one leg ignore its genes, in place: (T, 6, 3) commands and (6, 3) torque limits."""
-    pose = robot.LIFTED_POSE if mode is AblateMode.lifted else robot.STANDING_POSE
+def _disable(
+    mantis: robot.Mantis, desired: np.ndarray, max_torque: np.ndarray, leg: int, mode: AblateMode
+) -> None:
+    """Make one leg ignore its genes, in place: (T, N, 3) commands and (N, 3) torque limits."""
+    pose = mantis.lifted_pose if mode is AblateMode.lifted else mantis.standing_pose
     desired[:, leg, :] = pose[leg]
     if mode is AblateMode.limp:
         max_torque[leg, :] = 0.0
@@ -123,12 +129,13 @@ def motor_plan(
     """The commands of one evaluation.
 
     Args:
-        genome: (6, 3, 3) gait parameters (validated by the caller).
+        genome: (N, 3, 3) gait parameters (validated by the caller); N legs make the robot
+            ``robot.mantis(N)``.
         controller: frequency and rate limit.
         control_step: seconds per control step (0.032).
         settle_steps: control steps before the window.
         window_steps: control steps in the evaluation window (625 for 20 s).
-        ablate: the disabled leg (0-5) or None.
+        ablate: the disabled leg (0 to N-1) or None.
         ablate_mode: what the disabled leg does.
         failed: more disabled legs, ``(leg, mode)`` each, on top of ``ablate`` (checked by
             :func:`check_failed_legs`).
@@ -138,17 +145,18 @@ def motor_plan(
         limit per step, starting from the standing pose.
     """
     times = np.arange(window_steps) * control_step
-    desired = oscillator_angles(genome, times, controller.frequency)  # (T, 6, 3)
+    mantis = robot.mantis(len(genome))
+    desired = oscillator_angles(genome, times, controller.frequency)  # (T, N, 3)
     desired = np.concatenate([np.repeat(desired[:1], settle_steps, axis=0), desired], axis=0)
-    max_torque = np.tile(robot.JOINT_MAX_TORQUE, (robot.N_LEGS, 1))
+    max_torque = np.tile(robot.JOINT_MAX_TORQUE, (mantis.legs, 1))
     if ablate is not None:
-        _disable(desired, max_torque, ablate, ablate_mode)
-    for leg, mode in check_failed_legs(failed, ablate):
-        _disable(desired, max_torque, leg, mode)
+        _disable(mantis, desired, max_torque, ablate, ablate_mode)
+    for leg, mode in check_failed_legs(failed, ablate, mantis):
+        _disable(mantis, desired, max_torque, leg, mode)
     desired = np.clip(desired, robot.JOINT_LOWER, robot.JOINT_UPPER)
     targets = rate_limit(
-        desired.reshape(desired.shape[0], robot.N_JOINTS),
-        robot.STANDING_POSE.reshape(-1),
+        desired.reshape(desired.shape[0], mantis.n_joints),
+        mantis.standing_pose.reshape(-1),
         np.deg2rad(controller.max_step_change_deg),
     )
     return MotorPlan(targets=targets, max_torque=max_torque.reshape(-1), settle_steps=settle_steps)

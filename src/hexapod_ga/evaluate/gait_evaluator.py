@@ -35,28 +35,38 @@ from hexapod_ga.sim import Rollout, open_simulator
 from hexapod_ga.sim.simulator import Ending, MotorPlan, StopRule
 
 
-def validate_genome(genome: np.ndarray) -> np.ndarray:
-    """Return the genome as a float array, or raise ValueError naming what is wrong."""
+def validate_genome(genome: np.ndarray, mantis: robot.Mantis | None = None) -> np.ndarray:
+    """Return the genome as a float array, or raise ValueError naming what is wrong.
+
+    Args:
+        genome: ``(N, 3, 3)`` for the robot's N legs.
+        mantis: the robot (the six-legged Mantis by default).
+    """
+    mantis = robot.mantis() if mantis is None else mantis
     genome = np.asarray(genome, dtype=float)
-    if genome.shape != robot.GENOME_SHAPE:
+    if genome.shape != mantis.genome_shape:
         raise ValueError(
-            f"genome has shape {genome.shape}; expected {robot.GENOME_SHAPE} "
-            "(6 legs, 3 joints, 3 parameters A, phi, O)"
+            f"genome has shape {genome.shape}; expected {mantis.genome_shape} "
+            f"({mantis.legs} legs, 3 joints, 3 parameters A, phi, O)"
         )
     bad = ~np.isfinite(genome)
     if bad.any():
         leg, joint, param = np.argwhere(bad)[0]
         raise ValueError(
             f"genome holds a non-finite value ({genome[leg, joint, param]}) at "
-            f"{robot.LEG_NAMES[leg]} {robot.JOINT_NAMES[joint]} {robot.PARAM_NAMES[param]}; "
+            f"{mantis.leg_names[leg]} {robot.JOINT_NAMES[joint]} {robot.PARAM_NAMES[param]}; "
             "every number must be finite"
         )
     return genome
 
 
-def validate_ablation(ablate: int | None, mode: AblateMode | str) -> tuple[int | None, AblateMode]:
-    """Check a disabled leg and mode; return them normalised, or raise ValueError."""
-    ablate = robot.check_leg(ablate, "ablate", optional=True)
+def validate_ablation(
+    ablate: int | None, mode: AblateMode | str, mantis: robot.Mantis | None = None
+) -> tuple[int | None, AblateMode]:
+    """Check a disabled leg (of ``mantis``, six-legged by default) and mode; return them
+    normalised, or raise ValueError."""
+    mantis = robot.mantis() if mantis is None else mantis
+    ablate = mantis.check_leg(ablate, "ablate", optional=True)
     try:
         mode = AblateMode(mode)
     except ValueError:
@@ -76,11 +86,18 @@ class EvaluationSettings:
     ablate_mode: AblateMode = AblateMode.locked
     # legs failed on top of `ablate`, (leg, mode) each: the robustness tests' failed legs
     failed: tuple[tuple[int, AblateMode], ...] = ()
+    legs: int = robot.SIX_LEGS  # the robot, robot.mantis(legs)
 
     def __post_init__(self) -> None:
-        ablate, mode = validate_ablation(self.ablate, self.ablate_mode)
+        object.__setattr__(self, "legs", robot.check_leg_count(self.legs))
+        ablate, mode = validate_ablation(self.ablate, self.ablate_mode, self.mantis)
         object.__setattr__(self, "ablate", ablate)
         object.__setattr__(self, "ablate_mode", mode)
+
+    @property
+    def mantis(self) -> robot.Mantis:
+        """The robot every evaluation simulates."""
+        return robot.mantis(self.legs)
 
     @property
     def window_steps(self) -> int:
@@ -112,6 +129,7 @@ def evaluation_settings(cfg: RunConfig) -> EvaluationSettings:
         fitness=cfg.fitness,
         ablate=parse_ablate(cfg.ablate),
         ablate_mode=cfg.ablate_mode,
+        legs=cfg.robot.legs,
     )
 
 
@@ -136,18 +154,18 @@ class GaitEvaluator:
     """Simulates gaits of the Mantis and scores them; holds one simulator for its lifetime.
 
     Args:
-        settings: simulation, controller, fitness and ablation settings.
-        urdf_path: the robot model.
+        settings: simulation, controller, fitness and ablation settings, and the robot.
+        urdf_path: the robot's model; ``settings.mantis.urdf_path`` by default.
     """
 
-    def __init__(self, settings: EvaluationSettings, urdf_path: Path | str = robot.URDF_PATH):
+    def __init__(self, settings: EvaluationSettings, urdf_path: Path | str | None = None):
         self.settings = settings
-        self.simulator = open_simulator(settings.sim, urdf_path)
+        self.simulator = open_simulator(settings.sim, settings.mantis, urdf_path)
 
     def plan(self, genome: np.ndarray) -> MotorPlan:
         s = self.settings
         return motor_plan(
-            validate_genome(genome),
+            validate_genome(genome, s.mantis),
             controller=s.controller,
             control_step=s.sim.control_step,
             settle_steps=s.sim.settle_steps,
@@ -163,7 +181,7 @@ class GaitEvaluator:
         """Fitness and rollout of one gait.
 
         Args:
-            genome: (6, 3, 3) gait.
+            genome: (N, 3, 3) gait.
             record: also return the per-step traces.
             fitness: score by this fitness instead of the settings' own (the same simulator).
         """

@@ -14,13 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from hexapod_ga.config import robot
 from hexapod_ga.evaluate.gait_evaluator import Evaluation, EvaluationSettings, GaitEvaluator
 
 _worker_evaluator: GaitEvaluator | None = None
 
 
-def _start_worker(settings: EvaluationSettings, urdf_path: str) -> None:
+def _start_worker(settings: EvaluationSettings, urdf_path: str | None) -> None:
     global _worker_evaluator
     _worker_evaluator = GaitEvaluator(settings, urdf_path)
 
@@ -36,14 +35,14 @@ class Evaluator:
     Args:
         settings: what every evaluation depends on besides the genome.
         workers: number of worker processes (>= 1).
-        urdf_path: the robot model.
+        urdf_path: the robot's model; ``settings.mantis.urdf_path`` by default.
     """
 
     def __init__(
         self,
         settings: EvaluationSettings,
         workers: int = 1,
-        urdf_path: Path | str = robot.URDF_PATH,
+        urdf_path: Path | str | None = None,
     ) -> None:
         if workers < 1:
             raise ValueError(f"workers={workers} must be at least 1")
@@ -55,13 +54,14 @@ class Evaluator:
         else:
             # spawn: a fresh interpreter per worker, no PyBullet state inherited through fork
             ctx = mp.get_context("spawn")
-            self._pool = ctx.Pool(workers, _start_worker, (settings, str(urdf_path)))
+            path = None if urdf_path is None else str(urdf_path)
+            self._pool = ctx.Pool(workers, _start_worker, (settings, path))
 
     def evaluate(self, genomes: np.ndarray) -> list[Evaluation]:
         """Simulate and score each gait.
 
         Args:
-            genomes: (n, 6, 3, 3) gaits.
+            genomes: (n, N, 3, 3) gaits.
 
         Returns:
             n evaluations (fitness in m, and how each ended), in the order of ``genomes``.

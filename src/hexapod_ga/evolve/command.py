@@ -69,10 +69,11 @@ def describe(cfg: RunConfig) -> str:
     """The first line a run prints: what it will run."""
     from hexapod_ga.evolve.loop import evaluations_per_generation
 
+    mantis = robot.mantis(cfg.robot.legs)
     ablate = (
         "none"
         if cfg.ablate == "none"
-        else (f"{robot.leg_label(int(cfg.ablate))}, {cfg.ablate_mode.value}")
+        else (f"{mantis.leg_label(int(cfg.ablate))}, {cfg.ablate_mode.value}")
     )
     per_generation = evaluations_per_generation(cfg)
     generations = cfg.budget // per_generation
@@ -81,7 +82,8 @@ def describe(cfg: RunConfig) -> str:
         f"scale={cfg.scale} budget={cfg.budget} evaluations ({generations} generations x "
         f"{per_generation} = {generations * per_generation}, "
         f"{generations * per_generation // EFFECTIVE_GENERATION} effective generations) "
-        f"engine={cfg.sim.engine} fitness={cfg.fitness.name} window={cfg.sim.window:g} s "
+        f"legs={mantis.legs} engine={cfg.sim.engine} fitness={cfg.fitness.name} "
+        f"window={cfg.sim.window:g} s "
         f"workers={cfg.workers} out={cfg.out}"
     )
 

@@ -13,12 +13,16 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from hexapod_ga.config.choices import CONDITIONS, CONF_DIR, group_options
+from hexapod_ga.config import robot
+from hexapod_ga.config.choices import CONF_DIR, conditions, group_options
 from hexapod_ga.config.settings import (
+    SIX_LEGS,
     Engine,
     FitnessConfig,
     RunConfig,
     SimConfig,
+    legs_folder,
+    whole_budget,
     whole_steps,
 )
 from hexapod_ga.evolve.strategies import STRATEGIES
@@ -47,13 +51,22 @@ def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
         raise ValueError(f"sim.engine={engine} is not known; allowed: {allowed}") from None
 
 
+def register_resolvers() -> None:
+    """The resolvers ``conf/`` and ``RunConfig`` use (idempotent): ``by_engine``;
+    ``legs_folder`` (the run folder's segment of ``robot.legs``); ``whole_budget`` (a scale's
+    budget in whole generations at ``robot.legs``: ``hexapod_ga.config.settings.whole_budget``)."""
+    OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
+    OmegaConf.register_new_resolver("legs_folder", legs_folder, replace=True)
+    OmegaConf.register_new_resolver("whole_budget", whole_budget, replace=True)
+
+
 def register_configs() -> None:
-    """Store the schemas in Hydra's ConfigStore and the ``by_engine`` resolver (idempotent)."""
+    """Store the schemas in Hydra's ConfigStore and the resolvers (idempotent)."""
     # imported here: the commands that only rebuild a run's config (replay, robustness) spend
     # no 0.3 s on importing Hydra
     from hydra.core.config_store import ConfigStore
 
-    OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
+    register_resolvers()
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     for name, strategy in STRATEGIES.items():  # conf/strategy/<name>.yaml names <name>_schema
@@ -108,13 +121,20 @@ def compose_config(overrides: list[str]) -> DictConfig:
 
 
 def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
-    """The typed config and its resolved plain form (for the manifest), checked."""
+    """The typed config and its resolved plain form (for the manifest), checked.
+
+    The resolved form names ``robot`` only for a Mantis other than the six-legged one: a
+    six-legged run's manifest is the one it had before the leg count was a key, and a manifest
+    without ``robot`` is six-legged (``run_config_from_dict``).
+    """
     try:
         resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
         run_cfg = OmegaConf.to_object(cfg)
     except Exception as exc:
         raise _explain(exc) from None
     check_run_config(run_cfg)
+    if run_cfg.robot.legs == SIX_LEGS:
+        resolved.pop("robot", None)
     return run_cfg, resolved
 
 
@@ -136,7 +156,15 @@ def check_run_config(cfg: RunConfig) -> None:
 def _check_run(cfg: RunConfig) -> None:
     name = cfg.strategy.name
     _require(name in STRATEGIES, "strategy.name", name, "one of " + ", ".join(STRATEGIES))
-    _require(str(cfg.ablate) in CONDITIONS, "ablate", cfg.ablate, "none or a leg index 0-5")
+    legs = cfg.robot.legs
+    allowed_legs = "one of " + ", ".join(map(str, robot.LEG_COUNTS))
+    _require(legs in robot.LEG_COUNTS, "robot.legs", legs, allowed_legs)
+    _require(
+        str(cfg.ablate) in conditions(legs),
+        "ablate",
+        cfg.ablate,
+        f"none or a leg index 0-{legs - 1}",
+    )
     _require(cfg.seed >= 0, "seed", cfg.seed, "an integer >= 0")
     _require(cfg.workers >= 1, "workers", cfg.workers, "an integer >= 1")
     _require(cfg.budget > 0, "budget", cfg.budget, "a positive number of evaluations")
@@ -231,6 +259,7 @@ def check_out_dir(out: str) -> Path:
 
 def run_config_from_dict(resolved: dict[str, Any]) -> RunConfig:
     """Rebuild the typed config of a run from its resolved form (e.g. ``manifest.json``)."""
+    register_resolvers()
     strategy_type = STRATEGIES[resolved["strategy"]["name"]].config_type
     rest = {k: v for k, v in resolved.items() if k != "strategy"}
     cfg = OmegaConf.merge(OmegaConf.structured(RunConfig), rest)

@@ -2,16 +2,18 @@
 
 The budget is counted in evaluations (simulated gaits). A strategy spends it in whole generations
 up to the budget: ``budget // evaluations_per_generation`` generations (a budget that is a
-multiple of 1500 is met exactly by all three strategies, with or without a disabled leg). After
+multiple of 1500 is met exactly by every strategy on six legs, with or without a disabled leg; a
+scale's budget is whole generations of every strategy with all legs working at any leg count,
+``hexapod_ga.config.settings.whole_budget``). After
 every batch the run appends the batch's evaluations to the journal and saves a checkpoint; the
 same command on a folder with a checkpoint resumes from it and finishes with outputs bit-identical
 to those of a run never interrupted (``generations.parquet``'s ``wall_time`` aside).
 
-Exact reuse (``reuse=true``, the default): a gait whose 54 numbers are bit-identical to one the run
-has already simulated is given that evaluation's fitness and ending instead of a new simulation
-(an evaluation is deterministic, so the number is the same); it still counts against the budget,
-as in the paper, and ``evaluations.parquet`` marks it (``reused``). The memo is rebuilt from the
-journal on resume.
+Exact reuse (``reuse=true``, the default): a gait whose N x 9 numbers (54 on six legs) are
+bit-identical to one the run has already simulated is given that evaluation's fitness and ending
+instead of a new simulation (an evaluation is deterministic, so the number is the same); it still
+counts against the budget, as in the paper, and ``evaluations.parquet`` marks it (``reused``). The
+memo is rebuilt from the journal on resume.
 """
 
 from __future__ import annotations
@@ -43,8 +45,13 @@ log = logging.getLogger("hexapod_ga")
 
 def evaluations_per_generation(cfg: RunConfig) -> int:
     """How many evaluations one generation of the configured strategy takes."""
-    strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(0))
-    return strategy.evaluations_per_generation
+    return _strategy(cfg, 0).evaluations_per_generation
+
+
+def _strategy(cfg: RunConfig, seed: int):
+    """The configured strategy, its generator seeded with ``seed``."""
+    ablate = parse_ablate(cfg.ablate)
+    return make_strategy(cfg.strategy, cfg.ga, ablate, _seeded_rng(seed), cfg.robot.legs)
 
 
 def generations_in_budget(budget: int, evaluations_per_generation: int) -> int:
@@ -92,7 +99,7 @@ class BatchResult:
 
 
 class GaitMemo:
-    """The evaluations of a run by the exact bytes of their genomes (54 float64 numbers)."""
+    """The evaluations of a run by the exact bytes of their genomes (N x 9 float64 numbers)."""
 
     def __init__(self) -> None:
         self._known: dict[bytes, Evaluation] = {}
@@ -155,10 +162,10 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     RunFolderLock.hold(run_dir)
     if _already_complete(run_dir, resolved_config):
         return run_dir
-    strategy = make_strategy(cfg.strategy, cfg.ga, parse_ablate(cfg.ablate), _seeded_rng(cfg.seed))
+    strategy = _strategy(cfg, cfg.seed)
     n_generations = generations_in_budget(cfg.budget, strategy.evaluations_per_generation)
     total = n_generations * strategy.evaluations_per_generation
-    journal = Journal(run_dir / layout.JOURNAL)
+    journal = Journal(run_dir / layout.JOURNAL, cfg.robot.legs)
     state, manifest, resumed_records = _start_or_resume(
         cfg, run_dir, resolved_config, strategy, journal, total
     )
@@ -200,7 +207,7 @@ def _already_complete(run_dir: Path, resolved_config: dict[str, Any]) -> bool:
             "choose another out= or remove the folder"
         )
     log.info("run already complete: %s (nothing to do)", run_dir)
-    Journal(run_dir / layout.JOURNAL).remove()
+    Journal(run_dir / layout.JOURNAL).remove()  # its records' size does not matter here
     (run_dir / layout.CHECKPOINT).unlink(missing_ok=True)
     return True
 
@@ -336,7 +343,12 @@ def _record_batch(state: RunState, batch, result: BatchResult, journal, session_
 def _write_tables(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:
     strategy_name, ablate, seed = cfg.strategy.name, str(cfg.ablate), cfg.seed
     evaluations = evaluations_frame(
-        journal.read()[: state.evaluations], strategy_name, ablate, seed, EFFECTIVE_GENERATION
+        journal.read()[: state.evaluations],
+        strategy_name,
+        ablate,
+        seed,
+        EFFECTIVE_GENERATION,
+        robot.mantis(cfg.robot.legs),
     )
     atomic.atomic_write_parquet(run_dir / layout.EVALUATIONS, evaluations)
     generations = pd.DataFrame(state.generation_rows)
@@ -353,7 +365,8 @@ def _write_best(cfg: RunConfig, run_dir: Path, state: RunState) -> None:
         {
             "fitness": state.best_fitness,
             "genome": np.asarray(state.best_genome).tolist(),
-            "genome_layout": "legs x joints x (A, phi, O); legs " + " ".join(robot.LEG_NAMES),
+            "genome_layout": "legs x joints x (A, phi, O); legs "
+            + " ".join(robot.mantis(cfg.robot.legs).leg_names),
             "evaluation": state.best_evaluation,
             "generation": state.best_generation,
             "effective_generation": state.best_evaluation // EFFECTIVE_GENERATION,

@@ -1,8 +1,10 @@
-"""``python -m hexapod_ga.demo``: the Mantis walks. Evaluates the reference tripod and random gaits.
+"""``python -m hexapod_ga.demo``: the Mantis walks. Evaluates the reference gait and random gaits.
 
-Prints the fitness of the Webots-style reference tripod (moved inside the paper's ranges) and the
-median of 20 seeded random genomes drawn as the GA's first population is, over the default 20 s
-window. A quick check that the model, the controller and the simulator are sound.
+Prints the fitness of the Webots-style reference gait (moved inside the paper's ranges; the
+alternating tripod on six legs, ``robot.Mantis.reference_gait``) and the median of 20 seeded
+random genomes drawn as the GA's first population is, over the default 20 s window. A quick
+check that the model, the controller and the simulator are sound. ``--legs 4`` or ``--legs 8``
+does the same for the Mantis with four or eight legs, ``--engine mujoco`` in MuJoCo.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import time
 import numpy as np
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.settings import InitConfig
+from hexapod_ga.config.settings import Engine, InitConfig, SimConfig
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evolve.operators import random_chromosomes
 
@@ -22,19 +24,23 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=20, help="number of random genomes")
     parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--legs", type=int, default=robot.SIX_LEGS, choices=robot.LEG_COUNTS)
+    parser.add_argument("--engine", default=Engine.pybullet.value, choices=list(Engine))
     args = parser.parse_args()
-    settings = EvaluationSettings()
+    settings = EvaluationSettings(sim=SimConfig(engine=Engine(args.engine)), legs=args.legs)
+    mantis = settings.mantis
+    name = "reference tripod" if mantis.legs == robot.SIX_LEGS else "reference alternating gait"
     with GaitEvaluator(settings) as evaluator:
         t0 = time.perf_counter()
-        tripod = evaluator.fitness(robot.reference_tripod_genome())
+        reference = evaluator.fitness(mantis.reference_gait())
         seconds = time.perf_counter() - t0
         print(
-            f"reference tripod: {tripod:.3f} m in {settings.sim.window:g} s "
+            f"{name}: {reference:.3f} m in {settings.sim.window:g} s "
             f"(evaluated in {seconds:.2f} s)",
             flush=True,
         )
         genomes = random_chromosomes(
-            (args.random, robot.N_LEGS), InitConfig(), np.random.default_rng(args.seed)
+            (args.random, mantis.legs), InitConfig(), np.random.default_rng(args.seed)
         )
         values = np.array([evaluator.fitness(g) for g in genomes])
     print(

@@ -139,7 +139,7 @@ def replay(run_dir: Path | str) -> Replay:
 def contacts_frame(traces: Traces) -> pd.DataFrame:
     """The ``contacts.parquet`` table: step, time (s), one bool column per leg."""
     frame = pd.DataFrame({"step": np.arange(len(traces.time), dtype=np.int64), "time": traces.time})
-    for leg, name in enumerate(robot.LEG_NAMES):
+    for leg, name in enumerate(robot.mantis(traces.foot_contact.shape[1]).leg_names):
         frame[name] = np.asarray(traces.foot_contact[:, leg], dtype=bool)
     return frame
 
@@ -153,14 +153,16 @@ def _json_safe(value: Any) -> Any:
 
 
 def gait_record(result: Replay) -> dict[str, Any]:
-    """What ``gait.json`` holds."""
+    """What ``gait.json`` holds. ``tripods`` are the alternating gait's two sets of legs, under
+    their six-legged name at every leg count (as the ``tripod_index`` column)."""
+    mantis = robot.mantis(result.config.robot.legs)
     return {
         "run": result.identity(),
         "fitness": result.fitness,
         "logged_fitness": result.logged_fitness,
         "fitness_matches": result.matches,
-        "leg_order": list(robot.LEG_NAMES),
-        "tripods": [[robot.LEG_NAMES[leg] for leg in tripod] for tripod in gait_measures.TRIPODS],
+        "leg_order": list(mantis.leg_names),
+        "tripods": [[mantis.leg_names[leg] for leg in legs] for legs in mantis.alternating_sets],
         "definitions": "docs/gaits.md",
         "measures": {k: _json_safe(v) for k, v in result.measures.to_row().items()},
         "body": {k: _json_safe(v) for k, v in result.body.to_row().items()},
@@ -213,6 +215,7 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
             disabled=result.disabled,
             tilt_limit_deg=result.config.fitness.fall.tilt_limit_deg,
             ending_note=ending_note(result.rollout, result.config.sim.control_step),
+            legs=result.config.robot.legs,
         ),
         generations,
     )
@@ -264,7 +267,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     m = result.measures
     b = result.body
     print(
-        f"gait: tripod index {m.tripod_index:.3f}, mean duty factor {m.mean_duty_factor:.3f}, "
+        f"gait: alternation index {m.alternation_index:.3f}, "
+        f"mean duty factor {m.mean_duty_factor:.3f}, "
         f"stride frequency {m.gait_stride_frequency:.3f} Hz over {m.duration:g} s; "
         f"all feet in the air {b.airborne_fraction:.0%} of the time, largest tilt "
         f"{b.max_tilt_deg:.0f} deg; "

@@ -1,8 +1,8 @@
-"""Gait analysis from foot contacts: duty factor, stride frequency, touchdown phases, tripod index.
+"""Gait analysis from foot contacts: duty factor, stride frequency, touchdown phases, alternation.
 
-Pure functions of a ``(W, 6)`` boolean contact table (one row per control step, one column per
-leg in ``hexapod_ga.config.robot`` order) and the control step ``dt``; no I/O. Definitions (also in
-``docs/gaits.md``):
+Pure functions of a ``(W, N)`` boolean contact table (one row per control step, one column per
+leg of the Mantis with N legs, in ``hexapod_ga.config.robot`` order) and the control step
+``dt``; no I/O. Definitions (also in ``docs/gaits.md``):
 
 =====================  ========================================================================
 measure                definition
@@ -26,11 +26,12 @@ rhythmicity R          per leg, the length of that circular mean, in [0, 1]: 1 w
                        touchdowns
 relative phase         ``(phase_i - phase_ref) mod 1``, ``ref`` = leg 0, or if leg 0 is disabled
                        or has no phase the lowest-indexed working leg that has one
-tripod index           see :func:`tripod_index`
+alternation index      see :func:`alternation_index`: on six legs the tripod index, and the
+                       column keeps that name, ``tripod_index``, at every leg count
 =====================  ========================================================================
 
-A disabled leg is left out of the tripod index and of the gait-level means; its own duty factor,
-touchdowns and phase are still reported (a locked leg stands on the ground all the time).
+A disabled leg is left out of the alternation index and of the gait-level means; its own duty
+factor, touchdowns and phase are still reported (a locked leg stands on the ground all the time).
 """
 
 from __future__ import annotations
@@ -44,28 +45,35 @@ import numpy as np
 
 from hexapod_ga.config import robot
 
-# The alternating tripod: {RP, RA, LM} against {RM, LP, LA} (the Webots sample gait, mantis.md).
-TRIPODS: tuple[tuple[int, ...], tuple[int, ...]] = ((0, 2, 4), (1, 3, 5))
-TRIPOD_OF_LEG = np.array([0, 1, 0, 1, 0, 1])  # which of TRIPODS each leg belongs to
-# Tripod A and B in footfall diagrams and recordings (colour-blind palette; the strategies' blue,
+# The alternating gait's two sets of legs: ``robot.mantis(N).alternating_sets`` (on six legs the
+# tripods {RP, RA, LM} and {RM, LP, LA} of the Webots sample gait, mantis.md).
+# Set A and B in footfall diagrams and recordings (colour-blind palette; the strategies' blue,
 # orange and green are left to the strategies).
-TRIPOD_COLOURS: tuple[str, str] = ("#d55e00", "#56b4e9")
+SET_COLOURS: tuple[str, str] = ("#d55e00", "#56b4e9")
+ALTERNATION_COLUMN = "tripod_index"  # the alternation index's column, its six-legged name
 MIN_SWING_FRACTION = 0.05  # of a CPG cycle: shorter lifts are bounces, shorter touches scuffs
-MIN_CYCLES = 2.0  # CPG cycles a window needs for a tripod index (else NaN)
+MIN_CYCLES = 2.0  # CPG cycles a window needs for an alternation index (else NaN)
+
+
+def set_of_leg(legs: int) -> np.ndarray:
+    """``(N,)`` which of the alternating sets (0 or 1) each leg of an N-legged Mantis is in."""
+    first = robot.mantis(legs).alternating_sets[0]
+    return np.where(np.isin(np.arange(legs), first), 0, 1)
 
 
 def _check_contacts(contacts: np.ndarray) -> np.ndarray:
     contacts = np.asarray(contacts)
-    if contacts.ndim != 2 or contacts.shape[1] != robot.N_LEGS:
-        raise ValueError(f"contacts have shape {contacts.shape}; expected (steps, {robot.N_LEGS})")
+    if contacts.ndim != 2 or contacts.shape[1] not in robot.LEG_COUNTS:
+        counts = " or ".join(map(str, robot.LEG_COUNTS))
+        raise ValueError(f"contacts have shape {contacts.shape}; expected (steps, {counts})")
     return contacts.astype(bool)
 
 
 def duty_factor(contacts: np.ndarray) -> np.ndarray:
-    """(6,) fraction of the steps each foot is on the ground (NaN for an empty window)."""
+    """(N,) fraction of the steps each foot is on the ground (NaN for an empty window)."""
     contacts = _check_contacts(contacts)
     if contacts.shape[0] == 0:
-        return np.full(robot.N_LEGS, np.nan)
+        return np.full(contacts.shape[1], np.nan)
     return contacts.mean(axis=0)
 
 
@@ -88,16 +96,16 @@ def clean_contacts(contacts: np.ndarray, min_steps: int) -> np.ndarray:
     """The contacts with bounces and scuffs removed (see the module's table).
 
     Args:
-        contacts: (W, 6) foot on the ground.
+        contacts: (W, N) foot on the ground.
         min_steps: ``m``, the shortest lift and touch that count, in steps.
 
     Returns:
-        (W, 6) cleaned contacts.
+        (W, N) cleaned contacts.
     """
     contacts = _check_contacts(contacts)
     out = contacts.copy()
     n = contacts.shape[0]
-    for leg in range(robot.N_LEGS):
+    for leg in range(contacts.shape[1]):
         x = out[:, leg]
         for start, length, value in _runs(x):  # bounces: short interior lifts
             if not value and length < min_steps and start > 0 and start + length < n:
@@ -112,11 +120,11 @@ def touchdown_steps(contacts: np.ndarray, min_steps: int) -> list[np.ndarray]:
     """Per leg, the steps at which the foot touches down (rising edges of the cleaned contacts)."""
     cleaned = clean_contacts(contacts, min_steps)
     rising = cleaned[1:] & ~cleaned[:-1]
-    return [np.flatnonzero(rising[:, leg]) + 1 for leg in range(robot.N_LEGS)]
+    return [np.flatnonzero(rising[:, leg]) + 1 for leg in range(cleaned.shape[1])]
 
 
 def stride_frequency(touchdowns: Sequence[np.ndarray], dt: float) -> np.ndarray:
-    """(6,) 1 / median touchdown interval (Hz); NaN for a leg with fewer than 2 touchdowns."""
+    """(N,) 1 / median touchdown interval (Hz); NaN for a leg with fewer than 2 touchdowns."""
     out = np.full(len(touchdowns), np.nan)
     for leg, steps in enumerate(touchdowns):
         if len(steps) >= 2:
@@ -135,7 +143,7 @@ def touchdown_phases(
         frequency: CPG frequency f (Hz).
 
     Returns:
-        phase (6,), NaN for legs with fewer than 2 touchdowns; R (6,) in [0, 1], 0 for those.
+        phase (N,), NaN for legs with fewer than 2 touchdowns; R (N,) in [0, 1], 0 for those.
     """
     phase = np.full(len(touchdowns), np.nan)
     rhythm = np.zeros(len(touchdowns))
@@ -149,67 +157,78 @@ def touchdown_phases(
     return phase, rhythm
 
 
-def working_legs(disabled: int | None) -> tuple[int, ...]:
-    """The legs that take part in the gait: all six, or all but the disabled one."""
-    return tuple(leg for leg in range(robot.N_LEGS) if leg != disabled)
+def working_legs(legs: int, disabled: int | None) -> tuple[int, ...]:
+    """The legs that take part in the gait: all ``legs``, or all but the disabled one."""
+    return tuple(leg for leg in range(legs) if leg != disabled)
 
 
 def phase_reference(phase: np.ndarray, disabled: int | None = None) -> int | None:
     """Leg 0, or the lowest-indexed working leg that has a phase; None if no leg has one."""
-    for leg in working_legs(disabled):
+    for leg in working_legs(len(phase), disabled):
         if np.isfinite(phase[leg]):
             return leg
     return None
 
 
 def relative_phases(phase: np.ndarray, reference: int | None) -> np.ndarray:
-    """(6,) ``(phase - phase[reference]) mod 1``; all NaN without a reference."""
+    """(N,) ``(phase - phase[reference]) mod 1``; all NaN without a reference."""
     if reference is None:
         return np.full(len(phase), np.nan)
     return np.mod(phase - phase[reference], 1.0)
 
 
-def tripod_index(phase: np.ndarray, rhythm: np.ndarray, disabled: int | None = None) -> float:
-    """How close a gait is to the alternating tripod, in [0, 1].
+def alternation_index(phase: np.ndarray, rhythm: np.ndarray, disabled: int | None = None) -> float:
+    """How close a gait is to the alternating gait of its N legs, in [0, 1] (the tripod index on
+    six legs).
+
+    The alternating gait moves the legs in two sets half a cycle apart
+    (``robot.mantis(N).alternating_sets``): along each side every other leg, and across the body
+    the opposite leg, in the other set. On six legs these are the tripods {RP, RA, LM} and
+    {RM, LP, LA}; on four {RP, LA} and {RA, LP} (the trot); on eight {RP, RM2, LM1, LA} and
+    {RM1, RA, LP, LM2}.
 
     For every pair (i, j) of working legs, with touchdown phases phi (cycles) and rhythmicities R,
-    the pair's agreement with the tripod is ``cos(2 pi (phi_i - phi_j - ideal_ij))``, ``ideal_ij``
-    = 0 for two legs of the same tripod ({RP, RA, LM} or {RM, LP, LA}) and 1/2 for legs of
-    different tripods: +1 when the pair is exactly as in the tripod, -1 when exactly opposite.
+    the pair's agreement with the alternating gait is ``cos(2 pi (phi_i - phi_j - ideal_ij))``,
+    ``ideal_ij`` = 0 for two legs of the same set and 1/2 for legs of different sets: +1 when the
+    pair is exactly as in the alternating gait, -1 when exactly opposite.
     Each pair is weighted by ``R_i R_j`` (a leg that never lifts, or steps at random points of the
     cycle, weighs 0 and so pulls the index towards 0). The index is the mean over all pairs of the
     weighted agreement, floored at 0::
 
         index = max(0, mean_{i<j} R_i R_j cos(2 pi (phi_i - phi_j - ideal_ij)))
 
-    Exact alternating tripod with rhythmic legs: 1. All legs in phase: within-tripod pairs +1,
-    across pairs -1, mean (6 - 9) / 15 = -0.2, so 0 (with one leg disabled (4 - 6) / 10, also 0).
-    Random phases: about 0. A half-cycle shift off by 0.1 cycle: (6 + 9 cos 36 deg) / 15 = 0.89.
+    With N legs in two sets of N/2 there are N/2 (N/2 - 1) pairs within the sets and (N/2)^2
+    across them, N (N - 1) / 2 in all. The exact alternating gait with rhythmic legs: 1. All legs
+    in phase: within-set pairs +1, across pairs -1: six legs (6 - 9) / 15 = -0.2, four
+    (2 - 4) / 6 = -1/3, eight (12 - 16) / 28 = -1/7, so 0 (six legs with one leg disabled
+    (4 - 6) / 10, also 0). Random phases: about 0. The half-cycle shift off by 0.1 cycle:
+    six legs (6 + 9 cos 36 deg) / 15 = 0.885, four (2 + 4 cos 36 deg) / 6 = 0.873, eight
+    (12 + 16 cos 36 deg) / 28 = 0.891.
 
     Args:
-        phase: (6,) touchdown phases (cycles); NaN where a leg has none.
-        rhythm: (6,) rhythmicity R in [0, 1].
+        phase: (N,) touchdown phases (cycles); NaN where a leg has none.
+        rhythm: (N,) rhythmicity R in [0, 1].
         disabled: the disabled leg, left out of the pairs.
 
     Returns:
         The index; NaN with fewer than two working legs.
     """
-    legs = working_legs(disabled)
-    pairs = list(combinations(legs, 2))
+    in_set = set_of_leg(len(phase))
+    pairs = list(combinations(working_legs(len(phase), disabled), 2))
     if not pairs:
         return float("nan")
     total = 0.0
     for i, j in pairs:
         if not (np.isfinite(phase[i]) and np.isfinite(phase[j])):
             continue  # weight R_i R_j = 0
-        ideal = 0.0 if TRIPOD_OF_LEG[i] == TRIPOD_OF_LEG[j] else 0.5
+        ideal = 0.0 if in_set[i] == in_set[j] else 0.5
         total += rhythm[i] * rhythm[j] * np.cos(2 * np.pi * (phase[i] - phase[j] - ideal))
     return float(max(0.0, total / len(pairs)))
 
 
 @dataclass(frozen=True)
 class GaitMeasures:
-    """All measures of one gait (see the module's table). Per-leg arrays are (6,), robot order.
+    """All measures of one gait (see the module's table). Per-leg arrays are (N,), robot order.
 
     Attributes:
         frequency: CPG frequency f (Hz).
@@ -224,7 +243,8 @@ class GaitMeasures:
         rhythmicity: R in [0, 1].
         relative_phase: ``(phase - phase[phase_reference]) mod 1`` (cycles).
         phase_reference: the leg phases are relative to (0 unless disabled or without phase).
-        tripod_index: in [0, 1]; NaN if the window holds fewer than ``MIN_CYCLES`` CPG cycles.
+        alternation_index: in [0, 1]; NaN if the window holds fewer than ``MIN_CYCLES`` CPG
+            cycles (the row's ``tripod_index``).
         mean_duty_factor: mean over working legs.
         gait_stride_frequency: median over working legs with a stride frequency (Hz), NaN if none.
     """
@@ -241,7 +261,7 @@ class GaitMeasures:
     rhythmicity: np.ndarray
     relative_phase: np.ndarray
     phase_reference: int | None
-    tripod_index: float
+    alternation_index: float
     mean_duty_factor: float
     gait_stride_frequency: float
 
@@ -253,7 +273,7 @@ class GaitMeasures:
     def to_row(self) -> dict[str, Any]:
         """A flat record: gait-level numbers, then ``{measure}_{LEG}`` per leg (NaN kept)."""
         row: dict[str, Any] = {
-            "tripod_index": self.tripod_index,
+            ALTERNATION_COLUMN: self.alternation_index,
             "mean_duty_factor": self.mean_duty_factor,
             "stride_frequency": self.gait_stride_frequency,
             "frequency": self.frequency,
@@ -273,7 +293,7 @@ class GaitMeasures:
             "relative_phase": self.relative_phase,
         }
         for name, values in per_leg.items():
-            for leg, leg_name in enumerate(robot.LEG_NAMES):
+            for leg, leg_name in enumerate(robot.mantis(len(values)).leg_names):
                 value = values[leg]
                 row[f"{name}_{leg_name}"] = int(value) if name == "touchdowns" else float(value)
         return row
@@ -289,10 +309,10 @@ def analyse_gait(
     """Every measure of one gait from its foot contacts.
 
     Args:
-        contacts: (W, 6) foot on the ground, per control step and leg.
+        contacts: (W, N) foot on the ground, per control step and leg.
         dt: control step (s), 0.032.
         frequency: CPG frequency f (Hz).
-        disabled: the disabled leg (0-5) or None.
+        disabled: the disabled leg (0 to N-1) or None.
         min_steps: ``m``; default :func:`min_swing_steps`.
 
     Returns:
@@ -301,16 +321,16 @@ def analyse_gait(
     contacts = _check_contacts(contacts)
     if dt <= 0 or frequency <= 0:
         raise ValueError(f"dt={dt} and frequency={frequency} must be > 0")
-    disabled = robot.check_leg(disabled, "disabled", optional=True)
+    disabled = robot.mantis(contacts.shape[1]).check_leg(disabled, "disabled", optional=True)
     m = min_swing_steps(frequency, dt) if min_steps is None else int(min_steps)
     steps = touchdown_steps(contacts, m)
     duty = duty_factor(contacts)
     stride = stride_frequency(steps, dt)
     phase, rhythm = touchdown_phases(steps, dt, frequency)
     reference = phase_reference(phase, disabled)
-    legs = list(working_legs(disabled))
+    legs = list(working_legs(contacts.shape[1], disabled))
     n_cycles = contacts.shape[0] * dt * frequency
-    index = tripod_index(phase, rhythm, disabled) if n_cycles >= MIN_CYCLES else float("nan")
+    index = alternation_index(phase, rhythm, disabled) if n_cycles >= MIN_CYCLES else float("nan")
     finite_stride = stride[legs][np.isfinite(stride[legs])]
     return GaitMeasures(
         frequency=float(frequency),
@@ -325,7 +345,7 @@ def analyse_gait(
         rhythmicity=rhythm,
         relative_phase=relative_phases(phase, reference),
         phase_reference=reference,
-        tripod_index=index,
+        alternation_index=index,
         mean_duty_factor=float(np.mean(duty[legs])) if contacts.shape[0] else float("nan"),
         gait_stride_frequency=float(np.median(finite_stride)) if finite_stride.size else np.nan,
     )
@@ -340,7 +360,7 @@ def stance_intervals(contacts: np.ndarray, dt: float) -> list[list[tuple[float, 
     contacts = _check_contacts(contacts)
     return [
         [(start * dt, length * dt) for start, length, on in _runs(contacts[:, leg]) if on]
-        for leg in range(robot.N_LEGS)
+        for leg in range(contacts.shape[1])
     ]
 
 

@@ -55,7 +55,7 @@ from scipy.spatial.transform import Rotation
 
 from hexapod_ga.config import robot
 from hexapod_ga.replay.body_measures import tilt_deg
-from hexapod_ga.replay.gait_measures import TRIPOD_COLOURS, TRIPOD_OF_LEG
+from hexapod_ga.replay.gait_measures import SET_COLOURS, set_of_leg
 from hexapod_ga.replay.viewer_layout import BODY_FRAME, SIM_TIME, RecordingInfo, blueprint
 from hexapod_ga.runfolder import atomic
 from hexapod_ga.sim import Rollout, Traces
@@ -73,14 +73,16 @@ def _rgb(hex_colour: str) -> tuple[int, int, int]:
     return tuple(int(hex_colour[i : i + 2], 16) for i in (1, 3, 5))
 
 
-def footfall_entity(leg: int) -> str:
+def footfall_entity(leg: int, mantis: robot.Mantis | None = None) -> str:
     """``footfall/leg2_RA``: the index first, so that lanes sort in leg order."""
-    return f"footfall/leg{leg}_{robot.LEG_NAMES[leg]}"
+    mantis = robot.mantis() if mantis is None else mantis
+    return f"footfall/leg{leg}_{mantis.leg_names[leg]}"
 
 
-def joint_entity(leg: int, joint: int, kind: str) -> str:
+def joint_entity(leg: int, joint: int, kind: str, mantis: robot.Mantis | None = None) -> str:
     """``joints/RA/femur/commanded`` (kind ``commanded`` or ``measured``)."""
-    return f"joints/{robot.LEG_NAMES[leg]}/{robot.JOINT_NAMES[joint]}/{kind}"
+    mantis = robot.mantis() if mantis is None else mantis
+    return f"joints/{mantis.leg_names[leg]}/{robot.JOINT_NAMES[joint]}/{kind}"
 
 
 def root_inertial_origin(urdf_path: Path | str) -> tuple[np.ndarray, np.ndarray]:
@@ -119,7 +121,7 @@ def log_gait(
     rollout: Rollout,
     info: RecordingInfo,
     generations: pd.DataFrame | None = None,
-    urdf_path: Path | str = robot.URDF_PATH,
+    urdf_path: Path | str | None = None,
 ) -> None:
     """Log one gait's rollout (with traces) into ``rec``; see the module's table.
 
@@ -129,19 +131,21 @@ def log_gait(
         info: title, fitness, disabled leg.
         generations: the run's ``generations.parquet`` (``effective_generation``,
             ``fitness_mean``, ``fitness_max``, ``best_so_far``), or None.
-        urdf_path: the robot model the rollout was simulated with.
+        urdf_path: the robot model the rollout was simulated with (by default the model of the
+            Mantis with ``info.legs`` legs).
     """
     traces = rollout.traces
     if traces is None:
         raise ValueError("the rollout has no traces: simulate it with record=True")
-    urdf_path = Path(urdf_path)
+    mantis = robot.mantis(info.legs)
+    urdf_path = Path(mantis.urdf_path if urdf_path is None else urdf_path)
     times = rr.TimeColumn(SIM_TIME, duration=traces.time)
 
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log_file_from_path(urdf_path, static=True)
-    _log_pose(rec, traces, times, urdf_path)
+    _log_pose(rec, traces, times, urdf_path, mantis)
     path = _log_path(rec, rollout)
-    _log_joints(rec, traces, times)
+    _log_joints(rec, traces, times, mantis)
     _log_contacts(rec, traces, times, info)
     _log_tilt(rec, traces, times, info)
     _log_ending(rec, rollout, path)
@@ -149,7 +153,9 @@ def log_gait(
         _log_fitness_curve(rec, generations)
 
 
-def _log_pose(rec: rr.RecordingStream, traces: Traces, times, urdf_path: Path) -> None:
+def _log_pose(
+    rec: rr.RecordingStream, traces: Traces, times, urdf_path: Path, mantis: robot.Mantis
+) -> None:
     """The robot's pose: body link frame in the world, each joint from its measured angle."""
     n = len(traces.time)
     xyz, rpy = root_inertial_origin(urdf_path)
@@ -169,7 +175,7 @@ def _log_pose(rec: rr.RecordingStream, traces: Traces, times, urdf_path: Path) -
         if joint.joint_type == "fixed":
             continue  # the URDF loader's static transform holds
         leg_name, joint_name = joint.name.split("_")
-        angles = traces.measured[:, robot.LEG_NAMES.index(leg_name)]
+        angles = traces.measured[:, mantis.leg_names.index(leg_name)]
         angles = angles[:, robot.JOINT_NAMES.index(joint_name)]
         # The measured angle may pass a limit by a little (a limp leg by a lot): show it as is.
         rec.send_columns(
@@ -193,16 +199,16 @@ def _log_path(rec: rr.RecordingStream, rollout: Rollout) -> np.ndarray:
     return path
 
 
-def _log_joints(rec: rr.RecordingStream, traces: Traces, times) -> None:
+def _log_joints(rec: rr.RecordingStream, traces: Traces, times, mantis: robot.Mantis) -> None:
     """Commanded and measured joint angles."""
-    for leg in range(robot.N_LEGS):
+    for leg in range(mantis.legs):
         for joint in range(robot.N_JOINTS_PER_LEG):
             colour = JOINT_COLOURS[joint]
             for kind, series, width in (
                 ("commanded", traces.commanded, 1.0),
                 ("measured", traces.measured, 2.5),
             ):
-                entity = joint_entity(leg, joint, kind)
+                entity = joint_entity(leg, joint, kind, mantis)
                 rec.log(
                     entity,
                     rr.SeriesLines(
@@ -223,11 +229,13 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
     """Foot contacts: 0/1 plots and a state timeline (footfall diagram)."""
     n = len(traces.time)
     contacts = np.asarray(traces.foot_contact, dtype=bool)
-    for leg in range(robot.N_LEGS):
-        label = robot.leg_label(leg) + (" disabled" if leg == info.disabled else "")
-        stance = _rgb(TRIPOD_COLOURS[TRIPOD_OF_LEG[leg]])
+    mantis = robot.mantis(info.legs)
+    in_set = set_of_leg(mantis.legs)
+    for leg in range(mantis.legs):
+        label = mantis.leg_label(leg) + (" disabled" if leg == info.disabled else "")
+        stance = _rgb(SET_COLOURS[in_set[leg]])
         rec.log(
-            f"contacts/{robot.LEG_NAMES[leg]}",
+            f"contacts/{mantis.leg_names[leg]}",
             rr.SeriesLines(
                 colors=[stance],
                 names=[label],
@@ -236,12 +244,12 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
             static=True,
         )
         rec.send_columns(
-            f"contacts/{robot.LEG_NAMES[leg]}",
+            f"contacts/{mantis.leg_names[leg]}",
             indexes=[times],
             columns=rr.Scalars.columns(scalars=contacts[:, leg].astype(float)),
         )
         rec.log(
-            footfall_entity(leg),
+            footfall_entity(leg, mantis),
             rr.StateConfiguration(
                 values=["stance", "swing"],
                 labels=["stance", "swing"]
@@ -254,7 +262,7 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
         x = contacts[:, leg]
         changes = np.flatnonzero(np.concatenate([[True], x[1:] != x[:-1]])) if n else []
         rec.send_columns(  # each state from the step it was first seen at, like the plots
-            footfall_entity(leg),
+            footfall_entity(leg, mantis),
             indexes=[rr.TimeColumn(SIM_TIME, duration=traces.time[changes])],
             columns=rr.StateChange.columns(state=np.where(x[changes], "stance", "swing").tolist()),
         )
@@ -335,7 +343,7 @@ def recording_bytes(
     rollout: Rollout,
     info: RecordingInfo,
     generations: pd.DataFrame | None = None,
-    urdf_path: Path | str = robot.URDF_PATH,
+    urdf_path: Path | str | None = None,
     recording_id: str | None = None,
 ) -> bytes:
     """The ``.rrd`` bytes of one gait, blueprint included (a stream of its own, in memory)."""
@@ -354,7 +362,7 @@ def write_recording(
     rollout: Rollout,
     info: RecordingInfo,
     generations: pd.DataFrame | None = None,
-    urdf_path: Path | str = robot.URDF_PATH,
+    urdf_path: Path | str | None = None,
     recording_id: str | None = None,
 ) -> Path:
     """Write the recording of one gait to ``path`` atomically; return the path."""

@@ -70,7 +70,6 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from hexapod_ga.config import robot
 from hexapod_ga.config.settings import AblateMode, Engine, MujocoConfig, RunConfig, SimConfig
 from hexapod_ga.evaluate.gait_evaluator import (
     EvaluationSettings,
@@ -175,11 +174,12 @@ def other_engine_test(settings: EvaluationSettings) -> RobustnessTest:
 def failed_leg_tests(settings: EvaluationSettings) -> list[RobustnessTest]:
     """Each leg but the disabled one failed, one at a time, in each of :data:`FAILED_MODES`."""
     tests = []
-    for leg in range(robot.N_LEGS):
+    mantis = settings.mantis
+    for leg in range(mantis.legs):
         if leg == settings.ablate:
             continue
         for mode in FAILED_MODES:
-            name = robot.LEG_NAMES[leg]
+            name = mantis.leg_names[leg]
             tests.append(
                 RobustnessTest(
                     f"fail-{name}-{mode.value}",
@@ -232,7 +232,7 @@ def evaluate_tests(
     ``GaitEvaluator(test.settings).fitness(genome)``, bit for bit.
 
     Args:
-        genome: (6, 3, 3) the gait.
+        genome: (N, 3, 3) the gait.
         tests: the tests.
         report: called after each test with its index in ``tests``, the test, its fitness (m)
             and the seconds it took (including its simulator's start, if it opened one). Tests

@@ -23,6 +23,7 @@ class RecordingInfo:
         disabled: the disabled leg, or None.
         tilt_limit_deg: the fall limit drawn beside the body's tilt, or None.
         ending_note: appended to the 3D view's name, e.g. ", fell (tilt) at 1.25 s".
+        legs: the robot's leg count (``robot.mantis(legs)``).
     """
 
     title: str
@@ -30,17 +31,19 @@ class RecordingInfo:
     disabled: int | None = None
     tilt_limit_deg: float | None = None
     ending_note: str = ""
+    legs: int = robot.SIX_LEGS
 
 
 def blueprint(info: RecordingInfo) -> rrb.Blueprint:
     """The viewer's layout: 3D view and footfalls left, joint plots and fitness right."""
+    mantis = robot.mantis(info.legs)
     joints = [
         rrb.TimeSeriesView(
-            name=robot.leg_label(leg) + (" (disabled)" if leg == info.disabled else ""),
-            origin=f"/joints/{robot.LEG_NAMES[leg]}",
+            name=mantis.leg_label(leg) + (" (disabled)" if leg == info.disabled else ""),
+            origin=f"/joints/{mantis.leg_names[leg]}",
             plot_legend=rrb.PlotLegend(visible=False),
         )
-        for leg in range(robot.N_LEGS)
+        for leg in range(mantis.legs)
     ]
     view_3d = rrb.Spatial3DView(
         name=f"Mantis: {info.title}, fitness {info.fitness:.3f} m" + info.ending_note,

@@ -52,7 +52,8 @@ import pandas as pd
 import pyarrow.parquet as pq
 
 from hexapod_ga import runfolder as records
-from hexapod_ga.config.settings import EFFECTIVE_GENERATION, Engine, FitnessName
+from hexapod_ga.config.choices import LEG_COUNTS
+from hexapod_ga.config.settings import EFFECTIVE_GENERATION, SIX_LEGS, Engine, FitnessName
 from hexapod_ga.report import labels, run_order, shared_config
 
 KEYS = run_order.KEYS
@@ -80,7 +81,10 @@ MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
 MANIFEST_DEFAULTS = {
     ("sim", "engine"): Engine.pybullet.value,
     ("fitness", "name"): FitnessName.paper.value,
+    # a six-legged run's manifest names no robot (hexapod_ga.evolve.compose.to_run_config)
+    ("robot", "legs"): SIX_LEGS,
 }
+LEGS = ("robot", "legs")
 
 
 class AggregationError(RuntimeError):
@@ -135,12 +139,14 @@ def check_runs(
     scale: str,
     engine: str = Engine.pybullet.value,
     fitness: str = FitnessName.paper.value,
+    legs: int = SIX_LEGS,
 ) -> dict[str, Any]:
     """Refuse runs that are unfinished, duplicated, or disagree on a shared setting.
 
     Returns:
         The shared settings (``engine``, ``fitness``, ``scale``, ``budget``, ``window``,
-        ``physics_step``, ``control_step``) the runs agree on.
+        ``physics_step``, ``control_step``) the runs agree on; and ``legs`` for a robot other
+        than the six-legged Mantis (a summary without it is six-legged).
     """
     if not runs:
         raise AggregationError(
@@ -165,12 +171,15 @@ def check_runs(
     shared = {name: _shared_value(runs, name, keys) for name, keys in SHARED_SETTINGS.items()}
     if shared["engine"] == Engine.mujoco:  # MuJoCo's own step, not PyBullet's sim.physics_step
         shared["physics_step"] = _shared_value(runs, "physics_step", MUJOCO_STEP)
-    for name, asked in (("engine", engine), ("fitness", fitness), ("scale", scale)):
+    shared["legs"] = int(_shared_value(runs, "legs", LEGS))
+    for name, asked in (("engine", engine), ("fitness", fitness), ("scale", scale), ("legs", legs)):
         if shared[name] != asked:
             raise AggregationError(
                 f"the runs are of {name} {shared[name]!r}, not {asked!r} as asked "
                 f"(e.g. {runs[0].path})"
             )
+    if shared["legs"] == SIX_LEGS:
+        del shared["legs"]
     return shared
 
 
@@ -225,10 +234,11 @@ def aggregate(
     scale: str,
     engine: str = Engine.pybullet.value,
     fitness: str = FitnessName.paper.value,
+    legs: int = SIX_LEGS,
 ) -> Summary:
     """Read every run folder once and summarise them (see the module's docstring)."""
     runs = [open_run(Path(p)) for p in run_dirs]
-    shared = check_runs(runs, scale, engine, fitness)
+    shared = check_runs(runs, scale, engine, fitness, legs)
     common = min(run.evaluations for run in runs)
     if common == 0:
         empty = [str(run.path) for run in runs if run.evaluations == 0]
@@ -376,13 +386,16 @@ def main(argv: Sequence[str] | None = None) -> None:
         "--fitness", required=True, choices=labels.FITNESSES, help="the runs' fitness"
     )
     parser.add_argument("--scale", required=True, help="smoke, demo, study or paper")
+    parser.add_argument(
+        "--legs", type=int, default=SIX_LEGS, choices=LEG_COUNTS, help="the runs' robot.legs"
+    )
     parser.add_argument("--curves", required=True, type=Path, help="curves.parquet to write")
     parser.add_argument("--finals", required=True, type=Path, help="finals.parquet to write")
     parser.add_argument("--meta", required=True, type=Path, help="meta.json to write")
     parser.add_argument("runs", nargs="+", type=Path, help="run folders")
     args = parser.parse_args(argv)
     try:
-        summary = aggregate(args.runs, args.scale, args.engine, args.fitness)
+        summary = aggregate(args.runs, args.scale, args.engine, args.fitness, args.legs)
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
     write_summary(summary, args.curves, args.finals, args.meta)

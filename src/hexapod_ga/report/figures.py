@@ -136,7 +136,7 @@ def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict)
     draw_curves(ax, curves, ablate, column, meta)
     ax.set_title(
         f"{METRICS[column].title} in {labels.setting_label(meta)} "
-        f"({labels.condition_label(ablate)})"
+        f"({labels.condition_label(ablate, labels.legs_of(meta))})"
     )
     # beside the axes, not on them: the bands of 2 seeds fill most of the plot
     ax.legend(
@@ -164,7 +164,10 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
         for row, column in enumerate(METRICS):
             ax = axes[row, col]
             draw_curves(ax, curves, ablate, column, meta)
-            ax.set_title(labels.condition_label(ablate) if row == 0 else "", fontsize="medium")
+            ax.set_title(
+                labels.condition_label(ablate, labels.legs_of(meta)) if row == 0 else "",
+                fontsize="medium",
+            )
             ax.set_xlabel(XLABEL if row == len(METRICS) - 1 else "")
             ax.set_ylabel(METRICS[column].short if col == 0 else "")
     handles, names = axes[0, 0].get_legend_handles_labels()
@@ -181,8 +184,9 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
 
 def draw_final_best(ax: plt.Axes, finals: pd.DataFrame, meta: dict, legend: bool = True) -> None:
     """One dot per seed and a bar at the mean, per condition and strategy, on one axes."""
-    frame = finals.assign(condition=finals["ablate"].map(labels.condition_label))
-    order = [labels.condition_label(a) for a in meta["conditions"]]
+    legs = labels.legs_of(meta)
+    frame = finals.assign(condition=[labels.condition_label(a, legs) for a in finals["ablate"]])
+    order = [labels.condition_label(a, legs) for a in meta["conditions"]]
     strategies = meta["strategies"]
     palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
     output.dots_and_bars(
@@ -277,7 +281,10 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
         for col, ablate in enumerate(conditions):
             ax = axes[row, col]
             draw_curves(ax, curves, ablate, column, meta)
-            ax.set_title(labels.condition_label(ablate) if row == 0 else "", fontsize="medium")
+            # a leg index names another leg at another leg count: then every row says which
+            titled = row == 0 or "legs" in axes_named
+            title = labels.condition_label(ablate, labels.legs_of(meta)) if titled else ""
+            ax.set_title(title, fontsize="medium")
             ax.set_xlabel(XLABEL if row == len(summaries) - 1 else "")
             name = labels.setting_label(meta, axes_named)
             ax.set_ylabel(f"{name}\n{METRICS[column].short}" if col == 0 else "")
@@ -346,7 +353,7 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
     """
     out = Path(out)
     sets = [
-        (out.joinpath(*labels.setting(meta)), figure_set(curves, finals, meta))
+        (out.joinpath(*labels.setting_folder(meta)), figure_set(curves, finals, meta))
         for curves, finals, meta in summaries
     ]
     sets.append((out, comparison_set(summaries)))

@@ -197,7 +197,7 @@ def _ahead_lines(ahead_table: pd.DataFrame, meta: dict) -> list[str]:
     ]
     for (ablate, evaluations), rows in ahead_table.groupby(["ablate", "evaluations"], sort=False):
         first = rows.iloc[0]
-        cells = [labels.condition_label(ablate), f"{evaluations:,}"]
+        cells = [labels.condition_label(ablate, labels.legs_of(meta)), f"{evaluations:,}"]
         cells += [_mean_sd_text(first, s) for s in strategies]
         cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0]) for o in others]
         lines.append(_row(cells))
@@ -217,7 +217,7 @@ def _spread_lines(spread_table: pd.DataFrame, meta: dict) -> list[str]:
     ]
     for ablate, rows in spread_table.groupby("ablate", sort=False):
         first = rows.iloc[0]
-        cells = [labels.condition_label(ablate)]
+        cells = [labels.condition_label(ablate, labels.legs_of(meta))]
         cells += [_number(first.get(f"{s}_sd", np.nan)) for s in strategies]
         cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0], "sd_ratio") for o in others]
         lines.append(_row(cells))
@@ -255,7 +255,7 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
                 top.plot(generations, a12, color=colour, linewidth=1.2)
         top.axhline(0.5, color="grey", linestyle="--", linewidth=0.8)
         top.set_ylim(-0.02, 1.02)
-        top.set_title(labels.condition_label(ablate))
+        top.set_title(labels.condition_label(ablate, labels.legs_of(meta)))
         for strategy in meta["strategies"]:
             if strategy in present:
                 sd = wide[strategy].std(axis=1, ddof=1)

@@ -1,6 +1,8 @@
 """Footfall diagrams of the runs' best gaits, ``{figures}/footfall_{engine}_{fitness}_{scale}_
 {strategy}_ablate-{ablate}_seed-{seed}.{pdf,png}``: legs (``robot.leg_label``) down, time across,
-a bar while the foot is on the ground, coloured by tripod; the disabled leg hatched and labelled.
+a bar while the foot is on the ground, coloured by the alternating gait's set (the tripods on six
+legs); the disabled leg hatched and labelled. A robot other than the six-legged Mantis adds
+``_legs-N`` to the name.
 Drawn from the gaits summary (:mod:`hexapod_ga.report.gait_summary`)."""
 
 from __future__ import annotations
@@ -28,20 +30,32 @@ FITNESS_NAME = layout.FITNESS_NAME
 
 def _setting(row: pd.Series) -> dict[str, str]:
     """A gaits row's setting in the keys of :func:`labels.setting_label`."""
-    return {"engine": str(row["engine"]), "fitness": str(row[FITNESS_NAME])}
+    return {
+        "engine": str(row["engine"]),
+        "fitness": str(row[FITNESS_NAME]),
+        "legs": labels.legs_of(row),
+    }
 
 
 def footfall_stem(row: pd.Series) -> str:
-    """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ..."""
+    """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ...;
+    ``footfall_pybullet_paper_demo_legs-8_coev_ablate-2_seed-0`` on eight legs."""
+    legs = labels.legs_of(row)
+    robot_part = "" if legs == labels.SIX_LEGS else f"_legs-{legs}"
     return (
-        f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}_{row['strategy']}"
+        f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}{robot_part}_{row['strategy']}"
         f"_ablate-{row['ablate']}_seed-{row['seed']}"
     )
 
 
+def contact_legs(contacts: pd.DataFrame) -> robot.Mantis:
+    """The robot of a ``contacts.parquet`` table: one bool column per leg after step and time."""
+    return robot.mantis(len([c for c in contacts.columns if c not in ("step", "time", "run")]))
+
+
 def contact_matrix(contacts: pd.DataFrame) -> np.ndarray:
-    """(W, 6) bool from a ``contacts.parquet`` table (leg columns ``RP`` ... ``LA``)."""
-    return contacts[list(robot.LEG_NAMES)].to_numpy(dtype=bool)
+    """(W, N) bool from a ``contacts.parquet`` table (leg columns ``RP`` ... ``LA``)."""
+    return contacts[list(contact_legs(contacts).leg_names)].to_numpy(dtype=bool)
 
 
 # -- footfall diagrams --------------------------------------------------------------------
@@ -56,38 +70,43 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     bars = footfall_bars(contacts, dt)
     disabled = None if row["ablate"] == "none" else int(row["ablate"])
     duration = len(contacts) * dt
-    fig, ax = plt.subplots(figsize=(8.0, 3.2), layout="constrained")
-    for leg in range(robot.N_LEGS):
-        y = robot.N_LEGS - 1 - leg  # leg 0 at the top
-        colour = gait_measures.TRIPOD_COLOURS[gait_measures.TRIPOD_OF_LEG[leg]]
+    mantis = contact_legs(contacts)
+    legs = mantis.legs
+    in_set = gait_measures.set_of_leg(legs)
+    # six legs keep the figure's size; each further leg pair adds its rows' height
+    fig, ax = plt.subplots(figsize=(8.0, 3.2 + 0.4 * (legs - 6)), layout="constrained")
+    for leg in range(legs):
+        y = legs - 1 - leg  # leg 0 at the top
+        colour = gait_measures.SET_COLOURS[in_set[leg]]
         if leg == disabled:
             colour = DISABLED_COLOUR
             ax.axhspan(y - 0.45, y + 0.45, facecolor="none", edgecolor="0.6", hatch="//", lw=0)
         ax.broken_barh(bars[leg], (y - 0.35, 0.7), facecolors=colour, edgecolor="none")
     ticks = [
-        robot.leg_label(leg) + (" disabled" if leg == disabled else "")
-        for leg in range(robot.N_LEGS)
+        mantis.leg_label(leg) + (" disabled" if leg == disabled else "") for leg in range(legs)
     ]
-    ax.set_yticks(range(robot.N_LEGS), ticks[::-1])
-    ax.set_ylim(-0.6, robot.N_LEGS - 0.4)
+    ax.set_yticks(range(legs), ticks[::-1])
+    ax.set_ylim(-0.6, legs - 0.4)
     ax.set_xlim(0, duration)
     ax.set_xlabel("time in the evaluation window (s); bar: foot on the ground")
     ax.grid(axis="y", visible=False)
-    tripod_names = [", ".join(robot.LEG_NAMES[leg] for leg in t) for t in gait_measures.TRIPODS]
+    set_names = [", ".join(mantis.leg_names[leg] for leg in s) for s in mantis.alternating_sets]
+    noun = "tripod" if legs == robot.SIX_LEGS else "set"
     handles = [
-        Patch(color=gait_measures.TRIPOD_COLOURS[i], label=f"tripod {'AB'[i]} ({tripod_names[i]})")
+        Patch(color=gait_measures.SET_COLOURS[i], label=f"{noun} {'AB'[i]} ({set_names[i]})")
         for i in range(2)
     ]
     if disabled is not None:
         handles.append(Patch(facecolor=DISABLED_COLOUR, hatch="//", label="disabled leg"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
-    index = row["tripod_index"]
-    index_text = f"tripod index {index:.2f}" if np.isfinite(index) else "tripod index -- (short)"
+    index = row[gait_measures.ALTERNATION_COLUMN]
+    name = "tripod index" if legs == robot.SIX_LEGS else "alternation index"
+    index_text = f"{name} {index:.2f}" if np.isfinite(index) else f"{name} -- (short)"
     ended = row.get("ended", "window")
     ending = "" if ended in ("window", None) or pd.isna(ended) else f"; ended early: {ended}"
     fig.suptitle(
         f"{labels.setting_label(_setting(row))}, {row['scale']}, {row['strategy']}, "
-        f"{labels.condition_label(row['ablate'])}, seed {row['seed']}\n"
+        f"{labels.condition_label(row['ablate'], legs)}, seed {row['seed']}\n"
         f"fitness {row['fitness']:.2f} m, {index_text}, duty factor "
         f"{row['mean_duty_factor']:.2f}{ending}",
         fontsize="medium",

@@ -70,7 +70,7 @@ def write_summary(
     the runs in the canonical order (``run_order.run_rank``), however they were read."""
 
     def rank(row: pd.Series) -> tuple:
-        setting = (str(row["engine"]), str(row[FITNESS_NAME]))
+        setting = (str(row["engine"]), str(row[FITNESS_NAME]), labels.legs_of(row))
         return labels.setting_rank(setting), run_order.run_rank(
             row["strategy"], row["ablate"], row["seed"]
         )

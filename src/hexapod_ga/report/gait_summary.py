@@ -58,6 +58,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from hexapod_ga.config import robot  # noqa: E402
 from hexapod_ga.replay import gait_measures  # noqa: E402
 from hexapod_ga.report import labels, output  # noqa: E402
 from hexapod_ga.report.footfalls import FITNESS_NAME, write_footfall_figures  # noqa: E402
@@ -83,18 +84,29 @@ FALL_MEASURES: tuple[tuple[str, str, str], ...] = (
     ("fell", r"fell", "{}"),
 )
 # -- the table ----------------------------------------------------------------------------
-SETTING_COLUMNS = ("engine", FITNESS_NAME)
+SETTING_COLUMNS = ("engine", FITNESS_NAME, "legs")  # a frame without `legs` is six-legged
 
 
-def _settings(frame: pd.DataFrame) -> list[tuple[str, str]]:
-    """The (engine, fitness) pairs of a frame, PyBullet first, then the paper's fitness first."""
-    pairs = {tuple(map(str, pair)) for pair in frame[list(SETTING_COLUMNS)].to_numpy()}
-    return sorted(pairs, key=labels.setting_rank)
+def _legs(frame: pd.DataFrame) -> pd.Series:
+    """Each row's leg count, as a setting names it (``"6"`` where the frame names none)."""
+    if "legs" not in frame:
+        return pd.Series(labels.SIX_LEGS, index=frame.index)
+    return frame["legs"].map(lambda legs: labels.legs_of({"legs": legs}))
 
 
-def _of_setting(frame: pd.DataFrame, setting: tuple[str, str]) -> pd.DataFrame:
-    engine, fitness = setting
-    return frame[(frame["engine"] == engine) & (frame[FITNESS_NAME] == fitness)]
+def _settings(frame: pd.DataFrame) -> list[tuple[str, str, str]]:
+    """The (engine, fitness, legs) of a frame, PyBullet first, then the paper's fitness first,
+    then by leg count."""
+    engines, fitnesses = frame["engine"].astype(str), frame[FITNESS_NAME].astype(str)
+    triples = set(zip(engines, fitnesses, _legs(frame), strict=True))
+    return sorted(triples, key=labels.setting_rank)
+
+
+def _of_setting(frame: pd.DataFrame, setting: tuple[str, str, str]) -> pd.DataFrame:
+    engine, fitness, legs = setting
+    return frame[
+        (frame["engine"] == engine) & (frame[FITNESS_NAME] == fitness) & (_legs(frame) == legs)
+    ]
 
 
 def _fall_columns(frame: pd.DataFrame) -> list[str]:
@@ -119,8 +131,10 @@ def summary(frame: pd.DataFrame) -> pd.DataFrame:
                 runs = of_setting[chosen]
                 if runs.empty:
                     continue
+                # `legs` only where a frame names it: a six-legged summary keeps its columns
+                named = SETTING_COLUMNS if "legs" in frame else SETTING_COLUMNS[:2]
                 row: dict[str, object] = {
-                    **dict(zip(SETTING_COLUMNS, setting, strict=True)),
+                    **dict(zip(named, setting, strict=False)),
                     "ablate": ablate,
                     "strategy": strategy,
                     "seeds": int(runs["seed"].nunique()),
@@ -171,7 +185,7 @@ def _tabular(
             name = labels.setting_label(dict(zip(labels.SETTING_AXES, setting, strict=True)), axes)
             body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{\textbf{{{name}}}}} \\")
         for ablate in labels.ordered(of_setting["ablate"], labels.CONDITIONS):
-            cells = [labels.condition_label(ablate)]
+            cells = [labels.condition_label(ablate, setting[2])]
             for strategy in strategies:
                 chosen = (of_setting["ablate"] == ablate) & (of_setting["strategy"] == strategy)
                 match = of_setting[chosen]
@@ -224,6 +238,28 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
     )
 
 
+def _index_text(legs: pd.Series) -> str:
+    """The caption's words on $T$: the tripod index on six legs, the alternation index with
+    each leg count's sets otherwise (docs/gaits.md)."""
+    if set(legs) == {labels.SIX_LEGS}:
+        return (
+            "tripod index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} "
+            "alternate exactly; 0: no tripod, e.g.\\ all legs in phase or no rhythm;"
+        )
+    sets = "; ".join(
+        " and ".join(
+            "\\{" + ", ".join(mantis.leg_names[leg] for leg in one) + "\\}"
+            for one in mantis.alternating_sets
+        )
+        + f" on {mantis.legs} legs"
+        for mantis in (robot.mantis(int(n)) for n in sorted(set(legs), key=int))
+    )
+    return (
+        f"alternation index $T$ (1: the alternating sets {sets} alternate exactly; 0: no "
+        "alternation, e.g.\\ all legs in phase or no rhythm;"
+    )
+
+
 def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
     settings = [dict(zip(labels.SETTING_AXES, s, strict=True)) for s in _settings(frame)]
     engines = labels.ordered(frame["engine"], labels.ENGINES)
@@ -237,9 +273,9 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
     if (frame["duration"] < full).any():
         windows += " (a gait that fell is measured up to its fall)"
     text = (
-        "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the tripod "
-        "index $T$ (1: the tripods \\{RP, RA, LM\\} and \\{RM, LP, LA\\} alternate exactly; 0: "
-        "no tripod, e.g.\\ all legs in phase or no rhythm; -- where the window holds fewer than "
+        "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the "
+        + _index_text(_legs(frame))
+        + " -- where the window holds fewer than "
         f"{gait_measures.MIN_CYCLES:g} CPG cycles), the mean duty factor $\\beta$ (fraction of the "
         "window a working foot is on the ground) and the stride frequency $f_s$ (Hz, from "
         "touchdown intervals; -- if no leg stepped twice), both means over seeds. A disabled "

@@ -2,14 +2,16 @@
 table.
 
 A condition is the ``ablate`` value of a run: ``"none"`` or the index of the disabled leg as a
-string, ``"0"`` to ``"5"``. Legs are named by :func:`hexapod_ga.config.robot.leg_label` only.
+string, ``"0"`` to ``"5"`` on six legs. Legs are named by
+``hexapod_ga.config.robot.Mantis.leg_label`` only, of the robot with the setting's leg count.
 Engines
 are ``hexapod_ga.config.settings.Engine`` values, PyBullet (the reference) first; fitnesses are
 ``hexapod_ga.config.settings.FitnessName`` values, the paper's first.
 
 A *setting* is one summary's place on the sweep's axes other than strategy, condition and seed:
-its engine and its fitness (:data:`SETTING_AXES`). The report compares the strategies under each
-setting side by side when the sweep has more than one.
+its engine, its fitness and its robot's leg count (:data:`SETTING_AXES`; a summary, a run's
+manifest or a gait row that names no leg count is of the six-legged Mantis). The report
+compares the strategies under each setting side by side when the sweep has more than one.
 """
 
 from __future__ import annotations
@@ -27,9 +29,15 @@ FITNESSES: tuple[str, ...] = choices.FITNESSES
 FITNESS_NAMES: dict[str, str] = {"paper": "paper fitness", "walking": "walking fitness"}
 # The axes of a setting, in the order the report sorts and names them, with their canonical
 # order, their labels, and their plural in file names (engines-final-best, fitnesses-...).
-SETTING_AXES: tuple[str, ...] = ("engine", "fitness")
-AXIS_ORDER: dict[str, tuple[str, ...]] = {"engine": ENGINES, "fitness": FITNESSES}
-AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses"}
+SETTING_AXES: tuple[str, ...] = ("engine", "fitness", "legs")
+LEG_COUNTS: tuple[str, ...] = tuple(str(legs) for legs in choices.LEG_COUNTS)
+SIX_LEGS = str(robot.SIX_LEGS)  # the leg count of a summary or a row that names none
+AXIS_ORDER: dict[str, tuple[str, ...]] = {
+    "engine": ENGINES,
+    "fitness": FITNESSES,
+    "legs": LEG_COUNTS,
+}
+AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses", "legs": "legs"}
 # Every registered strategy, in its report order (hexapod_ga.evolve.strategies).
 STRATEGIES: tuple[str, ...] = tuple(_REGISTRY)
 # The x axis of every curve: strategies with generations of different sizes line up.
@@ -50,14 +58,35 @@ def fitness_label(fitness: str) -> str:
     return FITNESS_NAMES.get(fitness, f"{fitness} fitness")
 
 
+def legs_label(legs: str) -> str:
+    """``"8 legs"``."""
+    return f"{legs} legs"
+
+
 def axis_label(axis: str, value: str) -> str:
-    """One axis of a setting as the report writes it: ``"MuJoCo"``, ``"walking fitness"``."""
-    return {"engine": engine_label, "fitness": fitness_label}[axis](value)
+    """One axis of a setting as the report writes it: ``"MuJoCo"``, ``"walking fitness"``,
+    ``"8 legs"``."""
+    return {"engine": engine_label, "fitness": fitness_label, "legs": legs_label}[axis](value)
+
+
+def legs_of(meta: dict[str, Any]) -> str:
+    """The leg count of a summary's ``meta.json`` or a run's row, ``"6"`` where it names none."""
+    legs = meta.get("legs", SIX_LEGS)
+    return SIX_LEGS if legs is None or legs != legs else str(int(legs))  # NaN: a six-legged row
 
 
 def setting(meta: dict[str, Any]) -> tuple[str, ...]:
-    """A summary's setting, ``(engine, fitness)``, from its ``meta.json``."""
-    return tuple(str(meta[axis]) for axis in SETTING_AXES)
+    """A summary's setting, ``(engine, fitness, legs)``, from its ``meta.json``."""
+    return (str(meta["engine"]), str(meta["fitness"]), legs_of(meta))
+
+
+def setting_folder(meta: dict[str, Any]) -> tuple[str, ...]:
+    """The folders of a setting's figures: ``("pybullet", "paper")``, with ``"legs-8"`` after
+    them for a robot other than the six-legged one (whose figures keep their folders)."""
+    legs = legs_of(meta)
+    return (str(meta["engine"]), str(meta["fitness"])) + (
+        () if legs == SIX_LEGS else (f"legs-{legs}",)
+    )
 
 
 def setting_rank(values: tuple[str, ...]) -> tuple[int, ...]:
@@ -74,16 +103,20 @@ def varying_axes(metas: Iterable[dict[str, Any]]) -> list[str]:
     return [axis for i, axis in enumerate(SETTING_AXES) if len({s[i] for s in settings}) > 1]
 
 
-def setting_label(meta: dict[str, Any], axes: Iterable[str] = SETTING_AXES) -> str:
-    """``"PyBullet, walking fitness"``, or only the named axes (``"walking fitness"``)."""
-    return ", ".join(axis_label(axis, str(meta[axis])) for axis in axes)
+def setting_label(meta: dict[str, Any], axes: Iterable[str] | None = None) -> str:
+    """``"PyBullet, walking fitness"`` (``"PyBullet, walking fitness, 8 legs"`` for a robot other
+    than the six-legged Mantis), or only the named axes (``"walking fitness"``)."""
+    values = dict(zip(SETTING_AXES, setting(meta), strict=True))
+    if axes is None:
+        axes = [axis for axis in SETTING_AXES if axis != "legs" or values[axis] != SIX_LEGS]
+    return ", ".join(axis_label(axis, values[axis]) for axis in axes)
 
 
-def condition_label(ablate: str) -> str:
-    """``"all legs working"`` or ``"leg 2 (RA) disabled"``."""
+def condition_label(ablate: str, legs: int | str = robot.SIX_LEGS) -> str:
+    """``"all legs working"`` or ``"leg 2 (RA) disabled"`` (on the Mantis with ``legs`` legs)."""
     if ablate == "none":
         return "all legs working"
-    return f"{robot.leg_label(int(ablate))} disabled"
+    return f"{robot.mantis(int(legs)).leg_label(int(ablate))} disabled"
 
 
 def ordered(values: Iterable[str], order: tuple[str, ...]) -> list[str]:
@@ -109,6 +142,7 @@ def provenance(meta: dict[str, Any]) -> str:
         f"engine {meta['engine']}, fitness {meta['fitness']}, scale {meta['scale']}, "
         f"{seeds_text(meta['seeds'])}, "
         f"budget {meta['budget']:,} evaluations per run, window {meta['window']:g} s"
+        + ("" if legs_of(meta) == SIX_LEGS else f", {legs_label(legs_of(meta))}")
     )
 
 

@@ -45,7 +45,14 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
         layout="constrained",
     )
     for ax, ablate in zip(axes.flat, conditions, strict=False):
-        _panel(ax, fractions[fractions["ablate"] == ablate], ablate, order, strategies, palette)
+        _panel(
+            ax,
+            fractions[fractions["ablate"] == ablate],
+            labels.condition_label(ablate, labels.legs_of(meta)),
+            order,
+            strategies,
+            palette,
+        )
     for ax in list(axes.flat)[len(conditions) :]:
         ax.set_visible(False)
     fig.legend(
@@ -78,13 +85,13 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
     written = []
     with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
         for rows, meta in summaries:
-            folder = Path(out).joinpath(*labels.setting(meta))
+            folder = Path(out).joinpath(*labels.setting_folder(meta))
             folder.mkdir(parents=True, exist_ok=True)
             written += output.save_figure(robustness_figure(rows, meta), folder, FIGURE_STEM)
     return written
 
 
-def _panel(ax, one: pd.DataFrame, ablate: str, order, strategies, palette) -> None:
+def _panel(ax, one: pd.DataFrame, title: str, order, strategies, palette) -> None:
     """One condition's panel: a dot per run and a bar at the median, per family and strategy."""
     output.dots_and_bars(
         ax,
@@ -100,7 +107,7 @@ def _panel(ax, one: pd.DataFrame, ablate: str, order, strategies, palette) -> No
         markersize=14,
     )
     ax.axhline(1.0, color="grey", lw=0.8, ls="--", zorder=0)
-    ax.set_title(labels.condition_label(ablate), fontsize="medium")
+    ax.set_title(title, fontsize="medium")
     ax.set_xlabel("")
     ax.set_ylabel("fraction of own fitness kept")
     ax.tick_params(axis="x", labelsize="x-small")

@@ -56,6 +56,8 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from hexapod_ga.config.choices import LEG_COUNTS
+from hexapod_ga.config.settings import SIX_LEGS
 from hexapod_ga.replay import robustness_tests  # noqa: E402
 from hexapod_ga.report import aggregate, labels, output, run_order, stats  # noqa: E402
 from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
@@ -76,7 +78,13 @@ Summary = tuple[pd.DataFrame, dict]
 
 
 # -- the summary: every run read once -----------------------------------------------------
-def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = "paper") -> Summary:
+def summarise(
+    run_dirs: Sequence[Path],
+    scale: str,
+    engine: str,
+    fitness: str = "paper",
+    legs: int = SIX_LEGS,
+) -> Summary:
     """Every run's ``robustness.parquet`` and manifest, read once.
 
     Raises:
@@ -84,7 +92,7 @@ def summarise(run_dirs: Sequence[Path], scale: str, engine: str, fitness: str = 
             on a shared setting (``aggregate.check_runs``), or its tests name another run.
     """
     runs = [aggregate.open_run(Path(p)) for p in run_dirs]
-    shared = aggregate.check_runs(runs, scale, engine, fitness)
+    shared = aggregate.check_runs(runs, scale, engine, fitness, legs)
     frames = []
     for run in run_order.sorted_runs(runs):
         path = run.path / layout.ROBUSTNESS
@@ -307,6 +315,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument("--engine", choices=labels.ENGINES, help="the runs' engine")
     parser.add_argument("--fitness", default="paper", help="the runs' fitness (fitness.name)")
     parser.add_argument("--scale", help="the runs' scale")
+    parser.add_argument(
+        "--legs", type=int, default=SIX_LEGS, choices=LEG_COUNTS, help="the runs' robot.legs"
+    )
     parser.add_argument("--summary-out", nargs=2, type=Path, metavar=("PARQUET", "META"))
     parser.add_argument(
         "--summary-in",
@@ -326,7 +337,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         if not (args.summary_out and args.engine and args.scale):
             parser.error("run folders need --engine, --scale and --summary-out PARQUET META")
         try:
-            summary = summarise(args.runs, args.scale, args.engine, args.fitness)
+            summary = summarise(args.runs, args.scale, args.engine, args.fitness, args.legs)
         except aggregate.AggregationError as error:
             parser.exit(1, f"robustness summary: {error}\n")
         write_summary(summary, *args.summary_out)

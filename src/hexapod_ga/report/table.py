@@ -115,6 +115,8 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
         add_comparison_columns(head1, head2, rules, first=2 + 2 * len(strategies))
 
     axes = labels.varying_axes(metas)
+    # each row names its legs by its setting's robot
+    parts = [(table.assign(legs=labels.legs_of(meta)), meta) for table, meta in parts]
     body = output.block_rows(
         parts,
         heading=lambda meta: _setting_heading(meta, axes),
@@ -140,7 +142,7 @@ def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list
     means = {s: output.fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
     shown = [float(m) for m in means.values() if m is not None]
     best = max(shown) if shown else None
-    cells = [labels.condition_label(row["ablate"])]
+    cells = [labels.condition_label(row["ablate"], row["legs"])]
     for s in strategies:
         sd = row.get(f"{s}_sd", np.nan)
         cells.append(

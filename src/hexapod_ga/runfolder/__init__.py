@@ -28,7 +28,7 @@ from hexapod_ga.runfolder.atomic import (
     read_json,
     read_pickle,
 )
-from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal, evaluations_frame, journal_records
+from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_dtype, journal_records
 from hexapod_ga.runfolder.layout import (
     BEST,
     CHECKPOINT,
@@ -56,7 +56,6 @@ __all__ = [
     "GAIT_PARQUET",
     "GENERATIONS",
     "JOURNAL",
-    "JOURNAL_DTYPE",
     "LOCK",
     "MANIFEST",
     "RECORDING",
@@ -73,6 +72,7 @@ __all__ = [
     "atomic_write_table",
     "check_writable",
     "evaluations_frame",
+    "journal_dtype",
     "journal_records",
     "new_manifest",
     "now",

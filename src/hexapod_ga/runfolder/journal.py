@@ -21,25 +21,34 @@ from hexapod_ga.runfolder.layout import CHECKPOINT
 if TYPE_CHECKING:
     import pandas as pd
 
-JOURNAL_DTYPE = np.dtype(
-    [
-        ("evaluation", "<i8"),
-        ("generation", "<i8"),
-        ("scored_leg", "<i8"),
-        ("fitness", "<f8"),
-        ("genome", "<f8", (robot.GENOME_SIZE,)),
-        ("ending", "<i1"),  # hexapod_ga.sim.Ending.code
-        ("end_step", "<i4"),  # window steps simulated
-        ("reused", "?"),  # the fitness of an earlier, bit-identical gait of the run, not simulated
-    ]
-)
+
+def journal_dtype(legs: int = robot.SIX_LEGS) -> np.dtype:
+    """One evaluation's record in the journal of a run of the Mantis with ``legs`` legs."""
+    return np.dtype(
+        [
+            ("evaluation", "<i8"),
+            ("generation", "<i8"),
+            ("scored_leg", "<i8"),
+            ("fitness", "<f8"),
+            ("genome", "<f8", (robot.mantis(legs).genome_size,)),
+            ("ending", "<i1"),  # hexapod_ga.sim.Ending.code
+            ("end_step", "<i4"),  # window steps simulated
+            ("reused", "?"),  # the fitness of an earlier, bit-identical gait, not simulated
+        ]
+    )
 
 
 class Journal:
-    """Append-only fixed-size records of evaluations, committed by the checkpoint's count."""
+    """Append-only fixed-size records of evaluations, committed by the checkpoint's count.
 
-    def __init__(self, path: Path) -> None:
+    Args:
+        path: the journal's file.
+        legs: the leg count of the run's robot, which fixes a record's size.
+    """
+
+    def __init__(self, path: Path, legs: int = robot.SIX_LEGS) -> None:
         self.path = Path(path)
+        self.dtype = journal_dtype(legs)
 
     def truncate(self, n_records: int) -> None:
         """Keep the first ``n_records`` (creating the file if needed), drop anything after.
@@ -56,28 +65,28 @@ class Journal:
             self.path.touch()
             return
         size = self.path.stat().st_size
-        if size < n_records * JOURNAL_DTYPE.itemsize:
+        if size < n_records * self.dtype.itemsize:
             raise DamagedRunFile(
                 self.path,
-                f"cut short: {size // JOURNAL_DTYPE.itemsize} whole records where {CHECKPOINT} "
+                f"cut short: {size // self.dtype.itemsize} whole records where {CHECKPOINT} "
                 f"counts {n_records}",
             )
-        committed = np.fromfile(self.path, dtype=JOURNAL_DTYPE, count=n_records)
+        committed = np.fromfile(self.path, dtype=self.dtype, count=n_records)
         if not np.array_equal(committed["evaluation"], np.arange(n_records)):
             raise DamagedRunFile(
                 self.path, f"its records are not the evaluations 0-{n_records - 1} in order"
             )
         # whatever a crash left beyond the checkpoint's count was never committed: drop it
-        os.truncate(self.path, n_records * JOURNAL_DTYPE.itemsize)
+        os.truncate(self.path, n_records * self.dtype.itemsize)
 
     def append(self, records: np.ndarray) -> None:
         with open(self.path, "ab") as f:
-            f.write(records.astype(JOURNAL_DTYPE, copy=False).tobytes())
+            f.write(records.astype(self.dtype, copy=False).tobytes())
             f.flush()
             os.fsync(f.fileno())
 
     def read(self) -> np.ndarray:
-        return np.fromfile(self.path, dtype=JOURNAL_DTYPE)
+        return np.fromfile(self.path, dtype=self.dtype)
 
     def remove(self) -> None:
         with contextlib.suppress(FileNotFoundError):
@@ -94,14 +103,16 @@ def journal_records(
     end_step,
     reused,
 ) -> np.ndarray:
-    """One batch's journal records; ``ending`` as ``Ending.code`` integers."""
+    """One batch's journal records; ``genomes`` ``(n, N, 3, 3)``, ``ending`` as ``Ending.code``
+    integers."""
     n = len(fitness)
-    rec = np.empty(n, dtype=JOURNAL_DTYPE)
+    genomes = np.asarray(genomes)
+    rec = np.empty(n, dtype=journal_dtype(genomes.shape[1]))
     rec["evaluation"] = np.arange(first_evaluation, first_evaluation + n)
     rec["generation"] = generation
     rec["scored_leg"] = scored_leg
     rec["fitness"] = fitness
-    rec["genome"] = np.asarray(genomes).reshape(n, robot.GENOME_SIZE)
+    rec["genome"] = genomes.reshape(n, -1)
     rec["ending"] = ending
     rec["end_step"] = end_step
     rec["reused"] = reused
@@ -109,7 +120,12 @@ def journal_records(
 
 
 def evaluations_frame(
-    records: np.ndarray, strategy: str, ablate: str, seed: int, effective_generation: int
+    records: np.ndarray,
+    strategy: str,
+    ablate: str,
+    seed: int,
+    effective_generation: int,
+    mantis: robot.Mantis | None = None,
 ) -> pd.DataFrame:
     """The ``evaluations.parquet`` table from journal records.
 
@@ -131,7 +147,8 @@ def evaluations_frame(
         "scored_leg": records["scored_leg"],
     }
     genome = records["genome"]
-    for i, name in enumerate(robot.genome_column_names()):
+    mantis = robot.mantis() if mantis is None else mantis
+    for i, name in enumerate(mantis.genome_column_names()):
         columns[name] = genome[:, i]
     frame = pd.DataFrame(columns)
     frame["strategy"] = strategy

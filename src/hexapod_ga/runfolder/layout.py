@@ -28,7 +28,7 @@ from __future__ import annotations
 from typing import Any
 
 from hexapod_ga.config import settings
-from hexapod_ga.config.settings import Engine, FitnessName, RunConfig
+from hexapod_ga.config.settings import SIX_LEGS, Engine, FitnessName, RunConfig
 
 EVALUATIONS = "evaluations.parquet"
 GENERATIONS = "generations.parquet"
@@ -67,8 +67,10 @@ IDENTITY_COLUMNS: tuple[str, ...] = ("engine", FITNESS_NAME, "scale", "strategy"
 
 
 def run_identity(cfg: RunConfig) -> dict[str, Any]:
-    """engine, fitness_name, scale, strategy, ablate, seed of a run, as its tables store them."""
-    return {
+    """engine, fitness_name, scale, strategy, ablate, seed of a run, as its tables store them;
+    and ``legs`` after them for a robot other than the six-legged Mantis (a row without it is
+    six-legged, so a six-legged run's tables are those it had before the leg count was a key)."""
+    identity: dict[str, Any] = {
         "engine": Engine(cfg.sim.engine).value,
         FITNESS_NAME: FitnessName(cfg.fitness.name).value,
         "scale": str(cfg.scale),
@@ -76,3 +78,6 @@ def run_identity(cfg: RunConfig) -> dict[str, Any]:
         "ablate": str(cfg.ablate),
         "seed": int(cfg.seed),
     }
+    if cfg.robot.legs != SIX_LEGS:
+        identity["legs"] = int(cfg.robot.legs)
+    return identity

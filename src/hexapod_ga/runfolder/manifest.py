@@ -62,7 +62,8 @@ NOT_RESULT_CODE = ("report",)
 
 def code_hash() -> str:
     """SHA-256 of the code that decides a run's result: every ``.py`` file of the package (its
-    path in the package and its bytes, in path order) but the report's, and the robot's URDF.
+    path in the package and its bytes, in path order) but the report's, and the robot's URDFs
+    (the six-legged Mantis's, then the other leg counts').
     Runs with the same code hash, config and environment lock give the same numbers; joining
     pieces of a sweep (``hexapod_ga.report.pieces``) compares it."""
     package = Path(__file__).resolve().parents[1]
@@ -75,7 +76,9 @@ def code_hash() -> str:
     for path in files:
         digest.update(path.relative_to(package).as_posix().encode() + b"\0")
         digest.update(hashlib.sha256(path.read_bytes()).digest())
-    digest.update(b"urdf\0" + hashlib.sha256(robot.URDF_PATH.read_bytes()).digest())
+    for legs in sorted(robot.LEG_COUNTS, key=lambda n: n != robot.SIX_LEGS):
+        urdf = robot.mantis(legs).urdf_path
+        digest.update(b"urdf\0" + hashlib.sha256(urdf.read_bytes()).digest())
     return digest.hexdigest()
 
 

@@ -91,13 +91,15 @@ _CONES = {
 }
 
 
-def build_model(sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> mujoco.MjModel:
+def build_model(
+    sim: SimConfig, mantis: robot.Mantis, urdf_path: Path | str | None = None
+) -> mujoco.MjModel:
     """Compile the Mantis for MuJoCo from the URDF, with the floor and the motors added.
 
     Raises:
         FileNotFoundError: the URDF is missing.
     """
-    urdf_path = Path(urdf_path)
+    urdf_path = Path(mantis.urdf_path if urdf_path is None else urdf_path)
     if not urdf_path.is_file():
         raise FileNotFoundError(f"robot model not found: {urdf_path} (expected a URDF file)")
     mj = sim.mujoco
@@ -132,9 +134,9 @@ def build_model(sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> mujo
         **contact,
     )
     kv = mj.motor_damping
-    for leg in range(robot.N_LEGS):
+    for leg in range(mantis.legs):
         for joint in range(robot.N_JOINTS_PER_LEG):
-            name = robot.joint_name(leg, joint)
+            name = mantis.joint_name(leg, joint)
             spec.joint(name).armature = mj.armature
             spec.add_actuator(
                 name=name,
@@ -156,37 +158,41 @@ class MujocoSimulator(Simulator):
 
     Args:
         sim: physics settings (``sim.mujoco`` for MuJoCo's own).
-        urdf_path: the robot model.
+        mantis: the robot.
+        urdf_path: its model (``mantis.urdf_path`` by default).
 
     Raises:
         FileNotFoundError: the URDF is missing.
         ValueError: ``sim.mujoco.timestep`` does not divide the control step.
     """
 
-    def __init__(self, sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> None:
+    def __init__(
+        self, sim: SimConfig, mantis: robot.Mantis, urdf_path: Path | str | None = None
+    ) -> None:
         self.sim = sim
+        self.mantis = mantis
         self.substeps = check_substeps("sim.mujoco.timestep", sim.mujoco.timestep, sim.control_step)
-        self.model = build_model(sim, urdf_path)
+        self.model = build_model(sim, mantis, urdf_path)
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.body = m.body(BODY).id
         # Actuators, joints' qpos/qvel addresses, in the project's joint order
         # (hexapod_ga.config.robot).
         names = [
-            robot.joint_name(leg, joint)
-            for leg in range(robot.N_LEGS)
+            mantis.joint_name(leg, joint)
+            for leg in range(mantis.legs)
             for joint in range(robot.N_JOINTS_PER_LEG)
         ]
         self.actuators = np.array([m.actuator(n).id for n in names])
         self.qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in names])
         self.qvel = np.array([m.jnt_dofadr[m.joint(n).id] for n in names])
-        if not np.array_equal(self.actuators, np.arange(robot.N_JOINTS)):
+        if not np.array_equal(self.actuators, np.arange(mantis.n_joints)):
             raise RuntimeError("MuJoCo actuators are not in the project's joint order")
         self.rated_torque = m.actuator_forcerange[:, 1].copy()
         # Links in URDF joint order, as PyBullet numbers them: every non-root body but the world.
         self.links = np.array([b for b in range(m.nbody) if b not in (0, self.body)])
         self.link_names: tuple[str, ...] = tuple(m.body(b).name for b in self.links)
-        self.feet = np.array([m.body(f"{name}_foot_link").id for name in robot.LEG_NAMES])
+        self.feet = np.array([m.body(f"{name}_foot_link").id for name in mantis.leg_names])
         # A body's index among the links (as contact checks name them); the root body is -1.
         self._link_of_body = {int(b): i for i, b in enumerate(self.links)}
         self._link_of_body[self.body] = -1
@@ -206,7 +212,7 @@ class MujocoSimulator(Simulator):
         """Put the robot in the standing pose with its feet on the ground, and let it settle."""
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
-        pose = robot.STANDING_POSE.reshape(-1)
+        pose = self.mantis.standing_pose.reshape(-1)
         d.qpos[self.qpos] = pose
         d.qpos[0:3] = [0.0, 0.0, DROP_HEIGHT]
         mujoco.mj_kinematics(m, d)
@@ -216,7 +222,8 @@ class MujocoSimulator(Simulator):
         mujoco.mj_forward(m, d)
         n_settle = int(round(self.sim.settle_time / self.sim.control_step))
         hold = np.tile(pose, (n_settle, 1))
-        self._play(MotorPlan(hold, np.tile(robot.JOINT_MAX_TORQUE, robot.N_LEGS), 0), False)
+        torque = np.tile(robot.JOINT_MAX_TORQUE, self.mantis.legs)
+        self._play(MotorPlan(hold, torque, 0), False)
 
     # -- properties ----------------------------------------------------------------------
     def total_mass(self) -> float:
@@ -224,15 +231,16 @@ class MujocoSimulator(Simulator):
         return float(self.model.body_mass.sum())
 
     def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
-        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
+        """(N, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
         mujoco.mj_kinematics(self.model, self.data)
         joints = [
-            self.model.joint(robot.joint_name(leg, leg_joint)).id for leg in range(robot.N_LEGS)
+            self.model.joint(self.mantis.joint_name(leg, leg_joint)).id
+            for leg in range(self.mantis.legs)
         ]
         return self.data.xanchor[joints].copy()
 
     def set_joint_angles(self, angles: np.ndarray) -> None:
-        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+        """Pose the joints at (N, 3) angles (rad), at rest, in the current state (for checks)."""
         self.data.qpos[self.qpos] = np.asarray(angles).reshape(-1)
         self.data.qvel[self.qvel] = 0.0
         mujoco.mj_kinematics(self.model, self.data)
@@ -335,7 +343,7 @@ class _Recorder(TraceBuffer):
     """Collects the traces of one rollout (only used when traces are asked for)."""
 
     def __init__(self, sim: MujocoSimulator, n: int) -> None:
-        super().__init__(n, len(sim.links), sim.sim.control_step)
+        super().__init__(n, len(sim.links), sim.sim.control_step, sim.mantis.legs)
         self.sim = sim
 
     def sample(self, w: int, target: np.ndarray) -> None:

@@ -49,14 +49,18 @@ class PyBulletSimulator(Simulator):
 
     Args:
         sim: physics settings.
-        urdf_path: the robot model.
+        mantis: the robot.
+        urdf_path: its model (``mantis.urdf_path`` by default).
 
     Raises:
         FileNotFoundError: the URDF is missing.
     """
 
-    def __init__(self, sim: SimConfig, urdf_path: Path | str = robot.URDF_PATH) -> None:
-        urdf_path = Path(urdf_path)
+    def __init__(
+        self, sim: SimConfig, mantis: robot.Mantis, urdf_path: Path | str | None = None
+    ) -> None:
+        urdf_path = Path(mantis.urdf_path if urdf_path is None else urdf_path)
+        self.mantis = mantis
         if not urdf_path.is_file():
             raise FileNotFoundError(f"robot model not found: {urdf_path} (expected a URDF file)")
         self.sim = sim
@@ -95,11 +99,11 @@ class PyBulletSimulator(Simulator):
             self.robot,
             self.joint_ids,
             p.VELOCITY_CONTROL,
-            forces=[0.0] * robot.N_JOINTS,
+            forces=[0.0] * mantis.n_joints,
             physicsClientId=cid,
         )
-        self._position_gains = [sim.motor_gain * sim.physics_step] * robot.N_JOINTS
-        self._velocity_gains = [1.0] * robot.N_JOINTS
+        self._position_gains = [sim.motor_gain * sim.physics_step] * mantis.n_joints
+        self._velocity_gains = [1.0] * mantis.n_joints
         self._stand()
         self.state = p.saveState(physicsClientId=cid)
 
@@ -113,17 +117,17 @@ class PyBulletSimulator(Simulator):
             by_name[info[1].decode()] = j
             link_names.append(info[12].decode())
         self.joint_ids = [
-            by_name[robot.joint_name(leg, joint)]
-            for leg in range(robot.N_LEGS)
+            by_name[self.mantis.joint_name(leg, joint)]
+            for leg in range(self.mantis.legs)
             for joint in range(robot.N_JOINTS_PER_LEG)
         ]
-        self.foot_links = [by_name[f"{name}_foot"] for name in robot.LEG_NAMES]
+        self.foot_links = [by_name[f"{name}_foot"] for name in self.mantis.leg_names]
         self.link_names: tuple[str, ...] = tuple(link_names)
 
     def _stand(self) -> None:
         """Put the robot in the standing pose with its feet on the ground, and let it settle."""
         cid = self.client
-        pose = robot.STANDING_POSE.reshape(-1)
+        pose = self.mantis.standing_pose.reshape(-1)
         for j, q in zip(self.joint_ids, pose, strict=True):
             p.resetJointState(self.robot, j, float(q), 0.0, physicsClientId=cid)
         p.resetBasePositionAndOrientation(
@@ -139,7 +143,8 @@ class PyBulletSimulator(Simulator):
         )
         n_settle = int(round(self.sim.settle_time / self.sim.control_step))
         hold = np.tile(pose, (n_settle, 1))
-        self._play(MotorPlan(hold, np.tile(robot.JOINT_MAX_TORQUE, robot.N_LEGS), 0), False)
+        torque = np.tile(robot.JOINT_MAX_TORQUE, self.mantis.legs)
+        self._play(MotorPlan(hold, torque, 0), False)
 
     # -- properties ----------------------------------------------------------------------
     def total_mass(self) -> float:
@@ -151,19 +156,19 @@ class PyBulletSimulator(Simulator):
         )
 
     def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
-        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state.
+        """(N, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state.
 
         A joint sits at the origin of its child link's frame.
         """
         cid = self.client
-        joints = [self.joint_ids[leg * robot.N_JOINTS_PER_LEG + leg_joint] for leg in range(6)]
+        joints = self.joint_ids[leg_joint :: robot.N_JOINTS_PER_LEG]
         states = p.getLinkStates(
             self.robot, joints, computeForwardKinematics=1, physicsClientId=cid
         )
         return np.asarray([s[4] for s in states])
 
     def set_joint_angles(self, angles: np.ndarray) -> None:
-        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+        """Pose the joints at (N, 3) angles (rad), at rest, in the current state (for checks)."""
         for j, q in zip(self.joint_ids, np.asarray(angles).reshape(-1), strict=True):
             p.resetJointState(self.robot, j, float(q), 0.0, physicsClientId=self.client)
 
@@ -240,7 +245,7 @@ class _Recorder(TraceBuffer):
     """Collects the traces of one rollout (only used when traces are asked for)."""
 
     def __init__(self, sim: Simulator, n: int) -> None:
-        super().__init__(n, len(sim.link_names), sim.sim.control_step)
+        super().__init__(n, len(sim.link_names), sim.sim.control_step, sim.mantis.legs)
         self.sim = sim
 
     def sample(self, w: int, target: list[float]) -> None:

@@ -154,9 +154,11 @@ class Simulator(ABC):
     """One engine holding the Mantis on flat ground, in its settled standing state.
 
     Attributes:
+        mantis: the robot (``hexapod_ga.config.robot.Mantis``): its legs, names and poses.
         link_names: names of the robot's links in the order of ``Traces.link_position``.
     """
 
+    mantis: robot.Mantis
     link_names: tuple[str, ...]
 
     def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
@@ -188,11 +190,11 @@ class Simulator(ABC):
 
     @abstractmethod
     def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
-        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
+        """(N, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
 
     @abstractmethod
     def set_joint_angles(self, angles: np.ndarray) -> None:
-        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+        """Pose the joints at (N, 3) angles (rad), at rest, in the current state (for checks)."""
 
     @abstractmethod
     def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
@@ -369,20 +371,21 @@ def tilt_deg(up_z):
 class TraceBuffer:
     """The arrays of one rollout's ``Traces``, filled step by step by an engine's recorder."""
 
-    def __init__(self, n: int, n_links: int, control_step: float) -> None:
+    def __init__(self, n: int, n_links: int, control_step: float, legs: int) -> None:
         self.control_step = control_step
-        self.commanded = np.empty((n, robot.N_JOINTS))
-        self.measured = np.empty((n, robot.N_JOINTS))
+        self.legs = legs
+        self.commanded = np.empty((n, legs * robot.N_JOINTS_PER_LEG))
+        self.measured = np.empty((n, legs * robot.N_JOINTS_PER_LEG))
         self.base_position = np.empty((n, 3))
         self.base_orientation = np.empty((n, 4))
-        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
+        self.foot_contact = np.zeros((n, legs), dtype=bool)
         self.link_position = np.empty((n, n_links, 3))
         self.link_orientation = np.empty((n, n_links, 4))
 
     def finish(self, n: int | None = None) -> Traces:
         """The traces of the first ``n`` steps (all by default): those that were simulated."""
         n = self.commanded.shape[0] if n is None else n
-        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
+        shape = (n, self.legs, robot.N_JOINTS_PER_LEG)
         return Traces(
             time=(np.arange(n) + 1) * self.control_step,
             commanded=self.commanded[:n].reshape(shape),

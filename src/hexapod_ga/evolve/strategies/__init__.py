@@ -40,14 +40,15 @@ Adding a strategy takes one module here and one file ``conf/strategy/<name>.yaml
             return self.population_size
 
         def _propose(self) -> Batch:  # may use self.rng; must not simulate
-            genomes = random_chromosomes((self.population_size, 6), self.ga.init, self.rng)
+            genomes = random_chromosomes((self.population_size, self.legs), self.ga.init, self.rng)
             return Batch(genomes, np.full(len(genomes), -1), self.generation)
 
         def _update(self, batch: Batch, fitness: np.ndarray) -> None:
             self.generation += 1
 
 with ``conf/strategy/random_search.yaml`` holding ``defaults: [random_search_schema, _self_]``.
-A disabled leg (``self.ablate``) must keep ``standing_chromosome(leg)`` in every asked genome.
+The robot has ``self.legs`` legs (``self.mantis``); a disabled leg (``self.ablate``) must keep
+``self.standing_chromosome(leg)`` in every asked genome.
 """
 
 from __future__ import annotations
@@ -57,6 +58,7 @@ import pkgutil
 
 import numpy as np
 
+from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 from hexapod_ga.evolve.strategies.strategy import (
     STRATEGIES,
@@ -95,14 +97,16 @@ def make_strategy(
     ga: GAConfig,
     ablate: int | None,
     rng: np.random.Generator,
+    legs: int = SIX_LEGS,
 ) -> Strategy:
     """Builds the strategy named by ``config.name``.
 
     Args:
         config: the strategy's config dataclass (e.g. ``DecentralizedConfig``).
         ga: the GA settings.
-        ablate: the disabled leg (0-5), or None for none.
+        ablate: the disabled leg (0 to ``legs`` - 1), or None for none.
         rng: the generator the strategy will own.
+        legs: the robot's leg count (``robot.legs``: 4, 6 or 8).
 
     Raises:
         ValueError: if no strategy of that name is registered.
@@ -112,4 +116,4 @@ def make_strategy(
     except KeyError:
         known = ", ".join(STRATEGIES)
         raise ValueError(f"unknown strategy {config.name!r}; known: {known}") from None
-    return cls(config, ga, ablate, rng)
+    return cls(config, ga, ablate, rng, legs)

@@ -1,6 +1,6 @@
 """The centralized baseline: one GA over whole gaits.
 
-One population of ``population_size`` whole genomes ``(6, 3, 3)``, roulette selection on the
+One population of ``population_size`` whole genomes ``(N, 3, 3)``, roulette selection on the
 gait's fitness and the same operators as the leg GAs, applied per leg chromosome: the uniform
 crossover mask has one entry per joint (18 per gait) and single-point mutation hits each leg
 chromosome once. A disabled leg keeps its standing chromosome and is left out of the operators.
@@ -14,14 +14,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 from hexapod_ga.evolve.operators import next_generation, random_chromosomes
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
     register_strategy,
-    standing_chromosome,
 )
 
 
@@ -35,7 +34,7 @@ class CentralizedGA(Strategy):
     """A single GA over whole gaits, ``population_size`` gaits per generation.
 
     Attributes:
-        population: ``(n, 6, 3, 3)`` genomes, asked in this order (elites first after the first
+        population: ``(n, N, 3, 3)`` genomes, asked in this order (elites first after the first
             generation).
     """
 
@@ -51,11 +50,12 @@ class CentralizedGA(Strategy):
         ga: GAConfig,
         ablate: int | None,
         rng: np.random.Generator,
+        legs: int = SIX_LEGS,
     ) -> None:
-        super().__init__(config, ga, ablate, rng)
-        self.population = random_chromosomes((self.population_size, N_LEGS), ga.init, rng)
+        super().__init__(config, ga, ablate, rng, legs)
+        self.population = random_chromosomes((self.population_size, self.legs), ga.init, rng)
         if self.ablate is not None:
-            self.population[:, self.ablate] = standing_chromosome(self.ablate)
+            self.population[:, self.ablate] = self.standing_chromosome(self.ablate)
 
     @property
     def evaluations_per_generation(self) -> int:

@@ -1,7 +1,7 @@
 """CMA-ES over whole gaits: the ``cma`` package's ask/tell, in the joint ranges.
 
-One search distribution over the numbers of every working leg (54, or 45 with a leg
-disabled), each number scaled into [0, 1] by its range: the amplitude in [0, half the joint's
+One search distribution over the numbers of every working leg (N x 9: 54 on six legs, or 45 with a
+leg disabled), each number scaled into [0, 1] by its range: the amplitude in [0, half the joint's
 range], the phase in [0, 2 pi], the offset in the joint's range (``robot.JOINT_LOWER`` ..
 ``JOINT_UPPER``). ``cma`` keeps the samples inside those bounds; the gait is then repaired as
 every strategy's is (``operators.repair``: a phase of 2 pi wraps to 0). A generation asks for
@@ -30,9 +30,9 @@ from hexapod_ga.config.robot import (
     CHROMOSOME_SHAPE,
     JOINT_LOWER,
     JOINT_UPPER,
-    N_LEGS,
     OFFSET,
     PHASE,
+    SIX_LEGS,
 )
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 from hexapod_ga.evolve.operators import random_chromosomes, repair
@@ -40,7 +40,6 @@ from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
     register_strategy,
-    standing_chromosome,
 )
 
 
@@ -76,14 +75,19 @@ class CMAES(Strategy):
     state_attributes: ClassVar[tuple[str, ...]] = ("es", "_numpy_state", "_asked")
 
     def __init__(
-        self, config: CmaesConfig, ga: GAConfig, ablate: int | None, rng: np.random.Generator
+        self,
+        config: CmaesConfig,
+        ga: GAConfig,
+        ablate: int | None,
+        rng: np.random.Generator,
+        legs: int = SIX_LEGS,
     ) -> None:
-        super().__init__(config, ga, ablate, rng)
+        super().__init__(config, ga, ablate, rng, legs)
         low, high = chromosome_bounds()
         legs = list(self.active_legs)
         self._low = np.broadcast_to(low, (len(legs), *CHROMOSOME_SHAPE)).reshape(-1)
         self._span = np.broadcast_to(high - low, (len(legs), *CHROMOSOME_SHAPE)).reshape(-1)
-        first = random_chromosomes(N_LEGS, ga.init, rng)[legs].reshape(-1)
+        first = random_chromosomes(self.legs, ga.init, rng)[legs].reshape(-1)
         samples = np.random.RandomState(int(rng.integers(2**32)))
         self._numpy_state = np.random.RandomState(int(rng.integers(2**32))).get_state()
         options = {
@@ -120,10 +124,10 @@ class CMAES(Strategy):
     def _propose(self) -> Batch:
         self._asked = np.array(self._drawing(self.es.ask))
         numbers = self._low + self._asked * self._span
-        genomes = np.empty((len(numbers), N_LEGS, *CHROMOSOME_SHAPE))
+        genomes = np.empty((len(numbers), self.legs, *CHROMOSOME_SHAPE))
         genomes[:, list(self.active_legs)] = numbers.reshape(len(numbers), -1, *CHROMOSOME_SHAPE)
         if self.ablate is not None:
-            genomes[:, self.ablate] = standing_chromosome(self.ablate)
+            genomes[:, self.ablate] = self.standing_chromosome(self.ablate)
         return Batch(repair(genomes), np.full(len(genomes), -1), self.generation)
 
     def _update(self, batch: Batch, fitness: np.ndarray) -> None:

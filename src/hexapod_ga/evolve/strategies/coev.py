@@ -1,14 +1,15 @@
 """Cooperative coevolution: each leg's individuals are flown with the other legs' collaborators.
 
-Six populations of leg chromosomes (a disabled leg's is skipped entirely). Every individual of an
-active leg is flown in a gait whose other legs are the current collaborators, one chromosome per
-leg; the individual's fitness is that gait's fitness. A generation therefore simulates
-``population_size`` gaits per active leg: 300, or 250 with a disabled leg.
+One population of leg chromosomes per leg, N in all (a disabled leg's is skipped entirely). Every
+individual of an active leg is flown in a gait whose other legs are the current collaborators, one
+chromosome per leg; the individual's fitness is that gait's fitness. A generation therefore
+simulates ``population_size`` gaits per active leg: N x 50 (300 on six legs, or 250 with a
+disabled leg).
 
 Collaborators (``CoevConfig.collaborators``):
 
 - ``previous`` [paper] "the highest-performing individuals from the previous generation": one
-  batch per generation holds all the gaits of every active leg (legs in order 0-5); after
+  batch per generation holds all the gaits of every active leg (legs in order 0 to N-1); after
   ``tell()`` each leg's collaborator becomes the best individual of its pass and every leg
   reproduces.
 - ``current`` [authors] legs in turn: one batch per active leg; after ``tell()`` for a leg, its
@@ -26,14 +27,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 from hexapod_ga.evolve.operators import next_generation, random_chromosomes
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
     register_strategy,
-    standing_chromosome,
 )
 
 
@@ -50,12 +50,12 @@ class CoevConfig(StrategyConfig):
 
 @register_strategy
 class CooperativeCoevolution(Strategy):
-    """Cooperative coevolution of six leg populations.
+    """Cooperative coevolution of N leg populations.
 
     Attributes:
-        populations: ``(6, n, 3, 3)`` leg chromosomes; a disabled leg's population holds its
+        populations: ``(N, n, 3, 3)`` leg chromosomes; a disabled leg's population holds its
             standing chromosome and never evolves.
-        collaborators: ``(6, 3, 3)`` the chromosome each leg contributes to the other legs'
+        collaborators: ``(N, 3, 3)`` the chromosome each leg contributes to the other legs'
             gaits; a disabled leg's is its standing chromosome.
     """
 
@@ -71,16 +71,17 @@ class CooperativeCoevolution(Strategy):
         ga: GAConfig,
         ablate: int | None,
         rng: np.random.Generator,
+        legs: int = SIX_LEGS,
     ) -> None:
-        super().__init__(config, ga, ablate, rng)
+        super().__init__(config, ga, ablate, rng, legs)
         self.collaborator_mode = Collaborators(config.collaborators)
         n = self.population_size
-        self.populations = random_chromosomes((N_LEGS, n), ga.init, rng)
-        first = rng.integers(0, n, size=N_LEGS)
-        self.collaborators = self.populations[np.arange(N_LEGS), first]
+        self.populations = random_chromosomes((self.legs, n), ga.init, rng)
+        first = rng.integers(0, n, size=self.legs)
+        self.collaborators = self.populations[np.arange(self.legs), first]
         if self.ablate is not None:
-            self.populations[self.ablate] = standing_chromosome(self.ablate)
-            self.collaborators[self.ablate] = standing_chromosome(self.ablate)
+            self.populations[self.ablate] = self.standing_chromosome(self.ablate)
+            self.collaborators[self.ablate] = self.standing_chromosome(self.ablate)
         # Index into active_legs of the leg flown next (``current`` mode only).
         self._leg_cursor = 0
 
@@ -97,7 +98,7 @@ class CooperativeCoevolution(Strategy):
         n = self.population_size
         legs = self._legs_to_fly()
         genomes = np.broadcast_to(self.collaborators, (len(legs), n, *self.collaborators.shape))
-        genomes = genomes.copy()  # (legs, n, 6, 3, 3)
+        genomes = genomes.copy()  # (legs, n, N, 3, 3)
         for block, leg in enumerate(legs):
             genomes[block, :, leg] = self.populations[leg]
         return Batch(

@@ -1,6 +1,6 @@
 """Decentralized evolution (the paper's method): one GA per leg, credited with the gait's fitness.
 
-Six populations of leg chromosomes evolve on their own. Each generation forms
+One population of leg chromosomes per leg (N in all) evolves on its own. Each generation forms
 ``population_size`` gaits by taking one individual from every leg's population; every leg's
 individual in a gait receives that gait's fitness, and each active leg's population then
 reproduces with :func:`hexapod_ga.evolve.operators.next_generation`. No leg sees another leg's
@@ -23,14 +23,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import N_LEGS
+from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 from hexapod_ga.evolve.operators import next_generation, random_chromosomes
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
     register_strategy,
-    standing_chromosome,
 )
 
 
@@ -47,10 +46,10 @@ class DecentralizedConfig(StrategyConfig):
 
 @register_strategy
 class DecentralizedGA(Strategy):
-    """Six independent leg GAs evaluated together, ``population_size`` gaits per generation.
+    """N independent leg GAs evaluated together, ``population_size`` gaits per generation.
 
     Attributes:
-        populations: ``(6, n, 3, 3)`` leg chromosomes; a disabled leg's population holds its
+        populations: ``(N, n, 3, 3)`` leg chromosomes; a disabled leg's population holds its
             standing chromosome and never evolves.
     """
 
@@ -66,14 +65,15 @@ class DecentralizedGA(Strategy):
         ga: GAConfig,
         ablate: int | None,
         rng: np.random.Generator,
+        legs: int = SIX_LEGS,
     ) -> None:
-        super().__init__(config, ga, ablate, rng)
+        super().__init__(config, ga, ablate, rng, legs)
         self.pairing = Pairing(config.pairing)
-        # Drawn for all six legs, so the active legs start alike with and without an ablation.
-        self.populations = random_chromosomes((N_LEGS, self.population_size), ga.init, rng)
+        # Drawn for all legs, so the active legs start alike with and without an ablation.
+        self.populations = random_chromosomes((self.legs, self.population_size), ga.init, rng)
         if self.ablate is not None:
-            self.populations[self.ablate] = standing_chromosome(self.ablate)
-        # (6, n) int: gait g of the pending batch is made of individual _pairing[leg, g] of
+            self.populations[self.ablate] = self.standing_chromosome(self.ablate)
+        # (N, n) int: gait g of the pending batch is made of individual _pairing[leg, g] of
         # every leg; None when no batch is pending.
         self._pairing: np.ndarray | None = None
 
@@ -83,13 +83,13 @@ class DecentralizedGA(Strategy):
 
     def _propose(self) -> Batch:
         n = self.population_size
-        identity = np.tile(np.arange(n), (N_LEGS, 1))
+        identity = np.tile(np.arange(n), (self.legs, 1))
         if self.pairing is Pairing.shuffle:
             pairing = self.rng.permuted(identity, axis=1)
         else:
             pairing = identity
         self._pairing = pairing
-        genomes = self.populations[np.arange(N_LEGS)[:, None], pairing]  # (6, n, 3, 3)
+        genomes = self.populations[np.arange(self.legs)[:, None], pairing]  # (N, n, 3, 3)
         return Batch(
             genomes=genomes.transpose(1, 0, 2, 3),
             scored_leg=np.full(n, -1),
@@ -99,8 +99,8 @@ class DecentralizedGA(Strategy):
     def _update(self, batch: Batch, fitness: np.ndarray) -> None:
         pairing = self._pairing
         assert pairing is not None  # set by _propose with the pending batch
-        leg_fitness = np.empty(pairing.shape)  # (6, n), per individual of each leg
-        leg_fitness[np.arange(N_LEGS)[:, None], pairing] = fitness[None, :]
+        leg_fitness = np.empty(pairing.shape)  # (N, n), per individual of each leg
+        leg_fitness[np.arange(self.legs)[:, None], pairing] = fitness[None, :]
         populations = self.populations.copy()
         for leg in self.active_legs:
             populations[leg] = next_generation(

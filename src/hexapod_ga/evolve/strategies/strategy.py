@@ -26,25 +26,19 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import GENOME_SHAPE, N_LEGS, check_leg, standing_genome
+from hexapod_ga.config import robot
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 
-_STANDING_GENOME = standing_genome()
-_STANDING_GENOME.setflags(write=False)
 
-
-def standing_chromosome(leg: int) -> np.ndarray:
-    """The chromosome ``(3, 3)`` a disabled leg keeps in every genome, ``standing_genome()[leg]``.
+def standing_chromosome(leg: int, legs: int = robot.SIX_LEGS) -> np.ndarray:
+    """The chromosome ``(3, 3)`` a disabled leg keeps in every genome: the leg's part of the
+    standing genome of the Mantis with ``legs`` legs.
 
     Args:
-        leg: the leg index 0-5.
+        leg: the leg index 0 to ``legs`` - 1.
+        legs: the robot's leg count.
     """
-    return _STANDING_GENOME[leg].copy()
-
-
-def check_ablate(ablate: int | None) -> int | None:
-    """``ablate`` as ``None`` (all legs active) or a leg index 0-5; raises ValueError otherwise."""
-    return check_leg(ablate, "ablate", optional=True)
+    return robot.mantis(legs).standing_genome()[leg]
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,7 +48,8 @@ class Batch:
     The arrays are copies, made read-only, so the caller cannot change a strategy's pending batch.
 
     Attributes:
-        genomes: ``(n, 6, 3, 3)`` float genomes (rad), see ``hexapod_ga.config.robot``.
+        genomes: ``(n, N, 3, 3)`` float genomes (rad) of the robot's N legs, see
+            ``hexapod_ga.config.robot``.
         scored_leg: ``(n,)`` int8: the leg whose individual the gait scores (coevolution), or -1
             when the fitness goes to every leg or to the whole gait.
         generation: the strategy's own generation (0-based) these gaits belong to.
@@ -66,8 +61,15 @@ class Batch:
 
     def __post_init__(self) -> None:
         genomes = np.array(self.genomes, dtype=float, copy=True)
-        if genomes.ndim != 4 or genomes.shape[1:] != GENOME_SHAPE:
-            raise ValueError(f"genomes must have shape (n, 6, 3, 3); got {genomes.shape}")
+        if (
+            genomes.ndim != 4
+            or genomes.shape[1] not in robot.LEG_COUNTS
+            or genomes.shape[2:] != robot.CHROMOSOME_SHAPE
+        ):
+            raise ValueError(
+                f"genomes must have shape (n, N, 3, 3), N one of "
+                f"{', '.join(map(str, robot.LEG_COUNTS))}; got {genomes.shape}"
+            )
         scored_leg = np.array(self.scored_leg, dtype=np.int8, copy=True)
         if scored_leg.shape != (genomes.shape[0],):
             raise ValueError(
@@ -105,8 +107,9 @@ class Strategy(abc.ABC):
         state_attributes: names of the instance attributes saved by :meth:`state`.
         config: the strategy's settings.
         ga: the GA settings.
+        mantis: the robot whose gaits evolve (``robot.mantis(legs)``).
         ablate: the disabled leg, or None.
-        active_legs: the legs that evolve, in order 0-5.
+        active_legs: the legs that evolve, in order 0 to N-1.
         rng: the generator; the strategy owns it and its state is part of :meth:`state`.
         generation: the number of completed generations.
     """
@@ -124,6 +127,7 @@ class Strategy(abc.ABC):
         ga: GAConfig,
         ablate: int | None,
         rng: np.random.Generator,
+        legs: int = robot.SIX_LEGS,
     ) -> None:
         if not isinstance(config, self.config_type):
             raise TypeError(
@@ -136,13 +140,23 @@ class Strategy(abc.ABC):
             raise ValueError(f"ga.population_size must be >= 1; got {ga.population_size}")
         self.config = config
         self.ga = ga
-        self.ablate = check_ablate(ablate)
+        self.mantis = robot.mantis(legs)
+        self.ablate = self.mantis.check_leg(ablate, "ablate", optional=True)
         self.active_legs: tuple[int, ...] = tuple(
-            leg for leg in range(N_LEGS) if leg != self.ablate
+            leg for leg in range(self.mantis.legs) if leg != self.ablate
         )
         self.rng = rng
         self.generation = 0
         self._pending: Batch | None = None
+
+    @property
+    def legs(self) -> int:
+        """The robot's leg count, N."""
+        return self.mantis.legs
+
+    def standing_chromosome(self, leg: int) -> np.ndarray:
+        """The chromosome ``(3, 3)`` a disabled leg keeps in every genome."""
+        return standing_chromosome(leg, self.legs)
 
     @property
     def population_size(self) -> int:
@@ -206,6 +220,7 @@ class Strategy(abc.ABC):
         """What a restored state must agree with: the shapes and the meaning of the arrays."""
         settings: dict[str, Any] = {
             "strategy": self.name,
+            "legs": self.legs,
             "ablate": self.ablate,
             "population_size": self.population_size,
         }
