@@ -14,6 +14,13 @@ engine: pybullet
 # (data/runs/{engine}/{fitness}/...), and compare them in the report.
 fitness: paper
 
+# How many legs the Mantis has (Hydra's robot.legs): 6 (the Webots Mantis), 4 or 8; or a list,
+# e.g. `--config 'legs=[4,6,8]'`, to run the sweep with each robot, side by side (a folder
+# legs-4 or legs-8 after the scale's in data/runs/ and data/summary/; six-legged runs keep the
+# paths they have without the axis), and compare them in the report. A condition names a leg of
+# the robots that have it: leg 5 disabled is a condition of six and eight legs, not of four.
+legs: 6
+
 # Which Hydra scale (conf/scale/*.yaml) the runs use: smoke (tests), demo (a laptop),
 # study (docs/results/study/: about an hour on 2 cores), window (the study at the paper's 20 s
 # window, docs/results/window/), budget (the study at ten times the evaluations,
@@ -27,7 +34,8 @@ strategies:
   - centralized
 
 # Leg-ablation conditions: "none" (all legs working) or the index of the disabled leg
-# (hexapod_ga.robot: 0 RP, 1 RM, 2 RA, 3 LP, 4 LM, 5 LA). Quoted: they are strings.
+# (hexapod_ga.config.robot: six legs 0 RP, 1 RM, 2 RA, 3 LP, 4 LM, 5 LA). Quoted: they are
+# strings.
 conditions: ["none", "0", "1", "2", "3", "4", "5"]
 
 # Whether every run's best gait is tested after its evolution (hexapod_ga.robustness: a 1 ms

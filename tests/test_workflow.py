@@ -380,3 +380,52 @@ def test_report_of_two_engines_and_two_fitnesses_and_its_rebuild_when_they_chang
     assert list(table_blocks(text)) == ["paper fitness", "walking fitness"]
     assert "under paper fitness and walking fitness" in text
     assert "conditions of each fitness" in text
+
+
+def test_three_leg_counts_plan_each_robots_runs_and_six_legs_keep_their_paths(tmp_path):
+    config = ["scale=smoke", "legs=[8,4,6]", "conditions=[none,2,5]"]
+    out = snakemake("-n", "-p", "--config", *config, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    jobs = planned_jobs(out.stdout)
+    # 3 strategies x 2 seeds x conditions: four legs have no leg 5
+    assert (jobs["evolve"], jobs["aggregate"], jobs["gaits_summary"]) == (3 * 2 * 8, 3, 3)
+    commands = evolve_commands(out.stdout)
+    six = [c for c in commands if "robot.legs" not in c]
+    assert len(six) == 18 and all(
+        "out=data/runs/pybullet/paper/smoke/coev" in c or "/smoke/coev/" not in c for c in six
+    )
+    assert all("/legs-" not in c for c in six)
+    for legs, runs in ((4, 12), (8, 18)):
+        mine = [c for c in commands if f" robot.legs={legs} " in c]
+        assert len(mine) == runs
+        assert all(f"out=data/runs/pybullet/paper/smoke/legs-{legs}/" in c for c in mine)
+    assert not any("legs-4/coev/ablate-5" in c for c in commands)
+    assert "--scale smoke --legs 8 --curves data/summary/pybullet/paper/smoke/legs-8/" in out.stdout
+    assert "--scale smoke --curves data/summary/pybullet/paper/smoke/curves.parquet" in out.stdout
+    # the report reads every leg count's summary, fewest legs first
+    assert (
+        "--meta data/summary/pybullet/paper/smoke/legs-4/meta.json"
+        " data/summary/pybullet/paper/smoke/meta.json"
+        " data/summary/pybullet/paper/smoke/legs-8/meta.json" in out.stdout
+    )
+
+
+@pytest.mark.parametrize(
+    ("config", "message"),
+    [
+        (["legs=5"], "legs=5 is not allowed: 4 or 6 or 8, or a list of distinct ones such as"),
+        (["legs=[4,4]"], "legs=[4,4] is not allowed: 4 or 6 or 8, or a list of distinct ones"),
+        (
+            ["legs=4", "conditions=[none,5]"],
+            "conditions=[none,5] is not allowed with legs=4: none or a leg index 0-3",
+        ),
+    ],
+)
+def test_a_bad_leg_count_is_one_line_naming_the_key_the_value_and_the_choices(
+    tmp_path, config, message
+):
+    out = snakemake("-n", "--config", *config, cwd=tmp_path)
+    assert out.returncode != 0
+    said = out.stdout + out.stderr
+    assert said.count(message) == 1, said
+    assert "Job stats" not in said

@@ -10,6 +10,7 @@ import jsonschema
 import yaml
 
 from hexapod_ga.config import choices
+from hexapod_ga.config.settings import SIX_LEGS, legs_folder
 from hexapod_ga.evolve.strategies import strategy_names
 from hexapod_ga.report import pieces as sweep_pieces
 from hexapod_ga.report.pieces import SUMMARY_FILES
@@ -20,6 +21,7 @@ SWEEP_SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "sweep.sche
 # strategies' registry): the one list that Hydra, the report and these checks read.
 ENGINE_CHOICES = choices.ENGINES
 FITNESS_CHOICES = choices.FITNESSES
+LEGS_CHOICES = choices.LEG_COUNTS
 STRATEGY_CHOICES = strategy_names()
 
 
@@ -84,6 +86,22 @@ def axis_list(key, value, choices):
     return names
 
 
+def legs_list(value):
+    """The `legs` sweep axis as a list of leg counts: one count (legs=8) or a list of distinct
+    ones (legs=[4,6,8]), each a Mantis the robot module builds; one line naming the key, the
+    value and what is allowed otherwise. Snakemake passes `--config` values as YAML: numbers,
+    or strings where a list is quoted."""
+    counts = value if isinstance(value, list) else [value]
+    text = [str(count).strip() for count in counts]
+    allowed = [str(n) for n in LEGS_CHOICES]
+    if not text or len(set(text)) != len(text) or any(t not in allowed for t in text):
+        refuse(
+            f"legs={shown(value)} is not allowed: {' or '.join(allowed)}, or a list of distinct "
+            f"ones such as legs=[{','.join(allowed)}]"
+        )
+    return [int(t) for t in text]
+
+
 def switch(key, value):
     """A yes/no sweep key: true or false in conf/sweep.yaml, and `--config key=false` (which
     Snakemake passes as a string) on the command line; one line naming the key otherwise."""
@@ -139,6 +157,7 @@ config["seeds"] = seed_list(config.get("seeds"))
 config["pieces"] = piece_folders(config.get("pieces"))
 config["engine"] = axis_list("engine", config.get("engine"), ENGINE_CHOICES)
 config["fitness"] = axis_list("fitness", config.get("fitness"), FITNESS_CHOICES)
+config["legs"] = legs_list(config.get("legs", SIX_LEGS))
 check_sweep(config)
 names_in("strategies", config["strategies"], STRATEGY_CHOICES)
 names_in("conditions", config["conditions"], choices.CONDITIONS)
@@ -154,6 +173,43 @@ if isinstance(config["seeds"], dict):
 # paper's fitness first), however they were listed: the report draws and tabulates them so.
 ENGINES = [name for name in ENGINE_CHOICES if name in config["engine"]]
 FITNESSES = [name for name in FITNESS_CHOICES if name in config["fitness"]]
+# The leg counts, fewest first, and what each adds to a run's and a summary's path after the
+# scale (the `legs` wildcard): nothing for six legs, whose paths are those of a sweep from
+# before the axis existed; a slash and "legs-8" for eight.
+LEGS = sorted(config["legs"])
+LEG_FOLDERS = {legs: legs_folder(legs) for legs in LEGS}
+def conditions_of(legs):
+    """The configured conditions that the Mantis with `legs` legs has: "none" and the legs it
+    has (leg 5 disabled is a condition of six and eight legs, not of four)."""
+    return [c for c in config["conditions"] if c == "none" or int(c) < legs]
+
+
+for condition in config["conditions"]:
+    if condition != "none" and int(condition) >= max(LEGS):
+        refuse(
+            f"conditions={shown(config['conditions'])} is not allowed with "
+            f"legs={shown(LEGS if len(LEGS) > 1 else LEGS[0])}: none or a leg index "
+            f"0-{max(LEGS) - 1} "
+            f"(leg {condition} is a leg of no configured Mantis)"
+        )
+
+
+def legs_of_folder(folder):
+    """The leg count of a `legs` wildcard's value: 6 for "", 8 for a slash and "legs-8"."""
+    return next(n for n in LEGS_CHOICES if legs_folder(n) == folder)
+
+
+def robot_override(wildcards):
+    """` robot.legs=N` for a run of the Mantis with other than six legs; nothing for six, whose
+    run command is that of a sweep from before the axis existed."""
+    legs = legs_of_folder(wildcards.legs)
+    return "" if legs == SIX_LEGS else f" robot.legs={legs}"
+
+
+def legs_argument(wildcards):
+    """` --legs N` of a summary command for other than six legs; nothing for six."""
+    legs = legs_of_folder(wildcards.legs)
+    return "" if legs == SIX_LEGS else f" --legs {legs}"
 
 
 def check_pieces():
@@ -161,16 +217,21 @@ def check_pieces():
     one line saying what keeps them apart, before anything is planned."""
     for engine in ENGINES:
         for fitness in FITNESSES:
-            setting = SETTING.format(engine=engine, fitness=fitness, scale=config["scale"])
-            try:
-                sweep_pieces.check_pieces(
-                    [
-                        sweep_pieces.read_piece(f"{piece}/data/summary/{setting}", config["robustness"])
-                        for piece in config["pieces"]
-                    ]
+            for folder in LEG_FOLDERS.values():
+                setting = SETTING.format(
+                    engine=engine, fitness=fitness, scale=config["scale"], legs=folder
                 )
-            except sweep_pieces.JoinError as error:
-                refuse(f"pieces={shown(config['pieces'])} is not allowed: {error}")
+                try:
+                    sweep_pieces.check_pieces(
+                        [
+                            sweep_pieces.read_piece(
+                                f"{piece}/data/summary/{setting}", config["robustness"]
+                            )
+                            for piece in config["pieces"]
+                        ]
+                    )
+                except sweep_pieces.JoinError as error:
+                    refuse(f"pieces={shown(config['pieces'])} is not allowed: {error}")
 
 # Rules run `python -m ...`: make `python` the interpreter that runs Snakemake (the project's
 # environment), whether or not that environment is activated in the calling shell. With
@@ -185,6 +246,7 @@ wildcard_constraints:
     strategy="|".join(STRATEGY_CHOICES),
     ablate="|".join(choices.CONDITIONS),
     seed=r"\d+",
+    legs="|".join(legs_folder(n) for n in LEGS_CHOICES),
 
 
 # A run's folder is fixed by its wildcards; the default `out` of `python -m hexapod_ga` is the
@@ -192,7 +254,8 @@ wildcard_constraints:
 RUN_WILDCARDS = layout.RUN_WILDCARDS
 RUN_DIR = layout.RUN_DIR
 # A setting: the sweep's axes other than strategy, condition and seed. One summary per setting.
-SETTING = "{engine}/{fitness}/{scale}"
+# `{legs}` follows the scale without a slash: it is "" for six legs or a slash and "legs-8".
+SETTING = "{engine}/{fitness}/{scale}{legs}"
 # What a complete run leaves (hexapod_ga.runfolder.layout), as `evolve`'s declared outputs. Not
 # declared: the checkpoint, so that it survives an interrupted job and the rerun resumes from
 # it; and manifest.json, which exists from the run's start (status "running"), so that a killed
@@ -307,22 +370,24 @@ def seeds(scale):
     return list(range(config["seeds"][scale]))
 
 
-def run_dirs(engine, fitness, scale):
-    """Every run folder of the sweep with an engine and a fitness at a scale."""
+def run_dirs(engine, fitness, scale, legs):
+    """Every run folder of the sweep with an engine, a fitness and a leg count (its folder) at
+    a scale."""
     return expand(
         RUN_DIR,
         engine=engine,
         fitness=fitness,
         scale=scale,
+        legs=legs,
         strategy=config["strategies"],
-        ablate=config["conditions"],
+        ablate=conditions_of(legs_of_folder(legs)),
         seed=seeds(scale),
     )
 
 
 def runs_of_scale(wildcards):
     """Input of `aggregate`: the files of every run of the wildcards' setting, by kind."""
-    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale)
+    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale, wildcards.legs)
     return {kind: [f"{d}/{name}" for d in folders] for kind, name in RUN_FILES.items()}
 
 
@@ -338,7 +403,7 @@ def run_dir_of_output(wildcards, output):
 
 def replays_of_scale(wildcards):
     """Input of `gaits_summary`: every run's gait row and contacts of the wildcards' setting."""
-    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale)
+    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale, wildcards.legs)
     return {
         "gait": [f"{d}/{REPLAY_FILES['gait']}" for d in folders],
         "contacts": [f"{d}/{REPLAY_FILES['contacts']}" for d in folders],
@@ -353,7 +418,7 @@ def replay_dirs_of_input(wildcards, input):
 
 def robustness_of_scale(wildcards):
     """Input of `robustness_summary`: every run's tests of the wildcards' setting."""
-    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale)
+    folders = run_dirs(wildcards.engine, wildcards.fitness, wildcards.scale, wildcards.legs)
     return {"robustness": [f"{d}/{ROBUSTNESS_FILE}" for d in folders]}
 
 
@@ -364,14 +429,15 @@ def robustness_dirs_of_input(wildcards, input):
 
 def configured(paths):
     """For each name, the list of its paths at the configured scale, one per configured setting:
-    engine by engine in ENGINES' order, each with the FITNESSES in theirs. The report's inputs:
-    changing `engine` or `fitness` changes them, so Snakemake rebuilds the report (its "input"
-    rerun trigger)."""
+    engine by engine in ENGINES' order, each with the FITNESSES in theirs, each with the LEGS
+    in theirs. The report's inputs: changing `engine`, `fitness` or `legs` changes them, so
+    Snakemake rebuilds the report (its "input" rerun trigger)."""
     return {
         name: [
-            path.format(engine=engine, fitness=fitness, scale=config["scale"])
+            path.format(engine=engine, fitness=fitness, scale=config["scale"], legs=folder)
             for engine in ENGINES
             for fitness in FITNESSES
+            for folder in LEG_FOLDERS.values()
         ]
         for name, path in paths.items()
     }

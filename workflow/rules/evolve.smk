@@ -1,5 +1,5 @@
-# One job per run: engine x fitness x strategy x leg-ablation condition x seed at the configured
-# scale.
+# One job per run: engine x fitness x leg count x strategy x leg-ablation condition x seed at the
+# configured scale.
 
 
 rule evolve:
@@ -18,6 +18,7 @@ rule evolve:
         f"{BENCHMARKS}/evolve/{RUN_WILDCARDS}.tsv"
     params:
         out=run_dir_of_output,
+        robot=robot_override,
     threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)
     resources:
         runtime=evolve_runtime,
@@ -26,7 +27,7 @@ rule evolve:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga sim.engine={wildcards.engine} fitness={wildcards.fitness}"
-        " strategy={wildcards.strategy}"
+        " strategy={wildcards.strategy}{params.robot}"
         " ablate={wildcards.ablate} seed={wildcards.seed} scale={wildcards.scale}"
         " workers={threads} out={params.out}"
         " > {log} 2>&1"

@@ -52,8 +52,8 @@ if config["pieces"]:
 
 
 rule aggregate:
-    """Read every run of an engine, fitness and scale once into
-    data/summary/{engine}/{fitness}/{scale}/."""
+    """Read every run of an engine, fitness, scale and leg count once into
+    data/summary/{engine}/{fitness}/{scale}/ (six legs) or .../{scale}/legs-N/."""
     input:
         unpack(runs_of_scale),
     output:
@@ -64,11 +64,12 @@ rule aggregate:
         f"{LOGS}/aggregate/{SETTING}.log",
     params:
         runs=run_dirs_of_input,
+        legs=legs_argument,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.aggregate --engine {wildcards.engine}"
-        " --fitness {wildcards.fitness} --scale {wildcards.scale}"
+        " --fitness {wildcards.fitness} --scale {wildcards.scale}{params.legs}"
         " --curves {output.curves} --finals {output.finals} --meta {output.meta}"
         " {params.runs} > {log} 2>&1"
 

@@ -49,11 +49,12 @@ rule robustness_summary:
         f"{LOGS}/robustness_summary/{SETTING}.log",
     params:
         runs=robustness_dirs_of_input,
+        legs=legs_argument,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.robustness_summary --engine {wildcards.engine}"
-        " --fitness {wildcards.fitness} --scale {wildcards.scale}"
+        " --fitness {wildcards.fitness} --scale {wildcards.scale}{params.legs}"
         " --summary-out {output.robustness_runs} {output.robustness_meta}"
         " {params.runs} > {log} 2>&1"
 

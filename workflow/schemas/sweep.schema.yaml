@@ -34,6 +34,15 @@ properties:
     items: {$ref: "#/$defs/fitness"}
     minItems: 1
     uniqueItems: true
+  legs:
+    description: >
+      the leg count(s) of the Mantis, Hydra's `robot.legs`: in conf/sweep.yaml or --config one
+      count (legs=8) or a list (legs=[4,6,8]); common.smk makes one count a list of one before
+      validating. Each leg count but six has a folder legs-N of its own after the scale's.
+    type: array
+    items: {type: integer, enum: [4, 6, 8]}
+    minItems: 1
+    uniqueItems: true
   scale:
     description: >
       the Hydra scale of every run (conf/scale/<scale>.yaml; hexapod_ga.config.choices.SCALES,
@@ -52,7 +61,8 @@ properties:
   conditions:
     description: >
       leg-ablation conditions, "none" or the disabled leg's index as a string
-      (hexapod_ga.config.choices.CONDITIONS, checked in common.smk)
+      (hexapod_ga.config.choices.CONDITIONS, checked in common.smk); each applies to the leg
+      counts that have that leg
     type: array
     items:
       type: string
@@ -86,5 +96,5 @@ properties:
     items: {type: string}
     uniqueItems: true
     default: []
-required: [engine, fitness, scale, strategies, conditions, robustness, seeds]
+required: [engine, fitness, legs, scale, strategies, conditions, robustness, seeds]
 additionalProperties: false

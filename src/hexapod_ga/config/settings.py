@@ -184,13 +184,14 @@ class RobotConfig:
 
 # A run's folder, fixed by its identity: ``RunConfig.out``'s default, and the workflow's path
 # (``hexapod_ga.runfolder.layout``). ``{legs}`` is ``legs_folder(legs)``: nothing for the
-# six-legged Mantis, so that its runs keep the paths they had before the leg count was a key.
-RUN_DIR = "data/runs/{engine}/{fitness}/{scale}/{legs}{strategy}/ablate-{ablate}/seed-{seed}"
+# six-legged Mantis, so that its runs keep the paths they had before the leg count was a key;
+# a folder ``legs-8`` below the scale's for eight legs.
+RUN_DIR = "data/runs/{engine}/{fitness}/{scale}{legs}/{strategy}/ablate-{ablate}/seed-{seed}"
 
 
 def legs_folder(legs: int) -> str:
-    """The run folder's path segment of a leg count: ``""`` for six legs, ``"legs-8/"``."""
-    return "" if int(legs) == SIX_LEGS else f"legs-{int(legs)}/"
+    """What a leg count adds to the path after the scale: ``""`` for six legs, ``"/legs-8"``."""
+    return "" if int(legs) == SIX_LEGS else f"/legs-{int(legs)}"
 
 
 @dataclass
