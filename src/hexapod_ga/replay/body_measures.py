@@ -31,7 +31,7 @@ class BodyMeasures:
     """How the body moved and whether the gait fell (docs/walking.md).
 
     Attributes:
-        airborne_fraction: fraction of the simulated steps with all six feet in the air.
+        airborne_fraction: fraction of the simulated steps with every foot in the air.
         max_tilt_deg: the largest tilt of the body's up axis from the vertical (deg).
         ended: why the gait's own evaluation ended (``hexapod_ga.sim.Ending``).
         fell: whether the gait falls under the walking fitness's rule (for a run of the paper's

@@ -60,7 +60,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from hexapod_ga.report import command_line, findings, labels, output, stats  # noqa: E402
+from hexapod_ga.report import command_line, findings, labels, leg_counts, output, stats  # noqa: E402
 
 
 class Metric(NamedTuple):
@@ -326,6 +326,13 @@ def decentralized_vs_others_figure(curves: pd.DataFrame, meta: dict) -> plt.Figu
     return fig
 
 
+def legs_figure(group: leg_counts.LegCounts) -> plt.Figure:
+    """Best fitness against the number of legs (:func:`leg_counts.figure`), with its footer."""
+    fig = leg_counts.figure(group)
+    _footer(fig, *group.metas)
+    return fig
+
+
 def comparison_prefix(metas: Sequence[dict]) -> str:
     """``engines-``, ``fitnesses-`` or ``engines-fitnesses-``: the axes the settings differ on."""
     return "".join(f"{labels.AXIS_PLURALS[axis]}-" for axis in labels.varying_axes(metas))
@@ -357,6 +364,9 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
         for curves, finals, meta in summaries
     ]
     sets.append((out, comparison_set(summaries)))
+    for group in leg_counts.leg_counts(summaries):
+        folder = out / group.engine / group.fitness  # the six-legged setting's folder
+        sets.append((folder, {leg_counts.FIGURE_STEM: (legs_figure, (group,))}))
     written = []
     with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
         for folder, figures in sets:

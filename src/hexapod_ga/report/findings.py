@@ -43,7 +43,7 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import runfolder as records
-from hexapod_ga.report import command_line, labels, stats
+from hexapod_ga.report import command_line, labels, leg_counts, stats
 from hexapod_ga.report.table import COMPARED
 
 CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common count, and of each anchor count
@@ -360,8 +360,9 @@ def main(argv: Sequence[str] | None = None) -> None:
         (ahead(curves, meta, anchors), spread(finals, meta), meta)
         for curves, finals, meta in summaries
     ]
+    text = to_markdown(parts) + leg_counts.to_markdown(leg_counts.leg_counts(summaries))
     out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(out, to_markdown(parts).encode())
+    records.atomic_write_bytes(out, text.encode())
     print(f"wrote {out} ({'; '.join(labels.setting_label(m) for _, _, m in parts)})")
 
 

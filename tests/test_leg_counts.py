@@ -1,0 +1,103 @@
+"""The strategies as legs are added: the figure and the findings of one engine and fitness at
+several leg counts, from made-up summaries."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hexapod_ga.report import leg_counts, stats
+
+SEEDS = range(5)
+DECENTRALIZED = [10.0, 11.0, 12.0, 13.0, 14.0]
+# coev: level with decentralized on four legs, further behind with each leg pair
+COEV = {4: [10.5, 11.5, 12.5, 13.5, 9.5], 6: [9.0, 10.0, 11.0, 12.0, 13.0], 8: [5.0, 6, 7, 8, 9]}
+CENTRALIZED = [1.0, 2.0, 3.0, 4.0, 5.0]  # behind by far at every leg count
+
+
+def _summary(legs: int, conditions=("none", "2")) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    values = {"decentralized": DECENTRALIZED, "coev": COEV[legs], "centralized": CENTRALIZED}
+    rows = [
+        {"strategy": s, "ablate": a, "seed": seed, "best_fitness_common": v[seed] + (a != "none")}
+        for s, v in values.items()
+        for a in conditions
+        for seed in SEEDS
+    ]
+    meta = {
+        "engine": "pybullet",
+        "fitness": "walking",
+        "scale": "study",
+        "seeds": list(SEEDS),
+        "budget": 1600 if legs != 6 else 1500,
+        "window": 4.16,
+        "strategies": list(values),
+        "conditions": list(conditions),
+        **({} if legs == 6 else {"legs": legs}),
+    }
+    return pd.DataFrame(), pd.DataFrame(rows), meta
+
+
+@pytest.fixture(scope="module")
+def group():
+    summaries = [_summary(8), _summary(4), _summary(6)]
+    (found,) = leg_counts.leg_counts(summaries)
+    return found
+
+
+def test_the_summaries_of_one_setting_at_several_leg_counts_are_one_group_fewest_legs_first(group):
+    assert group.legs == (4, 6, 8)
+    assert group.strategies == ["decentralized", "coev", "centralized"]
+    assert all(set(f["ablate"]) == {"none"} for f in group.finals)  # all legs working only
+    assert leg_counts.leg_counts([_summary(6)]) == []  # one leg count: nothing to add
+    assert leg_counts.to_markdown([]) == ""
+
+
+def test_each_leg_count_compares_decentralized_with_holm_over_the_leg_counts(group):
+    table = leg_counts.comparisons(group)
+    coev = table[table["opponent"] == "coev"]
+    assert list(coev["legs"]) == [4, 6, 8]
+    expected = [
+        stats.vargha_delaney_a12(np.array(DECENTRALIZED), np.array(COEV[n])) for n in (4, 6, 8)
+    ]
+    np.testing.assert_allclose(coev["a12"], expected)
+    tests = stats.location_tests([(np.array(DECENTRALIZED), np.array(COEV[n])) for n in (4, 6, 8)])
+    np.testing.assert_allclose(coev["p_holm"], tests.p_holm)
+    centralized = table[table["opponent"] == "centralized"]
+    assert (centralized["a12"] == 1.0).all() and (centralized["p_holm"] < 0.05).all()
+
+
+def test_the_trend_is_the_slope_of_the_a12s_per_leg_pair_with_a_seeded_bootstrap(group):
+    slope, low, high = leg_counts.trend(group, "coev")
+    a12s = [stats.vargha_delaney_a12(np.array(DECENTRALIZED), np.array(COEV[n])) for n in (4, 6, 8)]
+    assert slope == pytest.approx(np.polyfit([2, 3, 4], a12s, 1)[0], abs=1e-12)
+    assert low <= slope <= high
+    assert leg_counts.trend(group, "coev") == (slope, low, high)  # the same every time
+    # a lead that is complete at every leg count does not grow
+    flat, flat_low, flat_high = leg_counts.trend(group, "centralized")
+    assert flat == pytest.approx(0.0) and flat_low == flat_high == pytest.approx(0.0)
+
+
+def test_findings_name_each_leg_count_and_the_trend_verdict(group):
+    text = leg_counts.to_markdown([group])
+    assert "## PyBullet, walking fitness: decentralized as legs are added (4, 6, 8 legs)" in text
+    assert (
+        "| centralized | 8 | 12.00 ± 1.58 | 3.00 ± 1.58 | 1.00 (0.024): decentralized ahead |"
+        in text
+    )
+    _, low, high = leg_counts.trend(group, "coev")
+    verdict = "grows" if low > 0 else "cannot tell"
+    assert f"[{low:+.3f}, {high:+.3f}] | {verdict} |" in text
+    assert "| centralized | 1.00, 1.00, 1.00 | +0.000 [+0.000, +0.000] | cannot tell |" in text
+
+
+def test_the_figure_has_a_line_per_strategy_and_a_dot_per_seed_at_each_leg_count(group):
+    fig = leg_counts.figure(group)
+    ax = fig.axes[0]
+    lines = [line for line in ax.get_lines() if line.get_label() in group.strategies]
+    assert [line.get_label() for line in lines] == group.strategies
+    assert all(len(line.get_xdata()) == 3 for line in lines)
+    np.testing.assert_allclose(lines[1].get_ydata(), [np.mean(COEV[n]) for n in (4, 6, 8)])
+    dots = sum(len(c.get_offsets()) for c in ax.collections)
+    assert dots == 3 * 3 * len(SEEDS)
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["4 legs", "6 legs", "8 legs"]
