@@ -5,17 +5,14 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import shutil
-import signal
 import subprocess
-import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
 import pandas as pd
 import pytest
-from support.commands import evolve, start
+from support.commands import evolve, kill_when_journal_holds, start
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine, GAConfig, SimConfig, whole_budget
@@ -310,15 +307,9 @@ def test_a_killed_eight_legged_run_resumes_to_the_same_outputs_as_one_on_one_wor
     # two workers, killed and resumed: the outputs of one worker never interrupted
     args_killed = [*args, "workers=2", "out=killed"]
     proc = start(*args_killed, cwd=tmp_path)
-    journal = tmp_path / "killed" / layout.JOURNAL
-    deadline = time.monotonic() + 120
     # about a third of the budget on record, then a kill without warning
-    while time.monotonic() < deadline:
-        if journal.exists() and journal.stat().st_size >= 200 * journal_dtype(8).itemsize:
-            break
-        time.sleep(0.05)
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.communicate()
+    journal = tmp_path / "killed" / layout.JOURNAL
+    kill_when_journal_holds(proc, journal, 200 * journal_dtype(8).itemsize)
     assert (tmp_path / "killed" / layout.CHECKPOINT).exists()
     assert not (tmp_path / "killed" / layout.EVALUATIONS).exists()
     resumed = evolve(*args_killed, cwd=tmp_path)
@@ -330,3 +321,13 @@ def test_a_killed_eight_legged_run_resumes_to_the_same_outputs_as_one_on_one_wor
         for f in ("whole", "killed")
     )
     pd.testing.assert_frame_equal(whole, killed)
+
+
+def test_the_robustness_tests_fail_each_leg_of_the_robot_but_the_disabled_one():
+    from hexapod_ga.replay import robustness_tests
+
+    settings = EvaluationSettings(legs=8, ablate=7)
+    names = [test.name for test in robustness_tests.failed_leg_tests(settings)]
+    legs = robot.mantis(8).leg_names[:7]
+    modes = [mode.value for mode in robustness_tests.FAILED_MODES]
+    assert names == [f"fail-{leg}-{mode}" for leg in legs for mode in modes]

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 
@@ -29,6 +32,17 @@ def start(*overrides: str, cwd: Path) -> subprocess.Popen:
         stderr=subprocess.PIPE,
         text=True,
     )
+
+
+def kill_when_journal_holds(proc: subprocess.Popen, journal: Path, size: int) -> None:
+    """SIGKILL ``proc`` (no warning) once ``journal`` holds ``size`` bytes, or after 2 min."""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if journal.exists() and journal.stat().st_size >= size:
+            break
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.communicate()
 
 
 def error_lines(stderr: str) -> list[str]:

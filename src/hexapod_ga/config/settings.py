@@ -126,9 +126,7 @@ class FallConfig:
 
     tilt_limit_deg: float = 45.0  # [study] the body's up axis this far from the vertical
     body_contact: bool = True  # [choice] any link other than a foot touching the ground
-    max_flight_time: float | None = (
-        None  # [study] s with all six feet off the ground; None: no limit
-    )
+    max_flight_time: float | None = None  # [study] s with every foot off the ground; None: no limit
 
 
 @dataclass

@@ -35,14 +35,13 @@ from hexapod_ga.sim import Rollout, open_simulator
 from hexapod_ga.sim.simulator import Ending, MotorPlan, StopRule
 
 
-def validate_genome(genome: np.ndarray, mantis: robot.Mantis | None = None) -> np.ndarray:
+def validate_genome(genome: np.ndarray, mantis: robot.Mantis) -> np.ndarray:
     """Return the genome as a float array, or raise ValueError naming what is wrong.
 
     Args:
         genome: ``(N, 3, 3)`` for the robot's N legs.
-        mantis: the robot (the six-legged Mantis by default).
+        mantis: the robot.
     """
-    mantis = robot.mantis() if mantis is None else mantis
     genome = np.asarray(genome, dtype=float)
     if genome.shape != mantis.genome_shape:
         raise ValueError(

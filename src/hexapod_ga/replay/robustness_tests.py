@@ -238,7 +238,8 @@ def evaluate_tests(
             and the seconds it took (including its simulator's start, if it opened one). Tests
             run grouped by simulator, so not in the order given.
     """
-    genome = validate_genome(genome)
+    if tests:
+        genome = validate_genome(genome, tests[0].settings.mantis)
     fitnesses: dict[int, float] = {}
     groups: list[tuple[SimConfig, list[int]]] = []  # SimConfig is mutable, so not hashable
     for i, test in enumerate(tests):
@@ -337,7 +338,7 @@ def read_run(run_dir: Path | str) -> RunToTest:
     try:
         cfg = run_config_from_dict(manifest["config"])
         settings = evaluation_settings(cfg)
-        genome = validate_genome(np.asarray(best["genome"], dtype=float))
+        genome = validate_genome(np.asarray(best["genome"], dtype=float), settings.mantis)
         own_fitness = float(best["fitness"])
     except Exception as exc:  # a manifest or best.json this code cannot read: say what
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__

@@ -1,7 +1,7 @@
 """The Mantis in PyBullet: one DIRECT client, loaded once, every evaluation from one saved state.
 
 =====================  =====================================================================
-in                     ``MotorPlan``: (T, 18) joint targets (rad), (18,) torque limits (N m)
+in                     ``MotorPlan``: (T, 3N) joint targets (rad), (3N,) torque limits (N m)
 out                    ``Rollout``: (W+1, 3) body centre of mass (m) at the window's start and
                        after each of its W control steps; with ``record=True`` also ``Traces``
 physics               flat plane, gravity ``sim.gravity``, lateral friction ``sim.friction`` on

@@ -37,9 +37,10 @@ class MotorPlan:
     """What the motors are told for one evaluation.
 
     Attributes:
-        targets: (settle_steps + window_steps, 18) commanded joint angles (rad), joint order
+        targets: (settle_steps + window_steps, 3N) commanded joint angles (rad), joint order
             ``leg * 3 + joint`` (see ``hexapod_ga.config.robot``).
-        max_torque: (18,) motor torque limits (N m); 0 for the joints of a limp leg.
+        max_torque: (3N,) motor torque limits (N m; N legs, 18 on six); 0 for the joints of a
+            limp leg.
         settle_steps: how many of the first rows belong to the settling period.
     """
 
@@ -54,11 +55,11 @@ class Traces:
 
     Attributes:
         time: (W,) seconds since the window started, at the end of each step.
-        commanded: (W, 6, 3) commanded joint angles (rad).
-        measured: (W, 6, 3) measured joint angles (rad) at the end of each step.
+        commanded: (W, N, 3) commanded joint angles (rad).
+        measured: (W, N, 3) measured joint angles (rad) at the end of each step.
         base_position: (W, 3) body centre of mass (m).
         base_orientation: (W, 4) body orientation, quaternion (x, y, z, w).
-        foot_contact: (W, 6) whether each foot touches the ground.
+        foot_contact: (W, N) whether each foot touches the ground.
         link_position: (W, L, 3) world position of every link frame (m), links in
             ``Simulator.link_names`` order.
         link_orientation: (W, L, 4) world orientation of every link frame (x, y, z, w).
@@ -80,7 +81,7 @@ class Ending(StrEnum):
     window = "window"  # the whole window was simulated
     tilt = "tilt"  # fell: the body's up axis tilted past the limit (StopRule.tilt_limit_deg)
     contact = "contact"  # fell: a link other than a foot touched the ground
-    flight = "flight"  # all six feet off the ground for longer than the limit
+    flight = "flight"  # every foot off the ground for longer than the limit
     unstable = "unstable"  # the simulation blew up: the evaluation is failed, not scored
 
     @property
@@ -239,7 +240,7 @@ class EndCheck:
         stop: the fall rule, or None (only blow-ups end an evaluation early).
         control_step: s per control step.
         link_names: the engine's link names, indexed as its contact reports index them.
-        feet: the link indices of the six feet.
+        feet: the link indices of the feet.
     """
 
     def __init__(

@@ -1,10 +1,10 @@
 """The centralized baseline: one GA over whole gaits.
 
-One population of ``population_size`` whole genomes ``(N, 3, 3)``, roulette selection on the
-gait's fitness and the same operators as the leg GAs, applied per leg chromosome: the uniform
-crossover mask has one entry per joint (18 per gait) and single-point mutation hits each leg
-chromosome once. A disabled leg keeps its standing chromosome and is left out of the operators.
-The paper names this baseline but reports no result for it.
+One population of ``population_size`` whole genomes ``(N, 3, 3)``, roulette selection on the gait's
+fitness and the same operators as the leg GAs, applied per leg chromosome: the uniform crossover
+mask has one entry per joint (3N per gait, 18 on six legs) and single-point mutation hits each leg
+chromosome once. A disabled leg keeps its standing chromosome and is left out of the operators. The
+paper names this baseline but reports no result for it.
 """
 
 from __future__ import annotations
