@@ -101,3 +101,13 @@ def test_the_figure_has_a_line_per_strategy_and_a_dot_per_seed_at_each_leg_count
     dots = sum(len(c.get_offsets()) for c in ax.collections)
     assert dots == 3 * 3 * len(SEEDS)
     assert [t.get_text() for t in ax.get_xticklabels()] == ["4 legs", "6 legs", "8 legs"]
+
+
+def test_with_too_few_seeds_at_a_leg_count_no_trend_is_judged():
+    summaries = [_summary(legs) for legs in (4, 6, 8)]
+    _, finals, meta = summaries[2]
+    summaries[2] = (pd.DataFrame(), finals[finals["seed"] < 2], {**meta, "seeds": [0, 1]})
+    (group,) = leg_counts.leg_counts(summaries)
+    text = leg_counts.to_markdown([group])
+    assert "| coev | 8 | 10.50 ± 0.71 | 5.50 ± 0.71 | 1.00 (--): too few seeds |" in text
+    assert "[--] | too few seeds |" in text and "grows" not in text

@@ -6,8 +6,8 @@ Each step is a module with a command line that a Snakemake rule calls
 ========================  ===================================================================
 module                    what
 ========================  ===================================================================
-``aggregate``             every run folder of an engine, fitness and scale, read once, into
-                          ``data/summary/{engine}/{fitness}/{scale}/``
+``aggregate``             every run folder of an engine, fitness, scale and leg count, read once,
+                          into ``data/summary/{engine}/{fitness}/{scale}/`` (``.../legs-N/``)
 ``run_order``             the canonical order of runs, in which every summary lists them
 ``shared_config``         the config a sweep's runs share, and where two configs differ
 ``pieces``                the summaries of a sweep's pieces, joined into those of one sweep
@@ -21,6 +21,8 @@ module                    what
 ``footfalls``             the footfall diagrams
 ``robustness_summary``    every run's robustness tests read once; ``reports/robustness.tex``
 ``robustness_figure``     the fraction kept per test family, ``reports/figures/{engine}/{fitness}/``
+``leg_counts``            the strategies as legs are added: best fitness against the number of
+                          legs, and whether decentralized's lead grows with them
 ``stats``                 Mann-Whitney U, Brown-Forsythe, Holm, A12, bands, convergence; each test
                           done only where its seeds can support it
 ``labels``                names, order and colours of engines, fitnesses, strategies, conditions

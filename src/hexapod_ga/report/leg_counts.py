@@ -14,14 +14,15 @@ a section of ``findings.md``         at each leg count, decentralized against ea
                                      legs (below)
 ===================================  ==========================================================
 
-**The trend.** For each other strategy, the least-squares slope of the A12s against the number
-of legs, per leg pair (two legs), with a 95 % percentile interval from a bootstrap over seeds:
-each strategy's runs at each leg count resampled with replacement, :data:`BOOTSTRAP_SAMPLES`
-times, from a generator seeded with :data:`BOOTSTRAP_SEED` (so the interval is the same on every
-machine). "grows" where the interval lies above 0, "shrinks" where below, "cannot tell"
-otherwise. A12 needs no assumption on the fitness's distribution, and its slope weighs each leg
-count alike whatever its fitness's scale; with three leg counts and a few seeds per cell, only a
-large change of the lead can show.
+**The trend.** For each other strategy, the least-squares slope of the A12s against the number of
+legs, per leg pair (two legs), with a 95 % percentile interval from a bootstrap over seeds: each
+strategy's runs at each leg count resampled with replacement, :data:`BOOTSTRAP_SAMPLES` times, from
+a generator seeded with :data:`BOOTSTRAP_SEED` (so the interval is the same on every machine).
+"grows" where the interval lies above 0, "shrinks" where below, "cannot tell" otherwise; "too few
+seeds" where a leg count's own comparison is too few seeds to be tested (``stats.location_tests``):
+a bootstrap of a seed or two has no spread to speak of. A12 needs no assumption on the fitness's
+distribution, and its slope weighs each leg count alike whatever its fitness's scale; with three leg
+counts and a few seeds per cell, only a large change of the lead can show.
 
 Nothing here is drawn or written for a sweep of one leg count.
 """
@@ -239,11 +240,14 @@ def to_markdown(groups: Sequence[LegCounts]) -> str:
         for other, rows in table.groupby("opponent", sort=False):
             first = rows.iloc[0]
             a12s = ", ".join(f"{a:.2f}" for a in rows["a12"])
-            lines.append(
-                f"| {other} | {a12s} | {first['slope']:+.3f} [{first['slope_low']:+.3f}, "
-                f"{first['slope_high']:+.3f}] | "
-                f"{_trend_verdict(first['slope_low'], first['slope_high'])} |"
-            )
+            # judged only where every leg count's own comparison could be: a bootstrap of a
+            # seed or two has no spread to speak of
+            if (rows["untested"] == stats.TOO_FEW_SEEDS).any():
+                interval, verdict = "[--]", stats.TOO_FEW_SEEDS
+            else:
+                interval = f"[{first['slope_low']:+.3f}, {first['slope_high']:+.3f}]"
+                verdict = _trend_verdict(first["slope_low"], first["slope_high"])
+            lines.append(f"| {other} | {a12s} | {first['slope']:+.3f} {interval} | {verdict} |")
     return "\n".join(lines) + ("\n" if lines else "")
 
 
@@ -277,5 +281,9 @@ def figure(group: LegCounts) -> plt.Figure:
     ax.set_ylabel("best fitness (m)")
     name = labels.setting_label({"engine": group.engine, "fitness": group.fitness})
     ax.set_title(f"{name}: best fitness against the number of legs, all legs working")
-    ax.legend(title="strategy: mean over seeds (line), one dot per seed")
+    fig.legend(
+        loc="outside upper center",
+        ncols=len(strategies),
+        title="strategy: mean over seeds (line), one dot per seed",
+    )
     return fig
