@@ -331,3 +331,33 @@ def test_the_robustness_tests_fail_each_leg_of_the_robot_but_the_disabled_one():
     legs = robot.mantis(8).leg_names[:7]
     modes = [mode.value for mode in robustness_tests.FAILED_MODES]
     assert names == [f"fail-{leg}-{mode}" for leg in legs for mode in modes]
+
+
+@pytest.mark.slow
+@pytest.mark.sim
+def test_a_recording_of_the_eight_legged_mantis_draws_and_animates_its_eight_legs(tmp_path):
+    import rerun as rr
+    from rerun.chunk import RrdReader
+
+    from hexapod_ga.replay import recording
+    from hexapod_ga.replay.viewer_layout import RecordingInfo
+
+    settings = EvaluationSettings(sim=SimConfig(window=0.32, physics_step=0.016), legs=8)
+    mantis = settings.mantis
+    with GaitEvaluator(settings) as evaluator:
+        fitness, rollout = evaluator.rollout(mantis.reference_gait(), record=True)
+    info = RecordingInfo(title="eight legs", fitness=fitness, disabled=3, legs=8)
+    path = recording.write_recording(tmp_path / "best.rrd", rollout, info)
+    entities: dict[str, int] = {}
+    for chunk in RrdReader(path).stream().to_chunks():
+        key = ("static:" if chunk.is_static else "") + chunk.entity_path
+        entities[key] = entities.get(key, 0) + chunk.num_rows
+    tree = rr.urdf.UrdfTree.from_file_path(mantis.urdf_path)
+    for link in [tree.root_link().name] + [j.child_link for j in tree.joints()]:
+        assert any(k.startswith(f"static:/mantis/visual_geometries/{link}/") for k in entities)
+    steps = len(rollout.traces.time)
+    for leg, name in enumerate(mantis.leg_names):
+        assert entities[f"/contacts/{name}"] == steps
+        assert entities[f"/{recording.joint_entity(leg, 1, 'measured', mantis)}"] == steps
+        assert f"/{recording.footfall_entity(leg, mantis)}" in entities
+    assert entities["/transforms/RM2_femur"] == steps  # a joint only eight legs have
