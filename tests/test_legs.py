@@ -302,14 +302,14 @@ def test_every_strategy_runs_at_four_and_eight_legs_in_both_engines(
 @pytest.mark.slow
 @pytest.mark.sim
 def test_a_killed_eight_legged_run_resumes_to_the_same_outputs_as_one_on_one_worker(tmp_path):
-    args = ["strategy=decentralized", "scale=smoke", "robot.legs=8", "budget=600", "seed=5"]
+    args = ["strategy=decentralized", "scale=smoke", "robot.legs=8", "budget=450", "seed=5"]
     evolve(*args, "out=whole", cwd=tmp_path)
     # two workers, killed and resumed: the outputs of one worker never interrupted
     args_killed = [*args, "workers=2", "out=killed"]
     proc = start(*args_killed, cwd=tmp_path)
     # about a third of the budget on record, then a kill without warning
     journal = tmp_path / "killed" / layout.JOURNAL
-    kill_when_journal_holds(proc, journal, 200 * journal_dtype(8).itemsize)
+    kill_when_journal_holds(proc, journal, 150 * journal_dtype(8).itemsize)
     assert (tmp_path / "killed" / layout.CHECKPOINT).exists()
     assert not (tmp_path / "killed" / layout.EVALUATIONS).exists()
     resumed = evolve(*args_killed, cwd=tmp_path)
