@@ -1,4 +1,4 @@
-"""The one build step that ``pyproject.toml`` cannot say: ship ``conf/`` and the robot's URDF in
+"""The one build step that ``pyproject.toml`` cannot say: ship ``conf/`` and the robots' URDFs in
 the wheel.
 
 The project keeps ``conf/`` (Hydra's configs) and ``urdf/`` at the top of the checkout. A wheel
@@ -16,7 +16,7 @@ from setuptools.command.build_py import build_py
 
 HERE = Path(__file__).resolve().parent
 BUNDLED_FOLDER = Path("hexapod_ga") / "project"  # hexapod_ga.config.project.BUNDLED
-BUNDLED = {"conf": "**/*.yaml", "urdf": "mantis.urdf"}
+BUNDLED = {"conf": "**/*.yaml", "urdf": "mantis*.urdf"}  # every leg count's Mantis
 LEFT_OUT = {Path("conf") / "sweep.yaml"}
 
 

@@ -63,7 +63,8 @@ def test_the_wheel_carries_conf_and_the_urdf_but_not_the_sweep_config(wheel):
         if p.name != "sweep.yaml"
     }
     assert hydra_files and hydra_files <= names
-    assert f"{BUNDLED}urdf/mantis.urdf" in names
+    for legs in robot.LEG_COUNTS:
+        assert f"{BUNDLED}urdf/{robot.mantis(legs).urdf_path.name}" in names, legs
     assert f"{BUNDLED}conf/sweep.yaml" not in names
     assert not [name for name in names if name.startswith(BUNDLED) and name.endswith(".py")]
     (entry_points,) = [name for name in names if name.endswith("entry_points.txt")]
@@ -87,7 +88,9 @@ def test_the_installed_package_finds_its_files_and_answers_help_from_any_folder(
     found = python(
         "-c",
         "from hexapod_ga.config import choices, project, robot; "
-        "print(project.PROJECT_ROOT); print(robot.URDF_PATH.is_file()); print(choices.SCALES)",
+        "print(project.PROJECT_ROOT); "
+        "print(all(robot.mantis(n).urdf_path.is_file() for n in robot.LEG_COUNTS)); "
+        "print(choices.SCALES)",
     )
     root, urdf, scales = found.stdout.splitlines()
     assert root == str(installed / "hexapod_ga" / "project")

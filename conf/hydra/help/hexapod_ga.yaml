@@ -16,7 +16,8 @@ template: |
 
   The main keys, with the values this command line composes:
     strategy=${strategy.name}    how the legs evolve: ${choices:strategy}
-    ablate=${ablate}    the leg disabled during evolution: none, or ${choices:legs}
+    robot.legs=${robot.legs}    the number of legs: ${choices:leg_counts}
+    ablate=${ablate}    the leg disabled during evolution: none, or ${choices:legs,${robot.legs}}
     ablate_mode=${ablate_mode}    what a disabled leg does: ${choices:ablate_mode}
     seed=${seed}    the random seed
     scale=${scale}    budget, window and physics step together: ${choices:scale}

@@ -11,7 +11,7 @@ an installed wheel         ``hexapod_ga/project/`` inside the installed package:
                            (``setup.py``) copies ``conf/`` and ``urdf/mantis.urdf`` there
 =========================  ==================================================================
 
-Nothing else finds these files: ``robot.URDF_PATH`` and ``choices.CONF_DIR`` are built on
+Nothing else finds these files: ``robot.URDF_DIR`` and ``choices.CONF_DIR`` are built on
 ``PROJECT_ROOT``.
 """
 

@@ -18,23 +18,33 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.choices import CONDITIONS, CONF_DIR, ENGINES, FITNESSES, group_options
+from hexapod_ga.config.choices import CONF_DIR, ENGINES, FITNESSES, conditions, group_options
 from hexapod_ga.config.settings import (
+    SIX_LEGS,
     AblateMode,
     Engine,
     FitnessConfig,
     RunConfig,
     SimConfig,
+    legs_folder,
+    whole_budget,
     whole_steps,
 )
 from hexapod_ga.config.usage import UsageError
 from hexapod_ga.evolve.strategies import STRATEGIES
 
 GROUPS = ("strategy", "fitness", "scale")
+
+
 # What a key allows, where the schema's type alone does not say it: the same words for a value of
 # the wrong type (seed=abc) and for one of the right type that is not allowed (seed=-1)
+def allowed_ablate(legs: int) -> str:
+    """What ``ablate`` allows on a robot of ``legs`` legs."""
+    return f"none or a leg index 0-{legs - 1}"
+
+
 ALLOWED = {
-    "ablate": f"none or a leg index 0-{robot.N_LEGS - 1}",
+    "ablate": allowed_ablate(SIX_LEGS),  # a value of the wrong type, before the robot is known
     "seed": "an integer >= 0",
     "workers": "an integer >= 1",
     "budget": "a positive number of evaluations",
@@ -54,7 +64,7 @@ def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
         raise ValueError(f"sim.engine={engine} is not known; allowed: {allowed}") from None
 
 
-def choices(name: str) -> str:
+def choices(name: str, legs: int = SIX_LEGS) -> str:
     """``${choices:NAME}`` in ``conf/`` (the help page): the names a key may take, from where
     they are defined (the strategies' registry, ``conf/scale/``, the settings, the robot)."""
     names = {
@@ -63,26 +73,37 @@ def choices(name: str) -> str:
         "fitness": list(FITNESSES),
         "engine": list(ENGINES),
         "ablate_mode": [mode.value for mode in AblateMode],
-        "legs": [f"{leg} {label}" for leg, label in enumerate(robot.LEG_NAMES)],
+        "legs": [f"{leg} {label}" for leg, label in enumerate(robot.mantis(int(legs)).leg_names)],
+        "leg_counts": [str(n) for n in robot.LEG_COUNTS],
     }
     return ", ".join(names[name])
 
 
+def register_resolvers() -> None:
+    """The resolvers ``conf/`` and ``RunConfig`` use (idempotent): ``by_engine``; ``choices``
+    (the help page's lists); ``absolute`` (a ``-m`` sweep's run folders);
+    ``legs_folder`` (the run folder's segment of ``robot.legs``); ``whole_budget`` (a scale's
+    budget in whole generations at ``robot.legs``: ``hexapod_ga.config.settings.whole_budget``)."""
+    OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
+    OmegaConf.register_new_resolver("legs_folder", legs_folder, replace=True)
+    OmegaConf.register_new_resolver("whole_budget", whole_budget, replace=True)
+    OmegaConf.register_new_resolver("choices", choices, replace=True)
+    # hydra.sweep.subdir: a -m sweep's run folder, wherever the sweep's own folder is
+    OmegaConf.register_new_resolver("absolute", os.path.abspath, replace=True)
+
+
 def register_configs() -> None:
-    """Store the schemas in Hydra's ConfigStore and the resolvers of ``conf/`` (idempotent)."""
+    """Store the schemas in Hydra's ConfigStore and the resolvers (idempotent)."""
     # imported here: the commands that only rebuild a run's config (replay, robustness) spend
     # no 0.3 s on importing Hydra
     from hydra.core.config_store import ConfigStore
 
-    OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
-    OmegaConf.register_new_resolver("choices", choices, replace=True)
-    # hydra.sweep.subdir: a -m sweep's run folder, wherever the sweep's own folder is
-    OmegaConf.register_new_resolver("absolute", os.path.abspath, replace=True)
     cs = ConfigStore.instance()
     cs.store(name="run_schema", node=RunConfig)
     for name, strategy in STRATEGIES.items():  # conf/strategy/<name>.yaml names <name>_schema
         cs.store(group="strategy", name=f"{name}_schema", node=strategy.config_type)
     cs.store(group="fitness", name="fitness_schema", node=FitnessConfig)
+    register_resolvers()
 
 
 def default_strategy() -> str:
@@ -240,13 +261,20 @@ def compose_config(overrides: list[str]) -> DictConfig:
 
 
 def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
-    """The typed config and its resolved plain form (for the manifest), checked."""
+    """The typed config and its resolved plain form (for the manifest), checked.
+
+    The resolved form names ``robot`` only for a Mantis other than the six-legged one: a
+    six-legged run's manifest is the one it had before the leg count was a key, and a manifest
+    without ``robot`` is six-legged (``run_config_from_dict``).
+    """
     try:
         resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
         run_cfg = OmegaConf.to_object(cfg)
     except Exception as exc:
         raise _explain(exc, []) from None
     check_run_config(run_cfg)
+    if run_cfg.robot.legs == SIX_LEGS:
+        resolved.pop("robot", None)
     return run_cfg, resolved
 
 
@@ -268,7 +296,10 @@ def check_run_config(cfg: RunConfig) -> None:
 def _check_run(cfg: RunConfig) -> None:
     name = cfg.strategy.name
     _require(name in STRATEGIES, "strategy.name", name, "one of " + ", ".join(STRATEGIES))
-    _require(str(cfg.ablate) in CONDITIONS, "ablate", cfg.ablate, ALLOWED["ablate"])
+    legs = cfg.robot.legs
+    allowed_legs = "one of " + ", ".join(map(str, robot.LEG_COUNTS))
+    _require(legs in robot.LEG_COUNTS, "robot.legs", legs, allowed_legs)
+    _require(str(cfg.ablate) in conditions(legs), "ablate", cfg.ablate, allowed_ablate(legs))
     _require(cfg.seed >= 0, "seed", cfg.seed, ALLOWED["seed"])
     _require(cfg.workers >= 1, "workers", cfg.workers, ALLOWED["workers"])
     _require(cfg.budget > 0, "budget", cfg.budget, ALLOWED["budget"])
@@ -363,6 +394,7 @@ def check_out_dir(out: str) -> Path:
 
 def run_config_from_dict(resolved: dict[str, Any]) -> RunConfig:
     """Rebuild the typed config of a run from its resolved form (e.g. ``manifest.json``)."""
+    register_resolvers()
     strategy_type = STRATEGIES[resolved["strategy"]["name"]].config_type
     rest = {k: v for k, v in resolved.items() if k != "strategy"}
     cfg = OmegaConf.merge(OmegaConf.structured(RunConfig), rest)

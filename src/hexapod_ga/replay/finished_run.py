@@ -61,7 +61,7 @@ def read_run(run_dir: Path | str) -> FinishedRun:
     try:
         cfg = run_config_from_dict(manifest["config"])
         settings = evaluation_settings(cfg)
-        genome = validate_genome(np.asarray(best["genome"], dtype=float))
+        genome = validate_genome(np.asarray(best["genome"], dtype=float), settings.mantis)
         own_fitness = float(best["fitness"])
     except Exception as exc:  # a manifest or best.json this code cannot read: say what
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__

@@ -31,7 +31,7 @@ from hexapod_ga.runfolder.atomic import (
     read_parquet,
     read_pickle,
 )
-from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal, evaluations_frame, journal_records
+from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_dtype, journal_records
 from hexapod_ga.runfolder.layout import (
     BEST,
     CHECKPOINT,
@@ -60,7 +60,6 @@ __all__ = [
     "GAIT_PARQUET",
     "GENERATIONS",
     "JOURNAL",
-    "JOURNAL_DTYPE",
     "LOCK",
     "MANIFEST",
     "Occupancy",
@@ -79,6 +78,7 @@ __all__ = [
     "check_occupancy",
     "check_writable",
     "evaluations_frame",
+    "journal_dtype",
     "journal_records",
     "new_manifest",
     "now",

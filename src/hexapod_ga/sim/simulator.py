@@ -37,9 +37,10 @@ class MotorPlan:
     """What the motors are told for one evaluation.
 
     Attributes:
-        targets: (settle_steps + window_steps, 18) commanded joint angles (rad), joint order
+        targets: (settle_steps + window_steps, 3N) commanded joint angles (rad), joint order
             ``leg * 3 + joint`` (see ``hexapod_ga.config.robot``).
-        max_torque: (18,) motor torque limits (N m); 0 for the joints of a limp leg.
+        max_torque: (3N,) motor torque limits (N m; N legs, 18 on six); 0 for the joints of a
+            limp leg.
         settle_steps: how many of the first rows belong to the settling period.
     """
 
@@ -54,11 +55,11 @@ class Traces:
 
     Attributes:
         time: (W,) seconds since the window started, at the end of each step.
-        commanded: (W, 6, 3) commanded joint angles (rad).
-        measured: (W, 6, 3) measured joint angles (rad) at the end of each step.
+        commanded: (W, N, 3) commanded joint angles (rad).
+        measured: (W, N, 3) measured joint angles (rad) at the end of each step.
         base_position: (W, 3) body centre of mass (m).
         base_orientation: (W, 4) body orientation, quaternion (x, y, z, w).
-        foot_contact: (W, 6) whether each foot touches the ground.
+        foot_contact: (W, N) whether each foot touches the ground.
         link_position: (W, L, 3) world position of every link frame (m), links in
             ``Simulator.link_names`` order.
         link_orientation: (W, L, 4) world orientation of every link frame (x, y, z, w).
@@ -80,7 +81,7 @@ class Ending(StrEnum):
     window = "window"  # the whole window was simulated
     tilt = "tilt"  # fell: the body's up axis tilted past the limit (StopRule.tilt_limit_deg)
     contact = "contact"  # fell: a link other than a foot touched the ground
-    flight = "flight"  # all six feet off the ground for longer than the limit
+    flight = "flight"  # every foot off the ground for longer than the limit
     unstable = "unstable"  # the simulation blew up: the evaluation is failed, not scored
 
     @property
@@ -154,9 +155,11 @@ class Simulator(ABC):
     """One engine holding the Mantis on flat ground, in its settled standing state.
 
     Attributes:
+        mantis: the robot (``hexapod_ga.config.robot.Mantis``): its legs, names and poses.
         link_names: names of the robot's links in the order of ``Traces.link_position``.
     """
 
+    mantis: robot.Mantis
     link_names: tuple[str, ...]
 
     def run(self, plan: MotorPlan, record: bool = False, stop: StopRule | None = None) -> Rollout:
@@ -188,11 +191,11 @@ class Simulator(ABC):
 
     @abstractmethod
     def joint_world_positions(self, leg_joint: int = 0) -> np.ndarray:
-        """(6, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
+        """(N, 3) world positions (m) of one joint of every leg (0 = coxa), in the current state."""
 
     @abstractmethod
     def set_joint_angles(self, angles: np.ndarray) -> None:
-        """Pose the joints at (6, 3) angles (rad), at rest, in the current state (for checks)."""
+        """Pose the joints at (N, 3) angles (rad), at rest, in the current state (for checks)."""
 
     @abstractmethod
     def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
@@ -237,7 +240,7 @@ class EndCheck:
         stop: the fall rule, or None (only blow-ups end an evaluation early).
         control_step: s per control step.
         link_names: the engine's link names, indexed as its contact reports index them.
-        feet: the link indices of the six feet.
+        feet: the link indices of the feet.
     """
 
     def __init__(
@@ -369,20 +372,21 @@ def tilt_deg(up_z):
 class TraceBuffer:
     """The arrays of one rollout's ``Traces``, filled step by step by an engine's recorder."""
 
-    def __init__(self, n: int, n_links: int, control_step: float) -> None:
+    def __init__(self, n: int, n_links: int, control_step: float, legs: int) -> None:
         self.control_step = control_step
-        self.commanded = np.empty((n, robot.N_JOINTS))
-        self.measured = np.empty((n, robot.N_JOINTS))
+        self.legs = legs
+        self.commanded = np.empty((n, legs * robot.N_JOINTS_PER_LEG))
+        self.measured = np.empty((n, legs * robot.N_JOINTS_PER_LEG))
         self.base_position = np.empty((n, 3))
         self.base_orientation = np.empty((n, 4))
-        self.foot_contact = np.zeros((n, robot.N_LEGS), dtype=bool)
+        self.foot_contact = np.zeros((n, legs), dtype=bool)
         self.link_position = np.empty((n, n_links, 3))
         self.link_orientation = np.empty((n, n_links, 4))
 
     def finish(self, n: int | None = None) -> Traces:
         """The traces of the first ``n`` steps (all by default): those that were simulated."""
         n = self.commanded.shape[0] if n is None else n
-        shape = (n, robot.N_LEGS, robot.N_JOINTS_PER_LEG)
+        shape = (n, self.legs, robot.N_JOINTS_PER_LEG)
         return Traces(
             time=(np.arange(n) + 1) * self.control_step,
             commanded=self.commanded[:n].reshape(shape),
