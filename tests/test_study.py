@@ -87,20 +87,30 @@ def section(path: Path, heading: str) -> str:
 DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
 
 
-@pytest.mark.parametrize(
-    ("path", "heading"), [(REPO / "README.md", "What we found"), (PAGE, "What it found")]
-)
-def test_every_number_of_the_findings_sections_is_in_the_studys_tables(path, heading):
-    text = section(path, heading)
-    assert "docs/results/study/" in text or path == PAGE
-    tables = "\n".join(
-        (REPORTS / name).read_text()
-        for name in ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
-    )
+STUDIES = [REPO / "docs" / "results" / name for name in ("study", "window")]
+TABLES = ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
+
+
+def test_every_number_of_the_pages_findings_is_in_the_studys_tables():
+    text = section(PAGE, "What it found")
+    tables = "\n".join((REPORTS / name).read_text() for name in TABLES)
     numbers = DECIMAL.findall(text)
     assert len(numbers) >= 12  # A12, p_Holm and a spread for each condition and fitness
     missing = sorted(set(numbers) - set(DECIMAL.findall(tables)))
-    assert not missing, f"numbers in {path.name}'s section but in no table of the study: {missing}"
+    assert not missing, f"numbers in the page's findings but in no table of the study: {missing}"
+
+
+def test_every_number_of_what_the_readme_found_is_in_the_tables_of_a_study_it_links():
+    text = section(REPO / "README.md", "What we found")
+    for study in STUDIES:
+        assert f"{study.relative_to(REPO)}/" in text, study
+    tables = "\n".join(
+        (study / "reports" / name).read_text() for study in STUDIES for name in TABLES
+    )
+    numbers = DECIMAL.findall(text)
+    assert len(numbers) >= 12
+    missing = sorted(set(numbers) - set(DECIMAL.findall(tables)))
+    assert not missing, f"numbers in the README's findings but in no study's tables: {missing}"
 
 
 def page_command() -> list[str]:
