@@ -16,9 +16,10 @@ from support.commands import evolve, kill_when_journal_holds, start
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine, GAConfig, SimConfig, whole_budget
+from hexapod_ga.config.usage import UsageError
 from hexapod_ga.evaluate.controller import motor_plan
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
-from hexapod_ga.evolve.compose import ConfigError, compose_config, to_run_config
+from hexapod_ga.evolve.compose import compose_config, to_run_config
 from hexapod_ga.evolve.strategies import STRATEGIES, make_strategy
 from hexapod_ga.replay import gait_measures
 from hexapod_ga.runfolder import layout
@@ -204,7 +205,7 @@ def test_a_checkpoint_of_one_leg_count_is_not_restored_at_another():
     ],
 )
 def test_a_leg_count_or_a_leg_it_does_not_have_is_refused_in_one_line(overrides, message):
-    with pytest.raises(ConfigError) as error:
+    with pytest.raises(UsageError) as error:
         to_run_config(compose_config(["scale=smoke", *overrides]))
     assert str(error.value) == message
 

@@ -22,7 +22,7 @@ from hexapod_ga.config import robot
 from hexapod_ga.evolve.compose import compose_config, to_run_config
 from hexapod_ga.evolve.loop import RunState
 from hexapod_ga.runfolder import atomic, layout
-from hexapod_ga.runfolder.journal import JOURNAL_DTYPE, Journal, journal_records
+from hexapod_ga.runfolder.journal import Journal, journal_dtype, journal_records
 from hexapod_ga.runfolder.manifest import new_manifest, now
 
 BENCHMARKS = robot.REPO_ROOT / "benchmarks"
@@ -56,7 +56,7 @@ def complete_run(folder: Path, *overrides: str) -> None:
     atomic.atomic_write_json(folder / layout.MANIFEST, manifest)
     for name in (layout.EVALUATIONS, layout.GENERATIONS):
         (folder / name).write_bytes(b"PAR1 a table PAR1")
-    genome = robot.reference_tripod_genome().tolist()
+    genome = robot.mantis().reference_gait().tolist()
     atomic.atomic_write_json(folder / layout.BEST, {"fitness": 1.0, "genome": genome})
 
 
@@ -67,7 +67,7 @@ def half_run(folder: Path, *overrides: str) -> None:
     atomic.atomic_write_json(folder / layout.MANIFEST, new_manifest(resolved))
     state = RunState(strategy={}, evaluations=50)
     atomic.atomic_write_pickle(folder / layout.CHECKPOINT, {"config": resolved, "state": state})
-    genomes = np.repeat(robot.standing_genome()[None], 50, axis=0)
+    genomes = np.repeat(robot.mantis().standing_genome()[None], 50, axis=0)
     records = journal_records(0, 0, np.full(50, -1), np.zeros(50), genomes, 0, 130, False)
     Journal(folder / layout.JOURNAL).append(records)
 
@@ -91,7 +91,7 @@ def make_run_folders(root: Path) -> RunFolders:
     shutil.copytree(paths["complete"], paths["cut"])
     damage = cut_manifest(paths["cut"])
     shutil.copytree(paths["half"], paths["cut_journal"])
-    os.truncate(paths["cut_journal"] / layout.JOURNAL, 10 * JOURNAL_DTYPE.itemsize + 7)
+    os.truncate(paths["cut_journal"] / layout.JOURNAL, 10 * journal_dtype().itemsize + 7)
     paths["empty"].mkdir()
     return RunFolders(root, {name: str(path) for name, path in paths.items()} | {"damage": damage})
 
