@@ -13,6 +13,7 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
+from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.usage import UsageError
 from hexapod_ga.runfolder.atomic import DamagedRunFile, read_checkpoint, read_json
 from hexapod_ga.runfolder.journal import Journal
@@ -92,6 +93,8 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
         return Occupancy.complete
     if checkpoint is None:
         return Occupancy.empty
-    # a resume reads the journal's committed records: damaged, it is named now
-    Journal(run_dir / JOURNAL).check(int(getattr(checkpoint["state"], "evaluations", 0)))
+    # a resume reads the journal's committed records: damaged, it is named now. Their layout
+    # is the robot's (a six-legged run's config names no robot)
+    legs = int((config.get("robot") or {}).get("legs", SIX_LEGS))
+    Journal(run_dir / JOURNAL, legs).check(int(getattr(checkpoint["state"], "evaluations", 0)))
     return Occupancy.in_progress
