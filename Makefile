@@ -16,8 +16,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 SCALE ?= demo
-# The suite's workers (pytest-xdist): tests sharing a pipeline stay on one (tests/conftest.py)
-TEST_WORKERS ?= 2
+# The suite's workers (pytest-xdist): tests sharing a pipeline stay on one (tests/conftest.py).
+# Three on 2 cores: a third fills the time the others wait on SLURM's polls and on serial steps
+TEST_WORKERS ?= 3
 PYTEST := $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 .PHONY: setup system run test test-unit test-sim test-pipeline test-fast lint sizes lock clean

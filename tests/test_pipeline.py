@@ -47,8 +47,10 @@ FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
 RUNS = len(SWEEP_STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
 # The interrupted pipeline: one fitness (the default, the paper's) and one condition (leg 2
 # disabled), 6 runs: enough to stop it with runs complete, runs half done and runs not started.
+# Its target is the results table: what is under test is how the runs resume, and the table
+# drawn from them (the replays, tests and figures of runs are the smoke pipeline's to check).
 INTERRUPTED_RUNS = len(SWEEP_STRATEGIES) * 2
-COMMAND = ("--cores", "2", "--config", "scale=smoke", "conditions=[2]", "--", "reports/figures")
+COMMAND = ("--cores", "2", "--config", "scale=smoke", "conditions=[2]", "--", "reports/results.tex")
 # The engine's path through the pipeline needs no second condition: the leg-disabled one, which
 # also exercises the disabled leg's robustness tests, 6 runs.
 MUJOCO_CONDITIONS = ("2",)
