@@ -38,13 +38,8 @@ GROUPS = ("strategy", "fitness", "scale")
 
 # What a key allows, where the schema's type alone does not say it: the same words for a value of
 # the wrong type (seed=abc) and for one of the right type that is not allowed (seed=-1)
-def allowed_ablate(legs: int) -> str:
-    """What ``ablate`` allows on a robot of ``legs`` legs."""
-    return f"none or a leg index 0-{legs - 1}"
-
-
 ALLOWED = {
-    "ablate": allowed_ablate(SIX_LEGS),  # a value of the wrong type, before the robot is known
+    "ablate": f"none or a leg index 0-{SIX_LEGS - 1}",  # of the wrong type: before the robot
     "seed": "an integer >= 0",
     "workers": "an integer >= 1",
     "budget": "a positive number of evaluations",
@@ -299,7 +294,8 @@ def _check_run(cfg: RunConfig) -> None:
     legs = cfg.robot.legs
     allowed_legs = "one of " + ", ".join(map(str, robot.LEG_COUNTS))
     _require(legs in robot.LEG_COUNTS, "robot.legs", legs, allowed_legs)
-    _require(str(cfg.ablate) in conditions(legs), "ablate", cfg.ablate, allowed_ablate(legs))
+    allowed_ablate = f"none or a leg index 0-{legs - 1}"
+    _require(str(cfg.ablate) in conditions(legs), "ablate", cfg.ablate, allowed_ablate)
     _require(cfg.seed >= 0, "seed", cfg.seed, ALLOWED["seed"])
     _require(cfg.workers >= 1, "workers", cfg.workers, ALLOWED["workers"])
     _require(cfg.budget > 0, "budget", cfg.budget, ALLOWED["budget"])

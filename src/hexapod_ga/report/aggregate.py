@@ -1,34 +1,19 @@
 """Aggregation: every run folder of one engine, fitness and scale, read once, into
 ``data/summary/{engine}/{fitness}/{scale}/``.
 
-=====================  ===================================================================
-output                 one row per / what
-=====================  ===================================================================
-``curves.parquet``     (engine, fitness, strategy, ablate, seed, effective_generation):
-                       ``evaluations`` (so far), ``fitness_mean``, ``fitness_max`` (best of
-                       that effective generation), ``best_so_far``; fitness in metres
-``finals.parquet``     run: ``best_fitness_common`` (best fitness among the first
-                       ``common_evaluations`` evaluations), ``best_fitness`` (the run's own
-                       final best), ``evaluations`` (done), ``generations`` (effective),
-                       ``run`` (its folder)
-``meta.json``          engine, fitness, scale, seeds, strategies, conditions, budget, window,
-                       physics and control step, ``common_evaluations``, and every run with
-                       its status and git commit
-=====================  ===================================================================
+It writes ``curves.parquet`` (a row per run and effective generation: evaluations so far, mean
+and maximum fitness, best so far), ``finals.parquet`` (a row per run: its best fitness at the
+common evaluation count and its own) and ``meta.json`` (the shared settings and every run);
+every column: ``docs/pipeline.md``, "The summary".
 
 The common evaluation count is the largest number of evaluations that every run of the engine,
 fitness and scale reached: strategies spend their budget in whole generations of different sizes
 (50, 300, or 250 with a leg disabled), so their runs can end at different counts, and final
 values are compared there.
 
-The fitness column and key (``fitness``) name the sweep's fitness (Hydra's ``fitness.name``:
-``paper`` or ``walking``), as ``engine`` names its engine.
-
-Only the columns needed are read from ``evaluations.parquet`` (it holds 150,000 rows of 60
-columns per run at paper scale). Aggregation refuses runs that are not complete, and runs that
-disagree on the engine, the fitness, the scale, the budget or the simulation's window and steps:
-each setting's runs (engine and fitness) are summarised apart, and compared only in the figures
-and tables.
+Only the columns needed are read from ``evaluations.parquet`` (150,000 rows per run at paper
+scale). Runs that are not complete, or that disagree on a shared setting (engine, fitness, scale,
+budget, window, steps, legs), are refused: each setting is summarised apart.
 
 Command line (what the Snakemake rule ``aggregate`` calls)::
 

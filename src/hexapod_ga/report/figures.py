@@ -1,37 +1,13 @@
 """Figures from the summaries (``data/summary/{engine}/{fitness}/{scale}/``) only; each as PDF and
 PNG.
 
-For each setting (engine and fitness), in the output folder's ``{engine}/{fitness}/``:
-
-=========================================  ================================================
-file                                       what
-=========================================  ================================================
-``mean-fitness_ablate-{ablate}.{pdf,png}``  mean fitness of each effective generation, one
-                                            line per strategy: mean over seeds and its 95 %
-                                            t-based confidence band (the paper's "mean
-                                            fitness over time")
-``max-fitness_ablate-{ablate}.{pdf,png}``   the best fitness of each effective generation,
-                                            likewise (the paper's "maximum fitness over time")
-``summary-grid.{pdf,png}``                  both, for all conditions side by side
-``final-best.{pdf,png}``                    best fitness at the common evaluation count, per
-                                            condition and strategy, one dot per seed
-``decentralized-vs-others.{pdf,png}``       per condition, A12 of decentralized against each
-                                            other strategy on the best fitness so far (a line
-                                            per strategy), and each strategy's
-                                            s.d. over seeds, over the whole budget (the
-                                            paper's claims; ``findings``)
-=========================================  ================================================
-
-With two settings or more, the paper's comparison under each, side by side, in the output folder
-itself, named for the axes on which the settings differ (``engines-``, ``fitnesses-``, or
-``engines-fitnesses-`` when both do):
-
-=========================================  ================================================
-``{axes}-final-best.{pdf,png}``             ``final-best`` of each setting, one panel column
-                                            per setting (each its own y axis)
-``{axes}-max-fitness.{pdf,png}``            maximum fitness over time: one row per setting,
-                                            one column per condition
-=========================================  ================================================
+For each setting (engine and fitness), in the output folder's ``{engine}/{fitness}/``: the mean
+and the maximum fitness over time per condition (the paper's figures; mean over seeds with its
+95 % t-based band), both for all conditions in ``summary-grid``, the best fitness at the common
+evaluation count per seed (``final-best``) and A12 of decentralized against each other strategy
+over the budget (``decentralized-vs-others``). With two settings or more, the comparison side by
+side in the output folder itself, named for the axes on which the settings differ
+(``engines-``, ``fitnesses-``). Every file: ``docs/pipeline.md``, "Figures".
 
 ``ablate`` is ``none`` or the disabled leg's index. The x axis is effective generations
 (evaluations / 50) so that strategies with generations of different sizes line up. Every figure
