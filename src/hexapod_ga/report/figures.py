@@ -146,14 +146,7 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
             )
             ax.set_xlabel(XLABEL if row == len(METRICS) - 1 else "")
             ax.set_ylabel(METRICS[column].short if col == 0 else "")
-    handles, names = axes[0, 0].get_legend_handles_labels()
-    fig.legend(
-        handles,
-        [name.split(" (n=")[0] for name in names],
-        loc="outside upper center",
-        ncols=len(names),
-        title=f"mean and {CONFIDENCE:.0%} t-CI over seeds",
-    )
+    _strategy_legend(fig, axes[0, 0], f"mean and {CONFIDENCE:.0%} t-CI over seeds")
     _footer(fig, meta)
     return fig
 
@@ -264,19 +257,26 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
             ax.set_xlabel(XLABEL if row == len(summaries) - 1 else "")
             name = labels.setting_label(meta, axes_named)
             ax.set_ylabel(f"{name}\n{METRICS[column].short}" if col == 0 else "")
-    handles, names = axes[0, 0].get_legend_handles_labels()
+    _strategy_legend(
+        fig,
+        axes[0, 0],
+        f"{METRICS[column].title} under each {' and '.join(axes_named)}: mean and "
+        f"{CONFIDENCE:.0%} t-CI over seeds",
+    )
+    _footer(fig, *(meta for _, _, meta in summaries))
+    return fig
+
+
+def _strategy_legend(fig: plt.Figure, ax: plt.Axes, title: str) -> None:
+    """One legend above the figure: the strategies of ``ax``, without their seed counts."""
+    handles, names = ax.get_legend_handles_labels()
     fig.legend(
         handles,
         [name.split(" (n=")[0] for name in names],
         loc="outside upper center",
         ncols=len(names),
-        title=(
-            f"{METRICS[column].title} under each {' and '.join(axes_named)}: mean and "
-            f"{CONFIDENCE:.0%} t-CI over seeds"
-        ),
+        title=title,
     )
-    _footer(fig, *(meta for _, _, meta in summaries))
-    return fig
 
 
 def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[str, Any]:
