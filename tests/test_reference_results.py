@@ -32,13 +32,14 @@ record = _load_record()
 
 # Every strategy once in the reference engine under the default fitness; MuJoCo under the walking
 # fitness with falls and a disabled leg; both replays (the PyBullet one also runs the PyBullet
-# falls run it reads) and the robustness test (17 re-simulations, MuJoCo among them). About 50 s
-# of CPU; the 12 runs under both fitnesses are left to `record.py --check`, the walking ones
+# falls run it reads) and the robustness test (17 re-simulations, MuJoCo among them). About 75 s
+# of CPU; the 16 runs under both fitnesses are left to `record.py --check`, the walking ones
 # giving the paper ones' tables at the smoke scale.
 SUBSET = (
     "pybullet-paper-decentralized",
     "pybullet-paper-coev",
     "pybullet-paper-centralized",
+    "pybullet-paper-cmaes",
     "mujoco-walking-coev-falls",
     "replay",
     "replay-mujoco",

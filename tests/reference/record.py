@@ -10,8 +10,8 @@ The cases (``--list`` prints their command lines), all seed 0 at the smoke scale
 
 - ``{engine}-{fitness}-{strategy}``: ``python -m hexapod_ga scale=smoke strategy=S
   sim.engine=E fitness=F seed=0 progress=false out=RUN`` for every strategy (decentralized,
-  coev, centralized), engine (pybullet, mujoco) and fitness (paper, walking): 12 runs of 1,500
-  evaluations of a 0.32 s window. No gait falls in so short a window, so the walking runs give
+  coev, centralized, cmaes), engine (pybullet, mujoco) and fitness (paper, walking): 16 runs of
+  1,500 evaluations of a 0.32 s window. No gait falls in so short a window, so the walking runs give
   the paper runs' tables; their manifests differ.
 - ``{engine}-walking-coev-falls``: the same with ``ablate=2 sim.window=1.0 budget=500`` after
   the rest, coev under the walking fitness, in each engine: about a third of their evaluations
@@ -25,6 +25,11 @@ The cases (``--list`` prints their command lines), all seed 0 at the smoke scale
   run (17 tests, the MuJoCo one among them): the digest of ``robustness.parquet``.
 
 A replay or robustness case runs the run it reads first, and checks that run too.
+
+``values.json`` was written by the code before two changes that had to leave every result as it
+was: the three GAs' cases and the rest at ``fcd59ae`` (before the package was regrouped by
+stage), the CMA-ES cases at ``0a72075`` (before the leg count became a setting; six legs are the
+default).
 
 Digests are of the content, not of the files' bytes (which embed library versions). A table's is
 the sha256 of a canonical text of its column names, Arrow types and values (floats as
@@ -88,7 +93,7 @@ REPO = HERE.parents[1]
 VALUES = HERE / "values.json"
 TMP = "<tmp>"  # how the temporary folder is written in commands and digests
 
-STRATEGIES = ("decentralized", "coev", "centralized")
+STRATEGIES = ("decentralized", "coev", "centralized", "cmaes")
 ENGINES = ("pybullet", "mujoco")
 FITNESSES = ("paper", "walking")
 SEED = 0
