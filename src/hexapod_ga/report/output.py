@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import io
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 import seaborn as sns
 
+from hexapod_ga.report import labels
 from hexapod_ga.runfolder import atomic
 
 FORMATS = ("pdf", "png")
@@ -163,3 +164,15 @@ def fixed(value: float | None) -> str | None:
 def p_value_cell(text: str) -> str:
     """A p-value's text (``labels.p_value_text``) as a LaTeX cell: its ``<`` in math mode."""
     return f"${text}$" if text.startswith("<") else text
+
+
+def largest(cells: Iterable[str | None]) -> str | None:
+    """The largest of a row's two-decimal cells (:func:`fixed`), the one set in bold; None if
+    none is shown."""
+    shown = [float(cell) for cell in cells if cell is not None]
+    return fixed(max(shown)) if shown else None
+
+
+def comparison_cells(p_holm: float, a12: float) -> list[str]:
+    """A test's two cells: p_Holm (``--`` where no test was done) and A12."""
+    return [p_value_cell(labels.p_value_text(p_holm)), fixed(a12) or "--"]

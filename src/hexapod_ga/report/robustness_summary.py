@@ -258,15 +258,13 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
 
 def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
     medians = {s: output.fixed(row.get(f"{s}_median", np.nan)) for s in strategies}
-    shown = [float(m) for m in medians.values() if m is not None]
-    best = output.fixed(max(shown)) if shown else None
+    best = output.largest(medians.values())
     cells = [row["family"]]
     for s in strategies:
         m = medians[s]
         cells.append("--" if m is None else (rf"$\mathbf{{{m}}}$" if m == best else f"${m}$"))
     if compare:
-        p_text = output.p_value_cell(labels.p_value_text(row["p_holm"]))
-        cells += [p_text, output.fixed(row["a12"]) or "--"]
+        cells += output.comparison_cells(row["p_holm"], row["a12"])
     return cells
 
 

@@ -140,20 +140,14 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
 def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list[str]:
     """One condition's cells: its label, then per strategy fitness and g90, then the test."""
     means = {s: output.fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
-    shown = [float(m) for m in means.values() if m is not None]
-    best = max(shown) if shown else None
+    best = output.largest(means.values())
     cells = [labels.condition_label(row["ablate"], row["legs"])]
     for s in strategies:
         sd = row.get(f"{s}_sd", np.nan)
-        cells.append(
-            _mean_sd(means[s], sd, bold=means[s] is not None and means[s] == output.fixed(best))
-        )
+        cells.append(_mean_sd(means[s], sd, bold=means[s] is not None and means[s] == best))
         cells.append(_generations(row.get(f"{s}_g90", np.nan)))
     if compare:
-        cells += [
-            output.p_value_cell(labels.p_value_text(row["p_holm"])),
-            output.fixed(row["a12"]) or "--",
-        ]
+        cells += output.comparison_cells(row["p_holm"], row["a12"])
     return cells
 
 
