@@ -4,13 +4,16 @@ README's numbers are in its tables, and the command on its page plans exactly it
 from __future__ import annotations
 
 import json
-import re
-import shlex
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
+from support.studies import (
+    DECIMAL,
+    composed,
+    numbers_in_no_table,
+    page_commands,
+    planned_runs,
+    section,
+)
 
 from hexapod_ga.config import robot
 from hexapod_ga.report import findings, gait_summary, robustness_summary, table
@@ -21,7 +24,6 @@ PAGE = STUDY / "README.md"
 FITNESSES = ("paper", "walking")
 SUMMARIES = {f: STUDY / "data" / "summary" / "pybullet" / f / "study" for f in FITNESSES}
 REPORTS = STUDY / "reports"
-SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 
 
 def summary_files(*names: str) -> list[str]:
@@ -78,25 +80,15 @@ def test_each_committed_table_is_recomputed_from_the_committed_summaries(name, w
     assert out.read_bytes() == (REPORTS / name).read_bytes()
 
 
-def section(path: Path, heading: str) -> str:
-    """The text of a Markdown file's ``## heading`` section."""
-    text = path.read_text()
-    return text.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
-
-
-DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
-
-
+# The studies whose numbers the README quotes
 STUDIES = [REPO / "docs" / "results" / name for name in ("study", "window")]
 TABLES = ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
 
 
 def test_every_number_of_the_pages_findings_is_in_the_studys_tables():
     text = section(PAGE, "What it found")
-    tables = "\n".join((REPORTS / name).read_text() for name in TABLES)
-    numbers = DECIMAL.findall(text)
-    assert len(numbers) >= 12  # A12, p_Holm and a spread for each condition and fitness
-    missing = sorted(set(numbers) - set(DECIMAL.findall(tables)))
+    assert len(DECIMAL.findall(text)) >= 12  # A12, p_Holm and a spread per condition and fitness
+    missing = numbers_in_no_table(text, [REPORTS / name for name in TABLES])
     assert not missing, f"numbers in the page's findings but in no table of the study: {missing}"
 
 
@@ -104,60 +96,34 @@ def test_every_number_of_what_the_readme_found_is_in_the_tables_of_a_study_it_li
     text = section(REPO / "README.md", "What we found")
     for study in STUDIES:
         assert f"{study.relative_to(REPO)}/" in text, study
-    tables = "\n".join(
-        (study / "reports" / name).read_text() for study in STUDIES for name in TABLES
-    )
-    numbers = DECIMAL.findall(text)
-    assert len(numbers) >= 12
-    missing = sorted(set(numbers) - set(DECIMAL.findall(tables)))
+    assert len(DECIMAL.findall(text)) >= 12
+    tables = [study / "reports" / name for study in STUDIES for name in TABLES]
+    missing = numbers_in_no_table(text, tables)
     assert not missing, f"numbers in the README's findings but in no study's tables: {missing}"
-
-
-def page_command() -> list[str]:
-    """The command on the study's page (its first ``sh`` block under "Make it again")."""
-    text = PAGE.read_text()
-    block = text.split("## Make it again", 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
-    (line,) = [line for line in block.splitlines() if line.startswith("snakemake ")]
-    return shlex.split(line)
 
 
 @pytest.mark.pipeline  # a Snakemake dry run
 def test_the_pages_command_plans_exactly_the_studys_runs_with_its_settings(tmp_path):
-    command = page_command()
-    out = subprocess.run(
-        [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-n", "-p", *command[1:]],
-        cwd=tmp_path,  # a fresh clone's state: no runs yet
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert out.returncode == 0, out.stderr[-3000:]
-    planned = re.findall(r"python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >", out.stdout)
+    (command,) = page_commands(PAGE)
+    planned = planned_runs(command, cwd=tmp_path)  # a fresh clone's state: no runs yet
     folders = sorted(folder for _, folder in planned)
     studied = sorted(run["run"] for meta in metas() for run in meta["runs"])
     assert len(studied) == 2 * 3 * 2 * 5 and folders == studied
-
-    from hydra import compose, initialize_config_dir
-
-    from hexapod_ga.evolve.compose import register_configs
-
-    register_configs()
     by_fitness = {meta["fitness"]: meta for meta in metas()}
-    with initialize_config_dir(str(REPO / "conf"), version_base=None):
-        for overrides, folder in planned:
-            cfg = compose("config", overrides.split())
-            meta = by_fitness[cfg.fitness.name]
-            assert cfg.out == folder
-            assert (cfg.sim.engine, cfg.scale, cfg.budget) == (
-                meta["engine"],
-                meta["scale"],
-                meta["budget"],
-            )
-            assert (cfg.sim.window, cfg.sim.physics_step, cfg.sim.control_step) == (
-                meta["window"],
-                meta["physics_step"],
-                meta["control_step"],
-            )
+    for overrides, folder in planned:
+        cfg = composed(overrides)
+        meta = by_fitness[cfg.fitness.name]
+        assert cfg.out == folder
+        assert (cfg.sim.engine, cfg.scale, cfg.budget) == (
+            meta["engine"],
+            meta["scale"],
+            meta["budget"],
+        )
+        assert (cfg.sim.window, cfg.sim.physics_step, cfg.sim.control_step) == (
+            meta["window"],
+            meta["physics_step"],
+            meta["control_step"],
+        )
 
 
 def test_the_page_names_the_commit_of_every_run_and_how_long_it_took():

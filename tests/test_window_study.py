@@ -5,13 +5,17 @@ tables, and each piece's command on the page plans exactly that piece's runs."""
 from __future__ import annotations
 
 import json
-import re
-import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from support.studies import (
+    DECIMAL,
+    composed,
+    numbers_in_no_table,
+    page_commands,
+    planned_runs,
+    section,
+)
 
 from hexapod_ga.config import robot
 from hexapod_ga.report import findings, gait_summary, pieces, robustness_summary, table
@@ -23,8 +27,6 @@ SETTING = Path("data/summary/pybullet/walking/window")
 SUMMARY = STUDY / SETTING
 REPORTS = STUDY / "reports"
 PIECES = sorted((STUDY / "pieces").iterdir())
-SNAKEMAKE = Path(sys.executable).with_name("snakemake")
-DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
 
 
 def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
@@ -79,22 +81,11 @@ def test_each_committed_table_is_recomputed_from_the_joined_summaries(name, writ
 
 
 def test_every_number_of_what_it_found_is_in_the_studys_tables():
-    text = PAGE.read_text().split("\n## What it found\n", 1)[1].split("\n## ", 1)[0]
-    tables = "\n".join(
-        (REPORTS / name).read_text()
-        for name in ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
-    )
-    numbers = DECIMAL.findall(text)
-    assert len(numbers) >= 10
-    missing = sorted(set(numbers) - set(DECIMAL.findall(tables)))
+    text = section(PAGE, "What it found")
+    assert len(DECIMAL.findall(text)) >= 10
+    tables = ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
+    missing = numbers_in_no_table(text, [REPORTS / name for name in tables])
     assert not missing, f"numbers on the page but in no table of the study: {missing}"
-
-
-def piece_commands() -> list[list[str]]:
-    """The pieces' commands on the page (the `-- summaries` lines under "Make it again")."""
-    block = PAGE.read_text().split("## Make it again", 1)[1].split("```sh\n", 1)[1]
-    block = block.split("```", 1)[0]
-    return [shlex.split(line) for line in block.splitlines() if line.endswith("-- summaries")]
 
 
 def meta_of(piece: Path) -> dict:
@@ -103,39 +94,20 @@ def meta_of(piece: Path) -> dict:
 
 @pytest.mark.pipeline  # Snakemake dry runs
 def test_each_done_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_path):
-    commands = {tuple(c) for c in piece_commands()}
-    assert len(commands) == 3
+    commands = {tuple(c) for c in page_commands(PAGE)}
+    assert len(commands) == 3 and all(c[-1] == "summaries" for c in commands)
     for piece in PIECES:
         meta = meta_of(piece)
         seeds = ",".join(map(str, meta["seeds"]))
         (command,) = [c for c in commands if f"seeds=[{seeds}]" in c]
-        out = subprocess.run(
-            [str(SNAKEMAKE), "-s", str(REPO / "Snakefile"), "-n", "-p", *command[1:]],
-            cwd=tmp_path,
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
-        assert out.returncode == 0, out.stderr[-3000:]
-        planned = re.findall(r"python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >", out.stdout)
+        planned = planned_runs(list(command), cwd=tmp_path)
         assert sorted(folder for _, folder in planned) == sorted(r["run"] for r in meta["runs"])
         for overrides, _ in planned:
-            cfg = composed(overrides.split())
+            cfg = composed(overrides)
             settings = (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window)
             assert settings == (meta["scale"], meta["fitness"], meta["budget"], meta["window"])
             steps = (cfg.sim.physics_step, cfg.sim.control_step)
             assert steps == (meta["physics_step"], meta["control_step"])
-
-
-def composed(overrides: list[str]):
-    """The Hydra config of a planned run's overrides."""
-    from hydra import compose, initialize_config_dir
-
-    from hexapod_ga.evolve.compose import register_configs
-
-    register_configs()
-    with initialize_config_dir(str(REPO / "conf"), version_base=None):
-        return compose("config", overrides)
 
 
 def test_the_page_names_the_commit_of_every_run_and_its_cost():

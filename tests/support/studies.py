@@ -1,0 +1,52 @@
+"""Checking a committed study (docs/results/<name>/): its page's sections, numbers and commands,
+and what a command plans."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+from support.workflow import REPO, snakemake
+
+# A number with decimals, as the pages and tables print them (not a part of a word or a path)
+DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
+# The planned run commands of `snakemake -n -p`: the run's overrides and its folder
+PLANNED_RUN = re.compile(r"python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >")
+
+
+def section(path: Path, heading: str) -> str:
+    """The text of a Markdown file's ``## heading`` section."""
+    text = path.read_text()
+    return text.split(f"\n## {heading}\n", 1)[1].split("\n## ", 1)[0]
+
+
+def numbers_in_no_table(text: str, tables: list[Path]) -> list[str]:
+    """The decimal numbers of ``text`` that none of the ``tables`` prints."""
+    printed = set(DECIMAL.findall("\n".join(table.read_text() for table in tables)))
+    return sorted(set(DECIMAL.findall(text)) - printed)
+
+
+def page_commands(page: Path) -> list[list[str]]:
+    """The ``snakemake`` lines of the first ``sh`` block under the page's "Make it again"."""
+    block = page.read_text().split("## Make it again", 1)[1].split("```sh\n", 1)[1]
+    block = block.split("```", 1)[0]
+    return [shlex.split(line) for line in block.splitlines() if line.startswith("snakemake ")]
+
+
+def planned_runs(command: list[str], cwd: Path) -> list[tuple[list[str], str]]:
+    """What a page's ``snakemake`` command plans in ``cwd``: each run's overrides and folder."""
+    out = snakemake("-n", "-p", *command[1:], cwd=cwd, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    return [(overrides.split(), folder) for overrides, folder in PLANNED_RUN.findall(out.stdout)]
+
+
+def composed(overrides: list[str]):
+    """The Hydra config a run's overrides compose."""
+    from hydra import compose, initialize_config_dir
+
+    from hexapod_ga.evolve.compose import register_configs
+
+    register_configs()
+    with initialize_config_dir(str(REPO / "conf"), version_base=None):
+        return compose("config", overrides)
