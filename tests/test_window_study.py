@@ -94,8 +94,8 @@ def meta_of(piece: Path) -> dict:
 
 @pytest.mark.pipeline  # Snakemake dry runs
 def test_each_done_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_path):
-    commands = {tuple(c) for c in page_commands(PAGE)}
-    assert len(commands) == 3 and all(c[-1] == "summaries" for c in commands)
+    commands = {tuple(c) for c in page_commands(PAGE) if c[-1] == "summaries"}
+    assert len(commands) == 3
     for piece in PIECES:
         meta = meta_of(piece)
         seeds = ",".join(map(str, meta["seeds"]))

@@ -13,6 +13,8 @@ from support.workflow import REPO, snakemake
 DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
 # The planned run commands of `snakemake -n -p`: the run's overrides and its folder
 PLANNED_RUN = re.compile(r"python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >")
+# A Markdown code block of shell commands
+SH_BLOCK = re.compile(r"```sh\n(.*?)```", re.S)
 
 
 def section(path: Path, heading: str) -> str:
@@ -28,10 +30,10 @@ def numbers_in_no_table(text: str, tables: list[Path]) -> list[str]:
 
 
 def page_commands(page: Path) -> list[list[str]]:
-    """The ``snakemake`` lines of the first ``sh`` block under the page's "Make it again"."""
-    block = page.read_text().split("## Make it again", 1)[1].split("```sh\n", 1)[1]
-    block = block.split("```", 1)[0]
-    return [shlex.split(line) for line in block.splitlines() if line.startswith("snakemake ")]
+    """The ``snakemake`` lines of the ``sh`` blocks of the page's "Make it again" section."""
+    blocks = SH_BLOCK.findall(section(page, "Make it again"))
+    lines = [line for block in blocks for line in block.splitlines()]
+    return [shlex.split(line) for line in lines if line.startswith("snakemake ")]
 
 
 def planned_runs(command: list[str], cwd: Path) -> list[tuple[list[str], str]]:

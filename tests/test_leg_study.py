@@ -1,0 +1,117 @@
+"""The study "legs" (docs/results/legs/): the Mantis with 4, 6 and 8 legs, a sweep in pieces by
+seed. Its joined summaries come from its committed pieces, its tables are drawn again from them
+through the pipeline, the numbers of its page are in its tables, and each piece's command on the
+page plans exactly that piece's runs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from support.studies import (
+    DECIMAL,
+    composed,
+    numbers_in_no_table,
+    page_commands,
+    planned_runs,
+    section,
+)
+from support.workflow import snakemake
+
+from hexapod_ga.config import robot
+from hexapod_ga.report import pieces
+from hexapod_ga.report.summary_layout import SUMMARY_FILES
+
+REPO = robot.REPO_ROOT
+STUDY = REPO / "docs" / "results" / "legs"
+PAGE = STUDY / "README.md"
+REPORTS = STUDY / "reports"
+SETTING = Path("data/summary/pybullet/walking/study")
+SETTINGS = {4: SETTING / "legs-4", 6: SETTING, 8: SETTING / "legs-8"}
+PIECES = sorted((STUDY / "pieces").iterdir())
+TABLES = ("results.tex", "findings.md", "gaits.tex", "robustness.tex")
+STRATEGIES = ["decentralized", "coev", "centralized", "cmaes"]
+
+
+def meta_of(folder: Path) -> dict:
+    return json.loads((folder / SUMMARY_FILES["meta"]).read_text())
+
+
+def piece_runs(piece: Path) -> list[dict]:
+    return [run for setting in SETTINGS.values() for run in meta_of(piece / setting)["runs"]]
+
+
+def test_every_piece_holds_every_leg_count_and_strategy_of_its_seeds_from_one_clean_commit():
+    runs = [run for piece in PIECES for run in piece_runs(piece)]
+    assert {run["git_commit"][:7] for run in runs} == {"55ec7de"}
+    assert len({run["code_sha256"] for run in runs}) == 1
+    assert all(run["status"] == "complete" and not run["git_dirty"] for run in runs)
+    for piece in PIECES:
+        for legs, setting in SETTINGS.items():
+            meta = meta_of(piece / setting)
+            assert (meta.get("legs", robot.SIX_LEGS), meta["strategies"], meta["conditions"]) == (
+                legs,
+                STRATEGIES,
+                ["none"],
+            )
+            assert len(meta["runs"]) == len(STRATEGIES) * len(meta["seeds"])
+
+
+def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
+    for setting in SETTINGS.values():
+        read = [pieces.read_piece(piece / setting, with_robustness=True) for piece in PIECES]
+        pieces.write(tmp_path / setting, *pieces.join(read))
+        for name in SUMMARY_FILES.values():
+            joined = (tmp_path / setting / name).read_bytes()
+            assert joined == (STUDY / setting / name).read_bytes(), f"{setting}/{name}"
+
+
+@pytest.mark.pipeline  # Snakemake joins the committed pieces and draws the tables from them
+def test_the_committed_tables_are_drawn_again_from_the_committed_pieces(tmp_path):
+    (join,) = [c for c in page_commands(PAGE) if any(a.startswith("pieces=") for a in c)]
+    pieces_arg = "pieces=[" + ",".join(str(piece) for piece in PIECES) + "]"
+    config = [pieces_arg if arg.startswith("pieces=") else arg for arg in join[: join.index("--")]]
+    out = snakemake(*config[1:], "--", *(f"reports/{name}" for name in TABLES), cwd=tmp_path)
+    assert out.returncode == 0, out.stderr[-3000:]
+    for name in TABLES:
+        assert (tmp_path / "reports" / name).read_bytes() == (REPORTS / name).read_bytes(), name
+
+
+@pytest.mark.pipeline  # Snakemake dry runs
+def test_each_done_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_path):
+    commands = [c for c in page_commands(PAGE) if c[-1] == "summaries"]
+    assert len(commands) == 2
+    for piece in PIECES:
+        runs = {run["run"]: run for run in piece_runs(piece)}
+        seeds = ",".join(map(str, meta_of(piece / SETTING)["seeds"]))
+        (command,) = [c for c in commands if f"seeds=[{seeds}]" in c]
+        planned = planned_runs(command, cwd=tmp_path)
+        assert sorted(folder for _, folder in planned) == sorted(runs)
+        metas = {legs: meta_of(piece / setting) for legs, setting in SETTINGS.items()}
+        for overrides, _ in planned:
+            cfg = composed(overrides)
+            meta = metas[cfg.robot.legs]
+            assert (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window) == (
+                meta["scale"],
+                meta["fitness"],
+                meta["budget"],
+                meta["window"],
+            )
+            steps = (cfg.sim.physics_step, cfg.sim.control_step)
+            assert steps == (meta["physics_step"], meta["control_step"])
+
+
+def test_every_number_of_what_it_found_is_in_the_studys_tables():
+    text = section(PAGE, "What it found") + section(PAGE, "Do they walk?")
+    assert len(DECIMAL.findall(text)) >= 12
+    missing = numbers_in_no_table(text, [REPORTS / name for name in TABLES])
+    assert not missing, f"numbers on the page but in no table of the study: {missing}"
+
+
+def test_the_page_names_the_commit_the_machine_and_the_cost():
+    page = PAGE.read_text()
+    run = piece_runs(PIECES[0])[0]
+    assert "55ec7de" in page and run["code_sha256"][:10] in page
+    for needed in ("wall time", "CPU s per", "2 cores", "throughput", "final-best-by-legs.png"):
+        assert needed in page
