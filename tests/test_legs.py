@@ -362,3 +362,11 @@ def test_a_recording_of_the_eight_legged_mantis_draws_and_animates_its_eight_leg
         assert entities[f"/{recording.joint_entity(leg, 1, 'measured', mantis)}"] == steps
         assert f"/{recording.footfall_entity(leg, mantis)}" in entities
     assert entities["/transforms/RM2_femur"] == steps  # a joint only eight legs have
+
+
+def test_the_footfall_view_names_the_tripods_on_six_legs_and_the_alternating_sets_otherwise():
+    from hexapod_ga.replay.viewer_layout import footfall_view_name
+
+    assert footfall_view_name(6) == "footfall (stance in tripod colours)"
+    assert footfall_view_name(4) == footfall_view_name(8)
+    assert footfall_view_name(8) == "footfall (stance in alternating sets' colours)"

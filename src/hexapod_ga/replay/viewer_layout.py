@@ -34,6 +34,13 @@ class RecordingInfo:
     legs: int = robot.SIX_LEGS
 
 
+def footfall_view_name(legs: int) -> str:
+    """The footfall view's name: its stance bars take the colours of the two alternating sets,
+    which are the tripods on six legs (docs/gaits.md)."""
+    sets = "tripod" if legs == robot.SIX_LEGS else "alternating sets'"
+    return f"footfall (stance in {sets} colours)"
+
+
 def blueprint(info: RecordingInfo) -> rrb.Blueprint:
     """The viewer's layout: 3D view and footfalls left, joint plots and fitness right."""
     mantis = robot.mantis(info.legs)
@@ -57,7 +64,7 @@ def blueprint(info: RecordingInfo) -> rrb.Blueprint:
         line_grid=rrb.LineGrid3D(visible=True, spacing=1.0),
     )
     contacts = rrb.Tabs(
-        rrb.StateTimelineView(name="footfall (stance in tripod colours)", origin="/footfall"),
+        rrb.StateTimelineView(name=footfall_view_name(mantis.legs), origin="/footfall"),
         rrb.TimeSeriesView(name="foot contact (0/1)", origin="/contacts"),
         rrb.TimeSeriesView(name="body tilt (deg) and the fall limit", origin="/body"),
         rrb.TextLogView(name="how the evaluation ended", origin="/ending"),
