@@ -30,7 +30,7 @@ def random_genomes() -> np.ndarray:
 
 @pytest.fixture(scope="session")
 def smoke_pipeline(tmp_path_factory):
-    """`snakemake --cores 2 --config scale=smoke 'conditions=[none,2]'
+    """`snakemake --cores 2 --config scale=smoke 'conditions=[2]'
     'fitness=[paper,walking]' -- reports/figures` in an empty folder."""
 
     workdir = tmp_path_factory.mktemp("smoke")

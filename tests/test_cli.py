@@ -35,6 +35,11 @@ EXPECTED_COLUMNS = [
 ]
 
 
+# The smoke scale with a window of 2 control steps, not 10: about half a smoke run's CPU, for
+# the tests that count evaluations and compare bytes, not what the gaits score
+SHORT_SMOKE = ("scale=smoke", "sim.window=0.064")
+
+
 @pytest.mark.parametrize(
     ("strategy", "ablate", "per_generation"),
     [
@@ -47,7 +52,7 @@ EXPECTED_COLUMNS = [
 def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
     tmp_path, strategy, ablate, per_generation
 ):
-    out = evolve(f"strategy={strategy}", f"ablate={ablate}", "scale=smoke", cwd=tmp_path)
+    out = evolve(f"strategy={strategy}", f"ablate={ablate}", *SHORT_SMOKE, cwd=tmp_path)
     first = out.stdout.splitlines()[0]
     assert first.startswith(f"hexapod_ga: strategy={strategy} ablate={ablate}")
     words = (
@@ -55,6 +60,7 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
         "budget=1500",
         "engine=pybullet",
         "fitness=paper",
+        "window=0.064 s",
         "workers=1",
         "out=data/runs/pybullet/paper/smoke/",  # engine, fitness (the default), scale
     )
@@ -91,7 +97,7 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
     assert (run_dir / ".hydra" / "config.yaml").exists()
     assert not (run_dir / layout.CHECKPOINT).exists()
     # run again: it is complete, so nothing happens
-    again = evolve(f"strategy={strategy}", f"ablate={ablate}", "scale=smoke", cwd=tmp_path)
+    again = evolve(f"strategy={strategy}", f"ablate={ablate}", *SHORT_SMOKE, cwd=tmp_path)
     assert "run already complete" in again.stdout + again.stderr
     assert json.loads((run_dir / layout.MANIFEST).read_text())["finished"] == manifest["finished"]
 
@@ -138,7 +144,7 @@ def test_same_seed_same_outputs_any_workers_other_seed_differs(tmp_path):
 
 
 def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
-    args = ["strategy=decentralized", "scale=smoke", "seed=11"]
+    args = ["strategy=decentralized", *SHORT_SMOKE, "seed=11"]
     evolve(*args, "out=whole", cwd=tmp_path)
     cmd = [sys.executable, "-m", "hexapod_ga", "progress=false", *args, "out=killed"]
     proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -155,7 +155,7 @@ def test_overlapping_pieces_are_refused_by_the_sweep_in_one_line(joined, tmp_pat
     made, _ = joined
     again = shutil.copytree(made[0], tmp_path / "again")
     line = refused([made[0], made[1], again], tmp_path)
-    assert "both hold the run decentralized, ablate none, seed 0" in line
+    assert "both hold the run decentralized, ablate 2, seed 0" in line
 
 
 def test_a_missing_piece_is_refused_as_no_whole_sweep(joined, tmp_path):

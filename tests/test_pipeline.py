@@ -1,15 +1,16 @@
 """The whole pipeline with the real physics at smoke scale, on the smallest sweep that still makes
-every kind of output (tests/support/workflow.py's SMALL_SWEEP: 3 strategies x 2 conditions x 2
-seeds):
-under both fitnesses, every figure (each fitness's and their comparison), both tables with a
+every kind of output (tests/support/workflow.py's SMALL_SWEEP: 3 strategies x 2 seeds, leg 2
+disabled):
+under both fitnesses, every figure (each fitness's and their comparison), the tables with a
 block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C, started again
-with the same command; and the same smoke pipeline under MuJoCo (``engine=mujoco``).
+with the same command; and the smoke pipeline under MuJoCo (``engine=mujoco``), all legs working.
 
 The full 7-condition plan is checked by dry runs (tests/test_workflow.py) and the figures and
 tables of 7 conditions on made-up runs (tests/test_report.py).
 
-Slow: the two-fitness pipeline is 24 runs of ``python -m hexapod_ga`` and 24 replays on 2 cores,
-the interrupted one runs 12 again, and the MuJoCo one 12 in the other engine.
+Slow: the two-fitness pipeline is 12 runs of ``python -m hexapod_ga``, 12 replays and 12
+robustness tests on 2 cores; the interrupted one runs 6 of its runs again, and the MuJoCo one 6
+in the other engine.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ from hexapod_ga.report import aggregate, command_line, findings, labels, table
 from hexapod_ga.runfolder import atomic, layout
 
 pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
-CONDITIONS = ("none", "2")  # SMALL_SWEEP's
+CONDITIONS = ("2",)  # SMALL_SWEEP's
 FITNESSES = ("paper", "walking")  # SMOKE_PIPELINE's
 RUNS = len(SWEEP_STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at smoke scale
 # The interrupted pipeline: one fitness (the default, the paper's) and one condition (leg 2
@@ -51,16 +52,19 @@ RUNS = len(SWEEP_STRATEGIES) * len(CONDITIONS) * 2  # per setting: 2 seeds at sm
 # drawn from them (the replays, tests and figures of runs are the smoke pipeline's to check).
 INTERRUPTED_RUNS = len(SWEEP_STRATEGIES) * 2
 COMMAND = ("--cores", "2", "--config", "scale=smoke", "conditions=[2]", "--", "reports/results.tex")
-# The engine's path through the pipeline needs no second condition: the leg-disabled one, which
-# also exercises the disabled leg's robustness tests, 6 runs.
-MUJOCO_CONDITIONS = ("2",)
-MUJOCO_RUNS = len(SWEEP_STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
+# The engine's path through the pipeline needs one condition, all legs working (the one the
+# pipelines above leave out: every leg's locked and limp robustness tests), and the paper's two
+# strategies (every strategy's MuJoCo runs are tests/reference's): 4 runs.
+MUJOCO_CONDITIONS = ("none",)
+MUJOCO_STRATEGIES = ("decentralized", "coev")
+MUJOCO_RUNS = len(MUJOCO_STRATEGIES) * len(MUJOCO_CONDITIONS) * 2
 MUJOCO_COMMAND = (
     "--cores",
     "2",
     "--config",
     "scale=smoke",
-    "conditions=[2]",
+    "conditions=[none]",
+    f"strategies=[{','.join(MUJOCO_STRATEGIES)}]",
     "engine=mujoco",
     "--",
     "reports/figures",
@@ -96,6 +100,7 @@ def check_figures_and_table(
     fitnesses: tuple[str, ...],
     tmp_path: Path,
     conditions: tuple[str, ...] = CONDITIONS,
+    strategies: tuple[str, ...] = SWEEP_STRATEGIES,
 ) -> None:
     """The figures of one engine's smoke pipeline under its fitnesses (with two, also their
     comparison), and a table of its summaries that compiles: a block per fitness with two."""
@@ -126,7 +131,7 @@ def check_figures_and_table(
     for fitness in fitnesses:
         assert f"Engine {engine}, fitness {fitness}, scale smoke" in text
         finals = pd.read_parquet(summary_dir(workdir, engine, fitness) / "finals.parquet")
-        runs = len(SWEEP_STRATEGIES) * len(conditions) * 2
+        runs = len(strategies) * len(conditions) * 2
         assert len(finals) == runs and set(finals["engine"]) == {engine}
         assert set(finals["fitness"]) == {fitness}
         rows = blocks[labels.fitness_label(fitness)]
@@ -134,7 +139,7 @@ def check_figures_and_table(
         grouped = finals.groupby(["ablate", "strategy"])["best_fitness_common"]
         for ablate in conditions:
             cells = rows[labels.condition_label(ablate)]
-            for i, strategy in enumerate(SWEEP_STRATEGIES):
+            for i, strategy in enumerate(strategies):
                 match = CELL.fullmatch(cells[2 * i])
                 values = grouped.get_group((ablate, strategy))
                 assert match and match["mean"] == f"{values.mean():.2f}", (fitness, cells[2 * i])
@@ -347,7 +352,7 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
         ).read_bytes(), run
     assert len(run_folders(tmp_path)) == INTERRUPTED_RUNS
     # the table equals the one a summary of the uninterrupted pipeline's same runs gives (that
-    # pipeline ran more: both fitnesses, two conditions)
+    # pipeline ran more: both fitnesses)
     reference = tmp_path / "expected"
     aggregate.main(
         [
@@ -381,8 +386,8 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
 # -- the same under MuJoCo ---------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def mujoco_pipeline(tmp_path_factory):
-    """`snakemake --cores 2 --config scale=smoke 'conditions=[2]' engine=mujoco --
-    reports/figures` in an empty folder."""
+    """`snakemake --cores 2 --config scale=smoke 'conditions=[none]'
+    'strategies=[decentralized,coev]' engine=mujoco -- reports/figures` in an empty folder."""
     workdir = tmp_path_factory.mktemp("smoke-mujoco")
     out = snakemake(*MUJOCO_COMMAND, cwd=workdir, timeout=TIMEOUT)
     assert out.returncode == 0, out.stderr[-5000:]
@@ -390,7 +395,9 @@ def mujoco_pipeline(tmp_path_factory):
 
 
 def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline, tmp_path):
-    check_figures_and_table(mujoco_pipeline, "mujoco", ("paper",), tmp_path, MUJOCO_CONDITIONS)
+    check_figures_and_table(
+        mujoco_pipeline, "mujoco", ("paper",), tmp_path, MUJOCO_CONDITIONS, MUJOCO_STRATEGIES
+    )
     assert not (mujoco_pipeline / "data" / "runs" / "pybullet").exists()
     runs = run_folders(mujoco_pipeline, "mujoco")
     assert len(runs) == MUJOCO_RUNS
@@ -401,6 +408,9 @@ def test_smoke_pipeline_under_mujoco_makes_its_figures_and_table(mujoco_pipeline
         # replayed in MuJoCo: the logged best fitness again, bit for bit
         gait = json.loads((run / layout.GAIT_JSON).read_text())
         assert gait["run"]["engine"] == "mujoco" and gait["fitness_matches"] is True, run
+        # all legs working: its own settings, 1 ms, the other engine, 2 frictions, and each of
+        # the six legs locked and limp
+        assert len(pd.read_parquet(run / layout.ROBUSTNESS)) == 17, run
     gaits = mujoco_pipeline / "reports" / "figures" / "gaits"
     assert len(sorted(gaits.glob("footfall_mujoco_paper_smoke_*.png"))) == MUJOCO_RUNS
     gaits_tex = mujoco_pipeline / "reports" / "gaits.tex"

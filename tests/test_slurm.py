@@ -1,7 +1,7 @@
 """Two runs of the smoke pipeline through SLURM: a one-node cluster on this machine
 (.ci/slurm-cluster.sh), the project's profile (workflow/profiles/slurm), every run, replay and
 robustness test an sbatch job. The sweep is coev alone with leg 2 disabled, 2 seeds: 2 runs at
-once on the node's 2 CPUs, a cancel mid-run, the summaries and the tables.
+once on the node's 2 CPUs, a cancel mid-run, the summaries and the tables (not the figures).
 
 One evolve job is cancelled (scancel) while its run is under way; the pipeline, started again with
 the same command, resumes that run from its checkpoint. Every run then equals the same run made
@@ -51,6 +51,10 @@ NODE = ("--set-threads", "evolve=1", "--retries", "0")
 # Two runs: coev alone, leg 2 disabled, the smoke scale's 2 seeds.
 SWEEP = ("scale=smoke", "conditions=[2]", "strategies=[coev]")
 RUNS = 2
+# The three tables: every job kind that goes to the queue (evolve, replay, robustness) and the
+# summaries; not the figures, local jobs drawn from the same summaries by the same rule whatever
+# the profile (the local pipelines of tests/test_pipeline.py draw them).
+TARGETS = ("reports/results.tex", "reports/gaits.tex", "reports/robustness.tex")
 COMMAND = (
     str(SNAKEMAKE),
     "-s",
@@ -62,7 +66,7 @@ COMMAND = (
     "--config",
     *SWEEP,
     "--",
-    "reports/figures",
+    *TARGETS,
 )
 TIMEOUT = 3600  # s, for one pipeline
 SUBMITTED = re.compile(r"has been submitted with SLURM jobid (\d+) \(log: (\S+)\)\.")
@@ -282,7 +286,7 @@ def test_a_cancelled_run_resumes_from_its_checkpoint_when_the_pipeline_is_starte
 def local_pipeline(tmp_path_factory):
     """The same sweep made by Snakemake locally: the same --config, no profile."""
     workdir = tmp_path_factory.mktemp("slurm-local")
-    out = snakemake("--cores", "2", "--config", *SWEEP, "--", "reports/figures", cwd=workdir)
+    out = snakemake("--cores", "2", "--config", *SWEEP, "--", *TARGETS, cwd=workdir)
     assert out.returncode == 0, out.stderr[-5000:]
     return workdir
 
@@ -307,7 +311,7 @@ def test_results_through_slurm_equal_the_local_pipelines(slurm_pipeline, local_p
         here = json.loads((workdir / run / layout.GAIT_JSON).read_text())
         there = json.loads((local_pipeline / run / layout.GAIT_JSON).read_text())
         assert here == there, run
-    for tex in ("reports/results.tex", "reports/gaits.tex", "reports/robustness.tex"):
+    for tex in TARGETS:
         assert (workdir / tex).read_bytes() == (local_pipeline / tex).read_bytes(), tex
     summaries = sorted(p.relative_to(workdir) for p in workdir.glob("data/summary/**/*.parquet"))
     assert summaries == sorted(

@@ -138,18 +138,17 @@ def test_two_fitnesses_plan_both_sweeps_and_one_report(tmp_path):
 
 
 def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
-    """tests/test_pipeline.py's sweep (conftest.SMOKE_PIPELINE): every strategy, a condition
-    with all legs and one with a leg disabled, the smoke scale's seeds, both fitnesses: 24 runs
-    and replays and robustness tests, each setting's three summaries, the three tables and the
-    figures."""
+    """tests/test_pipeline.py's sweep (conftest.SMOKE_PIPELINE): every strategy, leg 2
+    disabled, the smoke scale's seeds, both fitnesses: 12 runs and replays and robustness tests,
+    each setting's three summaries, the three tables and the figures."""
     from conftest import SMOKE_PIPELINE
 
     out = snakemake("-n", "-p", *SMOKE_PIPELINE, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert planned_jobs(out.stdout) == {
-        "evolve": 24,
-        "replay": 24,
-        "robustness": 24,
+        "evolve": 12,
+        "replay": 12,
+        "robustness": 12,
         "aggregate": 2,
         "gaits_summary": 2,
         "robustness_summary": 2,
@@ -161,8 +160,8 @@ def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
     }
     commands = evolve_commands(out.stdout)
     for strategy in SWEEP_STRATEGIES:
-        for ablate in ("none", "2"):
-            assert sum(f"strategy={strategy} ablate={ablate} " in c for c in commands) == 4
+        assert sum(f"strategy={strategy} ablate=2 " in c for c in commands) == 4
+    assert not any("ablate=none" in c for c in commands)
 
 
 def test_the_hydra_default_run_folder_is_the_workflows(tmp_path):

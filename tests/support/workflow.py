@@ -44,15 +44,18 @@ def planned_jobs(output: str) -> dict[str, int]:
     return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
 
 
-# The smallest sweep that still makes every kind of output: the smoke scale, its 2
-# seeds, all 3 strategies, all legs working and one leg disabled; passed with --config, so that
-# conf/sweep.yaml stays the one sweep file. The pipeline tests run on it.
-SMALL_SWEEP = ("scale=smoke", "conditions=[none,2]")
+# The smallest sweep that still makes every kind of output: the smoke scale, its 2 seeds, all 3
+# strategies, one condition (leg 2 disabled: the disabled leg's path through every stage, its
+# locked-leg robustness tests included); passed with --config, so that conf/sweep.yaml stays the
+# one sweep file. Every kind of figure and table is made with one condition as with seven (the
+# seven-condition figures and tables are drawn from made-up runs in tests/test_report.py); the
+# MuJoCo pipeline of tests/test_pipeline.py runs the other condition, all legs working.
+SMALL_SWEEP = ("scale=smoke", "conditions=[2]")
 
 
-# The local smoke pipeline, under both fitnesses (24 runs: the two-fitness report), made once a
-# session: tests/test_pipeline.py checks it and compares the interrupted and cluster pipelines'
-# runs with its runs.
+# The local smoke pipeline, under both fitnesses (12 runs: the two-fitness report), made once a
+# session: tests/test_pipeline.py checks it and compares the interrupted pipeline's runs with its
+# runs; tests/test_pieces.py joins it again from two pieces.
 SMOKE_PIPELINE = (
     "--cores",
     "2",
