@@ -37,14 +37,17 @@ Command line (what the Snakemake rule ``findings`` calls), one file per setting 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
 from hexapod_ga import runfolder as records
-from hexapod_ga.report import command_line, labels, leg_counts, stats
+from hexapod_ga.report import command_line, labels, leg_counts, output, stats
 from hexapod_ga.report.table import COMPARED
+
+if TYPE_CHECKING:
+    import matplotlib.pyplot as plt
 
 CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common count, and of each anchor count
 ALPHA = stats.ALPHA
@@ -229,7 +232,7 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
     strategy on the best fitness so far (top, a line per opponent, 0.5 dashed), and each
     strategy's s.d. over seeds (bottom). The caller adds the provenance footer (``figures``)."""
     conditions = meta["conditions"]
-    fig, axes = plt.subplots(
+    fig, axes = output.pyplot().subplots(
         2,
         len(conditions),
         figsize=(3.2 * len(conditions) + 0.6, 4.8),

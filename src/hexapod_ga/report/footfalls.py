@@ -8,20 +8,18 @@ Drawn from the gaits summary (:mod:`hexapod_ga.report.gait_summary`)."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
+from hexapod_ga.config import robot
+from hexapod_ga.replay import gait_measures
+from hexapod_ga.report import labels, output
+from hexapod_ga.runfolder import layout
 
-import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-
-from hexapod_ga.config import robot  # noqa: E402
-from hexapod_ga.replay import gait_measures  # noqa: E402
-from hexapod_ga.report import labels, output  # noqa: E402
-from hexapod_ga.runfolder import layout  # noqa: E402
+if TYPE_CHECKING:
+    import matplotlib.pyplot as plt
 
 DISABLED_COLOUR = "#949494"
 # The fitness's name in the gaits frames: `fitness` is the replayed fitness (m) in gait.parquet.
@@ -74,7 +72,9 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     legs = mantis.legs
     in_set = gait_measures.set_of_leg(legs)
     # six legs keep the figure's size; each further leg pair adds its rows' height
-    fig, ax = plt.subplots(figsize=(8.0, 3.2 + 0.4 * (legs - 6)), layout="constrained")
+    from matplotlib.patches import Patch
+
+    fig, ax = output.pyplot().subplots(figsize=(8.0, 3.2 + 0.4 * (legs - 6)), layout="constrained")
     for leg in range(legs):
         y = legs - 1 - leg  # leg 0 at the top
         colour = gait_measures.SET_COLOURS[in_set[leg]]

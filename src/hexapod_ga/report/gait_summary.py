@@ -51,20 +51,16 @@ import argparse
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from hexapod_ga.config import robot  # noqa: E402
-from hexapod_ga.config.usage import refuse  # noqa: E402
-from hexapod_ga.replay import gait_measures  # noqa: E402
-from hexapod_ga.report import labels, output  # noqa: E402
-from hexapod_ga.report.footfalls import FITNESS_NAME, write_footfall_figures  # noqa: E402
-from hexapod_ga.report.gait_runs import read_runs, read_summaries, write_summary  # noqa: E402
-from hexapod_ga.runfolder import atomic, layout  # noqa: E402
+from hexapod_ga.config import robot
+from hexapod_ga.config.usage import refuse
+from hexapod_ga.replay import gait_measures
+from hexapod_ga.report import labels, output
+from hexapod_ga.report.footfalls import FITNESS_NAME, write_footfall_figures
+from hexapod_ga.report.gait_runs import read_runs, read_summaries, write_summary
+from hexapod_ga.runfolder import atomic, layout
 
 # What `hexapod_ga.replay.best_gait` writes in each run folder (names kept in hexapod_ga.runfolder)
 GAIT, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS

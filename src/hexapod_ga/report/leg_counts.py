@@ -31,16 +31,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
+from hexapod_ga.report import labels, output, stats
 
-import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from hexapod_ga.report import labels, stats  # noqa: E402
+if TYPE_CHECKING:
+    import matplotlib.pyplot as plt
 
 DECENTRALIZED = "decentralized"
 CONDITION = "none"  # all legs working: the only condition every leg count shares
@@ -260,7 +259,7 @@ def _mean_sd(row: pd.Series, which: str) -> str:
 def figure(group: LegCounts) -> plt.Figure:
     """Best fitness against the number of legs: a line per strategy through the means, one dot
     per seed (nudged apart by strategy)."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    fig, ax = output.pyplot().subplots(figsize=(6.4, 4.4), layout="constrained")
     strategies = group.strategies
     rng = np.random.default_rng(0)  # the dots' jitter: the same figure every time
     width = 0.5  # of a leg pair's spacing of 2, shared by the strategies' dots

@@ -11,17 +11,32 @@ import contextlib
 import io
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from pathlib import Path
+from types import ModuleType
+from typing import TYPE_CHECKING
 
-import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-import seaborn as sns
 
 from hexapod_ga.report import labels
 from hexapod_ga.runfolder import atomic
 
+if TYPE_CHECKING:
+    import matplotlib.pyplot as plt
+
 FORMATS = ("pdf", "png")
 _METADATA = {"pdf": {"CreationDate": None, "ModDate": None}, "png": {"Software": None}}
+
+
+def pyplot() -> ModuleType:
+    """``matplotlib.pyplot`` on the Agg backend (files only, no display), imported on first use:
+    the commands that write tables and summaries import this module and draw nothing, and
+    matplotlib with seaborn costs them about 1.5 s of start-up each."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot
+
+    return matplotlib.pyplot
 
 
 @contextlib.contextmanager
@@ -46,7 +61,7 @@ def save_figure(fig: plt.Figure, out: Path, stem: str) -> list[Path]:
         path = Path(out) / f"{stem}.{fmt}"
         atomic.atomic_write_bytes(path, buffer.getvalue())
         written.append(path)
-    plt.close(fig)
+    pyplot().close(fig)
     return written
 
 
@@ -136,6 +151,8 @@ def dots_and_bars(
 ) -> None:
     """One dot per run and a bar at the ``estimator`` over them, per ``x`` category and
     strategy (side by side), on one axes: the final-best and the robustness figures' panels."""
+    import seaborn as sns
+
     common = dict(
         data=data, x=x, y=y, hue="strategy", order=order, hue_order=strategies, palette=palette
     )

@@ -49,20 +49,16 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+import numpy as np
+import pandas as pd
 
 from hexapod_ga.config.choices import LEG_COUNTS
 from hexapod_ga.config.settings import SIX_LEGS
-from hexapod_ga.config.usage import refuse  # noqa: E402
-from hexapod_ga.replay import robustness_tests  # noqa: E402
-from hexapod_ga.report import aggregate, labels, output, run_order, stats  # noqa: E402
-from hexapod_ga.report.table import COMPARED, add_comparison_columns  # noqa: E402
-from hexapod_ga.runfolder import atomic, layout  # noqa: E402
+from hexapod_ga.config.usage import refuse
+from hexapod_ga.replay import robustness_tests
+from hexapod_ga.report import aggregate, labels, output, run_order, stats
+from hexapod_ga.report.table import COMPARED, add_comparison_columns
+from hexapod_ga.runfolder import atomic, layout
 
 # a run in robustness.parquet: its identity but the scale (one summary is of one scale)
 RUN_KEYS = [column for column in layout.IDENTITY_COLUMNS if column != "scale"]

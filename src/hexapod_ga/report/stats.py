@@ -36,7 +36,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 ALPHA = 0.05
 # Brown-Forsythe's smallest sample (see the module's docstring).
@@ -44,6 +43,14 @@ MIN_SPREAD_SEEDS = 5
 # Why a comparison has no p-value.
 TOO_FEW_SEEDS = "too few seeds"
 CANNOT_BE_TESTED = "cannot be tested"
+
+
+def _scipy_stats():
+    """``scipy.stats``, imported on first use (about 1 s of start-up): the commands that import
+    this module only to read or join summaries compute no test."""
+    from scipy import stats
+
+    return stats
 
 
 @dataclass(frozen=True)
@@ -79,7 +86,7 @@ def mean_confidence_interval(values: np.ndarray, confidence: float = 0.95) -> Co
         mean = np.where(n > 0, total / np.maximum(n, 1), np.nan)
         squares = np.where(finite, (values - mean) ** 2, 0.0).sum(axis=0)
         sd = np.sqrt(squares / (n - 1))
-        half = stats.t.ppf(0.5 + confidence / 2.0, n - 1) * sd / np.sqrt(n)
+        half = _scipy_stats().t.ppf(0.5 + confidence / 2.0, n - 1) * sd / np.sqrt(n)
     half = np.where(n >= 2, half, np.nan)
     return ConfidenceBand(mean=mean, low=mean - half, high=mean + half, n=n)
 
@@ -100,7 +107,7 @@ def mann_whitney_u(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
         return float("nan"), float("nan")
     if np.unique(np.concatenate([a, b])).size == 1:
         return a.size * b.size / 2.0, 1.0
-    result = stats.mannwhitneyu(a, b, alternative="two-sided", method="auto")
+    result = _scipy_stats().mannwhitneyu(a, b, alternative="two-sided", method="auto")
     return float(result.statistic), float(result.pvalue)
 
 
@@ -170,7 +177,7 @@ def brown_forsythe(a: np.ndarray, b: np.ndarray) -> float:
 
     Ungated: :func:`spread_tests` decides whether the samples can support it.
     """
-    return float(stats.levene(_finite(a), _finite(b), center="median").pvalue)
+    return float(_scipy_stats().levene(_finite(a), _finite(b), center="median").pvalue)
 
 
 def smallest_mann_whitney_p(n_a: int, n_b: int) -> float:
