@@ -111,6 +111,7 @@ BENCHMARK_NAMES = (
     "walking_cost",
     "reuse",
     "robustness_cost",
+    "suite_cost",
 )
 TOP_KEYS = ", ".join(OmegaConf.structured(RunConfig).keys())
 SIM_KEYS = ", ".join(OmegaConf.structured(SimConfig).keys())
@@ -182,6 +183,7 @@ BAD_INPUTS = [
     ("benchmarks/reuse.py", ["--rounds", "0"], "--rounds=0 is not allowed: an integer >= 1"),
     ("benchmarks/robustness_cost.py", ["--run", "{empty}"], "--run={empty} is not allowed: a complete run folder (with manifest.json, best.json)"),
     ("benchmarks/robustness_cost.py", [], "--run= is not allowed: a complete run folder (with manifest.json, best.json) (required)"),
+    ("benchmarks/suite_cost.py", ["--workers", "-1"], "--workers=-1 is not allowed: an integer >= 0"),
 ]  # fmt: skip
 
 
