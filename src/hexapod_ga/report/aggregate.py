@@ -6,10 +6,9 @@ and maximum fitness, best so far), ``finals.parquet`` (a row per run: its best f
 common evaluation count and its own) and ``meta.json`` (the shared settings and every run);
 every column: ``docs/pipeline.md``, "The summary".
 
-The common evaluation count is the largest number of evaluations that every run of the engine,
-fitness and scale reached: strategies spend their budget in whole generations of different sizes
-(50, 300, or 250 with a leg disabled), so their runs can end at different counts, and final
-values are compared there.
+The common evaluation count is the largest number of evaluations that every run reached:
+strategies spend their budget in whole generations of different sizes (50, 300, or 250 with a
+leg disabled), so their runs can end at different counts, and final values are compared there.
 
 Only the columns needed are read from ``evaluations.parquet`` (150,000 rows per run at paper
 scale). Runs that are not complete, or that disagree on a shared setting (engine, fitness, scale,
@@ -127,13 +126,9 @@ def check_runs(
     fitness: str = FitnessName.paper.value,
     legs: int = SIX_LEGS,
 ) -> dict[str, Any]:
-    """Refuse runs that are unfinished, duplicated, or disagree on a shared setting.
-
-    Returns:
-        The shared settings (``engine``, ``fitness``, ``scale``, ``budget``, ``window``,
-        ``physics_step``, ``control_step``) the runs agree on; and ``legs`` for a robot other
-        than the six-legged Mantis (a summary without it is six-legged).
-    """
+    """Refuse runs that are unfinished, duplicated, or disagree on a shared setting; return the
+    settings they share (:data:`SHARED_SETTINGS`), and ``legs`` for a robot other than the
+    six-legged Mantis (a summary without it is six-legged)."""
     if not runs:
         raise AggregationError(
             f"no run folders given for engine {engine!r}, fitness {fitness!r}, scale {scale!r}"
@@ -167,6 +162,12 @@ def check_runs(
     if shared["legs"] == SIX_LEGS:
         del shared["legs"]
     return shared
+
+
+def shared_settings(meta: dict[str, Any]) -> dict[str, Any]:
+    """What :func:`check_runs` returned for a summary's runs, read back from its ``meta``."""
+    legs = {"legs": meta["legs"]} if "legs" in meta else {}
+    return {key: meta[key] for key in SHARED_SETTINGS} | legs
 
 
 def summarise_run(

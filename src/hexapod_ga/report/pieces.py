@@ -160,7 +160,7 @@ def join(
     strategy_settings: dict[str, Any] = {}
     for piece in pieces:
         strategy_settings |= piece.meta.get("strategy_settings", {})
-    shared = _shared_settings(pieces[0].meta)
+    shared = aggregate.shared_settings(pieces[0].meta)
     summary = aggregate.summary_of(
         curves, finals, shared, pieces[0].meta["settings"], strategy_settings, runs
     )
@@ -204,18 +204,9 @@ def _join_robustness(pieces: Sequence[Piece]) -> robustness_summary.Summary:
     ]
     # the runs in the canonical order, each run's rows in the order its tests ran
     rows = rows.iloc[sorted(range(len(rows)), key=lambda i: ranks[i])].reset_index(drop=True)
-    shared = _shared_settings(metas[0])
+    shared = aggregate.shared_settings(metas[0])
     runs = [run for meta in metas for run in meta["runs"]]
     return robustness_summary.summary_of(rows, shared, runs)
-
-
-def _shared_settings(meta: dict) -> dict:
-    """The settings a summary's runs share, as ``aggregate.check_runs`` gave them: those of every
-    summary, and the leg count of a robot other than six legs."""
-    shared = {key: meta[key] for key in aggregate.SHARED_SETTINGS}
-    if "legs" in meta:
-        shared["legs"] = meta["legs"]
-    return shared
 
 
 def _finals_at(finals: pd.DataFrame, curves: pd.DataFrame, common: int) -> pd.DataFrame:
