@@ -47,3 +47,27 @@ def test_a_lower_stage_importing_a_higher_one_breaks_the_contract(tmp_path):
     out = lint_imports(project)
     assert out.returncode != 0
     assert "hexapod_ga.sim is not allowed to import hexapod_ga.evolve" in out.stdout
+
+
+# The report's commands that write tables and summaries draw nothing: started as Snakemake
+# starts them, they must not load the plotting libraries (about 1.5 s each) or scipy.stats
+# (about 1 s) before they need them.
+TABLE_COMMANDS = (
+    "hexapod_ga.report.aggregate",
+    "hexapod_ga.report.table",
+    "hexapod_ga.report.findings",
+    "hexapod_ga.report.gait_summary",
+    "hexapod_ga.report.robustness_summary",
+    "hexapod_ga.report.pieces",
+)
+DEFERRED = ("matplotlib", "seaborn", "scipy.stats")
+
+
+def test_the_table_and_summary_commands_import_no_plotting_or_test_library():
+    code = (
+        f"import sys\nfor m in {TABLE_COMMANDS!r}: __import__(m)\n"
+        f"print(sorted(m for m in {DEFERRED!r} if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"

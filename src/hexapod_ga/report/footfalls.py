@@ -71,9 +71,9 @@ def footfall_figure(row: pd.Series, contacts: pd.DataFrame) -> plt.Figure:
     mantis = contact_legs(contacts)
     legs = mantis.legs
     in_set = gait_measures.set_of_leg(legs)
-    # six legs keep the figure's size; each further leg pair adds its rows' height
     from matplotlib.patches import Patch
 
+    # six legs keep the figure's size; each further leg pair adds its rows' height
     fig, ax = output.pyplot().subplots(figsize=(8.0, 3.2 + 0.4 * (legs - 6)), layout="constrained")
     for leg in range(legs):
         y = legs - 1 - leg  # leg 0 at the top
