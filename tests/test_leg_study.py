@@ -11,16 +11,15 @@ from pathlib import Path
 import pytest
 from support.studies import (
     DECIMAL,
-    composed,
+    assert_joined_from_pieces,
+    assert_plans_exactly_its_runs,
     numbers_in_no_table,
     page_commands,
-    planned_runs,
     section,
 )
 from support.workflow import snakemake
 
 from hexapod_ga.config import robot
-from hexapod_ga.report import pieces
 from hexapod_ga.report.summary_layout import SUMMARY_FILES
 
 REPO = robot.REPO_ROOT
@@ -60,11 +59,7 @@ def test_every_piece_holds_every_leg_count_and_strategy_of_its_seeds_from_one_cl
 
 def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
     for setting in SETTINGS.values():
-        read = [pieces.read_piece(piece / setting, with_robustness=True) for piece in PIECES]
-        pieces.write(tmp_path / setting, *pieces.join(read))
-        for name in SUMMARY_FILES.values():
-            joined = (tmp_path / setting / name).read_bytes()
-            assert joined == (STUDY / setting / name).read_bytes(), f"{setting}/{name}"
+        assert_joined_from_pieces(STUDY, setting, PIECES, tmp_path)
 
 
 @pytest.mark.pipeline  # Snakemake joins the committed pieces and draws the tables from them
@@ -83,23 +78,10 @@ def test_each_done_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_p
     commands = [c for c in page_commands(PAGE) if c[-1] == "summaries"]
     assert len(commands) == 2
     for piece in PIECES:
-        runs = {run["run"]: run for run in piece_runs(piece)}
         seeds = ",".join(map(str, meta_of(piece / SETTING)["seeds"]))
         (command,) = [c for c in commands if f"seeds=[{seeds}]" in c]
-        planned = planned_runs(command, cwd=tmp_path)
-        assert sorted(folder for _, folder in planned) == sorted(runs)
-        metas = {legs: meta_of(piece / setting) for legs, setting in SETTINGS.items()}
-        for overrides, _ in planned:
-            cfg = composed(overrides)
-            meta = metas[cfg.robot.legs]
-            assert (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window) == (
-                meta["scale"],
-                meta["fitness"],
-                meta["budget"],
-                meta["window"],
-            )
-            steps = (cfg.sim.physics_step, cfg.sim.control_step)
-            assert steps == (meta["physics_step"], meta["control_step"])
+        metas = [meta_of(piece / setting) for setting in SETTINGS.values()]
+        assert_plans_exactly_its_runs(command, metas, cwd=tmp_path)
 
 
 def test_every_number_of_what_it_found_is_in_the_studys_tables():

@@ -10,15 +10,15 @@ from pathlib import Path
 import pytest
 from support.studies import (
     DECIMAL,
-    composed,
+    assert_joined_from_pieces,
+    assert_plans_exactly_its_runs,
     numbers_in_no_table,
     page_commands,
-    planned_runs,
     section,
 )
 
 from hexapod_ga.config import robot
-from hexapod_ga.report import findings, gait_summary, pieces, robustness_summary, table
+from hexapod_ga.report import findings, gait_summary, robustness_summary, table
 
 REPO = robot.REPO_ROOT
 STUDY = REPO / "docs" / "results" / "window"
@@ -30,10 +30,7 @@ PIECES = sorted((STUDY / "pieces").iterdir())
 
 
 def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
-    read = [pieces.read_piece(piece / SETTING, with_robustness=True) for piece in PIECES]
-    pieces.write(tmp_path, *pieces.join(read))
-    for name in pieces.SUMMARY_FILES.values():
-        assert (tmp_path / name).read_bytes() == (SUMMARY / name).read_bytes(), name
+    assert_joined_from_pieces(STUDY, SETTING, PIECES, tmp_path)
 
 
 FITNESS_SUMMARY = [
@@ -94,20 +91,12 @@ def meta_of(piece: Path) -> dict:
 
 @pytest.mark.pipeline  # Snakemake dry runs
 def test_each_done_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_path):
-    commands = {tuple(c) for c in page_commands(PAGE) if c[-1] == "summaries"}
+    commands = [c for c in page_commands(PAGE) if c[-1] == "summaries"]
     assert len(commands) == 3
     for piece in PIECES:
-        meta = meta_of(piece)
-        seeds = ",".join(map(str, meta["seeds"]))
+        seeds = ",".join(map(str, meta_of(piece)["seeds"]))
         (command,) = [c for c in commands if f"seeds=[{seeds}]" in c]
-        planned = planned_runs(list(command), cwd=tmp_path)
-        assert sorted(folder for _, folder in planned) == sorted(r["run"] for r in meta["runs"])
-        for overrides, _ in planned:
-            cfg = composed(overrides)
-            settings = (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window)
-            assert settings == (meta["scale"], meta["fitness"], meta["budget"], meta["window"])
-            steps = (cfg.sim.physics_step, cfg.sim.control_step)
-            assert steps == (meta["physics_step"], meta["control_step"])
+        assert_plans_exactly_its_runs(command, [meta_of(piece)], cwd=tmp_path)
 
 
 def test_the_page_names_the_commit_of_every_run_and_its_cost():

@@ -7,6 +7,9 @@ import re
 import shlex
 from pathlib import Path
 
+from hexapod_ga.config import robot
+from hexapod_ga.report import pieces
+from hexapod_ga.report.summary_layout import SUMMARY_FILES
 from support.workflow import REPO, snakemake
 
 # A number with decimals, as the pages and tables print them (not a part of a word or a path)
@@ -52,3 +55,28 @@ def composed(overrides: list[str]):
     register_configs()
     with initialize_config_dir(str(REPO / "conf"), version_base=None):
         return compose("config", overrides)
+
+
+def assert_plans_exactly_its_runs(command: list[str], metas: list[dict], cwd: Path) -> None:
+    """A piece's command plans exactly the runs of its summaries' ``metas`` (one per setting),
+    each with its setting's scale, fitness, budget, window, physics and control step."""
+    planned = planned_runs(command, cwd=cwd)
+    runs = [run["run"] for meta in metas for run in meta["runs"]]
+    assert sorted(folder for _, folder in planned) == sorted(runs)
+    by_legs = {meta.get("legs", robot.SIX_LEGS): meta for meta in metas}
+    for overrides, _ in planned:
+        cfg = composed(overrides)
+        meta = by_legs[cfg.robot.legs]
+        settings = (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window)
+        assert settings == (meta["scale"], meta["fitness"], meta["budget"], meta["window"])
+        steps = (cfg.sim.physics_step, cfg.sim.control_step)
+        assert steps == (meta["physics_step"], meta["control_step"])
+
+
+def assert_joined_from_pieces(study: Path, setting: Path, piece_folders: list[Path], out: Path):
+    """The study's summaries of ``setting`` are its pieces' joined, byte for byte."""
+    read = [pieces.read_piece(piece / setting, with_robustness=True) for piece in piece_folders]
+    pieces.write(out / setting, *pieces.join(read))
+    for name in SUMMARY_FILES.values():
+        joined = (out / setting / name).read_bytes()
+        assert joined == (study / setting / name).read_bytes(), f"{setting}/{name}"
