@@ -244,3 +244,36 @@ def test_make_run_is_the_command_the_development_page_gives_with_the_local_profi
     assert "--workflow-profile workflow/profiles/default " in command
     assert (REPO / "workflow" / "profiles" / "default" / "config.yaml").is_file()
     assert f"`{command}`" in (REPO / "docs" / "development.md").read_text()
+
+
+# A dotted name of the package in a page: a module, or a module's attribute after it
+PACKAGE_NAME = re.compile(r"\bhexapod_ga(?:\.\w+)+")
+
+
+def package_name_resolves(name: str) -> bool:
+    """``hexapod_ga.report.gait_summary`` or ``hexapod_ga.config.Engine``: the longest module
+    prefix imports and the rest are its attributes."""
+    parts = name.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            found = importlib.import_module(".".join(parts[:i]))
+        except ModuleNotFoundError:
+            continue
+        for attribute in parts[i:]:
+            if not hasattr(found, attribute):
+                return False
+            found = getattr(found, attribute)
+        return True
+    return False
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.relative_to(REPO).as_posix())
+def test_every_module_of_the_package_a_page_names_exists(page):
+    names = {
+        name
+        for name in PACKAGE_NAME.findall(page.read_text())
+        # a file (conf/hexapod_ga.yaml), or a placeholder (hexapod_ga.report.MODULE)
+        if not name.endswith(FILE_SUFFIXES) and not name.rsplit(".", 1)[1].isupper()
+    }
+    stale = sorted(name for name in names if not package_name_resolves(name))
+    assert not stale, f"{page.name} names modules or attributes the package does not have: {stale}"
