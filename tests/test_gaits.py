@@ -444,16 +444,25 @@ def test_fall_measures_are_tabulated_per_condition_and_strategy_where_replays_ha
             assert row["fell_mean"] == pytest.approx(np.mean([m["fell"] for m in made]))
             assert row["fell_n"] == 2
     text = tex.read_text()
-    # the second tabular: per strategy air, tilt, fell; cells from the made-up replays
+    # the second tabular: per strategy speed, air, tilt, fell; cells from the made-up replays
     falls = text.split(r"\par\medskip", 1)[1]
-    assert r"air & tilt ($^\circ$) & fell" in falls
+    assert r"m/s & air & tilt ($^\circ$) & fell" in falls
     rows = {
         line.split(" & ")[0]: line.removesuffix(r" \\").split(" & ")[1:]
         for line in falls.split(r"\midrule", 1)[1].split(r"\bottomrule")[0].strip().splitlines()
     }
+    speeds = {
+        (r.strategy, r.ablate): f"${r.speed_mean:.2f}$" for r in table.itertuples(index=False)
+    }
     # decentralized never fell; coev fell with a leg disabled (both seeds), and seed 1 with all
-    assert rows["all legs working"] == ["$0.06$", "$25$", "0/2", "$0.16$", "$45$", "1/2"]
-    assert rows["leg 2 (RA) disabled"] == ["$0.06$", "$25$", "0/2", "$0.16$", "$65$", "2/2"]
+    assert rows["all legs working"] == [
+        *(speeds["decentralized", "none"], "$0.06$", "$25$", "0/2"),
+        *(speeds["coev", "none"], "$0.16$", "$45$", "1/2"),
+    ]
+    assert rows["leg 2 (RA) disabled"] == [
+        *(speeds["decentralized", "2"], "$0.06$", "$25$", "0/2"),
+        *(speeds["coev", "2"], "$0.16$", "$65$", "2/2"),
+    ]
     assert "largest tilt of the body from the vertical" in text
     compile_dir = tmp_path / "latex"
     compile_dir.mkdir()
@@ -486,4 +495,23 @@ def test_replays_without_fall_measures_get_no_fall_columns_and_older_ones_dashes
     none = table[table.ablate == "none"]
     assert none["fell_n"].tolist() == [0, 0] and none["fell_mean"].isna().all()
     falls = (tmp_path / "mixed.tex").read_text().split(r"\par\medskip", 1)[1]
-    assert r"all legs working & -- & -- & -- & -- & -- & -- \\" in falls
+    # the older replays have a speed (fitness over duration) but no fall measures
+    (row,) = [line for line in falls.splitlines() if line.startswith("all legs working &")]
+    cells = row.removesuffix(r" \\").split(" & ")[1:]
+    assert [cell == "--" for cell in cells] == [False, True, True, True] * 2
+    speeds = none["speed_mean"].to_numpy()
+    assert cells[0] == f"${speeds[0]:.2f}$" and np.all(speeds > 0)
+
+
+def test_the_speed_is_the_fitness_over_the_time_it_was_scored_in(tmp_path):
+    frame, _ = report_gaits.read_runs(fabricate_gaits(tmp_path, falls=True))
+    # a gait that fell under the walking fitness was replayed only up to its fall
+    frame["duration"] = np.where(np.arange(len(frame)) % 2 == 0, 20.0, 5.0)
+    frame["fitness"] = np.linspace(1.0, 4.0, len(frame))
+    table = report_gaits.summary(frame)
+    for (ablate, strategy), runs in frame.groupby(["ablate", "strategy"]):
+        (row,) = table[(table.ablate == ablate) & (table.strategy == strategy)].itertuples()
+        speeds = runs["fitness"] / runs["duration"]
+        assert row.speed_mean == pytest.approx(speeds.mean(), rel=1e-12)
+        assert row.speed_sd == pytest.approx(speeds.std(ddof=1), rel=1e-12)
+        assert row.speed_n == len(runs)

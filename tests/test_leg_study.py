@@ -13,11 +13,11 @@ from support.studies import (
     DECIMAL,
     assert_joined_from_pieces,
     assert_plans_exactly_its_runs,
+    assert_tables_drawn_again,
     numbers_in_no_table,
     page_commands,
     section,
 )
-from support.workflow import snakemake
 
 from hexapod_ga.config import robot
 from hexapod_ga.report.summary_layout import SUMMARY_FILES
@@ -64,13 +64,7 @@ def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
 
 @pytest.mark.pipeline  # Snakemake joins the committed pieces and draws the tables from them
 def test_the_committed_tables_are_drawn_again_from_the_committed_pieces(tmp_path):
-    (join,) = [c for c in page_commands(PAGE) if any(a.startswith("pieces=") for a in c)]
-    pieces_arg = "pieces=[" + ",".join(str(piece) for piece in PIECES) + "]"
-    config = [pieces_arg if arg.startswith("pieces=") else arg for arg in join[: join.index("--")]]
-    out = snakemake(*config[1:], "--", *(f"reports/{name}" for name in TABLES), cwd=tmp_path)
-    assert out.returncode == 0, out.stderr[-3000:]
-    for name in TABLES:
-        assert (tmp_path / "reports" / name).read_bytes() == (REPORTS / name).read_bytes(), name
+    assert_tables_drawn_again(PAGE, PIECES, TABLES, cwd=tmp_path)
 
 
 @pytest.mark.pipeline  # Snakemake dry runs

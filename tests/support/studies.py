@@ -80,3 +80,16 @@ def assert_joined_from_pieces(study: Path, setting: Path, piece_folders: list[Pa
     for name in SUMMARY_FILES.values():
         joined = (out / setting / name).read_bytes()
         assert joined == (study / setting / name).read_bytes(), f"{setting}/{name}"
+
+
+def assert_tables_drawn_again(page: Path, piece_folders: list[Path], tables, cwd: Path) -> None:
+    """The page's join command, given the committed pieces, draws each of ``tables`` again
+    through the pipeline, byte for byte the study's ``reports/`` copy."""
+    (join,) = [c for c in page_commands(page) if any(a.startswith("pieces=") for a in c)]
+    pieces_arg = "pieces=[" + ",".join(str(piece) for piece in piece_folders) + "]"
+    config = [pieces_arg if arg.startswith("pieces=") else arg for arg in join[: join.index("--")]]
+    out = snakemake(*config[1:], "--", *(f"reports/{name}" for name in tables), cwd=cwd)
+    assert out.returncode == 0, out.stderr[-3000:]
+    for name in tables:
+        drawn = (cwd / "reports" / name).read_bytes()
+        assert drawn == (page.parent / "reports" / name).read_bytes(), name

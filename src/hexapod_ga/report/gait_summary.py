@@ -9,7 +9,8 @@ the run's ``manifest.json``'s; its column is ``fitness_name`` because ``gait.par
 be read together: the table then has one block of rows per setting.
 
 The fall measures (``airborne_fraction``, ``max_tilt_deg``, ``fell``) are tabulated where
-``gait.parquet`` has them (replays of this version on; empty cells for older replays).
+``gait.parquet`` has them (replays of this version on; empty cells for older replays), after
+the speed (``speed``: the replayed fitness over the replay's duration, m/s).
 
 ========================================================  ======================================
 output                                                    what
@@ -22,9 +23,9 @@ output                                                    what
                                                           setting), per strategy the tripod
                                                           index, mean duty factor and stride
                                                           frequency, mean +- s.d. over seeds;
-                                                          below, likewise, the airborne
-                                                          fraction, the largest tilt and how
-                                                          many seeds' best gaits fell
+                                                          below, likewise, the speed, the
+                                                          airborne fraction, the largest tilt
+                                                          and how many seeds' best gaits fell
 ``--parquet`` (``gaits.parquet``)                         the table's numbers: one row per
                                                           engine, fitness, condition and
                                                           strategy,
@@ -71,11 +72,13 @@ MEASURES: tuple[tuple[str, str, str, bool], ...] = (
     ("mean_duty_factor", r"$\beta$", "{:.2f}", False),
     ("stride_frequency", r"$f_s$", "{:.2f}", False),
 )
-# How the runs fell (hexapod_ga.replay.best_gait, with the walking fitness's fall rule), where
-# gait.parquet
-# has them: (column, header, format); `fell` is a bool, shown as the seeds that fell of those
-# replayed.
+# How fast the runs went and how they fell (hexapod_ga.replay.best_gait, with the walking
+# fitness's fall rule), where gait.parquet has them: (column, header, format). `speed` is
+# derived: the replayed fitness over the replay's duration, which stops at a fall under the
+# walking fitness. `fell` is a bool, shown as the seeds that fell of those replayed.
+SPEED = "speed"
 FALL_MEASURES: tuple[tuple[str, str, str], ...] = (
+    (SPEED, r"m/s", "{:.2f}"),
     ("airborne_fraction", r"air", "{:.2f}"),
     ("max_tilt_deg", r"tilt ($^\circ$)", "{:.0f}"),
     ("fell", r"fell", "{}"),
@@ -107,8 +110,20 @@ def _of_setting(frame: pd.DataFrame, setting: tuple[str, str, str]) -> pd.DataFr
 
 
 def _fall_columns(frame: pd.DataFrame) -> list[str]:
-    """The fall measures the replays recorded (none for replays from before them)."""
-    return [column for column, *_ in FALL_MEASURES if column in frame]
+    """The fall measures the replays recorded (none for replays from before them), the speed
+    first where they have it."""
+    recorded = [column for column, *_ in FALL_MEASURES if column in frame]
+    if not recorded:
+        return []
+    return [SPEED, *recorded] if {"fitness", "duration"} <= set(frame) else recorded
+
+
+def _values(runs: pd.DataFrame, column: str) -> np.ndarray:
+    """A measure's values over ``runs``, NaN where a run lacks it."""
+    if column == SPEED:
+        return (runs["fitness"].astype(float) / runs["duration"].astype(float)).to_numpy()
+    # a bool column with gaps (older replays) reads as object: None -> NaN
+    return pd.to_numeric(runs[column], errors="coerce").to_numpy(dtype=float)
 
 
 def summary(frame: pd.DataFrame) -> pd.DataFrame:
@@ -137,8 +152,7 @@ def summary(frame: pd.DataFrame) -> pd.DataFrame:
                     "seeds": int(runs["seed"].nunique()),
                 }
                 for column in measures:
-                    # a bool column with gaps (older replays) reads as object: None -> NaN
-                    values = pd.to_numeric(runs[column], errors="coerce").to_numpy(dtype=float)
+                    values = _values(runs, column)
                     values = values[np.isfinite(values)]
                     row[f"{column}_mean"] = values.mean() if values.size else np.nan
                     row[f"{column}_sd"] = values.std(ddof=1) if values.size > 1 else np.nan
@@ -280,6 +294,8 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
     )
     if falls:
         described = {
+            SPEED: "the speed (m/s): the fitness over the time it was scored in, up to a fall "
+            "under the walking fitness",
             "airborne_fraction": "the fraction of the window's steps with all feet in the air "
             "(air)",
             "max_tilt_deg": "the largest tilt of the body from the vertical (tilt, degrees)",
