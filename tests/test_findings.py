@@ -304,3 +304,17 @@ def test_figure_draws_a12_and_the_spread_of_each_condition(summary):
     assert len(axes[1, 0].get_lines()) == len(meta["strategies"])
     sd = axes[1, 0].get_lines()[0].get_ydata()[index]
     assert sd == pytest.approx(dec.std(ddof=1))
+
+
+def test_the_figure_of_one_condition_holds_its_legend_and_footer(summary):
+    """A study of one condition (the budget study's): nothing is drawn outside the figure."""
+    from hexapod_ga.report import figures
+
+    curves, _, meta = summary
+    one = {**meta, "conditions": ["none"]}
+    fig = figures.decentralized_vs_others_figure(curves[curves["ablate"] == "none"], one)
+    fig.canvas.draw()
+    drawn = fig.get_tightbbox(fig.canvas.get_renderer())
+    whole = fig.bbox_inches
+    assert drawn.x0 >= whole.x0 - 0.01 and drawn.x1 <= whole.x1 + 0.01, (drawn, whole)
+    assert drawn.y0 >= whole.y0 - 0.01 and drawn.y1 <= whole.y1 + 0.01, (drawn, whole)

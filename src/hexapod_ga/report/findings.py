@@ -235,7 +235,9 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
     fig, axes = output.pyplot().subplots(
         2,
         len(conditions),
-        figsize=(3.2 * len(conditions) + 0.6, 4.8),
+        # 3.2 in per condition, and at least 7 in, so that the legend and the caller's
+        # provenance footer fit beside one condition
+        figsize=(max(3.2 * len(conditions) + 0.6, 7.0), 4.8),
         sharex=True,
         squeeze=False,
         layout="constrained",
