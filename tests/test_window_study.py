@@ -77,12 +77,17 @@ def test_each_committed_table_is_recomputed_from_the_joined_summaries(name, writ
     assert out.read_bytes() == (REPORTS / name).read_bytes()
 
 
-def test_every_number_of_what_it_found_is_in_the_studys_tables():
-    text = section(PAGE, "What it found")
-    assert len(DECIMAL.findall(text)) >= 10
+# The first study's tables, which the page sets its walking rows beside
+FIRST_STUDY = REPO / "docs" / "results" / "study" / "reports"
+
+
+def test_every_number_of_what_it_found_is_in_the_studys_or_the_first_studys_tables():
+    text = section(PAGE, "What it found") + section(PAGE, "Do they walk?")
+    assert len(DECIMAL.findall(text)) >= 40
     tables = ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
-    missing = numbers_in_no_table(text, [REPORTS / name for name in tables])
-    assert not missing, f"numbers on the page but in no table of the study: {missing}"
+    compared = [REPORTS / name for name in tables] + [FIRST_STUDY / name for name in tables]
+    missing = numbers_in_no_table(text, compared)
+    assert not missing, f"numbers on the page but in no table of the studies: {missing}"
 
 
 def meta_of(piece: Path) -> dict:
