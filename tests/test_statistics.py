@@ -53,6 +53,9 @@ def test_brown_forsythe_is_levenes_test_about_the_median():
     assert stats.brown_forsythe(a, b) == pytest.approx(expected, rel=1e-12)
 
 
+# scipy's own statistic divides by the zero within-group spread of two values: the warning is
+# the degenerate case this test shows
+@pytest.mark.filterwarnings("ignore:divide by zero encountered:RuntimeWarning")
 def test_two_seeds_give_no_spread_p_value_where_brown_forsythe_says_zero():
     a, b = map(np.array, SEPARATED_2)
     # the statistic that lied: equal deviations from the median, infinite F, p = 0
