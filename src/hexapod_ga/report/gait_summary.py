@@ -112,10 +112,10 @@ def _of_setting(frame: pd.DataFrame, setting: tuple[str, str, str]) -> pd.DataFr
 def _fall_columns(frame: pd.DataFrame) -> list[str]:
     """The fall measures the replays recorded (none for replays from before them), the speed
     first where they have it."""
-    recorded = [column for column, *_ in FALL_MEASURES if column in frame]
-    if not recorded:
-        return []
-    return [SPEED, *recorded] if {"fitness", "duration"} <= set(frame) else recorded
+    recorded = [column for column, *_ in FALL_MEASURES if column != SPEED and column in frame]
+    if not recorded or not {"fitness", "duration"} <= set(frame):
+        return recorded
+    return [SPEED, *recorded]
 
 
 def _values(runs: pd.DataFrame, column: str) -> np.ndarray:
