@@ -1,0 +1,65 @@
+"""One BLAS kernel per instruction set, so that a seed gives the same bits on every x86-64 machine
+of that instruction set, whatever kernel OpenBLAS would pick or its environment names.
+
+numpy's OpenBLAS is built with ``DYNAMIC_ARCH``: at load time it picks kernels for the CPU it
+detects, or those the environment variable ``OPENBLAS_CORETYPE`` names (OpenBLAS's
+``driver/others/dynamic.c``; OpenMathLib/OpenBLAS issue 545 and its FAQ, "choose target
+dynamic"). The kernels add in different orders, so a matrix product can differ in its last bits
+with the kernel. Of the project's strategies only CMA-ES multiplies matrices (its sampling and
+its covariance update, in the ``cma`` package): on one AVX-512 machine a smoke run of it ended
+0.912596240470399 with the detected kernels (``SkylakeX``) and 0.9125962404713259 with the
+``Haswell`` ones, which that machine's environment named. So before numpy is imported the
+package sets ``OPENBLAS_CORETYPE`` itself, replacing any value: ``SkylakeX`` where the CPU has
+AVX-512 (F, BW, DQ, VL), else ``Haswell`` where it has AVX2 and FMA; elsewhere (older CPUs, or
+not x86-64) it leaves the variable as it is. ``tests/reference/values.json`` records the
+``SkylakeX`` values.
+
+So CMA-ES's bits are the same on every AVX-512 machine, and the same on every AVX2 one, but not
+between the two. The variable counts only when OpenBLAS loads: a process that imported numpy
+before this package keeps the kernels it had.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+from collections.abc import MutableMapping
+from pathlib import Path
+
+VARIABLE = "OPENBLAS_CORETYPE"
+AVX2 = frozenset({"avx2", "fma"})
+AVX512 = AVX2 | {"avx512f", "avx512bw", "avx512dq", "avx512vl"}
+# the kernels to pin, the first whose instructions the CPU has
+KERNELS = (("SkylakeX", AVX512), ("Haswell", AVX2))
+X86_64 = frozenset({"x86_64", "amd64"})
+CPUINFO = Path("/proc/cpuinfo")
+
+
+def cpu_flags(cpuinfo: Path = CPUINFO) -> frozenset[str]:
+    """The instruction-set flags of the first CPU in ``/proc/cpuinfo`` (none if unreadable)."""
+    try:
+        text = cpuinfo.read_text()
+    except OSError:
+        return frozenset()
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if key.strip() == "flags":
+            return frozenset(value.split())
+    return frozenset()
+
+
+def pin_openblas_kernel(
+    environ: MutableMapping[str, str] = os.environ,
+    machine: str | None = None,
+    flags: frozenset[str] | None = None,
+) -> str | None:
+    """Set ``OPENBLAS_CORETYPE`` to the kernel of the CPU's instruction set, replacing any value;
+    return the kernel (None where there is none to pin, the variable left as it was)."""
+    if (machine or platform.machine()).lower() not in X86_64:
+        return None
+    flags = cpu_flags() if flags is None else flags
+    for kernel, needs in KERNELS:
+        if flags >= needs:
+            environ[VARIABLE] = kernel
+            return kernel
+    return None
