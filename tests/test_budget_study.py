@@ -34,7 +34,7 @@ PIECES = sorted((STUDY / "pieces").iterdir())
 TABLES = ("results.tex", "findings.md", "gaits.tex", "robustness.tex")
 STRATEGIES = ["decentralized", "coev", "centralized"]
 COMMIT = "fa545b4"
-PLANNED_PIECES = 3
+PLANNED_PIECES = 4
 
 
 def meta_of(folder: Path) -> dict:
