@@ -32,8 +32,8 @@ def test_pinned_on_x86_64_to_the_kernel_of_its_instruction_set(flags, kernel):
 
 
 def test_a_kernel_the_environment_names_is_replaced():
-    """A machine's environment may name a kernel of its own (this one's named Haswell on an
-    AVX-512 CPU): the run's bits must not follow it."""
+    """An environment may name a kernel other than the CPU's (Haswell on an AVX-512 CPU): the
+    run's bits must not follow it."""
     environ = {"OPENBLAS_CORETYPE": "Haswell"}
     assert blas.pin_openblas_kernel(environ, "x86_64", SKYLAKEX_FLAGS) == "SkylakeX"
     assert environ == {"OPENBLAS_CORETYPE": "SkylakeX"}
@@ -57,7 +57,7 @@ def test_cpu_flags_are_read_from_cpuinfo(tmp_path):
 
 
 LOADED_KERNEL = """
-import ctypes, os, sys
+import ctypes, os
 import hexapod_ga, numpy
 libs = os.path.join(os.path.dirname(numpy.__file__), os.pardir, "numpy.libs")
 (lib,) = [name for name in os.listdir(libs) if name.startswith("libscipy_openblas")]

@@ -2,17 +2,16 @@
 of that instruction set, whatever kernel OpenBLAS would pick or its environment names.
 
 numpy's OpenBLAS is built with ``DYNAMIC_ARCH``: at load time it picks kernels for the CPU it
-detects, or those the environment variable ``OPENBLAS_CORETYPE`` names (OpenBLAS's
-``driver/others/dynamic.c``; OpenMathLib/OpenBLAS issue 545 and its FAQ, "choose target
-dynamic"). The kernels add in different orders, so a matrix product can differ in its last bits
-with the kernel. Of the project's strategies only CMA-ES multiplies matrices (its sampling and
-its covariance update, in the ``cma`` package): on one AVX-512 machine a smoke run of it ended
-0.912596240470399 with the detected kernels (``SkylakeX``) and 0.9125962404713259 with the
-``Haswell`` ones, which that machine's environment named. So before numpy is imported the
-package sets ``OPENBLAS_CORETYPE`` itself, replacing any value: ``SkylakeX`` where the CPU has
-AVX-512 (F, BW, DQ, VL), else ``Haswell`` where it has AVX2 and FMA; elsewhere (older CPUs, or
-not x86-64) it leaves the variable as it is. ``tests/reference/values.json`` records the
-``SkylakeX`` values.
+detects, or those the environment variable ``OPENBLAS_CORETYPE`` names (OpenBLAS's source,
+``driver/others/dynamic.c``, and its FAQ on choosing the target of a ``DYNAMIC_ARCH`` build).
+The kernels add in different orders, so a matrix product can differ in its last bits with the
+kernel. Of the project's strategies only CMA-ES multiplies matrices (its sampling and its
+covariance update, in the ``cma`` package): on an AVX-512 CPU its smoke run ends
+0.912596240470399 with the ``SkylakeX`` kernels and 0.9125962404713259 with the ``Haswell`` ones.
+So before numpy is imported the package sets ``OPENBLAS_CORETYPE`` itself, replacing any value:
+``SkylakeX`` where the CPU has AVX-512 (F, BW, DQ, VL), else ``Haswell`` where it has AVX2 and
+FMA; elsewhere (older CPUs, or not x86-64) it leaves the variable as it is.
+``tests/reference/values.json`` records the ``SkylakeX`` values.
 
 So CMA-ES's bits are the same on every AVX-512 machine, and the same on every AVX2 one, but not
 between the two. The variable counts only when OpenBLAS loads: a process that imported numpy
