@@ -57,24 +57,40 @@ def test_cpu_flags_are_read_from_cpuinfo(tmp_path):
 
 
 LOADED_KERNEL = """
-import ctypes, os
+import os
 import hexapod_ga, numpy
-libs = os.path.join(os.path.dirname(numpy.__file__), os.pardir, "numpy.libs")
-(lib,) = [name for name in os.listdir(libs) if name.startswith("libscipy_openblas")]
-corename = ctypes.CDLL(os.path.join(libs, lib)).scipy_openblas_get_corename64_
-corename.restype = ctypes.c_char_p
-print(os.environ.get("OPENBLAS_CORETYPE"), corename().decode())
+from hexapod_ga import blas
+print(os.environ.get("OPENBLAS_CORETYPE"), blas.loaded_kernel())
+"""
+WITHOUT_THE_PACKAGE = """
+import sys
+sys.path.insert(0, {src!r})
+import blas
+print(blas.loaded_kernel())
 """
 
 
-@pytest.mark.skipif(not blas.cpu_flags() >= blas.AVX2, reason="the CPU has no AVX2 and FMA")
-def test_a_process_importing_the_package_loads_the_pinned_kernel_whatever_its_environment():
+def kernel_of(code: str) -> list[str]:
     out = subprocess.run(
-        [sys.executable, "-c", LOADED_KERNEL],
+        [sys.executable, "-c", code],
         capture_output=True,
         text=True,
         check=True,
         env={**os.environ, "OPENBLAS_CORETYPE": "Prescott"},
     )
+    return out.stdout.split()
+
+
+@pytest.mark.skipif(not blas.cpu_flags() >= blas.AVX2, reason="the CPU has no AVX2 and FMA")
+def test_a_process_importing_the_package_loads_the_pinned_kernel_whatever_its_environment():
     kernel = "SkylakeX" if blas.cpu_flags() >= blas.AVX512 else "Haswell"
-    assert out.stdout.split() == [kernel, kernel]
+    assert kernel_of(LOADED_KERNEL) == [kernel, kernel]
+    # the module alone, not the package: nothing pins, and OpenBLAS loads what was asked for
+    assert kernel_of(WITHOUT_THE_PACKAGE.format(src=os.path.dirname(blas.__file__))) != [kernel]
+
+
+def test_the_record_names_the_kernel_asked_for_and_the_one_loaded():
+    record = blas.kernel_record({"OPENBLAS_CORETYPE": "SkylakeX"})
+    assert record["OPENBLAS_CORETYPE"] == "SkylakeX"
+    assert record["loaded"] == blas.loaded_kernel() and isinstance(record["loaded"], str)
+    assert blas.kernel_record({}) == {"OPENBLAS_CORETYPE": None, "loaded": record["loaded"]}

@@ -94,6 +94,7 @@ def test_smoke_run_spends_exactly_the_budget_in_whole_generations(
     assert manifest["status"] == "complete"
     assert manifest["config"]["strategy"]["name"] == strategy
     assert manifest["git"]["commit"] and "pybullet" in manifest["packages"]
+    assert manifest["blas"]["loaded"]  # the BLAS kernel that decided CMA-ES's bits
     assert (run_dir / ".hydra" / "config.yaml").exists()
     assert not (run_dir / layout.CHECKPOINT).exists()
     # run again: it is complete, so nothing happens

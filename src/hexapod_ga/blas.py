@@ -15,11 +15,13 @@ FMA; elsewhere (older CPUs, or not x86-64) it leaves the variable as it is.
 
 So CMA-ES's bits are the same on every AVX-512 machine, and the same on every AVX2 one, but not
 between the two. The variable counts only when OpenBLAS loads: a process that imported numpy
-before this package keeps the kernels it had.
+before this package keeps the kernels it had. A run's manifest records the kernel that was
+loaded (``kernel_record``), read from OpenBLAS itself.
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
 import platform
 from collections.abc import MutableMapping
@@ -62,3 +64,27 @@ def pin_openblas_kernel(
             environ[VARIABLE] = kernel
             return kernel
     return None
+
+
+def loaded_kernel() -> str | None:
+    """The kernel numpy's OpenBLAS loaded, as OpenBLAS names it (None where numpy's wheel carries
+    no ``scipy_openblas`` library to ask). Imports numpy: call it after the pin."""
+    import numpy
+
+    libs = Path(numpy.__file__).resolve().parent.parent / "numpy.libs"
+    for library in sorted(libs.glob("libscipy_openblas*.so*")):
+        try:
+            openblas = ctypes.CDLL(str(library))
+        except OSError:
+            continue
+        for symbol in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename"):
+            corename = getattr(openblas, symbol, None)
+            if corename is not None:
+                corename.restype = ctypes.c_char_p
+                return corename().decode()
+    return None
+
+
+def kernel_record(environ: MutableMapping[str, str] = os.environ) -> dict[str, str | None]:
+    """What a run's manifest records of the BLAS: the kernel asked for and the one loaded."""
+    return {VARIABLE: environ.get(VARIABLE), "loaded": loaded_kernel()}

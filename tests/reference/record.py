@@ -105,6 +105,7 @@ MANIFEST_PROVENANCE = (
     "environment_lock_sha256",
     "code_sha256",
     "packages",
+    "blas",
     "python",
     "host",
     "started",

@@ -1,4 +1,5 @@
-"""The manifest of a run: its resolved config, git state, lock hash, versions, host, times."""
+"""The manifest of a run: its resolved config, git state, lock hash, versions, BLAS kernel, host,
+times."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from hexapod_ga import blas
 from hexapod_ga.config import robot
 
 PACKAGES = (
@@ -101,6 +103,7 @@ def new_manifest(config: dict[str, Any]) -> dict[str, Any]:
         "environment_lock_sha256": environment_lock_hash(),
         "code_sha256": code_hash(),
         "packages": package_versions(),
+        "blas": blas.kernel_record(),
         "python": sys.version.split()[0],
         "host": {"name": socket.gethostname(), "platform": platform.platform()},
         "started": now(),
