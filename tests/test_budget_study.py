@@ -56,6 +56,12 @@ def test_every_piece_holds_every_strategy_of_its_seeds_at_15000_from_one_clean_c
         assert len(meta["runs"]) == len(STRATEGIES) * len(meta["seeds"])
 
 
+def test_the_study_is_whole_every_planned_piece_committed_and_five_seeds_joined():
+    assert len(PIECES) == PLANNED_PIECES
+    assert meta_of(STUDY)["seeds"] == [0, 1, 2, 3, 4]
+    assert len(meta_of(STUDY)["runs"]) == len(STRATEGIES) * 5
+
+
 def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
     assert_joined_from_pieces(STUDY, SETTING, PIECES, tmp_path)
 
