@@ -165,6 +165,9 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
     assert parquet_bytes(tmp_path / "killed") == parquet_bytes(tmp_path / "whole")
     manifest = json.loads((tmp_path / "killed" / layout.MANIFEST).read_text())
     assert manifest["status"] == "complete" and len(manifest["resumed"]) == 1
+    # the run's clock goes on from its checkpoint's: the seconds before the kill count
+    wall_time = pd.read_parquet(tmp_path / "killed" / layout.GENERATIONS)["wall_time"]
+    assert wall_time.is_monotonic_increasing and wall_time.iloc[0] > 0
 
 
 @pytest.mark.parametrize(

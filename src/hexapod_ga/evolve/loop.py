@@ -70,7 +70,7 @@ class RunState:
     best_genome: np.ndarray | None = None
     best_evaluation: int = -1
     best_generation: int = -1
-    wall_time: float = 0.0  # seconds spent in earlier sessions of this run
+    wall_time: float = 0.0  # seconds the run has spent up to its last checkpoint, all sessions
 
 
 def _seeded_rng(seed: int) -> np.random.Generator:
@@ -233,7 +233,7 @@ def _generations(
     cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
 ):
     """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget."""
-    session_start = time.monotonic()
+    clock = time.monotonic()
     checkpoint_path = run_dir / layout.CHECKPOINT
     with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
         while strategy.generation < n_generations:
@@ -241,7 +241,12 @@ def _generations(
             result = evaluate_batch(evaluator, batch.genomes, memo)
             _report_unstable(run_dir, state.evaluations, result)
             strategy.tell(result.fitness)
-            _record_batch(state, batch, result, journal, session_start)
+            # the clock of a resumed run goes on from its checkpoint's; time spent after the
+            # last checkpoint of a killed session is not counted (its work is done again)
+            now = time.monotonic()
+            state.wall_time += now - clock
+            clock = now
+            _record_batch(state, batch, result, journal)
             state.strategy = strategy.state()
             atomic.atomic_write_pickle(checkpoint_path, {"config": resolved_config, "state": state})
             progress.update(state.evaluations, len(result.fitness), state.best_fitness)
@@ -277,7 +282,7 @@ def _report_unstable(run_dir: Path, first: int, result: BatchResult) -> None:
         )
 
 
-def _record_batch(state: RunState, batch, result: BatchResult, journal, session_start) -> None:
+def _record_batch(state: RunState, batch, result: BatchResult, journal) -> None:
     first = state.evaluations
     fitness = result.fitness
     journal.append(
@@ -298,7 +303,6 @@ def _record_batch(state: RunState, batch, result: BatchResult, journal, session_
         state.best_genome = np.array(batch.genomes[best])
         state.best_evaluation = first + best
         state.best_generation = batch.generation
-    wall = state.wall_time + (time.monotonic() - session_start)
     running_best = state.generation_rows[-1]["best_so_far"] if state.generation_rows else -np.inf
     fell = np.isin(result.ending, [e.code for e in Ending if e.fell])
     unstable = result.ending == Ending.unstable.code
@@ -317,7 +321,7 @@ def _record_batch(state: RunState, batch, result: BatchResult, journal, session_
                 "fitness_min": float(chunk.min()),
                 "fitness_std": float(chunk.std(ddof=0)),
                 "best_so_far": running_best,
-                "wall_time": wall,
+                "wall_time": state.wall_time,
                 "fell": int(fell[part].sum()),
                 "unstable": int(unstable[part].sum()),
                 "reused": int(result.reused[part].sum()),
