@@ -426,6 +426,44 @@ def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     figures.plt.close(fig)
 
 
+LEG_METAS = [
+    {"engine": "pybullet", "fitness": "walking", "scale": "study", "seeds": [0, 1, 2, 3, 4],
+     "budget": budget, "window": 4.16, **({} if legs == 6 else {"legs": legs})}
+    for legs, budget in ((4, 1600), (6, 1500), (8, 1600))
+]  # fmt: skip
+
+
+def test_settings_drawn_together_share_one_provenance_and_each_names_its_own_fields():
+    shared, *own = labels.provenance_groups(LEG_METAS)
+    assert shared == [
+        "engine pybullet", "fitness walking", "scale study", "5 seeds (0-4)", "window 4.16 s"
+    ]  # fmt: skip
+    assert own == [
+        ["budget 1,600 evaluations per run", "4 legs"],
+        ["budget 1,500 evaluations per run", "6 legs"],  # named, as the others are
+        ["budget 1,600 evaluations per run", "8 legs"],
+    ]
+    assert labels.provenance_groups(LEG_METAS[1:2]) == [labels.provenance(LEG_METAS[1]).split(", ")]
+
+
+@pytest.mark.parametrize("width", [4.0, 6.0, 9.6])
+def test_a_footer_is_broken_between_fields_into_lines_the_figure_holds(width):
+    fig = figures.plt.figure(figsize=(width, 4), layout="constrained")
+    figures._footer(fig, *LEG_METAS)
+    (footer,) = fig.texts
+    renderer = fig.canvas.get_renderer()
+    lines = footer.get_text().splitlines()
+    assert len(lines) >= 2 and lines[-1].endswith("8 legs")
+    for line in lines:
+        probe = fig.text(0, 0, line, fontsize="small")
+        assert probe.get_window_extent(renderer).width <= fig.bbox.width
+        probe.remove()
+    # no field is broken: every line ends at a field's end
+    fields = {f for group in labels.provenance_groups(LEG_METAS) for f in group}
+    assert all(line.rstrip(",;").split(", ")[-1].split("; ")[-1] in fields for line in lines)
+    figures.plt.close(fig)
+
+
 def test_each_strategy_keeps_its_colour_in_every_figure(summary):
     curves, _, meta = summary
     for ablate, column in (("none", "fitness_mean"), ("4", "fitness_max")):
@@ -604,8 +642,10 @@ def test_comparison_of_final_best_has_one_panel_per_engine_with_its_own_numbers(
         # the dots of a panel are that engine's runs, one per run
         dots = np.concatenate([c.get_offsets()[:, 1] for c in ax.collections])
         np.testing.assert_allclose(np.sort(dots), np.sort(finals["best_fitness_common"]))
-    footer = [t.get_text() for t in fig.texts][-1].splitlines()
-    assert [line.split(",")[0] for line in footer] == ["engine pybullet", "engine mujoco"]
+    footer = [t.get_text() for t in fig.texts][-1]
+    # the fields both share once, then each engine's own, in the panels' order
+    assert footer.startswith("fitness paper, scale") and footer.count("engine") == 2
+    assert footer.index("engine pybullet") < footer.index("; engine mujoco")
     figures.plt.close(fig)
 
 
@@ -732,10 +772,9 @@ def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fi
         dots = np.concatenate([c.get_offsets()[:, 1] for c in ax.collections])
         np.testing.assert_allclose(np.sort(dots), np.sort(finals["best_fitness_common"]))
     footer = [t.get_text() for t in fig.texts][-1].splitlines()
-    assert [line.split(", scale")[0] for line in footer] == [
-        "engine pybullet, fitness paper",
-        "engine pybullet, fitness walking",
-    ]
+    # what the settings share, once; then what each has of its own
+    assert footer[0].startswith("engine pybullet, scale") and "fitness" not in footer[0]
+    assert footer[-1] == "fitness paper; fitness walking"
     figures.plt.close(fig)
     fig = figures.comparison_max_fitness_figure(read)
     rows = np.array(fig.axes).reshape(len(FITNESSES), len(FEW_CONDITIONS))

@@ -260,7 +260,8 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
     _strategy_legend(
         fig,
         axes[0, 0],
-        f"{METRICS[column].title} under each {' and '.join(axes_named)}: mean and "
+        f"{METRICS[column].title} under each "
+        f"{' and '.join(labels.AXIS_NOUNS[axis] for axis in axes_named)}: mean and "
         f"{CONFIDENCE:.0%} t-CI over seeds",
     )
     _footer(fig, *(meta for _, _, meta in summaries))
@@ -363,13 +364,42 @@ def _dot(colour: str, label: str) -> plt.Line2D:
     return plt.Line2D([], [], color=colour, marker="o", linestyle="none", label=label)
 
 
+FOOTER_WIDTH = 0.96  # of the figure's width, that a footer line may take
+
+
 def _footer(fig: plt.Figure, *metas: dict) -> None:
-    """The provenance of each setting's summary, one line each, below the axes."""
-    lines = [labels.provenance(meta) for meta in metas]
+    """The provenance of the settings drawn, below the axes: the fields they share, then each
+    setting's own, broken between fields into lines that fit the figure's width."""
+    shared, *own = labels.provenance_groups(metas)
+    lines = _fit(fig, shared, ", ") + _fit(fig, [", ".join(group) for group in own], "; ")
     # 5 % of the height for one line, and ~0.17 in for each further line of small text
     bottom = 0.05 + 0.17 * (len(lines) - 1) / fig.get_size_inches()[1]
     fig.get_layout_engine().set(rect=(0, bottom, 1, 1 - bottom))
     fig.text(0.5, 0.01, "\n".join(lines), ha="center", va="bottom", fontsize="small")
+
+
+def _fit(fig: plt.Figure, pieces: Sequence[str], separator: str) -> list[str]:
+    """The pieces joined by the separator, a new line begun before a piece that would make the
+    line wider than the figure allows (measured as drawn, in the footer's font)."""
+    renderer = fig.canvas.get_renderer()
+    limit = FOOTER_WIDTH * fig.bbox.width
+
+    def width(text: str) -> float:
+        probe = fig.text(0, 0, text, fontsize="small")
+        extent = probe.get_window_extent(renderer).width
+        probe.remove()
+        return extent
+
+    lines: list[str] = []
+    for piece in pieces:
+        joined = f"{lines[-1]}{separator}{piece}" if lines else piece
+        if lines and width(joined) <= limit:
+            lines[-1] = joined
+        else:
+            if lines:
+                lines[-1] += separator.rstrip()
+            lines.append(piece)
+    return lines
 
 
 def main(argv: Sequence[str] | None = None) -> None:

@@ -17,7 +17,7 @@ compares the strategies under each setting side by side when the sweep has more 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 from hexapod_ga.config import choices, robot
@@ -38,6 +38,8 @@ AXIS_ORDER: dict[str, tuple[str, ...]] = {
     "legs": LEG_COUNTS,
 }
 AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses", "legs": "legs"}
+# An axis as a noun in "under each engine", "at each leg count".
+AXIS_NOUNS: dict[str, str] = {"engine": "engine", "fitness": "fitness", "legs": "leg count"}
 # Every registered strategy, in its report order (hexapod_ga.evolve.strategies).
 STRATEGIES: tuple[str, ...] = tuple(_REGISTRY)
 # The x axis of every curve: strategies with generations of different sizes line up.
@@ -136,14 +138,35 @@ def seeds_text(seeds: list[int]) -> str:
     return f"{n} {noun} ({', '.join(str(s) for s in seeds)})"
 
 
+def provenance_fields(meta: dict[str, Any], with_legs: bool = False) -> list[str]:
+    """The fields of a summary's provenance: engine, fitness, scale, seeds, budget, window, and
+    the leg count where it is not six (or ``with_legs``)."""
+    fields = [
+        f"engine {meta['engine']}",
+        f"fitness {meta['fitness']}",
+        f"scale {meta['scale']}",
+        seeds_text(meta["seeds"]),
+        f"budget {meta['budget']:,} evaluations per run",
+        f"window {meta['window']:g} s",
+    ]
+    if with_legs or legs_of(meta) != SIX_LEGS:
+        fields.append(legs_label(legs_of(meta)))
+    return fields
+
+
 def provenance(meta: dict[str, Any]) -> str:
     """The line every figure and the table carry: engine, fitness, scale, seeds, budget, window."""
-    return (
-        f"engine {meta['engine']}, fitness {meta['fitness']}, scale {meta['scale']}, "
-        f"{seeds_text(meta['seeds'])}, "
-        f"budget {meta['budget']:,} evaluations per run, window {meta['window']:g} s"
-        + ("" if legs_of(meta) == SIX_LEGS else f", {legs_label(legs_of(meta))}")
-    )
+    return ", ".join(provenance_fields(meta))
+
+
+def provenance_groups(metas: Sequence[dict[str, Any]]) -> list[list[str]]:
+    """The provenance of settings drawn in one figure: the fields they share, once, then each
+    setting's own fields (the leg count named for each where the leg counts differ)."""
+    with_legs = len({legs_of(meta) for meta in metas}) > 1
+    fields = [provenance_fields(meta, with_legs) for meta in metas]
+    shared = [field for field in fields[0] if all(field in other for other in fields[1:])]
+    own = [[field for field in setting if field not in shared] for setting in fields]
+    return [shared, *(group for group in own if group)]
 
 
 def untested_note(tables) -> str:
