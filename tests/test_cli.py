@@ -165,9 +165,15 @@ def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
     assert parquet_bytes(tmp_path / "killed") == parquet_bytes(tmp_path / "whole")
     manifest = json.loads((tmp_path / "killed" / layout.MANIFEST).read_text())
     assert manifest["status"] == "complete" and len(manifest["resumed"]) == 1
-    # the run's clock goes on from its checkpoint's: the seconds before the kill count
-    wall_time = pd.read_parquet(tmp_path / "killed" / layout.GENERATIONS)["wall_time"]
-    assert wall_time.is_monotonic_increasing and wall_time.iloc[0] > 0
+    # the run's clocks go on from its checkpoint's: the seconds before the kill count, and each
+    # simulation kept is counted once
+    killed, whole = (
+        pd.read_parquet(tmp_path / name / layout.GENERATIONS) for name in ("killed", "whole")
+    )
+    for clock in layout.CLOCK_COLUMNS:
+        assert killed[clock].is_monotonic_increasing and killed[clock].iloc[0] > 0
+    assert manifest["simulation_cpu_seconds"] == round(killed["cpu_time"].iloc[-1], 3)
+    assert 0.5 < killed["cpu_time"].iloc[-1] / whole["cpu_time"].iloc[-1] < 2.0
 
 
 @pytest.mark.parametrize(

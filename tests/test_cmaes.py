@@ -110,7 +110,9 @@ def test_a_run_killed_mid_way_resumes_to_the_bytes_of_an_uninterrupted_run(tmp_p
     for name in (layout.EVALUATIONS, layout.BEST):
         assert (tmp_path / "killed" / name).read_bytes() == (tmp_path / "alone" / name).read_bytes()
     generations = [
-        pd.read_parquet(tmp_path / out / layout.GENERATIONS).drop(columns="wall_time")
+        pd.read_parquet(tmp_path / out / layout.GENERATIONS).drop(
+            columns=list(layout.CLOCK_COLUMNS)
+        )
         for out in ("alone", "killed")
     ]
     pd.testing.assert_frame_equal(*generations)

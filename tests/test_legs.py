@@ -318,7 +318,7 @@ def test_a_killed_eight_legged_run_resumes_to_the_same_outputs_as_one_on_one_wor
     for name in (layout.EVALUATIONS, layout.BEST):
         assert (tmp_path / "killed" / name).read_bytes() == (tmp_path / "whole" / name).read_bytes()
     whole, killed = (
-        pd.read_parquet(tmp_path / f / layout.GENERATIONS).drop(columns="wall_time")
+        pd.read_parquet(tmp_path / f / layout.GENERATIONS).drop(columns=list(layout.CLOCK_COLUMNS))
         for f in ("whole", "killed")
     )
     pd.testing.assert_frame_equal(whole, killed)

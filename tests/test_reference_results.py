@@ -17,6 +17,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
+from hexapod_ga.runfolder import layout
+
 RECORD = Path(__file__).parent / "reference" / "record.py"
 
 
@@ -116,13 +118,15 @@ def test_table_digest_sees_types_names_and_order_and_not_the_file_bytes(tmp_path
     assert record.parquet_digest(tmp_path / "b.parquet")["sha256"] == digest
 
 
-def test_generations_digest_leaves_out_wall_time_only(tmp_path):
-    table = pa.table({"fitness_max": [0.3, 0.4], "wall_time": [1.5, 3.0]})
+def test_generations_digest_leaves_out_the_clocks_only(tmp_path):
+    assert record.EXCLUDED_COLUMNS["generations.parquet"] == layout.CLOCK_COLUMNS
+    table = pa.table({"fitness_max": [0.3, 0.4], "wall_time": [1.5, 3.0], "cpu_time": [1.4, 2.9]})
     path = tmp_path / "generations.parquet"
     pq.write_table(table, path)
     digest = record.parquet_digest(path)
-    pq.write_table(_with_value(table, "wall_time", 1, 9.0), path)
-    assert record.parquet_digest(path) == digest
+    for clock in ("wall_time", "cpu_time"):
+        pq.write_table(_with_value(table, clock, 1, 9.0), path)
+        assert record.parquet_digest(path) == digest
     pq.write_table(_with_value(table, "fitness_max", 1, 0.41), path)
     assert record.parquet_digest(path)["sha256"] != digest["sha256"]
 

@@ -300,13 +300,15 @@ def test_results_through_slurm_equal_the_local_pipelines(slurm_pipeline, local_p
             assert (workdir / run / name).read_bytes() == (
                 local_pipeline / run / name
             ).read_bytes(), run / name
-        # every number but `wall_time`, the seconds the run's own clock says it took
+        # every number but the run's own clocks, the seconds it says it took
         here, there = (
             pd.read_parquet(w / run / layout.GENERATIONS) for w in (workdir, local_pipeline)
         )
         assert not here["wall_time"].equals(there["wall_time"])  # two runs, really
         pd.testing.assert_frame_equal(
-            here.drop(columns="wall_time"), there.drop(columns="wall_time"), obj=str(run)
+            here.drop(columns=list(layout.CLOCK_COLUMNS)),
+            there.drop(columns=list(layout.CLOCK_COLUMNS)),
+            obj=str(run),
         )
         here = json.loads((workdir / run / layout.GAIT_JSON).read_text())
         there = json.loads((local_pipeline / run / layout.GAIT_JSON).read_text())

@@ -39,10 +39,11 @@ with one shorter digest per top-level field. Left out, as provenance that differ
 commits, machines or moments and is no result:
 
 - ``manifest.json``: ``git``, ``environment_lock_sha256``, ``code_sha256`` (the code's hash,
-  which any change of the code's shape moves), ``packages``, ``python``, ``host``, ``started``,
-  ``resumed``, ``finished``; the interpreter's path (``command[0]``); the temporary
-  folder, written ``<tmp>`` wherever it appears (``config.out``, the command's ``out=``).
-- ``generations.parquet``: ``wall_time``.
+  which any change of the code's shape moves), ``packages``, ``blas``, ``python``, ``host``,
+  ``started``, ``resumed``, ``finished``, ``simulation_cpu_seconds``; the interpreter's path
+  (``command[0]``); the temporary folder, written ``<tmp>`` wherever it appears
+  (``config.out``, the command's ``out=``).
+- ``generations.parquet``: its clocks, ``wall_time`` and ``cpu_time``.
 - ``best.json`` has no such field: all of it is in its digest.
 
 Not digested: ``best.rrd`` (rerun's binary recording, with its own timestamps and versions; its
@@ -111,8 +112,10 @@ MANIFEST_PROVENANCE = (
     "started",
     "resumed",
     "finished",
+    "simulation_cpu_seconds",
 )
-EXCLUDED_COLUMNS = {"generations.parquet": ("wall_time",)}
+# the run's clocks (hexapod_ga.runfolder.layout.CLOCK_COLUMNS; this script imports no package code)
+EXCLUDED_COLUMNS = {"generations.parquet": ("wall_time", "cpu_time")}
 FIELD_DIGEST_LENGTH = 16  # hex digits of a column's or field's digest: enough to tell them apart
 
 

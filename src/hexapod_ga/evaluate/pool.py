@@ -5,11 +5,14 @@ for the life of the pool. Because every evaluation starts from the simulator's s
 the engine is deterministic from it, a gait's fitness does not depend on which worker flew it or
 what that worker flew before: results are bit-identical for any number of workers.
 With ``workers=1`` the simulator lives in the calling process (no inter-process traffic).
+The pool counts the CPU seconds its simulations took, in whichever process ran them
+(``Evaluator.cpu_seconds``): each evaluation is timed by the process's CPU clock where it runs.
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
+import time
 from pathlib import Path
 
 import numpy as np
@@ -24,9 +27,16 @@ def _start_worker(settings: EvaluationSettings, urdf_path: str | None) -> None:
     _worker_evaluator = GaitEvaluator(settings, urdf_path)
 
 
-def _evaluate_in_worker(genome: np.ndarray) -> Evaluation:
+def _timed(evaluator: GaitEvaluator, genome: np.ndarray) -> tuple[Evaluation, float]:
+    """The evaluation and the CPU seconds it took in this process."""
+    start = time.process_time()
+    evaluation = evaluator.evaluate(genome)
+    return evaluation, time.process_time() - start
+
+
+def _evaluate_in_worker(genome: np.ndarray) -> tuple[Evaluation, float]:
     assert _worker_evaluator is not None, "worker not started"
-    return _worker_evaluator.evaluate(genome)
+    return _timed(_worker_evaluator, genome)
 
 
 class Evaluator:
@@ -47,6 +57,7 @@ class Evaluator:
         if workers < 1:
             raise ValueError(f"workers={workers} must be at least 1")
         self.workers = workers
+        self.cpu_seconds = 0.0  # CPU time of every simulation so far, whichever process ran it
         self._local: GaitEvaluator | None = None
         self._pool = None
         if workers == 1:
@@ -68,10 +79,13 @@ class Evaluator:
         """
         genomes = np.asarray(genomes, dtype=float)
         if self._local is not None:
-            return [self._local.evaluate(g) for g in genomes]
-        # chunks of one: evaluations take ~0.1-0.5 s, the round trip ~0.1 ms; small chunks
-        # balance the load best.
-        return self._pool.map(_evaluate_in_worker, list(genomes), chunksize=1)
+            timed = [_timed(self._local, g) for g in genomes]
+        else:
+            # chunks of one: evaluations take ~0.1-0.5 s, the round trip ~0.1 ms; small chunks
+            # balance the load best.
+            timed = self._pool.map(_evaluate_in_worker, list(genomes), chunksize=1)
+        self.cpu_seconds += sum(cpu for _, cpu in timed)
+        return [evaluation for evaluation, _ in timed]
 
     def close(self) -> None:
         if self._local is not None:

@@ -7,7 +7,8 @@ scale's budget is whole generations of every strategy with all legs working at a
 ``hexapod_ga.config.settings.whole_budget``). After
 every batch the run appends the batch's evaluations to the journal and saves a checkpoint; the
 same command on a folder with a checkpoint resumes from it and finishes with outputs bit-identical
-to those of a run never interrupted (``generations.parquet``'s ``wall_time`` aside).
+to those of a run never interrupted (``generations.parquet``'s ``wall_time`` and ``cpu_time``
+aside: the run's clocks, which go on over its sessions).
 
 Exact reuse (``reuse=true``, the default): a gait whose N x 9 numbers (54 on six legs) are
 bit-identical to one the run has already simulated is given that evaluation's fitness and ending
@@ -71,6 +72,7 @@ class RunState:
     best_evaluation: int = -1
     best_generation: int = -1
     wall_time: float = 0.0  # seconds the run has spent up to its last checkpoint, all sessions
+    cpu_time: float = 0.0  # CPU seconds of its simulations up to then, in whichever process
 
 
 def _seeded_rng(seed: int) -> np.random.Generator:
@@ -238,7 +240,9 @@ def _generations(
     with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
         while strategy.generation < n_generations:
             batch = strategy.ask()
+            cpu_before = evaluator.cpu_seconds
             result = evaluate_batch(evaluator, batch.genomes, memo)
+            state.cpu_time += evaluator.cpu_seconds - cpu_before
             _report_unstable(run_dir, state.evaluations, result)
             strategy.tell(result.fitness)
             # the clock of a resumed run goes on from its checkpoint's; time spent after the
@@ -262,7 +266,12 @@ def _finish(cfg: RunConfig, run_dir: Path, state: RunState, journal: Journal, ma
     checkpoint goes only after that, so a kill anywhere here resumes and rewrites the outputs.
     """
     _write_tables(cfg, run_dir, state, journal)
-    manifest.update(status="complete", finished=now(), evaluations=state.evaluations)
+    manifest.update(
+        status="complete",
+        finished=now(),
+        evaluations=state.evaluations,
+        simulation_cpu_seconds=round(state.cpu_time, 3),
+    )
     atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
     _write_best(cfg, run_dir, state)
     journal.remove()
@@ -322,6 +331,7 @@ def _record_batch(state: RunState, batch, result: BatchResult, journal) -> None:
                 "fitness_std": float(chunk.std(ddof=0)),
                 "best_so_far": running_best,
                 "wall_time": state.wall_time,
+                "cpu_time": state.cpu_time,
                 "fell": int(fell[part].sum()),
                 "unstable": int(unstable[part].sum()),
                 "reused": int(result.reused[part].sum()),

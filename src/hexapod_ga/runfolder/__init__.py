@@ -35,6 +35,7 @@ from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_dty
 from hexapod_ga.runfolder.layout import (
     BEST,
     CHECKPOINT,
+    CLOCK_COLUMNS,
     CONTACTS,
     EVALUATIONS,
     GAIT_JSON,
@@ -54,6 +55,7 @@ from hexapod_ga.runfolder.occupancy import Occupancy, check_occupancy, read_mani
 __all__ = [
     "BEST",
     "CHECKPOINT",
+    "CLOCK_COLUMNS",
     "CONTACTS",
     "EVALUATIONS",
     "GAIT_JSON",

@@ -32,6 +32,9 @@ from hexapod_ga.config.settings import SIX_LEGS, Engine, FitnessName, RunConfig
 
 EVALUATIONS = "evaluations.parquet"
 GENERATIONS = "generations.parquet"
+# generations.parquet's clocks, which go on over a resumed run's sessions: not results, so not
+# the same from one run of a seed to the next
+CLOCK_COLUMNS = ("wall_time", "cpu_time")
 BEST = "best.json"
 MANIFEST = "manifest.json"
 CHECKPOINT = "checkpoint.pkl"
