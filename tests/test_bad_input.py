@@ -112,6 +112,7 @@ BENCHMARK_NAMES = (
     "reuse",
     "robustness_cost",
     "suite_cost",
+    "sweep_cost",
 )
 TOP_KEYS = ", ".join(OmegaConf.structured(RunConfig).keys())
 SIM_KEYS = ", ".join(OmegaConf.structured(SimConfig).keys())
@@ -184,6 +185,7 @@ BAD_INPUTS = [
     ("benchmarks/robustness_cost.py", ["--run", "{empty}"], "--run={empty} is not allowed: a complete run folder (with manifest.json, best.json)"),
     ("benchmarks/robustness_cost.py", [], "--run= is not allowed: a complete run folder (with manifest.json, best.json) (required)"),
     ("benchmarks/suite_cost.py", ["--workers", "-1"], "--workers=-1 is not allowed: an integer >= 0"),
+    ("benchmarks/sweep_cost.py", ["{empty}"], "FOLDER={empty} is not allowed: a folder with data/runs/ in it"),
 ]  # fmt: skip
 
 

@@ -7,10 +7,12 @@ and it says what it measures.
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
 import pytest
+from support.commands import evolve
 
 from hexapod_ga.config import robot
 
@@ -50,3 +52,32 @@ def test_a_benchmark_script_runs_from_another_directory(tmp_path):
     out = help_of(BENCHMARKS / "throughput.py", tmp_path)
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("usage: throughput.py [-h]")
+
+
+@pytest.mark.sim  # two short runs, then the script on their folder
+def test_the_sweep_cost_sums_each_strategys_runs_from_their_own_clocks(tmp_path):
+    for strategy in ("decentralized", "coev"):
+        for seed in (0, 1):
+            evolve(f"strategy={strategy}", f"seed={seed}", "scale=smoke", "sim.window=0.064",
+                   cwd=tmp_path)  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, str(BENCHMARKS / "sweep_cost.py"), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    rows = {
+        cells[4]: cells
+        for line in out.stdout.splitlines()[2:]
+        if (cells := [cell.strip() for cell in line.strip("|").split("|")])
+    }
+    assert set(rows) == {"decentralized", "coev", ""}  # the whole sweep's row names none
+    manifests = [json.loads(p.read_text()) for p in (tmp_path / "data/runs").rglob("manifest.json")]
+    cpu = sum(m["simulation_cpu_seconds"] for m in manifests)
+    evaluations = sum(m["evaluations"] for m in manifests)
+    whole = rows[""]
+    assert whole[5] == "4" and int(whole[6].replace(",", "")) == evaluations
+    assert float(whole[8]) == pytest.approx(cpu / evaluations, abs=0.0006) and cpu > 0
+    for strategy in ("decentralized", "coev"):
+        assert rows[strategy][:4] == ["pybullet", "paper", "smoke", "6"]
+        assert rows[strategy][5] == "2"
