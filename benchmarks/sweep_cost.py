@@ -10,9 +10,10 @@ last attempt only, and the Python start-up beside it). Runs made before runs kep
 show ``--`` and are not in the sums.
 
 Prints a markdown table: for each setting (engine, fitness, scale, legs) and strategy, the runs,
-their evaluations, the simulation CPU seconds, CPU s per evaluation and the wall seconds; then
-the whole sweep. Give the throughput figure of the same hour beside it
-(``python benchmarks/throughput.py``).
+their evaluations and how many of them were simulated (the others reused a gait the run had
+simulated before: the centralized GA's elites), the simulation CPU seconds, CPU s per
+evaluation and per simulated gait, and the wall seconds; then the whole sweep. Give the
+throughput figure of the same hour beside it (``python benchmarks/throughput.py``).
 
 Run: ``python benchmarks/sweep_cost.py [FOLDER]`` (default: the current folder).
 """
@@ -51,6 +52,7 @@ def run_costs(folder: Path) -> pd.DataFrame:
                 "strategy": strategy,
                 "seed": seed,
                 "evaluations": int(last["evaluations"]),
+                "simulated": int(last["evaluations"] - generations["reused"].sum()),
                 "cpu_time": float(last["cpu_time"]) if "cpu_time" in last else float("nan"),
                 "wall_time": float(last["wall_time"]),
             }
@@ -61,8 +63,9 @@ def run_costs(folder: Path) -> pd.DataFrame:
 def cost_table(costs: pd.DataFrame) -> str:
     """The markdown table of :func:`run_costs`' rows, by setting and strategy, then in all."""
     header = (
-        "| engine | fitness | scale | legs | strategy | runs | evaluations | simulation CPU s "
-        "| CPU s per evaluation | wall s |\n|---|---|---|---|---|---|---|---|---|---|"
+        "| engine | fitness | scale | legs | strategy | runs | evaluations | simulated "
+        "| simulation CPU s | CPU s per evaluation | CPU s per simulated gait | wall s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|"
     )
     keys = ["engine", "fitness", "scale", "legs", "strategy"]
     lines = [header]
@@ -74,17 +77,18 @@ def cost_table(costs: pd.DataFrame) -> str:
 
 def _row(cells: list[str], group: pd.DataFrame) -> str:
     timed = group.dropna(subset=["cpu_time"])
-    evaluations = int(timed["evaluations"].sum())
     if timed.empty:
-        cpu = per_evaluation = "--"
+        cpu = per_evaluation = per_simulation = "--"
     else:
         cpu = f"{timed['cpu_time'].sum():,.0f}"
-        per_evaluation = f"{timed['cpu_time'].sum() / evaluations:.3f}"
+        per_evaluation = f"{timed['cpu_time'].sum() / timed['evaluations'].sum():.3f}"
+        per_simulation = f"{timed['cpu_time'].sum() / max(timed['simulated'].sum(), 1):.3f}"
     untimed = len(group) - len(timed)
     runs = f"{len(group)}" + (f" ({untimed} without a CPU clock)" if untimed else "")
     return (
-        f"| {' | '.join(cells)} | {runs} | {int(group['evaluations'].sum()):,} | {cpu} "
-        f"| {per_evaluation} | {group['wall_time'].sum():,.0f} |"
+        f"| {' | '.join(cells)} | {runs} | {int(group['evaluations'].sum()):,} "
+        f"| {int(group['simulated'].sum()):,} | {cpu} | {per_evaluation} | {per_simulation} "
+        f"| {group['wall_time'].sum():,.0f} |"
     )
 
 

@@ -11,6 +11,7 @@ import json
 import subprocess
 import sys
 
+import pandas as pd
 import pytest
 from support.commands import evolve
 
@@ -75,9 +76,15 @@ def test_the_sweep_cost_sums_each_strategys_runs_from_their_own_clocks(tmp_path)
     manifests = [json.loads(p.read_text()) for p in (tmp_path / "data/runs").rglob("manifest.json")]
     cpu = sum(m["simulation_cpu_seconds"] for m in manifests)
     evaluations = sum(m["evaluations"] for m in manifests)
+    reused = sum(
+        int(pd.read_parquet(p)["reused"].sum())
+        for p in (tmp_path / "data/runs").rglob("evaluations.parquet")
+    )
     whole = rows[""]
     assert whole[5] == "4" and int(whole[6].replace(",", "")) == evaluations
-    assert float(whole[8]) == pytest.approx(cpu / evaluations, abs=0.0006) and cpu > 0
+    assert int(whole[7].replace(",", "")) == evaluations - reused
+    assert float(whole[9]) == pytest.approx(cpu / evaluations, abs=0.0006) and cpu > 0
+    assert float(whole[10]) == pytest.approx(cpu / (evaluations - reused), abs=0.0006)
     for strategy in ("decentralized", "coev"):
         assert rows[strategy][:4] == ["pybullet", "paper", "smoke", "6"]
         assert rows[strategy][5] == "2"
