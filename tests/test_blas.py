@@ -94,3 +94,12 @@ def test_the_record_names_the_kernel_asked_for_and_the_one_loaded():
     assert record["OPENBLAS_CORETYPE"] == "SkylakeX"
     assert record["loaded"] == blas.loaded_kernel() and isinstance(record["loaded"], str)
     assert blas.kernel_record({}) == {"OPENBLAS_CORETYPE": None, "loaded": record["loaded"]}
+
+
+@pytest.mark.skipif(not blas.cpu_flags() >= blas.AVX2, reason="the CPU has no AVX2 and FMA")
+def test_the_suite_itself_runs_on_the_pinned_kernel():
+    """pytest loads the package as a plugin (``-p hexapod_ga`` in ``pyproject.toml``) before any
+    conftest imports numpy, so the CMA-ES runs inside the suite's processes use the pinned
+    kernel too, whatever the environment names."""
+    kernel = "SkylakeX" if blas.cpu_flags() >= blas.AVX512 else "Haswell"
+    assert blas.loaded_kernel() == kernel
