@@ -41,14 +41,13 @@ def run_costs(folder: Path) -> pd.DataFrame:
             continue
         generations = pd.read_parquet(manifest.parent / layout.GENERATIONS)
         last = generations.iloc[-1]
-        config = run.config
         engine, fitness, strategy, _, seed = run.key
         rows.append(
             {
                 "engine": engine,
                 "fitness": fitness,
-                "scale": str(config.get("scale")),
-                "legs": int((config.get("robot") or {}).get("legs", 6)),  # six: no robot key
+                "scale": str(run.setting(("scale",))),
+                "legs": int(run.setting(aggregate.LEGS)),
                 "strategy": strategy,
                 "seed": seed,
                 "evaluations": int(last["evaluations"]),

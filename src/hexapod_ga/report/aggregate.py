@@ -88,6 +88,11 @@ class RunFolder:
     def config(self) -> dict[str, Any]:
         return self.manifest.get("config", {})
 
+    def setting(self, keys: tuple[str, ...]) -> Any:
+        """A value of the run's resolved config (``("robot", "legs")``), or its default where a
+        manifest written before the key existed names none (:data:`MANIFEST_DEFAULTS`)."""
+        return _lookup(self, keys)
+
     @property
     def key(self) -> tuple[str, str, str, str, int]:
         """(engine, fitness, strategy, ablate, seed), from the manifest's resolved config."""
