@@ -35,6 +35,7 @@ from hexapod_ga.evaluate.gait_evaluator import Evaluation, evaluation_settings
 from hexapod_ga.evaluate.pool import Evaluator
 from hexapod_ga.evolve.progress import Progress
 from hexapod_ga.evolve.strategies import make_strategy
+from hexapod_ga.evolve.watch import GenerationSeen, Watcher
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
 from hexapod_ga.runfolder.lock import RunFolderLock
@@ -144,13 +145,19 @@ def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | N
     return BatchResult.of(results, [False] * len(results))
 
 
-def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
+def run(
+    cfg: RunConfig,
+    run_dir: Path,
+    resolved_config: dict[str, Any],
+    watcher: Watcher | None = None,
+) -> Path:
     """Evolve gaits as ``cfg`` says, in ``run_dir``; resume if a checkpoint is there.
 
     Args:
         cfg: the validated configuration.
         run_dir: the run folder.
         resolved_config: the config as a plain dict, for the manifest.
+        watcher: told of every generation (``hexapod_ga.evolve.watch``); it changes nothing.
 
     Returns:
         The run folder.
@@ -179,12 +186,23 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
     if memo is not None and resumed_records is not None:
         memo.add_records(resumed_records)
     progress = Progress(total, state.evaluations, cfg.progress)
+    watch = _Watching(run_dir, total, watcher)
     try:
         _generations(
-            cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
+            cfg,
+            run_dir,
+            resolved_config,
+            strategy,
+            n_generations,
+            state,
+            journal,
+            memo,
+            progress,
+            watch,
         )
     except BaseException as exc:
         progress.close()
+        watch.close()
         interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
         manifest.update(
             status="failed",
@@ -194,8 +212,41 @@ def run(cfg: RunConfig, run_dir: Path, resolved_config: dict[str, Any]) -> Path:
         atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
         raise
     progress.close()
+    watch.close()
     _finish(cfg, run_dir, state, journal, manifest)
     return run_dir
+
+
+@dataclass
+class _Watching:
+    """The run's watcher, if any, told of each generation as the loop records it."""
+
+    run_dir: Path
+    total: int
+    watcher: Watcher | None
+
+    def seen(self, state: RunState, batch, fitness: np.ndarray, best_before: float) -> None:
+        if self.watcher is None:
+            return
+        self.watcher.seen(
+            GenerationSeen(
+                run_dir=self.run_dir,
+                generation=batch.generation,
+                evaluations=state.evaluations,
+                total=self.total,
+                genomes=batch.genomes,
+                fitness=fitness,
+                best_fitness=state.best_fitness,
+                best_genome=state.best_genome,
+                improved=state.best_fitness > best_before,
+                cpu_time=state.cpu_time,
+                wall_time=state.wall_time,
+            )
+        )
+
+    def close(self) -> None:
+        if self.watcher is not None:
+            self.watcher.close()
 
 
 def _clear_leftovers(run_dir: Path) -> None:
@@ -232,7 +283,7 @@ def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
 
 
 def _generations(
-    cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress
+    cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress, watch
 ):
     """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget."""
     clock = time.monotonic()
@@ -250,10 +301,12 @@ def _generations(
             now = time.monotonic()
             state.wall_time += now - clock
             clock = now
+            best_before = state.best_fitness
             _record_batch(state, batch, result, journal)
             state.strategy = strategy.state()
             atomic.atomic_write_pickle(checkpoint_path, {"config": resolved_config, "state": state})
             progress.update(state.evaluations, len(result.fitness), state.best_fitness)
+            watch.seen(state, batch, result.fitness, best_before)
 
 
 def _finish(cfg: RunConfig, run_dir: Path, state: RunState, journal: Journal, manifest) -> None:
