@@ -1,0 +1,296 @@
+"""The analysis plan: what each of the paper's claims is tested by, and in which family.
+
+Written down before the runs it judges, as data the report reads (``docs/statistics.md`` states
+it for a reader). For each claim (:class:`Claim`): the measure, the test, the family Holm
+corrects over (:attr:`Claim.family`, with a family of its own for each value of
+:attr:`Claim.separate`), and the words a verdict may use (:class:`Words`: a direction only where
+the test at the family's Holm-corrected level says so, "cannot tell" otherwise, never "equal").
+For each committed study (:class:`Study`): its planned seeds, conditions, opponents and
+checkpoints, hence the size of each of its families and the smallest effect they can detect
+(``power``), and the runs it shares with another study (:class:`SharedRuns`: a run supports a
+claim once).
+
+Plain frozen dataclasses rather than a YAML file: the plan is read by code that needs its
+types (a family's axes, a verdict's words), a typo in a field name fails at import instead of
+at the end of a report, and nothing has to be parsed or validated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+ALPHA = 0.05
+DECENTRALIZED = "decentralized"
+UNDECIDED = "cannot tell"
+
+# the tests (what ``docs/statistics.md`` names each)
+MANN_WHITNEY = "two-sided exact Mann-Whitney U"
+BROWN_FORSYTHE = "Brown-Forsythe (Levene's test about the median)"
+SHARED_RUNS_PERMUTATION = "slope of the log ratio of mean fitness, permuting whole runs' histories"
+INDEPENDENT_PERMUTATION = "slope of the log ratio of mean fitness, permuting within each level"
+
+# the axes a family spans or is split by
+CONDITION = "condition"
+CHECKPOINT = "checkpoint"
+OPPONENT = "opponent"
+LEG_COUNT = "leg count"
+ROBUSTNESS_TEST = "robustness test"
+
+
+@dataclass(frozen=True)
+class Words:
+    """The words a verdict may use: ``positive`` and ``negative`` name a direction (``{a}`` is
+    decentralized, ``{b}`` the opponent), ``undecided`` is every other outcome."""
+
+    positive: str
+    negative: str
+    undecided: str = UNDECIDED
+
+    def verdict(self, direction: float, p_holm: float, opponent: str, alpha: float = ALPHA) -> str:
+        """The direction's words where ``p_holm < alpha`` and ``direction`` is not 0 (positive:
+        decentralized's way), :attr:`undecided` otherwise (NaN ``p_holm``: not tested)."""
+        if not p_holm < alpha or not direction or direction != direction:
+            return self.undecided
+        words = self.positive if direction > 0 else self.negative
+        return words.format(a=DECENTRALIZED, b=opponent)
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One of the paper's claims as the report tests it.
+
+    Attributes:
+        key: the report's name for it.
+        paper: the paper's words.
+        measure: what is compared, one value a run.
+        test: the test (one of the module's test names).
+        family: the axes whose comparisons Holm corrects over together.
+        separate: the axes of which each value has a family of its own.
+        words: what a verdict may say.
+    """
+
+    key: str
+    paper: str
+    measure: str
+    test: str
+    family: tuple[str, ...]
+    separate: tuple[str, ...]
+    words: Words
+
+
+FINAL = Claim(
+    key="final",
+    paper="decentralized ends ahead of coevolution, even with a disabled leg",
+    measure="best fitness after the common evaluation count (m)",
+    test=MANN_WHITNEY,
+    family=(CONDITION,),
+    separate=(OPPONENT,),
+    words=Words("{a} ahead", "{b} ahead"),
+)
+EARLY = Claim(
+    key="early",
+    paper="ahead even in early stages of training",
+    measure="best fitness found after each checkpoint below the common count (m), beside each "
+    "strategy's generations",
+    test=MANN_WHITNEY,
+    family=(CHECKPOINT, CONDITION),
+    separate=(OPPONENT,),
+    words=Words("{a} ahead", "{b} ahead"),
+)
+VARIANCE = Claim(
+    key="variance",
+    paper="reduced performance variance",
+    measure="s.d. over seeds of the best fitness after the common evaluation count",
+    test=BROWN_FORSYTHE,
+    family=(CONDITION,),
+    separate=(OPPONENT,),
+    words=Words("{a} varies less", "{a} varies more"),
+)
+ROBUSTNESS = Claim(
+    key="robustness",
+    paper="inherently more resilient to disruptions",
+    measure="fraction of its fitness a best gait keeps under each robustness test (its runs "
+    "pooled over the conditions)",
+    test=MANN_WHITNEY,
+    family=(ROBUSTNESS_TEST,),
+    separate=(),
+    words=Words("{a} keeps more", "{b} keeps more"),
+)
+BUDGET_TREND = Claim(
+    key="budget trend",
+    paper="(the lead grows with the budget: not the paper's words, a question of this project)",
+    measure="log ratio of mean best fitness, decentralized / opponent, at every checkpoint; "
+    "slope per doubling of the evaluations",
+    test=SHARED_RUNS_PERMUTATION,
+    family=(OPPONENT,),
+    separate=(CONDITION,),
+    words=Words("grows", "shrinks"),
+)
+LEGS_FINAL = Claim(
+    key="legs final",
+    paper="the potential of decentralized strategies for scalable robotic systems",
+    measure="best fitness after each leg count's common evaluation count, all legs working (m)",
+    test=MANN_WHITNEY,
+    family=(LEG_COUNT,),
+    separate=(OPPONENT,),
+    words=Words("{a} ahead", "{b} ahead"),
+)
+LEGS_TREND = Claim(
+    key="legs trend",
+    paper="the potential of decentralized strategies for scalable robotic systems",
+    measure="log ratio of mean best fitness, decentralized / opponent, at each leg count, all "
+    "legs working; slope per leg pair",
+    test=INDEPENDENT_PERMUTATION,
+    family=(OPPONENT,),
+    separate=(),
+    words=Words("grows", "shrinks"),
+)
+CLAIMS = {
+    c.key: c for c in (FINAL, EARLY, VARIANCE, ROBUSTNESS, BUDGET_TREND, LEGS_FINAL, LEGS_TREND)
+}
+# what any sweep's findings test, planned or not (the demo's, a new scale's)
+DEFAULT_CLAIMS = ("final", "early", "variance", "robustness")
+
+
+@dataclass(frozen=True)
+class SharedRuns:
+    """Runs of a study that another study made first: they support that study's claims, once.
+
+    Attributes:
+        study: the study whose runs they are (a :class:`Study` name).
+        runs: which runs, in words.
+        up_to_evaluations: where the shared runs are bit for bit the other study's: up to this
+            many evaluations (None: whole).
+    """
+
+    study: str
+    runs: str
+    up_to_evaluations: int | None = None
+
+
+@dataclass(frozen=True)
+class Study:
+    """A committed study as planned.
+
+    Attributes:
+        name: its folder in ``docs/results/``.
+        scale: its runs' scale.
+        legs: the leg counts reported together.
+        fitness: its fitness (the one its claims are judged under).
+        seeds: seeds per strategy and condition, as planned.
+        conditions: the conditions, as ``ablate`` values.
+        opponents: the strategies decentralized is compared with.
+        checkpoints: the early checkpoints (evaluations, of the six-legged robot where the leg
+            count changes them), below ``common``.
+        common: the common evaluation count (of the six-legged robot).
+        claims: the keys of :data:`CLAIMS` it tests.
+        shares: the runs it shares with an earlier study.
+    """
+
+    name: str
+    scale: str
+    legs: tuple[int, ...]
+    fitness: str
+    seeds: int
+    conditions: tuple[str, ...]
+    opponents: tuple[str, ...]
+    checkpoints: tuple[int, ...]
+    common: int
+    claims: tuple[str, ...]
+    shares: tuple[SharedRuns, ...] = ()
+
+    def family_size(self, key: str) -> int:
+        """How many comparisons each family of claim ``key`` holds in this study."""
+        sizes = {
+            CONDITION: len(self.conditions),
+            CHECKPOINT: len(self.checkpoints),
+            OPPONENT: len(self.opponents),
+            LEG_COUNT: len(self.legs),
+            ROBUSTNESS_TEST: ROBUSTNESS_TESTS,
+        }
+        size = 1
+        for axis in CLAIMS[key].family:
+            size *= sizes[axis]
+        return size
+
+
+ROBUSTNESS_TESTS = 4  # finer step, other engine, a leg failed, friction
+_THREE = ("coev", "centralized")
+STUDIES = (
+    Study(
+        name="study",
+        scale="study",
+        legs=(6,),
+        fitness="walking",
+        seeds=5,
+        conditions=("none", "1"),
+        opponents=_THREE,
+        checkpoints=(350, 750),
+        common=1500,
+        claims=DEFAULT_CLAIMS,
+    ),
+    Study(
+        name="window",
+        scale="window",
+        legs=(6,),
+        fitness="walking",
+        seeds=10,
+        conditions=("none", "0", "1", "2"),
+        opponents=_THREE,
+        checkpoints=(350, 750),
+        common=1500,
+        claims=DEFAULT_CLAIMS,
+    ),
+    Study(
+        name="budget",
+        scale="budget",
+        legs=(6,),
+        fitness="walking",
+        seeds=5,
+        conditions=("none",),
+        opponents=_THREE,
+        checkpoints=(1500, 5000),
+        common=15000,
+        claims=(*DEFAULT_CLAIMS, "budget trend"),
+        shares=(
+            SharedRuns(
+                study="study",
+                runs="every run, with all legs working under the walking fitness",
+                up_to_evaluations=1500,
+            ),
+        ),
+    ),
+    Study(
+        name="legs",
+        scale="study",
+        legs=(4, 6, 8),
+        fitness="walking",
+        seeds=5,
+        conditions=("none",),
+        opponents=(*_THREE, "cmaes"),
+        checkpoints=(350, 750),
+        common=1500,
+        claims=(*DEFAULT_CLAIMS, "legs final", "legs trend"),
+        shares=(
+            SharedRuns(
+                study="study",
+                runs="the six-legged decentralized, coev and centralized runs",
+            ),
+        ),
+    ),
+)
+
+
+def study_of(scale: str, legs: tuple[int, ...]) -> Study | None:
+    """The planned study whose runs are of ``scale`` at the leg counts ``legs`` (all the leg
+    counts reported together), or None (the demo, a new scale)."""
+    for study in STUDIES:
+        if study.scale == scale and study.legs == tuple(sorted(legs)):
+            return study
+    return None
+
+
+def claims_of(study: Study | None) -> tuple[Claim, ...]:
+    """The claims a report of ``study`` tests (the default claims where it is not planned)."""
+    keys = study.claims if study is not None else DEFAULT_CLAIMS
+    return tuple(CLAIMS[key] for key in keys)
