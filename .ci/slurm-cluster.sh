@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A one-node SLURM cluster on this machine, for tests/test_slurm.py: munged, slurmctld and
+# A one-node SLURM cluster on this machine, for tests/workflow/test_slurm.py: munged, slurmctld and
 # slurmd started by hand, everything (config, keys, state, logs, pid files) in one folder.
 #
 #   .ci/slurm-cluster.sh start DIR   # start the daemons; then SLURM_CONF=DIR/slurm.conf for clients

@@ -5,11 +5,11 @@
 #
 # What each is for:
 #   make                        the README's commands (.ci/run calls `make test`)
-#   liburdfdom-tools            check_urdf (tests/test_robot_model.py)
-#   texlive-latex-base          pdflatex (the tables are compiled in tests/test_report.py, ...)
+#   liburdfdom-tools            check_urdf (tests/config/test_robot_model.py)
+#   texlive-latex-base          pdflatex (the tables are compiled in tests/report/test_report.py, ...)
 #   texlive-latex-recommended   booktabs.sty, which the tables use
 #   poppler-utils               pdfinfo, pdftoppm (figures' pages and pixels)
-#   slurmctld slurmd            a one-node SLURM cluster for tests/test_slurm.py
+#   slurmctld slurmd            a one-node SLURM cluster for tests/workflow/test_slurm.py
 #   slurm-client munge          (.ci/slurm-cluster.sh starts and stops the daemons itself)
 #
 # The check is fast and asks no package server: dpkg-query on Debian, else `command -v` of a

@@ -5,7 +5,7 @@
 # submits one SLURM job per run and per replay; each job runs its rule with the same
 # .venv/bin/python. Every value can be overridden on the command line, e.g.
 # `--default-resources slurm_partition=long` or `--slurm-qos normal`.
-# tests/test_slurm.py runs this profile on a one-node cluster (.ci/slurm-cluster.sh).
+# tests/workflow/test_slurm.py runs this profile on a one-node cluster (.ci/slurm-cluster.sh).
 
 # Submit jobs with sbatch instead of running them here.
 executor: slurm
@@ -34,7 +34,7 @@ set-threads:
 # slurm-qos: "<qos>"
 # A cluster without an accounting database (slurmdbd), where `sacct` answers nothing: poll job
 # states with squeue (this needs slurm.conf's MinJobAge >= 3 x the first poll delay, 40 s), and
-# submit without an account. tests/test_slurm.py passes both.
+# submit without an account. tests/workflow/test_slurm.py passes both.
 # slurm-status-command: squeue
 # slurm-no-account: true
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 README = REPO / "README.md"
 PACKAGE = "src/hexapod_ga/"  # a module's path in the package, as docs/architecture.md names it
 DOCS = sorted((REPO / "docs").glob("*.md"))  # not docs/results/: a study's page is its record
@@ -45,7 +45,7 @@ OUTPUT_FILE_NAMES = {
     "evolve.log",
     "multirun.yaml",
     ".lock",
-    "checkpoint.pkl",
+    "checkpoint.npz",
     "evaluations.journal",
     "gait.json",
     "gait.parquet",

@@ -1,7 +1,7 @@
 """The Snakemake workflow: lint, the jobs it plans, its profiles, its sweep's schema, and its
 report jobs on made-up runs of two engines and two fitnesses.
 
-The whole pipeline, with the real physics, is run by tests/test_pipeline.py."""
+The whole pipeline, with the real physics, is run by tests/workflow/test_pipeline.py."""
 
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ from support.report import CELL, compile_latex, table_blocks
 from support.workflow import (
     REPO,
     SLURM_PROFILE,
+    SMOKE_PIPELINE,
     SWEEP_STRATEGIES,
     planned_jobs,
     snakemake,
@@ -138,11 +139,9 @@ def test_two_fitnesses_plan_both_sweeps_and_one_report(tmp_path):
 
 
 def test_the_pipeline_tests_sweep_makes_every_kind_of_output(tmp_path):
-    """tests/test_pipeline.py's sweep (conftest.SMOKE_PIPELINE): every strategy, leg 2
+    """test_pipeline.py's sweep (support.workflow.SMOKE_PIPELINE): every strategy, leg 2
     disabled, the smoke scale's seeds, both fitnesses: 12 runs and replays and robustness tests,
     each setting's three summaries, the three tables and the figures."""
-    from conftest import SMOKE_PIPELINE
-
     out = snakemake("-n", "-p", *SMOKE_PIPELINE, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert planned_jobs(out.stdout) == {

@@ -53,7 +53,7 @@ SWEEP = ("scale=smoke", "conditions=[2]", "strategies=[coev]")
 RUNS = 2
 # The three tables: every job kind that goes to the queue (evolve, replay, robustness) and the
 # summaries; not the figures, local jobs drawn from the same summaries by the same rule whatever
-# the profile (the local pipelines of tests/test_pipeline.py draw them).
+# the profile (the local pipelines of tests/workflow/test_pipeline.py draw them).
 TARGETS = ("reports/results.tex", "reports/gaits.tex", "reports/robustness.tex")
 COMMAND = (
     str(SNAKEMAKE),

@@ -5,8 +5,8 @@ under both fitnesses, every figure (each fitness's and their comparison), the ta
 block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C, started again
 with the same command; and the smoke pipeline under MuJoCo (``engine=mujoco``), all legs working.
 
-The full 7-condition plan is checked by dry runs (tests/test_workflow.py) and the figures and
-tables of 7 conditions on made-up runs (tests/test_report.py).
+The full 7-condition plan is checked by dry runs (tests/workflow/test_workflow.py) and the figures
+and tables of 7 conditions on made-up runs (tests/report/test_report.py).
 
 Slow: the two-fitness pipeline is 12 runs of ``python -m hexapod_ga``, 12 replays and 12
 robustness tests on 2 cores; the interrupted one runs 6 of its runs again, and the MuJoCo one 6
@@ -74,7 +74,7 @@ RERUN = Path(SNAKEMAKE).with_name("rerun")
 
 
 # smoke_pipeline: the local smoke pipeline made with SMOKE_PIPELINE (both fitnesses), shared
-# with tests/test_slurm.py (tests/conftest.py).
+# with tests/workflow/test_slurm.py (tests/conftest.py).
 
 
 def run_folders(workdir: Path, engine: str = "pybullet", fitness: str = "*") -> list[Path]:

@@ -19,7 +19,7 @@ import pytest
 
 from hexapod_ga.runfolder import layout
 
-RECORD = Path(__file__).parent / "reference" / "record.py"
+RECORD = Path(__file__).parents[1] / "reference" / "record.py"
 
 
 def _load_record():

@@ -2,7 +2,7 @@
 seeds cannot support gets "too few seeds" or "cannot be tested", never a p-value or a verdict.
 
 Each statistic the report prints is put to 2 seeds per strategy (the demo's) and to 5 (a
-study's); tests/test_findings.py puts findings.md and results.tex to the same seeds.
+study's); tests/report/test_findings.py puts findings.md and results.tex to the same seeds.
 """
 
 from __future__ import annotations

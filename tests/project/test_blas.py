@@ -1,7 +1,7 @@
 """The package loads one BLAS kernel per instruction set (hexapod_ga.blas), so that CMA-ES, the one
 strategy that multiplies matrices, gives the same bits on every machine of that instruction set,
-whatever kernel OpenBLAS would detect (``tests/test_reference_results.py`` holds its recorded
-outputs)."""
+whatever kernel OpenBLAS would detect (``tests/project/test_reference_results.py`` holds its
+recorded outputs)."""
 
 from __future__ import annotations
 

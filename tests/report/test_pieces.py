@@ -6,7 +6,8 @@ sweep incomplete is refused in one line, exit 2.
 
 Each piece holds the whole sweep's own run folders of its seed (copied), so that the pieces and
 the whole sweep summarise the same runs: what is under test is the join, not the runs, whose
-reproducibility tests/test_pipeline.py holds (an interrupted sweep ends with the same runs).
+reproducibility tests/workflow/test_pipeline.py holds (an interrupted sweep ends with the same
+runs).
 """
 
 from __future__ import annotations
