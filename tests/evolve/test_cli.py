@@ -144,8 +144,10 @@ def test_same_seed_same_outputs_any_workers_other_seed_differs(tmp_path):
     assert not fa.equals(fd)
 
 
-def test_a_killed_run_resumes_to_the_same_outputs(tmp_path):
-    args = ["strategy=decentralized", *SHORT_SMOKE, "seed=11"]
+# CMA-ES's kill and resume: tests/evolve/test_cmaes.py
+@pytest.mark.parametrize("strategy", ["decentralized", "coev", "centralized"])
+def test_a_killed_run_resumes_to_the_same_outputs(tmp_path, strategy):
+    args = [f"strategy={strategy}", *SHORT_SMOKE, "seed=11"]
     evolve(*args, "out=whole", cwd=tmp_path)
     cmd = [sys.executable, "-m", "hexapod_ga", "progress=false", *args, "out=killed"]
     proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

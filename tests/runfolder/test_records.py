@@ -1,13 +1,11 @@
-"""The run folder's writer (hexapod_ga.runfolder): checked pickles, the journal, the folder lock,
+"""The run folder's writer (hexapod_ga.runfolder): atomic writes, the journal, the folder lock,
 tables built without pandas."""
 
 from __future__ import annotations
 
 import errno
-import hashlib
 import math
 import os
-import pickle
 import subprocess
 import sys
 
@@ -20,64 +18,6 @@ import pytest
 from hexapod_ga.runfolder import atomic, layout, lock
 from hexapod_ga.runfolder.journal import Journal, journal_dtype
 from hexapod_ga.runfolder.lock import RunFolderLock
-
-STATE = {"config": {"seed": 3}, "state": np.arange(100.0)}
-
-
-@pytest.fixture
-def checkpoint(tmp_path):
-    path = tmp_path / layout.CHECKPOINT
-    atomic.atomic_write_pickle(path, STATE)
-    return path
-
-
-def test_a_checkpoint_reads_back_what_was_written(checkpoint):
-    saved = atomic.read_checkpoint(checkpoint)
-    assert saved["config"] == STATE["config"]
-    np.testing.assert_array_equal(saved["state"], STATE["state"])
-
-
-def with_header(payload: bytes) -> bytes:
-    """A payload behind the header atomic_write_pickle writes."""
-    return (
-        atomic.PICKLE_MAGIC + len(payload).to_bytes(8, "little") + hashlib.sha256(payload).digest()
-    ) + payload
-
-
-@pytest.mark.parametrize(
-    ("damage", "problem"),
-    [
-        (lambda data: data[: len(data) // 2], "where its header says"),
-        (lambda data: data[:30], "less than its header"),
-        (lambda data: data[:-9] + bytes([data[-9] ^ 1]) + data[-8:], "do not match its sha256"),
-        (lambda data: b"\x00" * len(data), "not a file hexapod_ga wrote"),
-        (lambda data: b"", "not a file hexapod_ga wrote"),
-        (lambda data: pickle.dumps(STATE)[:-40], "not a file hexapod_ga wrote"),  # bare, cut
-        (lambda data: pickle.dumps(STATE), "without a header, as written by versions before"),
-        (lambda data: with_header(pickle.dumps([1, 2])), "no config and state in it"),
-    ],
-    ids=[
-        "cut-in-half",
-        "header-only",
-        "one-bit-flipped",
-        "zeros",
-        "empty",
-        "bare-cut",
-        "bare",
-        "other",
-    ],
-)
-def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(checkpoint, damage, problem):
-    checkpoint.write_bytes(damage(checkpoint.read_bytes()))
-    with pytest.raises(atomic.DamagedRunFile) as caught:
-        atomic.read_checkpoint(checkpoint)
-    assert caught.value.path == checkpoint
-    message = str(caught.value)
-    assert message.startswith(f"{checkpoint} is damaged (")
-    assert problem in message
-    assert message.endswith(
-        "remove it and evaluations.journal to start the run again, or restore it from a backup"
-    )
 
 
 def journal_with(path, n: int) -> Journal:
@@ -105,7 +45,7 @@ def test_a_journal_shorter_than_the_checkpoint_or_missing_is_damaged(tmp_path):
         journal.truncate(11)
     assert journal.path.stat().st_size == size  # left as it was, for the user to look at
     journal.remove()
-    with pytest.raises(atomic.DamagedRunFile, match=r"missing, and checkpoint.pkl counts 5"):
+    with pytest.raises(atomic.DamagedRunFile, match=r"missing, and checkpoint.npz counts 5"):
         journal.truncate(5)
 
 
@@ -116,7 +56,7 @@ def test_a_journal_whose_records_are_out_of_order_is_damaged(tmp_path):
     journal.path.write_bytes(bytes(data))
     with pytest.raises(atomic.DamagedRunFile, match=r"not the evaluations 0-9 in order") as e:
         journal.truncate(10)
-    assert str(e.value).endswith("remove it and checkpoint.pkl to start the run again")
+    assert str(e.value).endswith("remove it and checkpoint.npz to start the run again")
 
 
 HOLD = (

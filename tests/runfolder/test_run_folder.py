@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import os
-import pickle
 import signal
 import subprocess
 import sys
@@ -18,8 +17,9 @@ from pathlib import Path
 
 import pytest
 from support.commands import error_lines, evolve, start
+from support.harm import harmful_pickle
 
-from hexapod_ga.runfolder import atomic, journal, layout
+from hexapod_ga.runfolder import journal, layout
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
 # 6 centralized generations of 50 smoke evaluations: a few seconds
@@ -117,8 +117,8 @@ def journal_cut_short(path: Path) -> None:
 @pytest.mark.parametrize(
     ("damage", "name", "problem", "remedy"),
     [
-        (cut_in_half, layout.CHECKPOINT, "where its header says", "remove it and evaluations"),
-        (garbage, layout.CHECKPOINT, "not a file hexapod_ga wrote", "remove it and evaluations"),
+        (cut_in_half, layout.CHECKPOINT, "not a checkpoint hexapod_ga wrote", "remove it and eval"),
+        (garbage, layout.CHECKPOINT, "not a checkpoint hexapod_ga wrote", "remove it and eval"),
         (journal_cut_short, layout.JOURNAL, "cut short: 10 whole records", "remove it and check"),
     ],
     ids=["checkpoint-cut-in-half", "checkpoint-garbage", "journal-cut-short"],
@@ -141,16 +141,21 @@ def test_a_damaged_file_gets_one_line_exit_2_and_nothing_written(
     assert snapshot(folder) == before  # no manifest update, no journal truncation, no outputs
 
 
-def test_a_checkpoint_without_a_header_gets_one_line_naming_its_version_and_exit_2(tmp_path):
+def test_a_checkpoint_of_the_pickle_format_is_named_never_loaded_exit_2(tmp_path):
+    """A folder of a version that pickled its checkpoint, the pickle made to run a command when
+    it is loaded: the command names the file and what to do, and nothing runs."""
     folder = killed_after_checkpoint(tmp_path, "old")
-    checkpoint = folder / layout.CHECKPOINT
-    bare = pickle.dumps(atomic.read_checkpoint(checkpoint), protocol=pickle.HIGHEST_PROTOCOL)
-    checkpoint.write_bytes(bare)
+    marker = tmp_path / "ran"
+    (folder / layout.CHECKPOINT).unlink()
+    (folder / layout.OLD_CHECKPOINT).write_bytes(harmful_pickle(marker))
+    before = snapshot(folder)
     out = evolve(*RUN, "out=old", cwd=tmp_path, check=False)
     assert out.returncode == 2
     assert error_lines(out.stderr) == [
-        f"hexapod_ga: error: out=old is not allowed: {Path('old') / layout.CHECKPOINT} is damaged "
-        "(a checkpoint without a "
-        "header, as written by versions before 0.1.0: finish the run with that version); "
-        f"remove it and {layout.JOURNAL} to start the run again, or restore it from a backup"
+        f"hexapod_ga: error: out=old is not allowed: {Path('old') / layout.OLD_CHECKPOINT} is "
+        "damaged (a checkpoint of a version before 0.2, a pickle, which this version never "
+        "loads); finish the run with the version that made it (its manifest's git.commit), or "
+        f"remove {layout.OLD_CHECKPOINT} and {layout.JOURNAL} to start the run again"
     ]
+    assert not marker.exists()
+    assert snapshot(folder) == before

@@ -20,8 +20,9 @@ import numpy as np
 
 from hexapod_ga.config import robot
 from hexapod_ga.evolve.compose import compose_config, to_run_config
-from hexapod_ga.evolve.loop import RunState
+from hexapod_ga.evolve.loop import RunState, write_state
 from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder.checkpoint import NOTHING
 from hexapod_ga.runfolder.journal import Journal, journal_dtype, journal_records
 from hexapod_ga.runfolder.manifest import new_manifest, now
 
@@ -66,7 +67,7 @@ def half_run(folder: Path, *overrides: str) -> None:
     _hydra_files(folder, list(overrides))
     atomic.atomic_write_json(folder / layout.MANIFEST, new_manifest(resolved))
     state = RunState(strategy={}, evaluations=50)
-    atomic.atomic_write_pickle(folder / layout.CHECKPOINT, {"config": resolved, "state": state})
+    write_state(folder / layout.CHECKPOINT, resolved, state, NOTHING)
     genomes = np.repeat(robot.mantis().standing_genome()[None], 50, axis=0)
     records = journal_records(0, 0, np.full(50, -1), np.zeros(50), genomes, 0, 130, False)
     Journal(folder / layout.JOURNAL).append(records)

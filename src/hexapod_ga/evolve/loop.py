@@ -19,6 +19,7 @@ memo is rebuilt from the journal on resume.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -37,6 +38,7 @@ from hexapod_ga.evolve.progress import Progress
 from hexapod_ga.evolve.strategies import make_strategy
 from hexapod_ga.evolve.watch import GenerationSeen, Watcher
 from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder.checkpoint import read_checkpoint, write_checkpoint
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
 from hexapod_ga.runfolder.lock import RunFolderLock
 from hexapod_ga.runfolder.manifest import new_manifest, now
@@ -63,7 +65,8 @@ def generations_in_budget(budget: int, evaluations_per_generation: int) -> int:
 
 @dataclass
 class RunState:
-    """Everything a checkpoint holds."""
+    """Everything a checkpoint holds: the strategy's state and the best genome as the
+    checkpoint's tree, the rest as plain JSON (``hexapod_ga.runfolder.checkpoint``)."""
 
     strategy: dict[str, Any]
     evaluations: int = 0
@@ -74,6 +77,88 @@ class RunState:
     best_generation: int = -1
     wall_time: float = 0.0  # seconds the run has spent up to its last checkpoint, all sessions
     cpu_time: float = 0.0  # CPU seconds of its simulations up to then, in whichever process
+
+
+# RunState's fields that are not plain JSON: the checkpoint's tree
+_TREE_FIELDS = ("strategy", "best_genome")
+
+
+def write_state(path: Path, resolved_config: dict[str, Any], state: RunState, allowed) -> None:
+    """The run's checkpoint, as data."""
+    fields = dataclasses.fields(RunState)
+    run = {f.name: getattr(state, f.name) for f in fields if f.name not in _TREE_FIELDS}
+    tree = {key: getattr(state, key) for key in _TREE_FIELDS}
+    write_checkpoint(path, resolved_config, run, tree, allowed)
+
+
+def read_state(path: Path, allowed) -> RunState:
+    """The RunState of a checkpoint; ``DamagedRunFile`` if it is not one."""
+    saved = read_checkpoint(path, allowed)
+    tree = saved.tree
+    names = {f.name for f in dataclasses.fields(RunState)}
+    if not isinstance(tree, dict) or set(tree) != set(_TREE_FIELDS):
+        raise atomic.DamagedRunFile(path, "its tree is not a run's state")
+    if set(saved.run) | set(_TREE_FIELDS) != names:
+        raise atomic.DamagedRunFile(path, "its run's counters are not those of this version")
+    problem = _run_problem(saved.run, tree["best_genome"])
+    if problem:
+        raise atomic.DamagedRunFile(path, problem)
+    return RunState(**saved.run, **tree)
+
+
+def _number(value: Any, kind: type) -> bool:
+    if isinstance(value, bool) or not isinstance(value, int | float if kind is float else int):
+        return False
+    return not (isinstance(value, float) and math.isnan(value))
+
+
+_RUN_NUMBERS = {
+    "evaluations": int,
+    "best_fitness": float,
+    "best_evaluation": int,
+    "best_generation": int,
+    "wall_time": float,
+    "cpu_time": float,
+}
+_ROW_KEYS = frozenset(
+    [
+        "effective_generation",
+        "evaluations",
+        "generation",
+        "fitness_mean",
+        "fitness_max",
+        "fitness_min",
+        "fitness_std",
+        "best_so_far",
+        "wall_time",
+        "cpu_time",
+        "fell",
+        "unstable",
+        "reused",
+    ]
+)
+
+
+def _run_problem(run: dict[str, Any], best_genome: Any) -> str | None:
+    """What is wrong with a checkpoint's counters, rows and best genome, or None."""
+    for key, kind in _RUN_NUMBERS.items():
+        if not _number(run[key], kind):
+            return f"its {key} is {run[key]!r}, not a {kind.__name__}"
+    rows = run["generation_rows"]
+    if not isinstance(rows, list) or not all(
+        isinstance(row, dict)
+        and row.keys() == _ROW_KEYS
+        and all(_number(value, float) for value in row.values())
+        for row in rows
+    ):
+        return "its generation rows are not those a run writes"
+    if best_genome is not None and not (
+        isinstance(best_genome, np.ndarray)
+        and best_genome.dtype == np.float64
+        and best_genome.shape[1:] == robot.CHROMOSOME_SHAPE
+    ):
+        return "its best genome is not a genome"
+    return None
 
 
 def _seeded_rng(seed: int) -> np.random.Generator:
@@ -262,9 +347,14 @@ def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
     manifest_path = run_dir / layout.MANIFEST
     checkpoint_path = run_dir / layout.CHECKPOINT
     if checkpoint_path.exists():
-        saved = atomic.read_checkpoint(checkpoint_path)  # its config checked by check_occupancy
-        state: RunState = saved["state"]
-        strategy.restore(state.strategy)
+        # its config checked by check_occupancy; what it may name: the strategy's types
+        state = read_state(checkpoint_path, strategy.checkpoint_types)
+        try:
+            strategy.restore(state.strategy)
+        except (ValueError, TypeError, KeyError) as exc:
+            raise atomic.DamagedRunFile(
+                checkpoint_path, f"not this run's strategy: {exc}"
+            ) from None
         journal.truncate(state.evaluations)
         resumed_records = journal.read() if cfg.reuse else None
         manifest = read_manifest(run_dir)
@@ -304,7 +394,7 @@ def _generations(
             best_before = state.best_fitness
             _record_batch(state, batch, result, journal)
             state.strategy = strategy.state()
-            atomic.atomic_write_pickle(checkpoint_path, {"config": resolved_config, "state": state})
+            write_state(checkpoint_path, resolved_config, state, strategy.checkpoint_types)
             progress.update(state.evaluations, len(result.fitness), state.best_fitness)
             watch.seen(state, batch, result.fitness, best_before)
 

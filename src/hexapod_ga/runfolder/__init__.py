@@ -4,7 +4,8 @@
 module          what
 ==============  ==========================================================================
 ``layout``      every file's name, the folder's path, the run's identity (its columns)
-``atomic``      atomic writes, checked pickles and JSON, ``DamagedRunFile``
+``atomic``      atomic writes, checked Parquet and JSON, ``DamagedRunFile``
+``checkpoint``  the checkpoint as data (JSON and arrays), read without running code
 ``journal``     the append-only evaluation journal and ``evaluations.parquet`` from it
 ``lock``        one process per folder: ``flock`` on ``.lock``
 ``manifest``    resolved config, git state, lock hash, versions, host, times
@@ -22,15 +23,13 @@ from hexapod_ga.runfolder.atomic import (
     atomic_write_bytes,
     atomic_write_json,
     atomic_write_parquet,
-    atomic_write_pickle,
     atomic_write_table,
     check_writable,
     parquet_rows,
-    read_checkpoint,
     read_json,
     read_parquet,
-    read_pickle,
 )
+from hexapod_ga.runfolder.checkpoint import Allowed, Checkpoint, read_checkpoint, write_checkpoint
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_dtype, journal_records
 from hexapod_ga.runfolder.layout import (
     BEST,
@@ -44,6 +43,7 @@ from hexapod_ga.runfolder.layout import (
     JOURNAL,
     LOCK,
     MANIFEST,
+    OLD_CHECKPOINT,
     RECORDING,
     ROBUSTNESS,
     run_identity,
@@ -65,8 +65,11 @@ __all__ = [
     "LOCK",
     "MANIFEST",
     "Occupancy",
+    "OLD_CHECKPOINT",
     "RECORDING",
     "ROBUSTNESS",
+    "Allowed",
+    "Checkpoint",
     "DamagedRunFile",
     "Journal",
     "RunFolderBusy",
@@ -75,7 +78,6 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_json",
     "atomic_write_parquet",
-    "atomic_write_pickle",
     "atomic_write_table",
     "check_occupancy",
     "check_writable",
@@ -89,6 +91,6 @@ __all__ = [
     "read_json",
     "read_parquet",
     "read_manifest",
-    "read_pickle",
     "run_identity",
+    "write_checkpoint",
 ]

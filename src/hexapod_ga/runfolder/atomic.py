@@ -9,10 +9,8 @@ what is wrong and what to do, before anything is read from it into the run.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import os
-import pickle
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -121,56 +119,6 @@ def _arrow_array(values: Sequence[Any], type_: pa.DataType) -> pa.Array:
     else:
         raise TypeError(f"arrow_table: {type_} columns are not supported")
     return pa.Array.from_buffers(type_, len(values), [validity, *buffers])
-
-
-# A pickle file of the project (the checkpoint) starts with this magic, the payload's length
-# (8 bytes, little-endian) and its sha256 (32 bytes): a file cut short or not written by
-# hexapod_ga is told apart before a byte of it is unpickled.
-PICKLE_MAGIC = b"hexapod_ga pickle 1\n"
-_PICKLE_HEADER = len(PICKLE_MAGIC) + 8 + 32
-
-
-def atomic_write_pickle(path: Path, obj: Any) -> None:
-    """Pickle ``obj`` to ``path`` atomically, behind a header that lets ``read_pickle`` check it."""
-    payload = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
-    header = PICKLE_MAGIC + len(payload).to_bytes(8, "little") + hashlib.sha256(payload).digest()
-    atomic_write_bytes(path, header + payload)
-
-
-def read_pickle(path: Path) -> Any:
-    """What ``atomic_write_pickle`` wrote to ``path``; ``DamagedRunFile`` if it is not intact."""
-    data = Path(path).read_bytes()
-    if data.startswith(PICKLE_MAGIC):
-        if len(data) < _PICKLE_HEADER:
-            raise DamagedRunFile(path, f"cut short: {len(data)} bytes, less than its header")
-        length = int.from_bytes(data[len(PICKLE_MAGIC) : len(PICKLE_MAGIC) + 8], "little")
-        payload = data[_PICKLE_HEADER:]
-        if len(payload) != length:
-            raise DamagedRunFile(
-                path, f"{len(payload)} bytes of data where its header says {length}: cut short"
-            )
-        if hashlib.sha256(payload).digest() != data[_PICKLE_HEADER - 32 : _PICKLE_HEADER]:
-            raise DamagedRunFile(path, "its data do not match its sha256: altered")
-    elif data[:1] == b"\x80" and data[-1:] == pickle.STOP:
-        raise DamagedRunFile(
-            path,
-            "a checkpoint without a header, as written by versions before 0.1.0: finish the run "
-            "with that version",
-        )
-    else:
-        raise DamagedRunFile(path, "not a file hexapod_ga wrote, or a truncated pickle")
-    try:
-        return pickle.loads(payload)
-    except Exception as exc:  # a header that checks out but a pickle this code cannot load
-        raise DamagedRunFile(path, f"cannot be unpickled: {type(exc).__name__}") from None
-
-
-def read_checkpoint(path: Path) -> dict[str, Any]:
-    """A run's checkpoint: ``{"config": ..., "state": RunState}``; ``DamagedRunFile`` if not."""
-    saved = read_pickle(path)
-    if not (isinstance(saved, dict) and {"config", "state"} <= saved.keys()):
-        raise DamagedRunFile(path, "not a checkpoint of hexapod_ga: no config and state in it")
-    return saved
 
 
 def check_writable(folder: Path) -> None:

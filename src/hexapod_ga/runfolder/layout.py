@@ -8,8 +8,8 @@ file                        what
 ``best.json``               the best gait found: genome, fitness, where it was found
 ``manifest.json``           resolved config, git commit and dirtiness, lock hash, versions,
                             host, times, status (running, complete, failed)
-``checkpoint.pkl``          the run's state after its last generation (while running): a
-                            header (magic, length, sha256) and the pickle
+``checkpoint.npz``          the run's state after its last generation (while running): JSON
+                            and arrays, data only (``hexapod_ga.runfolder.checkpoint``)
 ``evaluations.journal``     evaluations so far, fixed-size binary records (while running)
 ``.lock``                   the pid of the process that runs (or last ran) the folder; a run
                             holds an exclusive ``flock`` on it for its lifetime
@@ -19,6 +19,8 @@ file                        what
 =========================  ==================================================================
 
 Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
+renamed over the old one: ``hexapod_ga.runfolder.atomic``), so a kill leaves the old file or the
+new one, never half of one.
 
 Every other module and the workflow (``workflow/rules/common.smk``) take these names from here.
 """
@@ -37,7 +39,9 @@ GENERATIONS = "generations.parquet"
 CLOCK_COLUMNS = ("wall_time", "cpu_time")
 BEST = "best.json"
 MANIFEST = "manifest.json"
-CHECKPOINT = "checkpoint.pkl"
+CHECKPOINT = "checkpoint.npz"
+# the checkpoint of versions before 0.2, a pickle: named, never loaded (runfolder.checkpoint)
+OLD_CHECKPOINT = "checkpoint.pkl"
 JOURNAL = "evaluations.journal"
 LOCK = ".lock"
 # written by `python -m hexapod_ga.replay` (hexapod_ga.replay.best_gait)

@@ -15,13 +15,15 @@ from typing import Any
 
 from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.usage import UsageError
-from hexapod_ga.runfolder.atomic import DamagedRunFile, read_checkpoint, read_json
+from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
+from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
 from hexapod_ga.runfolder.journal import Journal
 from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, MANIFEST, RUN_FILES
 
 # Keys of the resolved configuration that do not change a run's numbers: a run may be resumed or
-# asked for again with others (more workers, no progress line, the folder named another way)
-NOT_RESULT_KEYS = ("out", "progress", "workers")
+# asked for again with others (more workers, no progress line, watched live or not, the folder
+# named another way)
+NOT_RESULT_KEYS = ("out", "progress", "workers", "viewer")
 
 
 def result_config(config: dict[str, Any]) -> dict[str, Any]:
@@ -68,15 +70,17 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
     """
     run_dir = Path(run_dir)
     manifest = read_manifest(run_dir)
+    refuse_old_checkpoint(run_dir)
     checkpoint_path = run_dir / CHECKPOINT
-    checkpoint = read_checkpoint(checkpoint_path) if checkpoint_path.exists() else None
+    exists = checkpoint_path.exists() or checkpoint_path.is_symlink()
+    checkpoint = read_checkpoint(checkpoint_path) if exists else None
     complete = (
         manifest is not None
         and manifest.get("status") == "complete"
         and all((run_dir / name).exists() for name in RUN_FILES.values())
     )
     held = [
-        (CHECKPOINT, checkpoint and checkpoint["config"], "a run in progress"),
+        (CHECKPOINT, checkpoint and checkpoint.config, "a run in progress"),
         (MANIFEST, manifest and manifest["config"], "a complete run" if complete else "a run"),
     ]
     asked = result_config(config)
@@ -96,5 +100,5 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
     # a resume reads the journal's committed records: damaged, it is named now. Their layout
     # is the robot's (a six-legged run's config names no robot)
     legs = int((config.get("robot") or {}).get("legs", SIX_LEGS))
-    Journal(run_dir / JOURNAL, legs).check(int(getattr(checkpoint["state"], "evaluations", 0)))
+    Journal(run_dir / JOURNAL, legs).check(checkpoint.run["evaluations"])
     return Occupancy.in_progress

@@ -40,6 +40,49 @@ from hexapod_ga.evolve.strategies.strategy import (
     Strategy,
     register_strategy,
 )
+from hexapod_ga.runfolder.checkpoint import RANDOM_STATE, Allowed
+
+# What a CMA-ES checkpoint holds beyond numbers and containers: the objects of ``cma`` 4.6.0 (the
+# version environment.lock pins; a test keeps the two equal). Another release may hold others:
+# writing a checkpoint then fails, naming the one to add.
+CMA_VERSION = "4.6.0"
+CHECKPOINT_TYPES = Allowed(
+    classes=frozenset(
+        {
+            "cma.boundary_handler:BoundTransform",
+            "cma.evolution_strategy:CMAEvolutionStrategy",
+            "cma.evolution_strategy:_CMASolutionDict_empty",
+            "cma.evolution_strategy:_CMASolutionDict_functional",
+            "cma.evolution_strategy:_CMAStopDict",
+            "cma.evolution_strategy:_StopTolXStagnation",
+            "cma.logger:CMADataLogger",
+            "cma.optimization_tools:BestSolution",
+            "cma.options_parameters:CMAOptions",
+            "cma.options_parameters:CMAParameters",
+            "cma.recombination_weights:RecombinationWeights",
+            "cma.sampler:GaussFullSampler",
+            "cma.sigma_adaptation:CMAAdaptSigmaCSA",
+            "cma.transformations:BoxConstraintsLinQuadTransformation",
+            "cma.transformations:DiagonalDecoding",
+            "cma.transformations:GenoPheno",
+            "cma.transformations:RoundIntegerVariables",
+            "cma.utilities.utils:BlancClass",
+            "cma.utilities.utils:DictFromTagsInString",
+            "cma.utilities.utils:ElapsedWCTime",
+            "cma.utilities.utils:MoreToWrite",
+            "cma.utilities.utils:SolutionDict",
+        }
+    ),
+    functions=frozenset(
+        {
+            "cma.evolution_strategy:_cc_from_c1",
+            "cma.evolution_strategy:_pass",
+            "cma.options_parameters:is_feasible",
+            "numpy.linalg:eigh",
+        }
+    ),
+    methods=frozenset({(RANDOM_STATE, "randn")}),
+)
 
 
 @dataclass
@@ -72,6 +115,7 @@ class CMAES(Strategy):
     colour: ClassVar[str] = "#cc78bc"  # seaborn's colour-blind palette
     config_type: ClassVar[type] = CmaesConfig
     state_attributes: ClassVar[tuple[str, ...]] = ("es", "_numpy_state", "_asked")
+    checkpoint_types: ClassVar[Allowed] = CHECKPOINT_TYPES
 
     def __init__(
         self,
@@ -113,6 +157,25 @@ class CMAES(Strategy):
     def evaluations_per_generation(self) -> int:
         return self.population_size
 
+    def restore(self, state: dict) -> None:
+        """As :meth:`Strategy.restore`; and the restored search's options must be those this
+        run's config makes (``cma`` reads files and evaluates strings its options name, so a
+        checkpoint may not change them)."""
+        made = self.es
+        super().restore(state)
+        if type(self.es) is not type(made):
+            raise ValueError(f"its es is a {type(self.es).__name__}, not a CMA-ES search")
+        restored = (self.es.opts, getattr(self.es, "inputargs", {}).get("inopts"))
+        for what, mine, theirs in zip(
+            ("options", "input options"),
+            (made.opts, made.inputargs["inopts"]),
+            restored,
+            strict=True,
+        ):
+            if _plain_options(theirs) != _plain_options(mine):
+                raise ValueError(f"its CMA-ES {what} are not those of this run's config")
+        np.random.RandomState().set_state(self._numpy_state)  # noqa: NPY002 (checked here)
+
     def _drawing(self, draw):
         """``draw()`` with numpy's global generator in this strategy's state, which it keeps."""
         # the legacy global generator on purpose: it is the one cma draws from
@@ -138,3 +201,14 @@ class CMAES(Strategy):
         self._drawing(lambda: self.es.tell(list(asked), list(-fitness)))
         self._asked = None
         self.generation += 1
+
+
+def _plain_options(options) -> dict | None:
+    """The options' names and their plain values (as text: a NaN equals itself)."""
+    if not isinstance(options, dict):
+        return None
+    plain = (str, int, float, bool, type(None))
+    return {
+        key: repr(value) if isinstance(value, plain) else type(value)
+        for key, value in options.items()
+    }

@@ -28,6 +28,7 @@ import numpy as np
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.runfolder.checkpoint import NOTHING, Allowed
 
 
 def standing_chromosome(leg: int, legs: int = robot.SIX_LEGS) -> np.ndarray:
@@ -117,6 +118,9 @@ class Strategy(abc.ABC):
     name: ClassVar[str]
     config_type: ClassVar[type] = StrategyConfig
     state_attributes: ClassVar[tuple[str, ...]] = ()
+    # what its state may hold beyond numbers, strings, arrays and containers, by name: the
+    # checkpoint's allow-list (hexapod_ga.runfolder.checkpoint)
+    checkpoint_types: ClassVar[Allowed] = NOTHING
     # where the report shows it among the strategies (legends, columns), and its colour there
     report_order: ClassVar[int] = 100
     colour: ClassVar[str] = "grey"
@@ -232,7 +236,7 @@ class Strategy(abc.ABC):
         return settings
 
     def state(self) -> dict[str, Any]:
-        """Everything needed to resume bit-identically, as a dict picklable with plain pickle.
+        """Everything needed to resume bit-identically, as data a checkpoint holds.
 
         Holds copies (later steps do not change it): the settings it was made with, the
         generation, the generator's ``bit_generator.state``, the pending batch (or None) and
@@ -279,12 +283,29 @@ class Strategy(abc.ABC):
         ]
         if missing:
             raise ValueError(f"cannot restore: the state lacks {missing}")
+        for key in self.state_attributes:
+            if not _same_layout(getattr(self, key), state[key]):
+                raise ValueError(f"cannot restore: the state's {key} is not laid out as this one's")
         self.rng.bit_generator.state = copy.deepcopy(state["rng"])
         self.generation = int(state["generation"])
         pending = state["pending"]
         self._pending = None if pending is None else Batch(**pending)
         for key in self.state_attributes:
             setattr(self, key, copy.deepcopy(state[key]))
+
+
+def _same_layout(made: Any, saved: Any) -> bool:
+    """Whether a saved state attribute has the type and shape of a new strategy's (an attribute
+    that is None when a strategy is made may hold anything later)."""
+    if made is None:
+        return True
+    if type(saved) is not type(made):
+        return False
+    if isinstance(made, np.ndarray):
+        return saved.shape == made.shape and saved.dtype == made.dtype
+    if isinstance(made, list | tuple):
+        return len(saved) == len(made) and all(map(_same_layout, made, saved))
+    return True
 
 
 STRATEGIES: dict[str, type[Strategy]] = {}
