@@ -14,7 +14,7 @@ from hexapod_ga.config import robot
 from hexapod_ga.evaluate.gait_evaluator import Evaluation
 from hexapod_ga.evolve import loop
 from hexapod_ga.evolve.compose import compose_config, to_run_config
-from hexapod_ga.evolve.loop import GaitMemo, evaluate_batch
+from hexapod_ga.evolve.memo import GaitMemo, evaluate_batch
 from hexapod_ga.runfolder import layout
 from hexapod_ga.sim.simulator import Ending
 

@@ -12,7 +12,7 @@ import pytest
 from support.harm import harmful_pickle
 
 from hexapod_ga.config.settings import GAConfig
-from hexapod_ga.evolve.loop import RunState, read_state, write_state
+from hexapod_ga.evolve.run_state import RunState, read_state, write_state
 from hexapod_ga.evolve.strategies import STRATEGIES
 from hexapod_ga.evolve.strategies.cmaes import CMA_VERSION
 from hexapod_ga.runfolder import atomic, layout

@@ -20,7 +20,7 @@ import numpy as np
 
 from hexapod_ga.config import robot
 from hexapod_ga.evolve.compose import compose_config, to_run_config
-from hexapod_ga.evolve.loop import RunState, write_state
+from hexapod_ga.evolve.run_state import RunState, write_state
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.runfolder.checkpoint import NOTHING
 from hexapod_ga.runfolder.journal import Journal, journal_dtype, journal_records

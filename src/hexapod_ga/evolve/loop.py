@@ -19,11 +19,9 @@ memo is rebuilt from the journal on resume.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
-import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -32,13 +30,14 @@ import pandas as pd
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig, parse_ablate
-from hexapod_ga.evaluate.gait_evaluator import Evaluation, evaluation_settings
+from hexapod_ga.evaluate.gait_evaluator import evaluation_settings
 from hexapod_ga.evaluate.pool import Evaluator
+from hexapod_ga.evolve.memo import BatchResult, GaitMemo, evaluate_batch
 from hexapod_ga.evolve.progress import Progress
+from hexapod_ga.evolve.run_state import RunState, read_state, record_batch, write_state
 from hexapod_ga.evolve.strategies import make_strategy
 from hexapod_ga.evolve.watch import GenerationSeen, Watcher
 from hexapod_ga.runfolder import atomic, layout
-from hexapod_ga.runfolder.checkpoint import read_checkpoint, write_checkpoint
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
 from hexapod_ga.runfolder.lock import RunFolderLock
 from hexapod_ga.runfolder.manifest import new_manifest, now
@@ -63,171 +62,9 @@ def generations_in_budget(budget: int, evaluations_per_generation: int) -> int:
     return budget // evaluations_per_generation
 
 
-@dataclass
-class RunState:
-    """Everything a checkpoint holds: the strategy's state and the best genome as the
-    checkpoint's tree, the rest as plain JSON (``hexapod_ga.runfolder.checkpoint``)."""
-
-    strategy: dict[str, Any]
-    evaluations: int = 0
-    generation_rows: list[dict[str, Any]] = field(default_factory=list)
-    best_fitness: float = -math.inf
-    best_genome: np.ndarray | None = None
-    best_evaluation: int = -1
-    best_generation: int = -1
-    wall_time: float = 0.0  # seconds the run has spent up to its last checkpoint, all sessions
-    cpu_time: float = 0.0  # CPU seconds of its simulations up to then, in whichever process
-
-
-# RunState's fields that are not plain JSON: the checkpoint's tree
-_TREE_FIELDS = ("strategy", "best_genome")
-
-
-def write_state(path: Path, resolved_config: dict[str, Any], state: RunState, allowed) -> None:
-    """The run's checkpoint, as data."""
-    fields = dataclasses.fields(RunState)
-    run = {f.name: getattr(state, f.name) for f in fields if f.name not in _TREE_FIELDS}
-    tree = {key: getattr(state, key) for key in _TREE_FIELDS}
-    write_checkpoint(path, resolved_config, run, tree, allowed)
-
-
-def read_state(path: Path, allowed) -> RunState:
-    """The RunState of a checkpoint; ``DamagedRunFile`` if it is not one."""
-    saved = read_checkpoint(path, allowed)
-    tree = saved.tree
-    names = {f.name for f in dataclasses.fields(RunState)}
-    if not isinstance(tree, dict) or set(tree) != set(_TREE_FIELDS):
-        raise atomic.DamagedRunFile(path, "its tree is not a run's state")
-    if set(saved.run) | set(_TREE_FIELDS) != names:
-        raise atomic.DamagedRunFile(path, "its run's counters are not those of this version")
-    problem = _run_problem(saved.run, tree["best_genome"])
-    if problem:
-        raise atomic.DamagedRunFile(path, problem)
-    return RunState(**saved.run, **tree)
-
-
-def _number(value: Any, kind: type) -> bool:
-    if isinstance(value, bool) or not isinstance(value, int | float if kind is float else int):
-        return False
-    return not (isinstance(value, float) and math.isnan(value))
-
-
-_RUN_NUMBERS = {
-    "evaluations": int,
-    "best_fitness": float,
-    "best_evaluation": int,
-    "best_generation": int,
-    "wall_time": float,
-    "cpu_time": float,
-}
-_ROW_KEYS = frozenset(
-    [
-        "effective_generation",
-        "evaluations",
-        "generation",
-        "fitness_mean",
-        "fitness_max",
-        "fitness_min",
-        "fitness_std",
-        "best_so_far",
-        "wall_time",
-        "cpu_time",
-        "fell",
-        "unstable",
-        "reused",
-    ]
-)
-
-
-def _run_problem(run: dict[str, Any], best_genome: Any) -> str | None:
-    """What is wrong with a checkpoint's counters, rows and best genome, or None."""
-    for key, kind in _RUN_NUMBERS.items():
-        if not _number(run[key], kind):
-            return f"its {key} is {run[key]!r}, not a {kind.__name__}"
-    rows = run["generation_rows"]
-    if not isinstance(rows, list) or not all(
-        isinstance(row, dict)
-        and row.keys() == _ROW_KEYS
-        and all(_number(value, float) for value in row.values())
-        for row in rows
-    ):
-        return "its generation rows are not those a run writes"
-    if best_genome is not None and not (
-        isinstance(best_genome, np.ndarray)
-        and best_genome.dtype == np.float64
-        and best_genome.shape[1:] == robot.CHROMOSOME_SHAPE
-    ):
-        return "its best genome is not a genome"
-    return None
-
-
 def _seeded_rng(seed: int) -> np.random.Generator:
     # one stream for the strategy; SeedSequence keeps room for more streams later
     return np.random.default_rng(np.random.SeedSequence(seed))
-
-
-@dataclass
-class BatchResult:
-    """A batch's evaluations, in the batch's order: (n,) arrays."""
-
-    fitness: np.ndarray
-    ending: np.ndarray  # Ending.code
-    end_step: np.ndarray
-    reused: np.ndarray
-    detail: list[str]
-
-    @classmethod
-    def of(cls, results: list[Evaluation], reused: list[bool]) -> BatchResult:
-        return cls(
-            fitness=np.array([r.fitness for r in results], dtype=float),
-            ending=np.array([r.ending.code for r in results], dtype=np.int8),
-            end_step=np.array([r.end_step for r in results], dtype=np.int32),
-            reused=np.array(reused, dtype=bool),
-            detail=[r.detail for r in results],
-        )
-
-
-class GaitMemo:
-    """The evaluations of a run by the exact bytes of their genomes (N x 9 float64 numbers)."""
-
-    def __init__(self) -> None:
-        self._known: dict[bytes, Evaluation] = {}
-
-    def add_records(self, records_: np.ndarray) -> None:
-        """Learn the evaluations of journal records (on resume)."""
-        for rec in records_:
-            self._known.setdefault(
-                rec["genome"].tobytes(),
-                Evaluation(
-                    float(rec["fitness"]), Ending.from_code(rec["ending"]), int(rec["end_step"])
-                ),
-            )
-
-    def evaluate(self, evaluator: Evaluator, genomes: np.ndarray) -> BatchResult:
-        """Simulate the gaits not seen before (each once), and take the rest from the memo."""
-        genomes = np.ascontiguousarray(genomes, dtype=np.float64)
-        keys = [g.tobytes() for g in genomes]
-        first: dict[bytes, int] = {}
-        for i, key in enumerate(keys):
-            if key not in self._known and key not in first:
-                first[key] = i
-        simulated = evaluator.evaluate(genomes[list(first.values())]) if first else []
-        self._known.update(zip(first, simulated, strict=True))
-        reused = [first.get(key) != i for i, key in enumerate(keys)]
-        # a reused evaluation repeats the numbers, not the log line of its simulation
-        results = [
-            replace(self._known[key], detail="") if again else self._known[key]
-            for key, again in zip(keys, reused, strict=True)
-        ]
-        return BatchResult.of(results, reused)
-
-
-def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | None) -> BatchResult:
-    """A batch's evaluations: through the memo, or every gait simulated (``reuse=false``)."""
-    if memo is not None:
-        return memo.evaluate(evaluator, genomes)
-    results = evaluator.evaluate(genomes)
-    return BatchResult.of(results, [False] * len(results))
 
 
 def run(
@@ -272,22 +109,10 @@ def run(
         memo.add_records(resumed_records)
     progress = Progress(total, state.evaluations, cfg.progress)
     watch = _Watching(run_dir, total, watcher)
+    loop = _Loop(cfg, run_dir, resolved_config, strategy, n_generations, journal, memo)
     try:
-        _generations(
-            cfg,
-            run_dir,
-            resolved_config,
-            strategy,
-            n_generations,
-            state,
-            journal,
-            memo,
-            progress,
-            watch,
-        )
+        _generations(loop, state, progress, watch)
     except BaseException as exc:
-        progress.close()
-        watch.close()
         interrupted = isinstance(exc, KeyboardInterrupt | SystemExit)
         manifest.update(
             status="failed",
@@ -296,8 +121,9 @@ def run(
         )
         atomic.atomic_write_json(run_dir / layout.MANIFEST, manifest)
         raise
-    progress.close()
-    watch.close()
+    finally:
+        progress.close()
+        watch.close()
     _finish(cfg, run_dir, state, journal, manifest)
     return run_dir
 
@@ -372,19 +198,31 @@ def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
     return state, manifest, resumed_records
 
 
-def _generations(
-    cfg, run_dir, resolved_config, strategy, n_generations, state, journal, memo, progress, watch
-):
+@dataclass(frozen=True)
+class _Loop:
+    """What the generations of one run share."""
+
+    cfg: RunConfig
+    run_dir: Path
+    resolved_config: dict[str, Any]
+    strategy: Any
+    n_generations: int
+    journal: Journal
+    memo: GaitMemo | None
+
+
+def _generations(loop: _Loop, state: RunState, progress: Progress, watch: _Watching) -> None:
     """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget."""
     clock = time.monotonic()
-    checkpoint_path = run_dir / layout.CHECKPOINT
+    cfg, strategy = loop.cfg, loop.strategy
+    checkpoint_path = loop.run_dir / layout.CHECKPOINT
     with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
-        while strategy.generation < n_generations:
+        while strategy.generation < loop.n_generations:
             batch = strategy.ask()
             cpu_before = evaluator.cpu_seconds
-            result = evaluate_batch(evaluator, batch.genomes, memo)
+            result = evaluate_batch(evaluator, batch.genomes, loop.memo)
             state.cpu_time += evaluator.cpu_seconds - cpu_before
-            _report_unstable(run_dir, state.evaluations, result)
+            _report_unstable(loop.run_dir, state.evaluations, result)
             strategy.tell(result.fitness)
             # the clock of a resumed run goes on from its checkpoint's; time spent after the
             # last checkpoint of a killed session is not counted (its work is done again)
@@ -392,9 +230,21 @@ def _generations(
             state.wall_time += now - clock
             clock = now
             best_before = state.best_fitness
-            _record_batch(state, batch, result, journal)
+            loop.journal.append(
+                journal_records(
+                    state.evaluations,
+                    batch.generation,
+                    batch.scored_leg,
+                    result.fitness,
+                    batch.genomes,
+                    result.ending,
+                    result.end_step,
+                    result.reused,
+                )
+            )
+            record_batch(state, batch, result)
             state.strategy = strategy.state()
-            write_state(checkpoint_path, resolved_config, state, strategy.checkpoint_types)
+            write_state(checkpoint_path, loop.resolved_config, state, strategy.checkpoint_types)
             progress.update(state.evaluations, len(result.fitness), state.best_fitness)
             watch.seen(state, batch, result.fitness, best_before)
 
@@ -432,55 +282,6 @@ def _report_unstable(run_dir: Path, first: int, result: BatchResult) -> None:
             result.detail[i],
             result.fitness[i],
         )
-
-
-def _record_batch(state: RunState, batch, result: BatchResult, journal) -> None:
-    first = state.evaluations
-    fitness = result.fitness
-    journal.append(
-        journal_records(
-            first,
-            batch.generation,
-            batch.scored_leg,
-            fitness,
-            batch.genomes,
-            result.ending,
-            result.end_step,
-            result.reused,
-        )
-    )
-    best = int(np.argmax(fitness))
-    if fitness[best] > state.best_fitness:
-        state.best_fitness = float(fitness[best])
-        state.best_genome = np.array(batch.genomes[best])
-        state.best_evaluation = first + best
-        state.best_generation = batch.generation
-    running_best = state.generation_rows[-1]["best_so_far"] if state.generation_rows else -np.inf
-    fell = np.isin(result.ending, [e.code for e in Ending if e.fell])
-    unstable = result.ending == Ending.unstable.code
-    for start in range(0, len(fitness), EFFECTIVE_GENERATION):
-        part = slice(start, start + EFFECTIVE_GENERATION)
-        chunk = fitness[part]
-        running_best = max(running_best, float(chunk.max()))
-        done = first + start + len(chunk)
-        state.generation_rows.append(
-            {
-                "effective_generation": (first + start) // EFFECTIVE_GENERATION,
-                "evaluations": done,
-                "generation": batch.generation,
-                "fitness_mean": float(chunk.mean()),
-                "fitness_max": float(chunk.max()),
-                "fitness_min": float(chunk.min()),
-                "fitness_std": float(chunk.std(ddof=0)),
-                "best_so_far": running_best,
-                "wall_time": state.wall_time,
-                "cpu_time": state.cpu_time,
-                "fell": int(fell[part].sum()),
-                "unstable": int(unstable[part].sum()),
-                "reused": int(result.reused[part].sum()),
-            }
-        )
-    state.evaluations = first + len(fitness)
 
 
 def _write_tables(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> None:

@@ -13,29 +13,14 @@ The JSON document::
      "run": {...},                evaluations, best fitness, clocks, generation rows: plain JSON
      "tree": NODE}                everything else (the strategy's state, the best genome)
 
-A NODE encodes a Python value: ``null``, ``true``/``false``, a number (``NaN``, ``Infinity``
-included), a string, a JSON list (a Python list), or an object tagged by ``"t"``:
-
-=========================================  =================================================
-node                                       value
-=========================================  =================================================
-``{"t": "tuple", "v": [NODE, ...]}``       a tuple
-``{"t": "dict", "id": n, "v": [[K, V]]}``  a dict (keys any node; order kept)
-``{"t": "list", "id": n, "v": [...]}``     a list that is shared or refers to itself
-``{"t": "array", "id": n, "name": "a3"}``  the array of member ``a3``
-``{"t": "scalar", "dtype": "float64",      a numpy scalar
-"v": 1.5}``
-``{"t": "object", "id": n, "class":        an instance of an allowed class, made without
-"module:Name", "attrs": [[K, V]],          calling it (``cls.__new__``), its ``__dict__``
-"items": [...] }``                         filled; ``items``: a dict's or list's contents
-``{"t": "class", "name": "m:C"}``          an allowed class itself
-``{"t": "function", "name": "m:f"}``       an allowed function, looked up, not called
-``{"t": "method", "name": "randn",         an allowed method bound to an object
-"of": NODE}``
-``{"t": "random_state", "id": n,           a ``numpy.random.RandomState`` in that state
-"state": NODE}``
-``{"t": "ref", "id": n}``                  the object, dict, list or array ``n`` again
-=========================================  =================================================
+A NODE is a Python value: JSON's own (``null``, booleans, numbers with ``NaN`` and
+``Infinity``, strings, lists), or an object tagged by ``"t"``: ``tuple``, ``dict`` (its pairs, any
+keys, in order), ``list``, ``array`` (a member's name), ``scalar`` (a numpy scalar: dtype and
+value), ``object`` (an instance of an allowed class, made with ``cls.__new__`` and its
+``__dict__`` filled; ``items``: a dict's or list's own contents), ``class``, ``function`` (an
+allowed one, looked up, never called), ``method`` (an allowed method of an object),
+``random_state`` (a ``numpy.random.RandomState`` in a state) and ``ref`` (an object, dict, list
+or array met before, by its ``id``).
 
 Shared objects stay shared and cycles are kept, as pickle keeps them, so a strategy resumes
 bit-identically. What a file may name is an explicit allow-list (:class:`Allowed`): the classes,
@@ -195,12 +180,7 @@ def _name(obj: Any) -> str:
 
 _PLAIN = (type(None), bool, int, float, str)
 # what the format writes by name: functions (numpy's dispatching ones too) and bound methods
-_ROUTINES = (
-    types.FunctionType,
-    types.BuiltinFunctionType,
-    types.MethodType,
-    type(np.linalg.eigh),
-)
+_ROUTINES = (types.FunctionType, types.BuiltinFunctionType, types.MethodType, type(np.linalg.eigh))
 
 
 @dataclass
@@ -417,15 +397,3 @@ _DECODERS = {
     "method": _Decoder.method,
     "random_state": _Decoder.random_state,
 }
-
-__all__ = [
-    "CHECKPOINT",
-    "FORMAT",
-    "NOTHING",
-    "RANDOM_STATE",
-    "Allowed",
-    "Checkpoint",
-    "read_checkpoint",
-    "refuse_old_checkpoint",
-    "write_checkpoint",
-]
