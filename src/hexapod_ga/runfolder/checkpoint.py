@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from hexapod_ga.runfolder.atomic import DamagedRunFile, atomic_write_bytes
-from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, OLD_CHECKPOINT
+from hexapod_ga.runfolder.layout import JOURNAL, OLD_CHECKPOINT
 
 FORMAT = "hexapod_ga checkpoint 2"
 JSON_MEMBER = "json"
