@@ -6,7 +6,7 @@
 # What each is for:
 #   make                        the README's commands (.ci/run calls `make test`)
 #   liburdfdom-tools            check_urdf (tests/config/test_robot_model.py)
-#   texlive-latex-base          pdflatex (the tables are compiled in tests/report/test_report.py, ...)
+#   texlive-latex-base          pdflatex (the tables are compiled in tests/report/, ...)
 #   texlive-latex-recommended   booktabs.sty, which the tables use
 #   poppler-utils               pdfinfo, pdftoppm (figures' pages and pixels)
 #   slurmctld slurmd            a one-node SLURM cluster for tests/workflow/test_slurm.py

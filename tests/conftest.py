@@ -11,6 +11,9 @@ from hexapod_ga.config.settings import InitConfig, SimConfig
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings, GaitEvaluator
 from hexapod_ga.evolve.operators import random_chromosomes
 
+# fixtures of tests/support/ that test modules of several folders share
+pytest_plugins = ["support.report_sweep"]
+
 
 @pytest.fixture(scope="session", params=ENGINES)
 def evaluator(request):
@@ -44,7 +47,8 @@ def smoke_pipeline(tmp_path_factory):
 # test is in the unit tier unless marked; a unit test that builds a
 # simulator fails, saying so.
 SIMULATOR_FIXTURES = {"evaluator", "reference_tripod"}
-# the report's commands over whole made-up sweeps of a second engine or fitness (test_report.py)
+# the report's commands over whole made-up sweeps of a second engine or fitness
+# (tests/report/test_two_engines.py, test_two_fitnesses.py)
 REPORT_PIPELINE_FIXTURES = {"engine_summaries", "engines_tex", "fitness_report"}
 
 
@@ -68,15 +72,20 @@ SHARED_BY_MODULES = "smoke_pipeline"  # a session fixture that tests of several 
 
 
 def worker_group(item) -> str | None:
-    """The worker group of a test: the shared smoke pipeline's, its module's if it uses a module
-    or session fixture of its own module, or none (any worker)."""
+    """The worker group of a test: the shared smoke pipeline's; that of a plugin of
+    ``pytest_plugins`` if it uses a module or session fixture of one (``support.report_sweep``);
+    its module's if it uses one of its own module; or none (any worker)."""
     if SHARED_BY_MODULES in item.fixturenames:
         return SHARED_BY_MODULES
     module = getattr(item, "module", None)
-    for definitions in item._fixtureinfo.name2fixturedefs.values():
-        definition = definitions[-1]
-        if definition.scope != "function" and definition.func.__module__ == module.__name__:
-            return module.__name__
+    owners = {
+        definitions[-1].func.__module__
+        for definitions in item._fixtureinfo.name2fixturedefs.values()
+        if definitions[-1].scope != "function"
+    }
+    for owner in (*sorted(owners & set(pytest_plugins)), module.__name__):
+        if owner in owners:
+            return owner
     return None
 
 

@@ -95,7 +95,7 @@ def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
 
 
 def compile_together(tex: dict[str, Path], folder: Path) -> subprocess.CompletedProcess:
-    """One document \\input-ing each table, as tests/report/test_report.py's compile_latex does."""
+    """One document \\input-ing each table, as compile_latex does the results table."""
     if shutil.which("pdflatex") is None:
         pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
     for name, path in tex.items():

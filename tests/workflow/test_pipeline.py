@@ -6,7 +6,7 @@ block per fitness, every recording; a pipeline interrupted like a user's Ctrl-C,
 with the same command; and the smoke pipeline under MuJoCo (``engine=mujoco``), all legs working.
 
 The full 7-condition plan is checked by dry runs (tests/workflow/test_workflow.py) and the figures
-and tables of 7 conditions on made-up runs (tests/report/test_report.py).
+and tables of 7 conditions on made-up runs (tests/report/test_figures.py, test_results_table.py).
 
 Slow: the two-fitness pipeline is 12 runs of ``python -m hexapod_ga``, 12 replays and 12
 robustness tests on 2 cores; the interrupted one runs 6 of its runs again, and the MuJoCo one 6
