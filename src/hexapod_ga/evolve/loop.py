@@ -35,7 +35,7 @@ from hexapod_ga.evaluate.pool import Evaluator
 from hexapod_ga.evolve.memo import BatchResult, GaitMemo, evaluate_batch
 from hexapod_ga.evolve.progress import Progress
 from hexapod_ga.evolve.run_state import RunState, read_state, record_batch, write_state
-from hexapod_ga.evolve.strategies import make_strategy
+from hexapod_ga.evolve.strategies import STRATEGIES, make_strategy
 from hexapod_ga.evolve.watch import GenerationSeen, Watcher
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.runfolder.journal import Journal, evaluations_frame, journal_records
@@ -48,8 +48,9 @@ log = logging.getLogger("hexapod_ga")
 
 
 def evaluations_per_generation(cfg: RunConfig) -> int:
-    """How many evaluations one generation of the configured strategy takes."""
-    return _strategy(cfg, 0).evaluations_per_generation
+    """How many evaluations one generation of the configured strategy takes (none built)."""
+    strategy = STRATEGIES[cfg.strategy.name]
+    return strategy.generation_size(cfg.ga, cfg.robot.legs, parse_ablate(cfg.ablate))
 
 
 def _strategy(cfg: RunConfig, seed: int):

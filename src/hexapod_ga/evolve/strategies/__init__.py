@@ -1,25 +1,25 @@
 """Evolution strategies behind one ask/tell interface, and the registry everything reads.
 
 Every module of this folder but ``strategy`` (the interface) holds one strategy: its config
-dataclass, its class, registered with :func:`register_strategy`. Importing this package imports
-them all, so :data:`STRATEGIES` knows every strategy in the folder, in ``report_order``: the run
-loop, the Hydra ConfigStore (``hexapod_ga.evolve.compose``), the sweep's allowed names and
-wildcards (``workflow/rules/common.smk``) and the report's labels and colours read it.
+dataclass (whose ``name`` is the strategy's name) and its class, declared once by its class
+keywords, which register it. Importing this package imports them all, so :data:`STRATEGIES`
+knows every strategy in the folder, in report order: the run loop, the Hydra ConfigStore
+(``hexapod_ga.evolve.compose``), the sweep's allowed names and wildcards and the report's labels,
+colours and compared set read it.
 
 Built in: ``decentralized`` (:class:`DecentralizedGA`, the paper's method, one GA per leg),
 ``coev`` (:class:`CooperativeCoevolution`, the paper's baseline), ``centralized``
-(:class:`CentralizedGA`, one GA over whole gaits).
+(:class:`CentralizedGA`, one GA over whole gaits), ``cmaes`` (:class:`CMAES`).
 
 Adding a strategy takes one module here and one file ``conf/strategy/<name>.yaml``::
 
     from dataclasses import dataclass
-    from typing import ClassVar
 
     import numpy as np
 
     from hexapod_ga.config.settings import StrategyConfig
     from hexapod_ga.evolve.operators import random_chromosomes
-    from hexapod_ga.evolve.strategies.strategy import Batch, Strategy, register_strategy
+    from hexapod_ga.evolve.strategies.strategy import Batch, Strategy
 
 
     @dataclass
@@ -27,17 +27,8 @@ Adding a strategy takes one module here and one file ``conf/strategy/<name>.yaml
         name: str = "random_search"
 
 
-    @register_strategy
-    class RandomSearch(Strategy):
-        name: ClassVar[str] = "random_search"
-        config_type: ClassVar[type] = RandomSearchConfig
-        state_attributes: ClassVar[tuple[str, ...]] = ()  # everything that changes in a run
-        report_order: ClassVar[int] = 4
-        colour: ClassVar[str] = "#cc78bc"
-
-        @property
-        def evaluations_per_generation(self) -> int:
-            return self.population_size
+    class RandomSearch(Strategy, config=RandomSearchConfig, order=4, colour="#ca9161"):
+        # state=(...): the attributes that change in a run, for the checkpoint; none here
 
         def _propose(self) -> Batch:  # may use self.rng; must not simulate
             genomes = random_chromosomes((self.population_size, self.legs), self.ga.init, self.rng)
@@ -48,7 +39,8 @@ Adding a strategy takes one module here and one file ``conf/strategy/<name>.yaml
 
 with ``conf/strategy/random_search.yaml`` holding ``defaults: [random_search_schema, _self_]``.
 The robot has ``self.legs`` legs (``self.mantis``); a disabled leg (``self.ablate``) must keep
-``self.standing_chromosome(leg)`` in every asked genome.
+``self.standing_chromosome(leg)`` in every asked genome. A strategy whose generation is not
+``ga.population_size`` gaits says so in the class method ``generation_size``.
 """
 
 from __future__ import annotations

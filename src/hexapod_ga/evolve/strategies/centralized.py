@@ -10,17 +10,14 @@ paper names this baseline but reports no result for it.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import SIX_LEGS
-from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.config.settings import StrategyConfig
 from hexapod_ga.evolve.operators import next_generation, random_chromosomes
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
-    register_strategy,
 )
 
 
@@ -29,8 +26,13 @@ class CentralizedConfig(StrategyConfig):
     name: str = "centralized"
 
 
-@register_strategy
-class CentralizedGA(Strategy):
+class CentralizedGA(
+    Strategy,
+    config=CentralizedConfig,
+    order=2,
+    colour="#029e73",  # seaborn's colour-blind palette
+    state=("population",),
+):
     """A single GA over whole gaits, ``population_size`` gaits per generation.
 
     Attributes:
@@ -38,28 +40,11 @@ class CentralizedGA(Strategy):
             generation).
     """
 
-    name: ClassVar[str] = "centralized"
-    report_order: ClassVar[int] = 2
-    colour: ClassVar[str] = "#029e73"  # seaborn's colour-blind palette
-    config_type: ClassVar[type] = CentralizedConfig
-    state_attributes: ClassVar[tuple[str, ...]] = ("population",)
-
-    def __init__(
-        self,
-        config: CentralizedConfig,
-        ga: GAConfig,
-        ablate: int | None,
-        rng: np.random.Generator,
-        legs: int = SIX_LEGS,
-    ) -> None:
-        super().__init__(config, ga, ablate, rng, legs)
+    def _start(self) -> None:
+        ga, rng = self.ga, self.rng
         self.population = random_chromosomes((self.population_size, self.legs), ga.init, rng)
         if self.ablate is not None:
             self.population[:, self.ablate] = self.standing_chromosome(self.ablate)
-
-    @property
-    def evaluations_per_generation(self) -> int:
-        return self.population_size
 
     def _propose(self) -> Batch:
         return Batch(

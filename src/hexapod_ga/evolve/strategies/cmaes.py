@@ -20,7 +20,6 @@ first gaits are (``random_chromosomes`` with ``ga.init``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
 
@@ -31,14 +30,12 @@ from hexapod_ga.config.robot import (
     JOINT_UPPER,
     OFFSET,
     PHASE,
-    SIX_LEGS,
 )
-from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.config.settings import StrategyConfig
 from hexapod_ga.evolve.operators import random_chromosomes, repair
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
-    register_strategy,
 )
 from hexapod_ga.runfolder.checkpoint import RANDOM_STATE, Allowed
 
@@ -100,8 +97,14 @@ def chromosome_bounds() -> tuple[np.ndarray, np.ndarray]:
     return low, high
 
 
-@register_strategy
-class CMAES(Strategy):
+class CMAES(
+    Strategy,
+    config=CmaesConfig,
+    order=3,
+    colour="#cc78bc",  # seaborn's colour-blind palette
+    state=("es", "_numpy_state", "_asked"),
+    checkpoint_types=CHECKPOINT_TYPES,
+):
     """CMA-ES over whole gaits, ``population_size`` gaits per generation.
 
     Attributes:
@@ -110,22 +113,8 @@ class CMAES(Strategy):
         _asked: ``(n, d)`` the pending batch's scaled samples, as ``cma`` gave them.
     """
 
-    name: ClassVar[str] = "cmaes"
-    report_order: ClassVar[int] = 3
-    colour: ClassVar[str] = "#cc78bc"  # seaborn's colour-blind palette
-    config_type: ClassVar[type] = CmaesConfig
-    state_attributes: ClassVar[tuple[str, ...]] = ("es", "_numpy_state", "_asked")
-    checkpoint_types: ClassVar[Allowed] = CHECKPOINT_TYPES
-
-    def __init__(
-        self,
-        config: CmaesConfig,
-        ga: GAConfig,
-        ablate: int | None,
-        rng: np.random.Generator,
-        legs: int = SIX_LEGS,
-    ) -> None:
-        super().__init__(config, ga, ablate, rng, legs)
+    def _start(self) -> None:
+        config, ga, rng = self.config, self.ga, self.rng
         low, high = chromosome_bounds()
         legs = list(self.active_legs)
         self._low = np.broadcast_to(low, (len(legs), *CHROMOSOME_SHAPE)).reshape(-1)
@@ -152,10 +141,6 @@ class CMAES(Strategy):
             )
         )
         self._asked: np.ndarray | None = None
-
-    @property
-    def evaluations_per_generation(self) -> int:
-        return self.population_size
 
     def restore(self, state: dict) -> None:
         """As :meth:`Strategy.restore`; and the restored search's options must be those this

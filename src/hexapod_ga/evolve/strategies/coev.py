@@ -23,17 +23,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.settings import GAConfig, StrategyConfig
 from hexapod_ga.evolve.operators import next_generation, random_chromosomes
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
-    register_strategy,
 )
 
 
@@ -48,8 +45,13 @@ class CoevConfig(StrategyConfig):
     collaborators: Collaborators = Collaborators.previous
 
 
-@register_strategy
-class CooperativeCoevolution(Strategy):
+class CooperativeCoevolution(
+    Strategy,
+    config=CoevConfig,
+    order=1,
+    colour="#de8f05",  # seaborn's colour-blind palette
+    state=("populations", "collaborators", "_leg_cursor"),
+):
     """Cooperative coevolution of N leg populations.
 
     Attributes:
@@ -59,21 +61,8 @@ class CooperativeCoevolution(Strategy):
             gaits; a disabled leg's is its standing chromosome.
     """
 
-    name: ClassVar[str] = "coev"
-    report_order: ClassVar[int] = 1
-    colour: ClassVar[str] = "#de8f05"  # seaborn's colour-blind palette
-    config_type: ClassVar[type] = CoevConfig
-    state_attributes: ClassVar[tuple[str, ...]] = ("populations", "collaborators", "_leg_cursor")
-
-    def __init__(
-        self,
-        config: CoevConfig,
-        ga: GAConfig,
-        ablate: int | None,
-        rng: np.random.Generator,
-        legs: int = SIX_LEGS,
-    ) -> None:
-        super().__init__(config, ga, ablate, rng, legs)
+    def _start(self) -> None:
+        config, ga, rng = self.config, self.ga, self.rng
         self.collaborator_mode = Collaborators(config.collaborators)
         n = self.population_size
         self.populations = random_chromosomes((self.legs, n), ga.init, rng)
@@ -85,9 +74,10 @@ class CooperativeCoevolution(Strategy):
         # Index into active_legs of the leg flown next (``current`` mode only).
         self._leg_cursor = 0
 
-    @property
-    def evaluations_per_generation(self) -> int:
-        return self.population_size * len(self.active_legs)
+    @classmethod
+    def generation_size(cls, ga: GAConfig, legs: int, ablate: int | None) -> int:
+        """Every working leg's individuals, each flown once: ``population_size`` x legs."""
+        return int(ga.population_size) * (legs - (ablate is not None))
 
     def _legs_to_fly(self) -> tuple[int, ...]:
         if self.collaborator_mode is Collaborators.previous:

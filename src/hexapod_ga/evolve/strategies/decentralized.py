@@ -19,17 +19,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import ClassVar
 
 import numpy as np
 
-from hexapod_ga.config.robot import SIX_LEGS
-from hexapod_ga.config.settings import GAConfig, StrategyConfig
+from hexapod_ga.config.settings import StrategyConfig
 from hexapod_ga.evolve.operators import next_generation, random_chromosomes
 from hexapod_ga.evolve.strategies.strategy import (
     Batch,
     Strategy,
-    register_strategy,
 )
 
 
@@ -44,8 +41,13 @@ class DecentralizedConfig(StrategyConfig):
     pairing: Pairing = Pairing.shuffle
 
 
-@register_strategy
-class DecentralizedGA(Strategy):
+class DecentralizedGA(
+    Strategy,
+    config=DecentralizedConfig,
+    order=0,
+    colour="#0173b2",  # seaborn's colour-blind palette
+    state=("populations", "_pairing"),
+):
     """N independent leg GAs evaluated together, ``population_size`` gaits per generation.
 
     Attributes:
@@ -53,21 +55,8 @@ class DecentralizedGA(Strategy):
             standing chromosome and never evolves.
     """
 
-    name: ClassVar[str] = "decentralized"
-    report_order: ClassVar[int] = 0
-    colour: ClassVar[str] = "#0173b2"  # seaborn's colour-blind palette
-    config_type: ClassVar[type] = DecentralizedConfig
-    state_attributes: ClassVar[tuple[str, ...]] = ("populations", "_pairing")
-
-    def __init__(
-        self,
-        config: DecentralizedConfig,
-        ga: GAConfig,
-        ablate: int | None,
-        rng: np.random.Generator,
-        legs: int = SIX_LEGS,
-    ) -> None:
-        super().__init__(config, ga, ablate, rng, legs)
+    def _start(self) -> None:
+        config, ga, rng = self.config, self.ga, self.rng
         self.pairing = Pairing(config.pairing)
         # Drawn for all legs, so the active legs start alike with and without an ablation.
         self.populations = random_chromosomes((self.legs, self.population_size), ga.init, rng)
@@ -76,10 +65,6 @@ class DecentralizedGA(Strategy):
         # (N, n) int: gait g of the pending batch is made of individual _pairing[leg, g] of
         # every leg; None when no batch is pending.
         self._pairing: np.ndarray | None = None
-
-    @property
-    def evaluations_per_generation(self) -> int:
-        return self.population_size
 
     def _propose(self) -> Batch:
         n = self.population_size

@@ -94,11 +94,18 @@ def _plain(value: Any) -> Any:
 class Strategy(abc.ABC):
     """An evolution strategy behind the ask/tell interface.
 
-    A subclass sets the class attributes, builds its populations in ``__init__`` (after calling
-    ``super().__init__``), and implements :meth:`evaluations_per_generation`, :meth:`_propose`
-    and :meth:`_update`. Everything that changes during a run must live in the attributes named
-    in ``state_attributes`` (numpy arrays, ints, None), in ``generation`` or in the generator, so
-    that :meth:`state` and :meth:`restore` capture it.
+    A subclass is declared once, by its class keywords, which register it in
+    :data:`STRATEGIES` under its config's ``name``::
+
+        class CooperativeCoevolution(Strategy, config=CoevConfig, order=1, colour="#de8f05",
+                                     state=("populations", "collaborators", "_leg_cursor")):
+
+    It builds its populations in :meth:`_start` (every strategy takes the same five arguments,
+    kept by the one constructor here), implements :meth:`_propose` and :meth:`_update`, and says
+    how many gaits a generation simulates in :meth:`generation_size` if that is not
+    ``ga.population_size``. Everything that changes during a run must live in the attributes
+    named by ``state`` (numpy arrays, ints, None), in ``generation`` or in the generator, so that
+    :meth:`state` and :meth:`restore` capture it.
 
     Attributes:
         name: the registry key, equal to the ``name`` of the strategy's config.
@@ -124,6 +131,26 @@ class Strategy(abc.ABC):
     # where the report shows it among the strategies (legends, columns), and its colour there
     report_order: ClassVar[int] = 100
     colour: ClassVar[str] = "grey"
+
+    def __init_subclass__(
+        cls,
+        config: type | None = None,
+        order: int = 100,
+        colour: str = "grey",
+        state: tuple[str, ...] = (),
+        checkpoint_types: Allowed = NOTHING,
+        **kwargs: Any,
+    ) -> None:
+        """Declares and registers a strategy (``config`` None: an abstract helper class)."""
+        super().__init_subclass__(**kwargs)
+        if config is None:
+            return
+        cls.name = config().name
+        cls.config_type = config
+        cls.report_order, cls.colour = order, colour
+        cls.state_attributes = tuple(state)
+        cls.checkpoint_types = checkpoint_types
+        register_strategy(cls)
 
     def __init__(
         self,
@@ -152,6 +179,15 @@ class Strategy(abc.ABC):
         self.rng = rng
         self.generation = 0
         self._pending: Batch | None = None
+        self._start()
+
+    def _start(self) -> None:  # noqa: B027 (a hook: a strategy without populations has none)
+        """Builds the strategy's populations, drawing from ``self.rng``; nothing by default."""
+
+    @classmethod
+    def generation_size(cls, ga: GAConfig, legs: int, ablate: int | None) -> int:
+        """Gaits simulated in one generation, for these settings, without building a strategy."""
+        return int(ga.population_size)
 
     @property
     def legs(self) -> int:
@@ -168,9 +204,9 @@ class Strategy(abc.ABC):
         return int(self.ga.population_size)
 
     @property
-    @abc.abstractmethod
     def evaluations_per_generation(self) -> int:
         """Gaits simulated in one generation of this strategy."""
+        return type(self).generation_size(self.ga, self.legs, self.ablate)
 
     def ask(self) -> Batch:
         """The next gaits to evaluate; the same pending batch until :meth:`tell` is called."""
