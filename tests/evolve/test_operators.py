@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexapod_ga.config.robot import AMPLITUDE, JOINT_LOWER, JOINT_UPPER, OFFSET, PHASE
+from hexapod_ga.config.robot import AMPLITUDE, JOINT_LOWER, JOINT_UPPER, OFFSET, PHASE, TWO_PI
 from hexapod_ga.config.settings import GAConfig, InitConfig, MutationConfig, MutationKind
 from hexapod_ga.evolve.operators import (
-    TWO_PI,
     elite_count,
     mutate,
     mutate_per_joint,

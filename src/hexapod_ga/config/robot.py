@@ -55,6 +55,7 @@ N_PARAMS = len(PARAM_NAMES)
 CHROMOSOME_SHAPE: tuple[int, int] = (N_JOINTS_PER_LEG, N_PARAMS)
 
 AMPLITUDE, PHASE, OFFSET = 0, 1, 2  # indices into the last genome axis
+TWO_PI = 2.0 * np.pi  # a phase lies in [0, TWO_PI)
 
 # The paper's joint ranges (radians), per joint of a leg: coxa +-90 deg, femur -75..+60 deg,
 # tibia -120..-20 deg. They are the URDF's joint limits too.
@@ -89,6 +90,13 @@ LOCKED_TORQUE_FACTOR = 10.0
 # (rad) of every leg of the set that swings first; the other set moves half a cycle later.
 REFERENCE_AMPLITUDE = np.array([0.25, 0.2, 0.05])
 REFERENCE_PHASE = np.array([0.0, 2.0, 2.5])
+
+
+def wrap_phase(phase: np.ndarray) -> np.ndarray:
+    """Phases (rad, any shape) wrapped into the genome's range [0, 2*pi)."""
+    wrapped = np.mod(phase, TWO_PI)
+    # np.mod rounds a tiny negative phase up to exactly 2*pi, which is outside [0, 2*pi).
+    return np.where(wrapped >= TWO_PI, 0.0, wrapped)
 
 
 def check_leg_count(legs) -> int:

@@ -34,10 +34,10 @@ from hexapod_ga.config.robot import (
     N_PARAMS,
     OFFSET,
     PHASE,
+    wrap_phase,
 )
 from hexapod_ga.config.settings import GAConfig, InitConfig, MutationConfig, MutationKind
 
-TWO_PI = 2.0 * np.pi
 CHROMOSOME_SIZE = N_JOINTS_PER_LEG * N_PARAMS  # 9 numbers in one leg chromosome
 
 
@@ -82,9 +82,7 @@ def repair(chromosomes: np.ndarray) -> np.ndarray:
     if not np.all(np.isfinite(repaired)):
         raise ValueError("chromosomes contain non-finite numbers (nan or inf)")
     repaired[..., AMPLITUDE] = np.maximum(repaired[..., AMPLITUDE], 0.0)
-    phase = np.mod(repaired[..., PHASE], TWO_PI)
-    # np.mod rounds a tiny negative phase up to exactly 2*pi, which is outside [0, 2*pi).
-    repaired[..., PHASE] = np.where(phase >= TWO_PI, 0.0, phase)
+    repaired[..., PHASE] = wrap_phase(repaired[..., PHASE])
     repaired[..., OFFSET] = np.clip(repaired[..., OFFSET], JOINT_LOWER, JOINT_UPPER)
     return repaired
 
