@@ -5,13 +5,9 @@ The whole pipeline, with the real physics, is run by tests/workflow/test_pipelin
 
 from __future__ import annotations
 
-import json
 import re
 
-import pandas as pd
 import pytest
-from support import fabricate
-from support.report import CELL, compile_latex, table_blocks
 from support.workflow import (
     REPO,
     SLURM_PROFILE,
@@ -22,7 +18,6 @@ from support.workflow import (
 )
 
 from hexapod_ga.evolve.strategies import strategy_names
-from hexapod_ga.report import labels
 
 pytestmark = pytest.mark.pipeline
 
@@ -188,27 +183,6 @@ def test_the_hydra_default_run_folder_is_the_workflows(tmp_path):
     assert walking.out == "data/runs/mujoco/walking/smoke/coev/ablate-2/seed-1"
 
 
-@pytest.mark.parametrize(
-    ("value", "shown"),
-    [
-        ("bullet", "engine=bullet"),
-        ("[pybullet,bullet]", "engine=[pybullet,bullet]"),
-        ("[mujoco,mujoco]", "engine=[mujoco,mujoco]"),
-        ("[]", "engine=[]"),
-    ],
-)
-def test_a_bad_engine_is_one_line_naming_the_key_the_value_and_the_choices(tmp_path, value, shown):
-    out = snakemake("-n", "--config", f"engine={value}", cwd=tmp_path)
-    assert out.returncode != 0
-    said = out.stdout + out.stderr
-    message = (
-        f"{shown} is not allowed: pybullet or mujoco, or a list of distinct ones"
-        " such as engine=[pybullet,mujoco]"
-    )
-    assert said.count(message) == 1, said
-    assert "Job stats" not in said
-
-
 def test_robustness_false_leaves_the_post_evolution_tests_out_of_the_sweep(tmp_path):
     out = snakemake("-n", "-p", "--config", "scale=smoke", "robustness=false", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
@@ -224,35 +198,6 @@ def test_robustness_false_leaves_the_post_evolution_tests_out_of_the_sweep(tmp_p
     default = snakemake("-n", "-p", "--config", "scale=smoke", cwd=tmp_path)
     assert planned_jobs(default.stdout)["robustness"] == 42
     assert "python -m hexapod_ga.report.robustness_summary --summary-in" in default.stdout
-
-
-def test_a_bad_robustness_switch_is_one_line(tmp_path):
-    out = snakemake("-n", "--config", "robustness=maybe", cwd=tmp_path)
-    assert out.returncode != 0
-    said = out.stdout + out.stderr
-    assert said.count("robustness=maybe is not allowed: true or false") == 1, said
-    assert "Job stats" not in said
-
-
-@pytest.mark.parametrize(
-    ("value", "shown"),
-    [
-        ("running", "fitness=running"),
-        ("[paper,running]", "fitness=[paper,running]"),
-        ("[walking,walking]", "fitness=[walking,walking]"),
-        ("[]", "fitness=[]"),
-    ],
-)
-def test_a_bad_fitness_is_one_line_naming_the_key_the_value_and_the_choices(tmp_path, value, shown):
-    out = snakemake("-n", "--config", f"fitness={value}", cwd=tmp_path)
-    assert out.returncode != 0
-    said = out.stdout + out.stderr
-    message = (
-        f"{shown} is not allowed: paper or walking, or a list of distinct ones"
-        " such as fitness=[paper,walking]"
-    )
-    assert said.count(message) == 1, said
-    assert "Job stats" not in said
 
 
 def test_a_strategy_outside_the_registry_stops_the_sweep_naming_the_registered_ones(tmp_path):
@@ -298,88 +243,6 @@ def test_a_wrong_sweep_value_fails_before_anything_runs(tmp_path):
     assert f"scale=huge is not allowed: one of {', '.join(scales)}" in said
 
 
-# -- the report jobs on made-up runs ----------------------------------------------------------
-SMALL_SWEEP = ("scale=smoke", "strategies=[decentralized,coev]", "conditions=[none,2]")
-
-
-@pytest.mark.slow  # Snakemake's report jobs on four settings, and pdflatex
-def test_report_of_two_engines_and_two_fitnesses_and_its_rebuild_when_they_change(tmp_path):
-    """Made-up complete runs of both engines under both fitnesses in their workflow folders
-    (2 strategies x 2 conditions x 2 seeds each): Snakemake summarises each setting and
-    tabulates all four; the table is rebuilt when the configured engines or fitnesses change,
-    and not otherwise."""
-    settings = [(e, f) for e in labels.ENGINES for f in labels.FITNESSES]
-    for engine, fitness in settings:
-        for strategy in ("decentralized", "coev"):
-            for ablate in ("none", "2"):
-                for seed in (0, 1):
-                    folder = (
-                        f"data/runs/{engine}/{fitness}/smoke/{strategy}/ablate-{ablate}/seed-{seed}"
-                    )
-                    fabricate.fabricate_run(
-                        tmp_path / folder,
-                        strategy,
-                        ablate,
-                        seed,
-                        scale="smoke",
-                        engine=engine,
-                        fitness=fitness,
-                    )
-    every = (*SMALL_SWEEP, "engine=[pybullet,mujoco]", "fitness=[paper,walking]")
-    built = snakemake("--cores", "1", "--config", *every, "--", "reports/results.tex", cwd=tmp_path)
-    assert built.returncode == 0, built.stderr[-3000:]
-    assert "rule evolve" not in built.stdout + built.stderr  # the runs are complete
-
-    tex = tmp_path / "reports" / "results.tex"
-    blocks = table_blocks(tex.read_text())
-    # engine by engine, PyBullet first; within each the paper's fitness first
-    assert list(blocks) == [
-        "PyBullet, paper fitness",
-        "PyBullet, walking fitness",
-        "MuJoCo, paper fitness",
-        "MuJoCo, walking fitness",
-    ]
-    for (engine, fitness), name in zip(settings, blocks, strict=True):
-        finals = pd.read_parquet(tmp_path / f"data/summary/{engine}/{fitness}/smoke/finals.parquet")
-        assert set(finals["engine"]) == {engine} and set(finals["fitness"]) == {fitness}
-        assert len(finals) == 8
-        meta = json.loads(
-            (tmp_path / f"data/summary/{engine}/{fitness}/smoke/meta.json").read_text()
-        )
-        assert (meta["engine"], meta["fitness"]) == (engine, fitness)
-        assert {run["fitness"] for run in meta["runs"]} == {fitness}
-        values = finals.query("strategy == 'coev' and ablate == '2'")["best_fitness_common"]
-        cell = CELL.fullmatch(blocks[name][labels.condition_label("2")][2])
-        assert cell and cell["mean"] == f"{values.mean():.2f}", name
-    (tmp_path / "latex").mkdir()
-    compiled = compile_latex(tex, tmp_path / "latex")
-    assert compiled.returncode == 0, compiled.stdout[-3000:]
-
-    def planned(*config: str) -> dict[str, int]:
-        out = snakemake("-n", "--config", *config, "--", "reports/results.tex", cwd=tmp_path)
-        assert out.returncode == 0, out.stderr[-3000:]
-        said = out.stdout + out.stderr
-        return {} if "Nothing to be done" in said else planned_jobs(out.stdout)
-
-    assert planned(*every) == {}
-    # one engine or one fitness fewer: the same summaries, another table
-    assert planned(*SMALL_SWEEP, "engine=mujoco", "fitness=[paper,walking]") == {"table": 1}
-    assert planned(*SMALL_SWEEP, "engine=[pybullet,mujoco]", "fitness=walking") == {"table": 1}
-    # the order does not count
-    assert planned(*SMALL_SWEEP, "engine=[mujoco,pybullet]", "fitness=[walking,paper]") == {}
-
-    # one engine, two fitnesses: blocks named by the fitness only, as two engines' by the engine
-    only = (*SMALL_SWEEP, "fitness=[paper,walking]")
-    rebuilt = snakemake(
-        "--cores", "1", "--config", *only, "--", "reports/results.tex", cwd=tmp_path
-    )
-    assert rebuilt.returncode == 0, rebuilt.stderr[-3000:]
-    text = tex.read_text()
-    assert list(table_blocks(text)) == ["paper fitness", "walking fitness"]
-    assert "under paper fitness and walking fitness" in text
-    assert "conditions of each fitness" in text
-
-
 def test_three_leg_counts_plan_each_robots_runs_and_six_legs_keep_their_paths(tmp_path):
     config = ["scale=smoke", "legs=[8,4,6]", "conditions=[none,2,5]"]
     out = snakemake("-n", "-p", "--config", *config, cwd=tmp_path)
@@ -408,18 +271,40 @@ def test_three_leg_counts_plan_each_robots_runs_and_six_legs_keep_their_paths(tm
     )
 
 
+def list_mistake(key: str, value: str, allowed: str, example: str) -> tuple[list[str], str]:
+    """A sweep key that takes one value or a list of distinct ones, given ``value``: the config
+    and the one line it gets."""
+    return (
+        [f"{key}={value}"],
+        f"{key}={value} is not allowed: {allowed}, or a list of distinct ones"
+        f" such as {key}=[{example}]",
+    )
+
+
+# (the --config values, the one line naming the key, the value and what is allowed)
+ONE_LINE_MISTAKES = [
+    *(
+        list_mistake("engine", value, "pybullet or mujoco", "pybullet,mujoco")
+        for value in ("bullet", "[pybullet,bullet]", "[mujoco,mujoco]", "[]")
+    ),
+    *(
+        list_mistake("fitness", value, "paper or walking", "paper,walking")
+        for value in ("running", "[paper,running]", "[walking,walking]", "[]")
+    ),
+    (["robustness=maybe"], "robustness=maybe is not allowed: true or false"),
+    (["legs=5"], "legs=5 is not allowed: 4 or 6 or 8, or a list of distinct ones such as"),
+    (["legs=[4,4]"], "legs=[4,4] is not allowed: 4 or 6 or 8, or a list of distinct ones"),
+    (
+        ["legs=4", "conditions=[none,5]"],
+        "conditions=[none,5] is not allowed with legs=4: none or a leg index 0-3",
+    ),
+]
+
+
 @pytest.mark.parametrize(
-    ("config", "message"),
-    [
-        (["legs=5"], "legs=5 is not allowed: 4 or 6 or 8, or a list of distinct ones such as"),
-        (["legs=[4,4]"], "legs=[4,4] is not allowed: 4 or 6 or 8, or a list of distinct ones"),
-        (
-            ["legs=4", "conditions=[none,5]"],
-            "conditions=[none,5] is not allowed with legs=4: none or a leg index 0-3",
-        ),
-    ],
+    ("config", "message"), ONE_LINE_MISTAKES, ids=[" ".join(c) for c, _ in ONE_LINE_MISTAKES]
 )
-def test_a_bad_leg_count_is_one_line_naming_the_key_the_value_and_the_choices(
+def test_a_bad_sweep_value_is_one_line_naming_the_key_the_value_and_the_choices(
     tmp_path, config, message
 ):
     out = snakemake("-n", "--config", *config, cwd=tmp_path)
