@@ -48,9 +48,9 @@ def planned_jobs(output: str) -> dict[str, int]:
 # strategies, one condition (leg 2 disabled: the disabled leg's path through every stage, its
 # locked-leg robustness tests included); passed with --config, so that conf/sweep.yaml stays the
 # one sweep file. Every kind of figure and table is made with one condition as with seven (the
-# seven-condition figures and tables are drawn from made-up runs in tests/report/test_report.py);
-# the MuJoCo pipeline of tests/workflow/test_pipeline.py runs the other condition, all legs
-# working.
+# seven-condition figures and tables are drawn from made-up runs in tests/report/test_figures.py
+# and test_results_table.py); the MuJoCo pipeline of tests/workflow/test_pipeline.py runs the
+# other condition, all legs working.
 SMALL_SWEEP = ("scale=smoke", "conditions=[2]")
 
 
