@@ -63,20 +63,8 @@ def table_rows(tex: str) -> dict[str, list[str]]:
 
 
 def compile_latex(tex: Path, tmp_path: Path) -> subprocess.CompletedProcess:
-    if shutil.which("pdflatex") is None:
-        pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
-    shutil.copy(tex, tmp_path / "results.tex")
-    (tmp_path / "doc.tex").write_text(
-        "\\documentclass{article}\n\\usepackage{booktabs}\n\\begin{document}\n"
-        "\\input{results.tex}\n\\end{document}\n"
-    )
-    return subprocess.run(
-        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    """A minimal document \\input-ing one table, as results.tex, compiled in ``tmp_path``."""
+    return compile_together({"results.tex": tex}, tmp_path)
 
 
 def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
@@ -95,7 +83,7 @@ def table_blocks(tex: str) -> dict[str, dict[str, list[str]]]:
 
 
 def compile_together(tex: dict[str, Path], folder: Path) -> subprocess.CompletedProcess:
-    """One document \\input-ing each table, as compile_latex does the results table."""
+    """One document \\input-ing each table, compiled with pdflatex in ``folder``."""
     if shutil.which("pdflatex") is None:
         pytest.fail(f"pdflatex is missing; the project needs it: apt-get install {LATEX_PACKAGES}")
     for name, path in tex.items():

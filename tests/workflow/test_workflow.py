@@ -81,8 +81,10 @@ def test_engine_mujoco_plans_mujoco_folders_and_passes_the_engine(tmp_path):
     assert "pybullet" not in out.stdout
 
 
-def test_two_engines_plan_both_sweeps_and_one_report(tmp_path):
-    out = snakemake("-n", "-p", "--config", "scale=smoke", "engine=[pybullet,mujoco]", cwd=tmp_path)
+def two_settings_planned(tmp_path, setting: str):
+    """The dry run of the smoke sweep of two settings (``engine=[...]`` or ``fitness=[...]``):
+    both sweeps planned, one report; its output and its evolve commands."""
+    out = snakemake("-n", "-p", "--config", "scale=smoke", setting, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     jobs = planned_jobs(out.stdout)
     assert (jobs["evolve"], jobs["replay"], jobs["aggregate"], jobs["gaits_summary"]) == (
@@ -93,6 +95,11 @@ def test_two_engines_plan_both_sweeps_and_one_report(tmp_path):
     )
     assert (jobs["table"], jobs["gaits_table"], jobs["figures"]) == (1, 1, 1)
     commands = evolve_commands(out.stdout)
+    return out, commands
+
+
+def test_two_engines_plan_both_sweeps_and_one_report(tmp_path):
+    out, commands = two_settings_planned(tmp_path, "engine=[pybullet,mujoco]")
     for engine in ("pybullet", "mujoco"):
         mine = [c for c in commands if f"sim.engine={engine} " in c]
         assert len(mine) == 42 and all(f"out=data/runs/{engine}/paper/smoke/" in c for c in mine)
@@ -104,17 +111,7 @@ def test_two_engines_plan_both_sweeps_and_one_report(tmp_path):
 
 
 def test_two_fitnesses_plan_both_sweeps_and_one_report(tmp_path):
-    out = snakemake("-n", "-p", "--config", "scale=smoke", "fitness=[walking,paper]", cwd=tmp_path)
-    assert out.returncode == 0, out.stderr
-    jobs = planned_jobs(out.stdout)
-    assert (jobs["evolve"], jobs["replay"], jobs["aggregate"], jobs["gaits_summary"]) == (
-        84,
-        84,
-        2,
-        2,
-    )
-    assert (jobs["table"], jobs["gaits_table"], jobs["figures"]) == (1, 1, 1)
-    commands = evolve_commands(out.stdout)
+    out, commands = two_settings_planned(tmp_path, "fitness=[walking,paper]")
     for fitness in ("paper", "walking"):
         mine = [c for c in commands if f" fitness={fitness} " in c]
         assert len(mine) == 42, fitness
