@@ -65,9 +65,10 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.unit)
 
 
-# -- workers: `make test` runs the suite on 2 pytest-xdist workers (`--dist loadgroup`). A
-# session or module fixture is built once in every worker that runs a test asking for it, so
-# the tests that share a costly one (a pipeline, a cluster) go to the same worker.
+# -- workers: `make test` runs the suite on the Makefile's TEST_WORKERS pytest-xdist workers (3
+# unless set; `--dist loadgroup`). A session or module fixture is built once in every worker
+# that runs a test asking for it, so the tests that share a costly one (a pipeline, a cluster,
+# a made-up sweep) go to the same worker.
 SHARED_BY_MODULES = "smoke_pipeline"  # a session fixture that tests of several modules share
 
 
