@@ -18,13 +18,15 @@ from hexapod_ga.config.usage import Check, CommandParser
 from hexapod_ga.evolve.operators import random_chromosomes
 
 
-def benchmark_gaits(n_random: int = 20, seed: int = 2024) -> list[tuple[str, np.ndarray]]:
-    """The reference tripod and ``n_random`` seeded random genomes, drawn as the GA draws them."""
+def benchmark_gaits(
+    n_random: int = 20, seed: int = 2024, legs: int = robot.SIX_LEGS
+) -> list[tuple[str, np.ndarray]]:
+    """The reference gait (the tripod on six legs) and ``n_random`` seeded random genomes of the
+    Mantis with ``legs`` legs, drawn as the GA draws them."""
     rng = np.random.default_rng(seed)
-    gaits = [("tripod", robot.mantis().reference_gait())]
-    for i, genome in enumerate(
-        random_chromosomes((n_random, robot.mantis().legs), InitConfig(), rng)
-    ):
+    mantis = robot.mantis(legs)
+    gaits = [("tripod" if legs == robot.SIX_LEGS else "reference", mantis.reference_gait())]
+    for i, genome in enumerate(random_chromosomes((n_random, mantis.legs), InitConfig(), rng)):
         gaits.append((f"random-{i:02d}", genome))
     return gaits
 
