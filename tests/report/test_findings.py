@@ -99,20 +99,24 @@ def test_five_runs_all_ahead_under_two_conditions_are_ahead_after_holm():
     result = findings.ahead(curves, meta)
     assert len(result) == len(CONDITIONS) * 3
     assert (result["a12"] == 1.0).all()
-    # the exact two-sided p of 5 against 5 separated runs is 2 / C(10, 5) = 2/252; Holm over 2
+    # the exact two-sided p of 5 against 5 separated runs is 2 / C(10, 5) = 2/252; Holm over
+    # the plan's families: the 2 conditions at the common count, the 2 early checkpoints times
+    # the 2 conditions before it
     np.testing.assert_allclose(result["p"], 2 / 252)
-    np.testing.assert_allclose(result["p_holm"], 4 / 252)
+    final = result["evaluations"] == meta["common_evaluations"]
+    np.testing.assert_allclose(result.loc[final, "p_holm"], 4 / 252)
+    np.testing.assert_allclose(result.loc[~final, "p_holm"], 8 / 252)
     assert (result["verdict"] == "decentralized ahead").all()
     half = result[(result["evaluations"] == 300) & (result["ablate"] == "none")].iloc[0]
     assert half["decentralized_mean"] == pytest.approx(3.5)  # half of mean(5..9)
     assert half["coev_sd"] == pytest.approx(np.std([1, 2, 3, 4, 4.5], ddof=1) / 2)
 
 
-def test_behind_is_named_and_overlap_is_no_difference():
+def test_behind_is_named_and_overlap_cannot_tell():
     behind = findings.ahead(*made_up_summary(cells([1, 2, 3, 4, 4.5], [5, 6, 7, 8, 9]))[::2])
     assert (behind["a12"] == 0.0).all() and (behind["verdict"] == "coev ahead").all()
     overlap = findings.ahead(*made_up_summary(cells([1, 3, 5, 7, 9], [2, 4, 6, 8, 10]))[::2])
-    assert (overlap["verdict"] == "no difference detected").all()
+    assert (overlap["verdict"] == "cannot tell").all()
     assert (overlap["p_holm"] > 0.05).all()
 
 
@@ -129,7 +133,7 @@ def test_spread_names_the_strategy_that_varies_less_only_when_the_test_says_so()
     _, finals, meta = made_up_summary(cells(wide, tight))
     assert (findings.spread(finals, meta)["verdict"] == "decentralized varies more").all()
     _, finals, meta = made_up_summary(cells([1.0, 2, 3, 4, 5], [2.0, 3, 4, 5, 6.5]))
-    assert (findings.spread(finals, meta)["verdict"] == "no difference detected").all()
+    assert (findings.spread(finals, meta)["verdict"] == "cannot tell").all()
 
 
 @pytest.mark.parametrize("seeds", [2, 5])
@@ -235,22 +239,30 @@ def test_an_early_checkpoint_is_recomputed_from_the_curves_by_hand(summary):
     curves, _, meta = summary
     found = findings.ahead(curves, meta)
     found = found[found["opponent"] == "coev"]
-    early = findings.checkpoint_evaluations(meta)[0]
-    assert early == 100  # a quarter of 500, the common count (coev with a leg disabled)
+    early = findings.checkpoint_evaluations(meta)[:2]
+    assert early == [100, 250]  # a quarter and a half of 500, the common count, on whole 50s
     raw = []
-    for ablate in CONDITIONS:
-        at = curves[(curves["evaluations"] == early) & (curves["ablate"] == ablate)]
-        dec = at.loc[at["strategy"] == "decentralized", "best_so_far"].to_numpy()
-        coev = at.loc[at["strategy"] == "coev", "best_so_far"].to_numpy()
-        assert dec.size == coev.size == len(SEEDS)
-        raw.append(scipy_stats.mannwhitneyu(dec, coev, alternative="two-sided").pvalue)
-        row = found[(found["evaluations"] == early) & (found["ablate"] == ablate)].iloc[0]
-        assert row["decentralized_mean"] == pytest.approx(dec.mean())
-        assert row["a12"] == pytest.approx(
-            np.mean([(a > b) + 0.5 * (a == b) for a in dec for b in coev])
-        )
-    holm = np.minimum(1.0, np.maximum.accumulate(np.sort(raw) * [2, 1]))
-    adjusted = found.loc[found["evaluations"] == early, "p_holm"]
+    for evaluations in early:
+        for ablate in CONDITIONS:
+            at = curves[(curves["evaluations"] == evaluations) & (curves["ablate"] == ablate)]
+            dec = at.loc[at["strategy"] == "decentralized", "best_so_far"].to_numpy()
+            coev = at.loc[at["strategy"] == "coev", "best_so_far"].to_numpy()
+            assert dec.size == coev.size == len(SEEDS)
+            raw.append(scipy_stats.mannwhitneyu(dec, coev, method="exact").pvalue)
+            row = found[(found["evaluations"] == evaluations) & (found["ablate"] == ablate)]
+            assert row.iloc[0]["decentralized_mean"] == pytest.approx(dec.mean())
+            assert row.iloc[0]["a12"] == pytest.approx(
+                np.mean([(a > b) + 0.5 * (a == b) for a in dec for b in coev])
+            )
+            # coev's generation of 300 gaits (250 with a leg disabled) against 50
+            per_coev = 300 if ablate == "none" else 250
+            assert row.iloc[0]["generations"].split(" / ")[:2] == [
+                str(evaluations // 50),
+                str(evaluations // per_coev),
+            ]
+    # the early family: both checkpoints times both conditions, Holm over the four
+    holm = np.minimum(1.0, np.maximum.accumulate(np.sort(raw) * [4, 3, 2, 1]))
+    adjusted = found.loc[found["evaluations"].isin(early), "p_holm"]
     np.testing.assert_allclose(sorted(adjusted), holm)
 
 
@@ -265,7 +277,9 @@ def test_markdown_has_a_row_per_condition_and_checkpoint_and_per_condition(summa
     assert len(rows) == 3 + 1  # three checkpoints, one variance row
     assert rows[0].split(" | ")[1] == "100"
     # 3 strategies, against coev and against centralized
-    assert [line.count("|") for line in rows] == [8, 8, 8, 7]
+    # the generations of each strategy beside the evaluations
+    assert rows[0].split(" | ")[2] == "2 / 0 / 2"
+    assert [line.count("|") for line in rows] == [9, 9, 9, 7]
     assert "against coev" in text and "against centralized" in text
 
 

@@ -67,15 +67,15 @@ def test_each_leg_count_compares_decentralized_with_holm_over_the_leg_counts(gro
     assert (centralized["a12"] == 1.0).all() and (centralized["p_holm"] < 0.05).all()
 
 
-def test_the_trend_is_the_slope_of_the_a12s_per_leg_pair_with_a_seeded_bootstrap(group):
-    slope, low, high = leg_counts.trend(group, "coev")
-    a12s = [stats.vargha_delaney_a12(np.array(DECENTRALIZED), np.array(COEV[n])) for n in (4, 6, 8)]
-    assert slope == pytest.approx(np.polyfit([2, 3, 4], a12s, 1)[0], abs=1e-12)
-    assert low <= slope <= high
-    assert leg_counts.trend(group, "coev") == (slope, low, high)  # the same every time
-    # a lead that is complete at every leg count does not grow
-    flat, flat_low, flat_high = leg_counts.trend(group, "centralized")
-    assert flat == pytest.approx(0.0) and flat_low == flat_high == pytest.approx(0.0)
+def test_the_trend_is_the_slope_of_the_log_ratio_of_means_per_leg_pair(group):
+    found = leg_counts.trend_of(group, "coev")
+    ratios = [np.mean(DECENTRALIZED) / np.mean(COEV[n]) for n in (4, 6, 8)]
+    np.testing.assert_allclose(found.log_ratios, np.log(ratios))
+    assert found.slope == pytest.approx(np.polyfit([2, 3, 4], np.log(ratios), 1)[0], abs=1e-12)
+    assert leg_counts.trend_of(group, "coev").p == found.p  # seeded: the same every time
+    # a lead of 4x at every leg count, complete separation (A12 1.00) at each, does not grow
+    flat = leg_counts.trend_of(group, "centralized")
+    assert flat.slope == pytest.approx(0.0, abs=1e-12)
 
 
 def test_findings_name_each_leg_count_and_the_trend_verdict(group):
@@ -85,10 +85,13 @@ def test_findings_name_each_leg_count_and_the_trend_verdict(group):
         "| centralized | 8 | 12.00 ± 1.58 | 3.00 ± 1.58 | 1.00 (0.024): decentralized ahead |"
         in text
     )
-    _, low, high = leg_counts.trend(group, "coev")
-    verdict = "grows" if low > 0 else "cannot tell"
-    assert f"[{low:+.3f}, {high:+.3f}] | {verdict} |" in text
-    assert "| centralized | 1.00, 1.00, 1.00 | +0.000 [+0.000, +0.000] | cannot tell |" in text
+    trends = leg_counts.trend_table(leg_counts.comparisons(group))
+    np.testing.assert_allclose(trends["p_holm"], stats.holm(trends["p"].to_numpy()))
+    # coev falls further behind with each leg pair (1.04x, 1.09x, 1.71x): a planted growth
+    coev = trends[trends["opponent"] == "coev"].iloc[0]
+    assert coev["p_holm"] < 0.05 and coev["verdict"] == "grows"
+    assert f"| coev | 1.04, 1.09, 1.71 | +0.248 | {coev['p_holm']:.3f} | grows |" in text
+    assert "| centralized | 4.00, 4.00, 4.00 | +0.000 | 1.000 | cannot tell |" in text
 
 
 def test_the_figure_has_a_line_per_strategy_and_a_dot_per_seed_at_each_leg_count(group):
@@ -110,4 +113,5 @@ def test_with_too_few_seeds_at_a_leg_count_no_trend_is_judged():
     (group,) = leg_counts.leg_counts(summaries)
     text = leg_counts.to_markdown([group])
     assert "| coev | 8 | 10.50 ± 0.71 | 5.50 ± 0.71 | 1.00 (--): too few seeds |" in text
-    assert "[--] | too few seeds |" in text and "grows" not in text
+    assert "| -- | too few seeds |" in text
+    assert "| grows |" not in text

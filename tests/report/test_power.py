@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -51,3 +52,27 @@ def test_the_vectorised_brown_forsythe_is_scipys():
     a, b = rng.normal(size=(20, 5)), rng.normal(0, 3, size=(20, 5))
     expected = [scipy_stats.levene(x, y, center="median").pvalue for x, y in zip(a, b, strict=True)]
     np.testing.assert_allclose(power.brown_forsythe_p(a, b), expected, rtol=1e-10)
+
+
+def test_the_window_studys_planned_families_detect_the_ratios_docs_statistics_gives():
+    # docs/statistics.md's power table: the window study's spread, its 10 planned seeds
+    import pandas as pd
+
+    from hexapod_ga.report.statistics import plan
+
+    repo = Path(__file__).resolve().parents[2]
+    finals = pd.read_parquet(
+        repo / "docs/results/window/data/summary/pybullet/walking/window/finals.parquet"
+    )
+    sd = power.log_spread(finals["best_fitness_common"], finals["strategy"] + finals["ablate"])
+    assert sd == pytest.approx(0.244, abs=5e-4)
+    window = plan.study_of("window", (6,))
+    found = [
+        power.detectable_ratio(sd, window.seeds, window.family_size(k)) for k in ("final", "early")
+    ]
+    assert found == [1.51, 1.58]
+    text = (repo / "docs/statistics.md").read_text()
+    assert (
+        "| window (`window`) | **10** | all legs, legs 0, 1, 2 | 0.244 | 4, **0.83**, 1.51 |"
+        in text
+    )

@@ -12,6 +12,7 @@ import pytest
 from scipy import stats as scipy_stats
 
 from hexapod_ga.report import stats
+from hexapod_ga.report.statistics.power import brown_forsythe_p
 
 SEPARATED_5 = ([5.0, 6, 7, 8, 9], [1.0, 2, 3, 4, 4.5])
 SEPARATED_2 = ([6.15, 7.01], [4.0, 8.7])  # a demo's 2 seeds per strategy
@@ -74,27 +75,6 @@ def test_three_seeds_cannot_reach_five_percent_in_brown_forsythe():
     assert largest <= 4.0 + 1e-9
     assert largest < scipy_stats.f.ppf(0.95, 1, 4)  # 7.71
     assert stats.MIN_SPREAD_SEEDS > 3
-
-
-def brown_forsythe_p(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Brown-Forsythe p-values of many pairs at once, shape ``(pairs, n)`` each: the one-way
-    ANOVA of the absolute deviations from each sample's median (Levene's test about the
-    median), vectorised for the rejection-rate measurement."""
-    z = [np.abs(x - np.median(x, axis=1, keepdims=True)) for x in (a, b)]
-    n = a.shape[1]
-    means = [d.mean(axis=1) for d in z]
-    grand = (means[0] + means[1]) / 2
-    between = n * ((means[0] - grand) ** 2 + (means[1] - grand) ** 2)
-    within = sum(((d - m[:, None]) ** 2).sum(axis=1) for d, m in zip(z, means, strict=True))
-    f = between / (within / (2 * n - 2))
-    return scipy_stats.f.sf(f, 1, 2 * n - 2)
-
-
-def test_the_vectorised_brown_forsythe_is_scipys():
-    rng = np.random.default_rng(1)
-    a, b = rng.normal(size=(20, 5)), rng.normal(0, 3, size=(20, 5))
-    expected = [scipy_stats.levene(x, y, center="median").pvalue for x, y in zip(a, b, strict=True)]
-    np.testing.assert_allclose(brown_forsythe_p(a, b), expected, rtol=1e-10)
 
 
 def test_four_seeds_reject_equal_variances_too_often():

@@ -17,6 +17,9 @@ module                    what
                           per engine and fitness; two engines or fitnesses side by side
 ``table``                 ``reports/results.tex``: final best per condition and strategy, tests
 ``findings``              ``reports/findings.md``: the paper's claims put to the summaries
+``checkpoints``           the evaluation counts compared, and whether the lead grows over them
+``generation_counts``     each strategy's generations after a number of evaluations
+``statistics``            the analysis plan, the exact and trend tests, their power (a folder)
 ``gait_runs``             every run's gait measures and contacts, read once (the gaits summary)
 ``gait_summary``          ``reports/gaits.tex`` and ``gaits.parquet``
 ``footfalls``             the footfall diagrams

@@ -4,23 +4,18 @@ The paper claims that decentralized evolution is ahead of cooperative coevolutio
 early stages of training", with "smoother convergence and reduced performance variance". For
 each setting (engine, fitness) and condition this module puts both claims to the runs:
 
-- **Ahead?** The best fitness found so far by each run after a fraction (:data:`CHECKPOINTS`)
-  of the common evaluation count (and of each anchor count below it, ``--anchors``: a long
-  study compares at the shorter studies' counts too), mean +- s.d. over seeds per strategy;
-  decentralized against each other strategy: the Vargha-Delaney A12 (the probability that a
-  decentralized run is ahead of the other's) and the two-sided Mann-Whitney U p-value,
-  Holm-corrected across the conditions of the setting at each checkpoint, for each other
-  strategy. Against coev at the whole count these are the numbers of ``results.tex``.
+- **Ahead?** Each run's best fitness after a fraction (``checkpoints.CHECKPOINTS``) of the common
+  evaluation count (and of each anchor count below it, ``--anchors``), mean +- s.d. over seeds
+  and each strategy's generations; decentralized against each other strategy: A12 and the exact
+  two-sided Mann-Whitney U p-value, Holm-corrected over the analysis plan's family
+  (``statistics.plan``: the final count's over the conditions, the early checkpoints' over
+  checkpoints and conditions), for each other strategy.
 - **Variance.** The s.d. over seeds of each strategy's best fitness at the common count, the
-  ratio decentralized / other, and the Brown-Forsythe test of equal variances (Levene's test
-  about the median, robust to the skewed fitness of failed runs), Holm-corrected across the
-  conditions of the setting, for each other strategy.
+  ratio decentralized / other, and Brown-Forsythe, Holm-corrected over the conditions.
 
-A comparison is tested only where its seeds can support the test (:func:`stats.location_tests`,
-:func:`stats.spread_tests`, docs/statistics.md); otherwise its verdict says why not ("too few
-seeds", "cannot be tested") and it has no p-value. A verdict names the direction only when
-``p_Holm < ALPHA``; otherwise it says no difference was detected, which with a handful of seeds
-is not evidence of no difference.
+A comparison is tested only where its seeds can support the test (docs/statistics.md);
+otherwise its verdict says why not and it has no p-value. A verdict uses the plan's words: a
+direction only where ``p_Holm < ALPHA``, "cannot tell" otherwise.
 
 :func:`ahead` and :func:`spread` compute the numbers (data frames, tested against the
 summaries); :func:`to_markdown` typesets them; :func:`comparison_figure` draws A12 and the
@@ -43,14 +38,25 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import runfolder as records
-from hexapod_ga.report import command_line, labels, leg_counts, output, stats
+from hexapod_ga.report import (
+    checkpoints,
+    command_line,
+    generation_counts,
+    labels,
+    leg_counts,
+    output,
+    stats,
+)
+from hexapod_ga.report.checkpoints import best_so_far_at, checkpoint_evaluations
+from hexapod_ga.report.statistics import plan
 from hexapod_ga.report.table import COMPARED
 
 if TYPE_CHECKING:
     import matplotlib.pyplot as plt
 
-CHECKPOINTS = (0.25, 0.5, 1.0)  # fractions of the common count, and of each anchor count
-ALPHA = stats.ALPHA
+ALPHA = plan.ALPHA
+# a checkpoint shown but in no family of the plan: its A12 is descriptive
+NOT_PLANNED = "not in the plan"
 DECENTRALIZED = COMPARED[0]
 FIGURE_STEM = "decentralized-vs-others"
 
@@ -63,64 +69,66 @@ def opponents(meta: dict) -> list[str]:
     return [s for s in meta["strategies"] if s != DECENTRALIZED]
 
 
-def checkpoint_evaluations(meta: dict, anchors: Sequence[int] = ()) -> list[int]:
-    """The evaluation counts compared: each fraction of :data:`CHECKPOINTS` of the common count
-    and of each anchor count below it (e.g. the first study's 1,500, for a longer study), rounded
-    down to a whole effective generation (the curves have one row per effective generation)."""
-    common, step = meta["common_evaluations"], meta["effective_generation"]
-    counts = [
-        max(step, int(fraction * anchor) // step * step)
-        for anchor in (*(a for a in anchors if a < common), common)
-        for fraction in CHECKPOINTS
-    ]
-    return sorted(set(counts))
-
-
-def best_so_far_at(curves: pd.DataFrame, evaluations: int) -> pd.DataFrame:
-    """Each run's best fitness after ``evaluations`` (its curve's row at that count):
-    ``strategy``, ``ablate``, ``seed``, ``best_so_far``."""
-    at = curves[curves["evaluations"] == evaluations]
-    runs = curves.drop_duplicates(["strategy", "ablate", "seed"])
-    if len(at) != len(runs):
-        raise ValueError(
-            f"{len(runs) - len(at)} runs have no curve point at {evaluations} evaluations"
-        )
-    return at[["strategy", "ablate", "seed", "best_so_far"]].reset_index(drop=True)
-
-
-def ahead(curves: pd.DataFrame, meta: dict, anchors: Sequence[int] = ()) -> pd.DataFrame:
+def ahead(
+    curves: pd.DataFrame,
+    meta: dict,
+    anchors: Sequence[int] = (),
+    study: plan.Study | None = None,
+) -> pd.DataFrame:
     """The "ahead?" numbers of one setting: one row per condition, checkpoint and opponent.
 
-    Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations``, ``opponent``; for each
-    strategy ``s`` of ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n``;
-    then, decentralized against the opponent, ``a12``, ``p`` and ``p_holm`` (Holm across the
-    conditions at the same checkpoint and opponent; NaN where not tested), ``untested`` (why
-    not, or ""; see :func:`stats.location_tests`), and ``verdict``.
+    Columns: ``engine``, ``fitness``, ``ablate``, ``evaluations``, ``generations`` (each
+    strategy's, :func:`generation_counts.generations_text`), ``opponent``; for each strategy
+    ``s`` of ``meta["strategies"]``: ``{s}_mean``, ``{s}_sd`` (``ddof=1``), ``{s}_n``; then,
+    decentralized against the opponent, ``a12``, ``p`` and ``p_holm`` (Holm over the plan's
+    family: at the common count the conditions, :data:`plan.FINAL`; before it the early
+    checkpoints of ``study`` times the conditions, :data:`plan.EARLY`; NaN where not tested),
+    ``untested`` (why not, or "": :func:`stats.location_tests`; :data:`NOT_PLANNED`), ``verdict``.
     """
+    common = meta["common_evaluations"]
+    counts = checkpoint_evaluations(meta, anchors)
+    families = [
+        (plan.FINAL, [common]),
+        (plan.EARLY, [c for c in counts if plan.in_early_family(study, c, common)]),
+        (None, [c for c in counts if c < common and not plan.in_early_family(study, c, common)]),
+    ]
     rows = []
-    for evaluations in checkpoint_evaluations(meta, anchors):
-        values = best_so_far_at(curves, evaluations)
-        for opponent in opponents(meta):
+    for opponent in opponents(meta):
+        for claim, family_counts in families:
             block, pairs = [], []
-            for ablate in meta["conditions"]:
-                row = _row_head(meta, ablate, evaluations) | {"opponent": opponent}
-                samples = {s: _sample(values, s, ablate, "best_so_far") for s in meta["strategies"]}
-                for strategy, sample in samples.items():
-                    row |= _mean_sd(strategy, sample)
-                a, b = samples[DECENTRALIZED], samples[opponent]
-                row["a12"] = stats.vargha_delaney_a12(a, b)
-                block.append(row)
-                pairs.append((a, b))
-            tests = stats.location_tests(pairs)
+            for evaluations in family_counts:
+                values = best_so_far_at(curves, evaluations)
+                for ablate in meta["conditions"]:
+                    row, pair = _ahead_row(meta, values, ablate, evaluations, opponent)
+                    block.append(row)
+                    pairs.append(pair)
+            tests = stats.location_tests(pairs) if claim is not None else None
             for i, row in enumerate(block):
+                if tests is None:
+                    row |= {"p": np.nan, "p_holm": np.nan, "untested": NOT_PLANNED}
+                    row["verdict"] = NOT_PLANNED
+                    continue
                 row |= _test_columns(tests, i)
-                words = (f"{DECENTRALIZED} ahead", f"{opponent} ahead")
-                row["verdict"] = _verdict(row["a12"] - 0.5, tests, i, words)
+                row["verdict"] = _verdict(row["a12"] - 0.5, tests, i, claim.words, opponent)
             rows += block
     conditions = {ablate: i for i, ablate in enumerate(meta["conditions"])}
     against = {opponent: i for i, opponent in enumerate(opponents(meta))}
     rows.sort(key=lambda r: (conditions[r["ablate"]], r["evaluations"], against[r["opponent"]]))
     return pd.DataFrame(rows)
+
+
+def _ahead_row(meta, values, ablate, evaluations, opponent) -> tuple[dict, tuple]:
+    """One condition's row at one checkpoint against one opponent, and its pair of samples."""
+    row = _row_head(meta, ablate, evaluations) | {
+        "generations": generation_counts.generations_text(meta, ablate, evaluations),
+        "opponent": opponent,
+    }
+    samples = {s: _sample(values, s, ablate, "best_so_far") for s in meta["strategies"]}
+    for strategy, sample in samples.items():
+        row |= _mean_sd(strategy, sample)
+    a, b = samples[DECENTRALIZED], samples[opponent]
+    row["a12"] = stats.vargha_delaney_a12(a, b)
+    return row, (a, b)
 
 
 def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
@@ -148,37 +156,45 @@ def spread(finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
             row["sd_ratio"] = sd_a / sd_b if np.isfinite(sd_b) and sd_b > 0 else np.nan
             block.append(row)
             pairs.append((a, b))
-            directions.append(np.sign(sd_a - sd_b))
+            directions.append(np.sign(sd_b - sd_a))  # positive: decentralized varies less
         tests = stats.spread_tests(pairs)
         for i, row in enumerate(block):
             row |= _test_columns(tests, i)
-            words = (f"{DECENTRALIZED} varies more", f"{DECENTRALIZED} varies less")
-            row["verdict"] = _verdict(directions[i], tests, i, words)
+            row["verdict"] = _verdict(directions[i], tests, i, plan.VARIANCE.words, opponent)
         rows += block
     conditions = {ablate: i for i, ablate in enumerate(meta["conditions"])}
     rows.sort(key=lambda r: conditions[r["ablate"]])  # stable: opponents in order
     return pd.DataFrame(rows)
 
 
-def to_markdown(parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]]) -> str:
+def to_markdown(
+    parts: Sequence[tuple[pd.DataFrame, pd.DataFrame, dict]], study: plan.Study | None = None
+) -> str:
     """``findings.md``: for each setting, in the order given (its :func:`ahead`, its
-    :func:`spread` and its ``meta.json``), a heading and the two tables."""
+    :func:`spread` and its ``meta.json``), a heading and the two tables; ``study`` is the
+    planned study the settings are of (None: none planned), whose shared runs it names."""
     if not parts:
         raise ValueError("no summaries to report")
     lines = [
         f"# Findings: {DECENTRALIZED} against each other strategy",
         "",
         f"A12: the probability that a {DECENTRALIZED} run beats a run of the other strategy "
-        "(0.5: no effect). p_Holm: two-sided Mann-Whitney U test (ahead?) or Brown-Forsythe test "
-        "of equal variances (variance), Holm-corrected across the conditions of a setting (for "
-        "ahead?, at each evaluation count), for each other strategy. A verdict names a direction "
-        f"only where p_Holm < {ALPHA:g}. "
+        "(0.5: no effect). p_Holm: two-sided exact Mann-Whitney U test (ahead?) or "
+        "Brown-Forsythe test of equal variances (variance), Holm-corrected over the analysis "
+        "plan's family (docs/statistics.md), for each other strategy: at the common evaluation "
+        "count over the conditions of a setting; before it over the early checkpoints times the "
+        f'conditions; a count outside every family is shown, not tested ("{NOT_PLANNED}"). A '
+        f'verdict names a direction only where p_Holm < {ALPHA:g}, and is "cannot tell" '
+        "otherwise, which is not evidence that the strategies are alike. "
         'A comparison is tested only where its data can support the test: "too few seeds" '
         "where no outcome of that many seeds could give p_Holm < "
         f"{ALPHA:g} (Mann-Whitney) or there are fewer than {stats.MIN_SPREAD_SEEDS} seeds per "
         'strategy (Brown-Forsythe), "cannot be tested" where the values are degenerate (all '
-        "tied, or equal deviations from the median). Fitness in metres, mean ± s.d. over seeds.",
+        "tied, or equal deviations from the median). Fitness in metres, mean ± s.d. over seeds; "
+        "generations: each strategy's whole generations after that many evaluations.",
     ]
+    for sentence in study.shared_runs_sentences() if study is not None else ():
+        lines += ["", sentence]
     for ahead_table, spread_table, meta in parts:
         lines += ["", f"## {labels.setting_label(meta)}", "", labels.provenance(meta) + ".", ""]
         if not opponents(meta):
@@ -195,13 +211,21 @@ def _ahead_lines(ahead_table: pd.DataFrame, meta: dict) -> list[str]:
         "**Ahead?** Best fitness found after each number of evaluations; against each other "
         "strategy, A12 (p_Holm): verdict:",
         "",
-        _row(["condition", "evaluations", *strategies, *(f"against {o}" for o in others)]),
-        _row(["---"] * (len(strategies) + len(others) + 2)),
+        _row(
+            [
+                "condition",
+                "evaluations",
+                f"generations ({' / '.join(strategies)})",
+                *strategies,
+                *(f"against {o}" for o in others),
+            ]
+        ),
+        _row(["---"] * (len(strategies) + len(others) + 3)),
     ]
     for (ablate, evaluations), rows in ahead_table.groupby(["ablate", "evaluations"], sort=False):
         first = rows.iloc[0]
         cells = [labels.condition_label(ablate, labels.legs_of(meta)), f"{evaluations:,}"]
-        cells += [_mean_sd_text(first, s) for s in strategies]
+        cells += [first["generations"]] + [_mean_sd_text(first, s) for s in strategies]
         cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0]) for o in others]
         lines.append(_row(cells))
     return lines
@@ -307,18 +331,16 @@ def _test_columns(tests: stats.FamilyTests, i: int) -> dict[str, float | str]:
     return {name: column[i] for name, column in tests.columns().items()}
 
 
-def _verdict(direction: float, tests: stats.FamilyTests, i: int, words: tuple[str, str]) -> str:
-    """``words[0]`` for a positive direction, ``words[1]`` for a negative one, when comparison
-    ``i`` was tested and ``p_holm < ALPHA``; why it was not tested, if it was not; otherwise that
-    no difference was detected."""
+def _verdict(
+    direction: float, tests: stats.FamilyTests, i: int, words: plan.Words, opponent: str
+) -> str:
+    """Why comparison ``i`` was not tested, if it was not; else the plan's words for its
+    direction (positive: decentralized's way) and p_Holm."""
     if tests.untested[i]:
         return tests.untested[i]
-    p_holm = tests.p_holm[i]
     if not np.isfinite(direction):
         return stats.CANNOT_BE_TESTED
-    if p_holm >= ALPHA or direction == 0:
-        return "no difference detected"
-    return words[0] if direction > 0 else words[1]
+    return words.verdict(direction, tests.p_holm[i], opponent, ALPHA)
 
 
 def _row(cells: Sequence[str]) -> str:
@@ -361,11 +383,15 @@ def main(argv: Sequence[str] | None = None) -> None:
         },
     )
     out, anchors = args.out, args.anchors
+    study = plan.study_of(
+        str(summaries[0][2]["scale"]), tuple(int(labels.legs_of(m)) for _, _, m in summaries)
+    )
     parts = [
-        (ahead(curves, meta, anchors), spread(finals, meta), meta)
+        (ahead(curves, meta, anchors, study), spread(finals, meta), meta)
         for curves, finals, meta in summaries
     ]
-    text = to_markdown(parts) + leg_counts.to_markdown(leg_counts.leg_counts(summaries))
+    text = to_markdown(parts, study) + checkpoints.to_markdown(summaries, anchors, study)
+    text += leg_counts.to_markdown(leg_counts.leg_counts(summaries))
     out.parent.mkdir(parents=True, exist_ok=True)
     records.atomic_write_bytes(out, text.encode())
     print(f"wrote {out} ({'; '.join(labels.setting_label(m) for _, _, m in parts)})")

@@ -14,15 +14,16 @@ a section of ``findings.md``         at each leg count, decentralized against ea
                                      legs (below)
 ===================================  ==========================================================
 
-**The trend.** For each other strategy, the least-squares slope of the A12s against the number of
-legs, per leg pair (two legs), with a 95 % percentile interval from a bootstrap over seeds: each
-strategy's runs at each leg count resampled with replacement, :data:`BOOTSTRAP_SAMPLES` times, from
-a generator seeded with :data:`BOOTSTRAP_SEED` (so the interval is the same on every machine).
-"grows" where the interval lies above 0, "shrinks" where below, "cannot tell" otherwise; "too few
-seeds" where a leg count's own comparison is too few seeds to be tested (``stats.location_tests``):
-a bootstrap of a seed or two has no spread to speak of. A12 needs no assumption on the fitness's
-distribution, and its slope weighs each leg count alike whatever its fitness's scale; with three leg
-counts and a few seeds per cell, only a large change of the lead can show.
+**The trend** (``statistics.plan.LEGS_TREND``). For each other strategy, the log ratio of the
+mean best fitness, decentralized / other, at each leg count; its least-squares slope per leg pair
+over every leg count; and a permutation test (``statistics.trend.independent_levels_trend``):
+each leg count's runs are runs of their own, so the strategies' labels are exchanged within
+each leg count, independently, :data:`trend.PERMUTATIONS` times from a generator seeded with
+:data:`trend.SEED` (the same p on every machine). Holm over the other strategies; "grows" or
+"shrinks" only where p_Holm < 0.05, "cannot tell" otherwise; "too few seeds" where no outcome
+could pass. A ratio, not a difference in metres (a longer robot may walk further whatever evolves
+it) nor the A12 (which stops at 1.00 once every run of one strategy beats every run of the other,
+where a lead can still grow).
 
 Nothing here is drawn or written for a sweep of one leg count.
 """
@@ -37,6 +38,7 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga.report import labels, output, stats
+from hexapod_ga.report.statistics import plan, trend
 
 if TYPE_CHECKING:
     import matplotlib.pyplot as plt
@@ -45,9 +47,6 @@ DECENTRALIZED = "decentralized"
 CONDITION = "none"  # all legs working: the only condition every leg count shares
 COLUMN = "best_fitness_common"
 FIGURE_STEM = "final-best-by-legs"
-BOOTSTRAP_SAMPLES = 2000
-BOOTSTRAP_SEED = 0
-INTERVAL = 0.95
 Summary = tuple[pd.DataFrame, pd.DataFrame, dict]
 
 
@@ -116,39 +115,19 @@ def _a12s(group: LegCounts, other: str) -> np.ndarray:
     )
 
 
-def _slopes(legs: Sequence[int], values: np.ndarray) -> np.ndarray:
-    """Least-squares slopes of ``values`` (``(..., leg counts)``) against the number of leg
-    pairs, rounded to 1e-12 so that a constant's slope is 0, not a rounding error's sign."""
-    pairs = np.asarray(legs, dtype=float) / 2
-    centred = pairs - pairs.mean()
-    slopes = (np.asarray(values) * centred).sum(axis=-1) / (centred**2).sum()
-    return np.round(slopes, 12) + 0.0
-
-
-def _bootstrap_a12(a: np.ndarray, b: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """``(BOOTSTRAP_SAMPLES,)`` A12s of ``a`` against ``b``, each sample resampled."""
-    a_star = a[rng.integers(0, a.size, (BOOTSTRAP_SAMPLES, a.size))]
-    b_star = b[rng.integers(0, b.size, (BOOTSTRAP_SAMPLES, b.size))]
-    wins = a_star[:, :, None] > b_star[:, None, :]
-    ties = a_star[:, :, None] == b_star[:, None, :]
-    return (wins.mean(axis=(1, 2))) + 0.5 * ties.mean(axis=(1, 2))
-
-
-def trend(group: LegCounts, other: str) -> tuple[float, float, float]:
-    """The slope of the A12s against the leg pairs and its bootstrap interval (module's text)."""
-    rng = np.random.default_rng(BOOTSTRAP_SEED)
-    cells = [
-        (group.sample(DECENTRALIZED, i), group.sample(other, i)) for i in range(len(group.legs))
-    ]
-    a12s = np.stack([_bootstrap_a12(a, o, rng) for a, o in cells], axis=1)
-    tail = (1 - INTERVAL) / 2 * 100
-    low, high = np.percentile(_slopes(group.legs, a12s), [tail, 100 - tail])
-    return float(_slopes(group.legs, _a12s(group, other))), float(low), float(high)
+def trend_of(group: LegCounts, other: str) -> trend.Trend:
+    """The trend of decentralized's lead over ``other`` with the legs (the module's text)."""
+    return trend.independent_levels_trend(
+        np.asarray(group.legs, dtype=float) / 2,
+        [group.sample(DECENTRALIZED, i) for i in range(len(group.legs))],
+        [group.sample(other, i) for i in range(len(group.legs))],
+    )
 
 
 def comparisons(group: LegCounts) -> pd.DataFrame:
     """One row per other strategy and leg count: means, s.d., A12, p, p_Holm (over the leg
-    counts), the verdict; and per other strategy the trend's slope and interval."""
+    counts), the verdict; and per other strategy the ratio of means at each leg count, the
+    trend's slope and its permutation p."""
     rows = []
     for other in [s for s in group.strategies if s != DECENTRALIZED]:
         pairs = [
@@ -156,7 +135,7 @@ def comparisons(group: LegCounts) -> pd.DataFrame:
         ]
         tests = stats.location_tests(pairs)
         a12s = _a12s(group, other)
-        slope, low, high = trend(group, other)
+        found = trend_of(group, other)
         for i, legs in enumerate(group.legs):
             a, b = pairs[i]
             rows.append(
@@ -171,9 +150,9 @@ def comparisons(group: LegCounts) -> pd.DataFrame:
                     "p": tests.p[i],
                     "p_holm": tests.p_holm[i],
                     "untested": tests.untested[i],
-                    "slope": slope,
-                    "slope_low": low,
-                    "slope_high": high,
+                    "ratio": float(np.exp(found.log_ratios[i])),
+                    "slope": found.slope,
+                    "trend_p": found.p,
                 }
             )
     return pd.DataFrame(rows)
@@ -182,17 +161,37 @@ def comparisons(group: LegCounts) -> pd.DataFrame:
 def _verdict(row: pd.Series) -> str:
     if row["untested"]:
         return row["untested"]
-    if row["p_holm"] < stats.ALPHA:
-        return f"{DECENTRALIZED} ahead" if row["a12"] > 0.5 else f"{row['opponent']} ahead"
-    return "cannot tell"
+    return plan.LEGS_FINAL.words.verdict(row["a12"] - 0.5, row["p_holm"], row["opponent"])
 
 
-def _trend_verdict(low: float, high: float) -> str:
-    if low > 0:
-        return "grows"
-    if high < 0:
-        return "shrinks"
-    return "cannot tell"
+def trend_table(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per other strategy: the ratios at each leg count, the slope, ``p``, ``p_holm``
+    (Holm over the other strategies) and ``verdict``."""
+    rows = []
+    for other, cells in table.groupby("opponent", sort=False):
+        # judged only where every leg count's own comparison could be
+        too_few = (cells["untested"] == stats.TOO_FEW_SEEDS).any()
+        first = cells.iloc[0]
+        rows.append(
+            {
+                "opponent": other,
+                "ratios": cells["ratio"].to_numpy(),
+                "slope": first["slope"],
+                "p": np.nan if too_few else first["trend_p"],
+                "untested": stats.TOO_FEW_SEEDS if too_few else "",
+            }
+        )
+    trends = pd.DataFrame(rows)
+    trends["p_holm"] = stats.holm(trends["p"].to_numpy(dtype=float))
+    words = plan.LEGS_TREND.words
+    trends["verdict"] = [
+        row.untested
+        or trend.trend_verdict(
+            row.slope, row.p_holm, (words.positive, words.negative, words.undecided), plan.ALPHA
+        )
+        for row in trends.itertuples()
+    ]
+    return trends
 
 
 def to_markdown(groups: Sequence[LegCounts]) -> str:
@@ -228,25 +227,20 @@ def to_markdown(groups: Sequence[LegCounts]) -> str:
             )
         lines += [
             "",
-            "**Does the lead grow with the legs?** The slope of the A12s against the number of "
-            f"leg pairs, with its {INTERVAL:.0%} bootstrap interval over seeds "
-            f"({BOOTSTRAP_SAMPLES:,} resamples): verdict.",
+            "**Does the lead grow with the legs?** The ratio of the mean best fitness, "
+            f"{DECENTRALIZED} / other, at each leg count; the slope of its log per leg pair, least "
+            "squares over every leg count; p_Holm: a permutation test exchanging the strategies' "
+            f"runs within each leg count ({trend.PERMUTATIONS:,} permutations), Holm over the "
+            "other strategies (docs/statistics.md): verdict.",
             "",
-            "| against | A12 at " + ", ".join(f"{n}" for n in group.legs) + " legs | slope "
-            "per leg pair [interval] | verdict |",
-            "|---|---|---|---|",
+            "| against | ratio of means at " + ", ".join(f"{n}" for n in group.legs) + " legs | "
+            "slope of the log ratio per leg pair | p_Holm | verdict |",
+            "|---|---|---|---|---|",
         ]
-        for other, rows in table.groupby("opponent", sort=False):
-            first = rows.iloc[0]
-            a12s = ", ".join(f"{a:.2f}" for a in rows["a12"])
-            # judged only where every leg count's own comparison could be: a bootstrap of a
-            # seed or two has no spread to speak of
-            if (rows["untested"] == stats.TOO_FEW_SEEDS).any():
-                interval, verdict = "[--]", stats.TOO_FEW_SEEDS
-            else:
-                interval = f"[{first['slope_low']:+.3f}, {first['slope_high']:+.3f}]"
-                verdict = _trend_verdict(first["slope_low"], first["slope_high"])
-            lines.append(f"| {other} | {a12s} | {first['slope']:+.3f} {interval} | {verdict} |")
+        for row in trend_table(table).itertuples():
+            ratios = ", ".join(f"{r:.2f}" for r in row.ratios)
+            p = labels.p_value_text(row.p_holm)
+            lines.append(f"| {row.opponent} | {ratios} | {row.slope:+.3f} | {p} | {row.verdict} |")
     return "\n".join(lines) + ("\n" if lines else "")
 
 

@@ -20,6 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 ALPHA = 0.05
+# the early checkpoints: these fractions of the common count (and of each anchor count below it)
+EARLY_FRACTIONS = (0.25, 0.5)
 DECENTRALIZED = "decentralized"
 UNDECIDED = "cannot tell"
 
@@ -180,8 +182,9 @@ class Study:
         seeds: seeds per strategy and condition, as planned.
         conditions: the conditions, as ``ablate`` values.
         opponents: the strategies decentralized is compared with.
-        checkpoints: the early checkpoints (evaluations, of the six-legged robot where the leg
-            count changes them), below ``common``.
+        checkpoints: the early checkpoints in the family (evaluations), or None: every
+            checkpoint below the common count (:data:`EARLY_FRACTIONS` of it). Checkpoints the
+            report shows beyond these are descriptive: no test, no verdict.
         common: the common evaluation count (of the six-legged robot).
         claims: the keys of :data:`CLAIMS` it tests.
         shares: the runs it shares with an earlier study.
@@ -194,16 +197,32 @@ class Study:
     seeds: int
     conditions: tuple[str, ...]
     opponents: tuple[str, ...]
-    checkpoints: tuple[int, ...]
+    checkpoints: tuple[int, ...] | None
     common: int
     claims: tuple[str, ...]
     shares: tuple[SharedRuns, ...] = ()
+
+    def shared_runs_sentences(self) -> list[str]:
+        """A sentence for each :class:`SharedRuns`, naming the runs and whose they are."""
+        sentences = []
+        for shared in self.shares:
+            until = (
+                f" up to {shared.up_to_evaluations:,} evaluations"
+                if shared.up_to_evaluations is not None
+                else ""
+            )
+            sentences.append(
+                f"**Shared runs.** Here {shared.runs} are bit for bit the runs of the study "
+                f'"{shared.study}" (docs/results/{shared.study}/){until}: what they show there '
+                "supports that study's findings, and is not a second support here."
+            )
+        return sentences
 
     def family_size(self, key: str) -> int:
         """How many comparisons each family of claim ``key`` holds in this study."""
         sizes = {
             CONDITION: len(self.conditions),
-            CHECKPOINT: len(self.checkpoints),
+            CHECKPOINT: len(self.checkpoints or EARLY_FRACTIONS),
             OPPONENT: len(self.opponents),
             LEG_COUNT: len(self.legs),
             ROBUSTNESS_TEST: ROBUSTNESS_TESTS,
@@ -225,7 +244,7 @@ STUDIES = (
         seeds=5,
         conditions=("none", "1"),
         opponents=_THREE,
-        checkpoints=(350, 750),
+        checkpoints=None,
         common=1500,
         claims=DEFAULT_CLAIMS,
     ),
@@ -237,7 +256,7 @@ STUDIES = (
         seeds=10,
         conditions=("none", "0", "1", "2"),
         opponents=_THREE,
-        checkpoints=(350, 750),
+        checkpoints=None,
         common=1500,
         claims=DEFAULT_CLAIMS,
     ),
@@ -255,7 +274,7 @@ STUDIES = (
         shares=(
             SharedRuns(
                 study="study",
-                runs="every run, with all legs working under the walking fitness",
+                runs="its runs (all legs working, the walking fitness)",
                 up_to_evaluations=1500,
             ),
         ),
@@ -268,7 +287,7 @@ STUDIES = (
         seeds=5,
         conditions=("none",),
         opponents=(*_THREE, "cmaes"),
-        checkpoints=(350, 750),
+        checkpoints=None,
         common=1500,
         claims=(*DEFAULT_CLAIMS, "legs final", "legs trend"),
         shares=(
@@ -288,6 +307,14 @@ def study_of(scale: str, legs: tuple[int, ...]) -> Study | None:
         if study.scale == scale and study.legs == tuple(sorted(legs)):
             return study
     return None
+
+
+def in_early_family(study: Study | None, evaluations: int, common: int) -> bool:
+    """Whether a checkpoint of ``evaluations`` belongs to the early claim's family: below the
+    common count, and among ``study``'s planned checkpoints where it names them."""
+    if evaluations >= common:
+        return False
+    return study is None or study.checkpoints is None or evaluations in study.checkpoints
 
 
 def claims_of(study: Study | None) -> tuple[Claim, ...]:
