@@ -39,6 +39,10 @@ def now() -> str:
 
 
 def git_state(repo: Path = robot.REPO_ROOT) -> dict[str, Any]:
+    """The commit the code ran from and whether it was dirty; for a package installed without
+    its git checkout (``pip install .``), whose commit is None, the package's version instead
+    (``version``), so that the manifest still names the code."""
+
     def git(*args: str) -> str | None:
         try:
             out = subprocess.run(
@@ -50,7 +54,18 @@ def git_state(repo: Path = robot.REPO_ROOT) -> dict[str, Any]:
 
     commit = git("rev-parse", "HEAD")
     status = git("status", "--porcelain", "--untracked-files=no")
-    return {"commit": commit, "dirty": None if status is None else bool(status)}
+    state: dict[str, Any] = {"commit": commit, "dirty": None if status is None else bool(status)}
+    if commit is None:
+        state["version"] = package_version()
+    return state
+
+
+def package_version(name: str = "hexapod_ga") -> str | None:
+    """An installed distribution's version (its metadata), or None if it is not installed."""
+    try:
+        return importlib.metadata.version(name)
+    except importlib.metadata.PackageNotFoundError:
+        return None
 
 
 def environment_lock_hash(repo: Path = robot.REPO_ROOT) -> str | None:
@@ -85,13 +100,7 @@ def code_hash() -> str:
 
 
 def package_versions() -> dict[str, str | None]:
-    versions: dict[str, str | None] = {}
-    for name in PACKAGES:
-        try:
-            versions[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            versions[name] = None
-    return versions
+    return {name: package_version(name) for name in PACKAGES}
 
 
 def new_manifest(config: dict[str, Any]) -> dict[str, Any]:
