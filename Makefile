@@ -8,7 +8,8 @@
 #   make test-pipeline  the pipeline tier: Snakemake, dry and real, and every figure drawn
 #   make test-fast  the tests marked neither slow nor system, for the edit loop (under 2 minutes;
 #               no Debian packages, so no root)
-#   make sizes      the longest modules and functions of src/ (limits: 400 and 60 lines)
+#   make sizes      the longest modules and functions of src/ and the workflow's files
+#               (limits: 400 and 60 lines; 400 a Snakefile or .smk)
 #   make system     install the Debian packages the tests need, if any is missing
 #   make lock   regenerate environment.lock from pyproject.toml
 PYTHON ?= python3.11
@@ -61,7 +62,7 @@ lint: setup
 	$(BIN)/ruff check .
 
 sizes: setup
-	$(BIN)/python tests/support/sizes.py src
+	$(BIN)/python tests/support/sizes.py src workflow Snakefile
 
 lock: setup
 	$(BIN)/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev --strip-extras \

@@ -1,10 +1,11 @@
-"""The longest modules and functions of a tree of Python files, against the project's limits.
+"""The longest modules, functions and workflow files of the project, against its limits.
 
-    python tests/support/sizes.py src [--most 10]
+    python tests/support/sizes.py src workflow Snakefile [--most 10]
 
-Prints the modules over ``--most`` by lines and the functions by lines (decorators and
-docstring included), marks those over the limits (400 lines a module, 60 a function) and exits
-1 if any is over.
+Each root is a folder or a file. Prints the longest ``--most`` Python modules by lines, their
+functions by lines (decorators and docstring included), and the Snakemake files (``*.smk``, a
+``Snakefile``) by lines; marks those over the limits (400 lines a module, 60 a function, 400 a
+workflow file) and exits 1 if any is over.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from pathlib import Path
 
 MODULE_LIMIT = 400
 FUNCTION_LIMIT = 60
+WORKFLOW_LIMIT = 400  # a Snakemake file declares rules; the logic they call is the package's
 
 
 def functions(path: Path) -> list[tuple[int, str]]:
@@ -36,19 +38,39 @@ def functions(path: Path) -> list[tuple[int, str]]:
     return found
 
 
+def files_of(roots: list[Path], matches) -> list[Path]:
+    """The files under (or among) ``roots`` whose path ``matches``, sorted."""
+    found = set()
+    for root in roots:
+        found.update(p for p in ([root] if root.is_file() else root.rglob("*")) if matches(p))
+    return sorted(found)
+
+
+def is_workflow_file(path: Path) -> bool:
+    return path.is_file() and (path.suffix == ".smk" or path.name == "Snakefile")
+
+
+def lines(path: Path) -> int:
+    return len(path.read_text().splitlines())
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("root", type=Path)
+    parser.add_argument("roots", type=Path, nargs="+")
     parser.add_argument("--most", type=int, default=10)
     args = parser.parse_args(argv)
-    paths = sorted(args.root.rglob("*.py"))
-    modules = sorted(((len(p.read_text().splitlines()), str(p)) for p in paths), reverse=True)
+    paths = files_of(args.roots, lambda p: p.is_file() and p.suffix == ".py")
+    modules = sorted(((lines(p), str(p)) for p in paths), reverse=True)
     funcs = sorted(((n, f"{p}:{name}") for p in paths for n, name in functions(p)), reverse=True)
+    smk = sorted(((lines(p), str(p)) for p in files_of(args.roots, is_workflow_file)), reverse=True)
     over = 0
     for title, rows, limit in (
         ("modules", modules, MODULE_LIMIT),
         ("functions", funcs, FUNCTION_LIMIT),
+        ("workflow files", smk, WORKFLOW_LIMIT),
     ):
+        if not rows:
+            continue
         print(f"longest {title} (limit {limit} lines):")
         for n, name in rows[: args.most]:
             print(f"  {n:5d}  {name}{'  OVER' if n > limit else ''}")
