@@ -1,4 +1,4 @@
-# Snakemake's config, not Hydra's: the Snakefile loads it (`configfile:`); Hydra's run configs
+# Snakemake's config, not Hydra's: the Snakefile loads it (under --config); Hydra's run configs
 # are config.yaml and the groups beside it (conf/README.md).
 # The sweep of the Snakemake workflow: which runs it makes, nothing else. Every algorithm and
 # simulation parameter (budget, window, population, ...) lives in Hydra's conf/ and is chosen

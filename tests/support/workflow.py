@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -26,16 +28,42 @@ DEFAULT_PROFILE = REPO / "workflow" / "profiles" / "default"
 SLURM_PROFILE = REPO / "workflow" / "profiles" / "slurm"
 
 
-def snakemake(*args: str, cwd: Path, env: dict | None = None, timeout: float = 600):
-    """Run Snakemake on the project's Snakefile in ``cwd``; targets go after ``--``."""
+def snakemake(
+    *args: str,
+    cwd: Path,
+    env: dict | None = None,
+    timeout: float = 600,
+    snakefile: Path = SNAKEFILE,
+):
+    """Run Snakemake on the project's Snakefile (or ``snakefile``) in ``cwd``; targets go after
+    ``--``."""
     return subprocess.run(
-        [str(SNAKEMAKE), "-s", str(SNAKEFILE), *args],
+        [str(SNAKEMAKE), "-s", str(snakefile), *args],
         cwd=cwd,
         env=env,
         capture_output=True,
         text=True,
         timeout=timeout,
     )
+
+
+# What a copy of the project needs to run its workflow: the Snakefile and its rules, the
+# configs, the package and the robot's model.
+PROJECT_PARTS = ("Snakefile", "workflow", "conf", "src", "urdf")
+
+
+def copy_project(folder: Path) -> dict[str, str]:
+    """Copy the project's workflow, configs, package and robot model into ``folder``; return
+    the environment in which Snakemake and its jobs run the copy's package (``PYTHONPATH``:
+    the package finds conf/ beside its src/, so a change to the copy's conf/ holds)."""
+    for part in PROJECT_PARTS:
+        source = REPO / part
+        if source.is_dir():
+            ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
+            shutil.copytree(source, folder / part, ignore=ignore)
+        else:
+            shutil.copy2(source, folder / part)
+    return {**os.environ, "PYTHONPATH": str(folder / "src")}
 
 
 def planned_jobs(output: str) -> dict[str, int]:

@@ -17,12 +17,12 @@ rule evolve:
     benchmark:
         f"{BENCHMARKS}/evolve/{RUN_WILDCARDS}.tsv"
     params:
-        out=run_dir_of_output,
-        robot=robot_override,
+        out=TARGETS.folder_of_output,
+        robot=TARGETS.robot_override,
     threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)
     resources:
-        runtime=evolve_runtime,
-        mem_mb=evolve_mem_mb,
+        runtime=SCALE_JOBS.evolve_runtime,
+        mem_mb=SCALE_JOBS.evolve_mem_mb,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:

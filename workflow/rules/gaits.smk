@@ -23,7 +23,7 @@ rule replay:
     benchmark:
         f"{BENCHMARKS}/replay/{RUN_WILDCARDS}.tsv"
     params:
-        run=run_dir_of_output,
+        run=TARGETS.folder_of_output,
     resources:
         runtime=10,
         mem_mb=1024,
@@ -37,7 +37,7 @@ rule gaits_summary:
     """Every run's gait measures and foot contacts of a setting and scale, read once; and the
     gaits table's numbers per condition and strategy (mean +- s.d. over seeds)."""
     input:
-        unpack(replays_of_scale),
+        unpack(TARGETS.replays_of_setting),
     output:
         gaits_runs=GAITS_SUMMARY["gaits_runs"],
         gaits_contacts=GAITS_SUMMARY["gaits_contacts"],
@@ -45,7 +45,7 @@ rule gaits_summary:
     log:
         f"{LOGS}/gaits_summary/{SETTING}.log",
     params:
-        runs=replay_dirs_of_input,
+        runs=TARGETS.folders_of_input,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
@@ -59,13 +59,13 @@ rule gaits_table:
     condition (mean +- s.d. over seeds), and how the best gaits fell, for every configured
     setting."""
     input:
-        unpack(gaits_summary),
+        unpack(TARGETS.gaits_summaries),
     output:
         report(GAITS_TABLE, caption="../report/gaits.rst", category="Gaits"),
     log:
         f"{LOGS}/gaits_table.log",
     params:
-        summaries=gaits_summary_args,
+        summaries=TARGETS.gaits_summary_args,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:

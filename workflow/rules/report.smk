@@ -18,10 +18,10 @@ rule summaries:
     """Every summary of the configured settings, no report: what one piece of a sweep in pieces
     keeps (docs/pipeline.md, "A sweep in pieces")."""
     input:
-        unpack(summary_targets),
+        unpack(TARGETS.summary_targets),
 
 
-if config["pieces"]:
+if SWEEP.pieces:
     # A sweep in pieces: each setting's summaries are joined from the pieces' summaries, and
     # nothing is run (docs/pipeline.md, "A sweep in pieces").
     ruleorder: join > aggregate
@@ -32,18 +32,15 @@ if config["pieces"]:
         """The summaries of a setting from every piece's (hexapod_ga.report.pieces): those one
         uninterrupted sweep of all the pieces' runs would have written."""
         input:
-            unpack(piece_summaries),
+            unpack(TARGETS.piece_summaries),
         output:
-            **SUMMARY,
-            **GAITS_SUMMARY,
-            gaits_parquet=GAITS_PARQUET,
-            **(ROBUSTNESS_SUMMARY if config["robustness"] else {}),
+            **TARGETS.joined,
         log:
             f"{LOGS}/join/{SETTING}.log",
         params:
-            pieces=piece_summary_dirs,
-            out=joined_summary_dir,
-            robustness="" if config["robustness"] else "--no-robustness",
+            pieces=TARGETS.piece_summary_dirs,
+            out=TARGETS.folder_of_output,
+            robustness=TARGETS.join_option,
         conda:
             "../envs/hexapod_ga.yaml"
         shell:
@@ -55,7 +52,7 @@ rule aggregate:
     """Read every run of an engine, fitness, scale and leg count once into
     data/summary/{engine}/{fitness}/{scale}/ (six legs) or .../{scale}/legs-N/."""
     input:
-        unpack(runs_of_scale),
+        unpack(TARGETS.runs_of_setting),
     output:
         curves=SUMMARY["curves"],
         finals=SUMMARY["finals"],
@@ -63,8 +60,8 @@ rule aggregate:
     log:
         f"{LOGS}/aggregate/{SETTING}.log",
     params:
-        runs=run_dirs_of_input,
-        legs=legs_argument,
+        runs=TARGETS.folders_of_input,
+        legs=TARGETS.legs_argument,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
@@ -78,7 +75,7 @@ rule table:
     """reports/results.tex: final best fitness per condition and strategy, tests, convergence;
     one block of rows per configured setting (engine and fitness)."""
     input:
-        unpack(summary),
+        unpack(TARGETS.summaries),
     output:
         report(TABLE, caption="../report/table.rst", category="Results"),
     log:
@@ -95,13 +92,13 @@ rule findings:
     all of the common evaluation count (A12, Mann-Whitney U), and the variance across seeds
     (Brown-Forsythe); one section per configured setting."""
     input:
-        unpack(summary),
+        unpack(TARGETS.summaries),
     output:
         report(FINDINGS, caption="../report/findings.rst", category="Results"),
     log:
         f"{LOGS}/findings.log",
     params:
-        anchors=findings_anchors,
+        anchors=FINDINGS_ANCHORS,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
@@ -116,7 +113,7 @@ rule figures:
     comparison side by side (reports/figures/engines-*, fitnesses-*); and the footfall diagram
     of every run's best gait in reports/figures/gaits/."""
     input:
-        unpack(figures_input),
+        unpack(TARGETS.figures_input),
     output:
         report(
             directory(FIGURES),
@@ -127,8 +124,8 @@ rule figures:
     log:
         f"{LOGS}/figures.log",
     params:
-        gaits=gaits_summary_args,
-        robustness=robustness_figures_command,
+        gaits=TARGETS.gaits_summary_args,
+        robustness=TARGETS.robustness_figures_command,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:

@@ -27,7 +27,7 @@ rule robustness:
     benchmark:
         f"{BENCHMARKS}/robustness/{RUN_WILDCARDS}.tsv"
     params:
-        run=run_dir_of_output,
+        run=TARGETS.folder_of_output,
         code=ROBUSTNESS_CODE,
     resources:
         runtime=10,
@@ -41,15 +41,15 @@ rule robustness:
 rule robustness_summary:
     """Every run's robustness tests of a setting (engine, fitness) and scale, read once."""
     input:
-        unpack(robustness_of_scale),
+        unpack(TARGETS.robustness_of_setting),
     output:
         robustness_runs=ROBUSTNESS_SUMMARY["robustness_runs"],
         robustness_meta=ROBUSTNESS_SUMMARY["robustness_meta"],
     log:
         f"{LOGS}/robustness_summary/{SETTING}.log",
     params:
-        runs=robustness_dirs_of_input,
-        legs=legs_argument,
+        runs=TARGETS.folders_of_input,
+        legs=TARGETS.legs_argument,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
@@ -63,13 +63,13 @@ rule robustness_table:
     """reports/robustness.tex: the median fraction kept per strategy and test family,
     decentralized vs coev (Mann-Whitney U, Holm-corrected; A12); a block per setting."""
     input:
-        unpack(robustness_summary),
+        unpack(TARGETS.robustness_summaries),
     output:
         report(ROBUSTNESS_TABLE, caption="../report/robustness.rst", category="Robustness"),
     log:
         f"{LOGS}/robustness_table.log",
     params:
-        summaries=robustness_summary_args,
+        summaries=TARGETS.robustness_summary_args,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:

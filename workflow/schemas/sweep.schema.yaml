@@ -8,18 +8,18 @@ $defs:
   engine:
     description: >
       a physics engine, a Hydra `sim.engine=` choice (hexapod_ga.config.choices.ENGINES,
-      checked in common.smk)
+      checked by hexapod_ga.config.sweep)
     type: string
   fitness:
     description: >
-      a fitness, a Hydra `fitness=` choice (hexapod_ga.config.choices.FITNESSES, checked in
-      common.smk)
+      a fitness, a Hydra `fitness=` choice (hexapod_ga.config.choices.FITNESSES, checked by
+      hexapod_ga.config.sweep)
     type: string
 properties:
   engine:
     description: >
       the physics engine(s) of the runs: in conf/sweep.yaml or --config one name
-      (engine=mujoco) or a list (engine=[pybullet,mujoco]); common.smk makes one name a list
+      (engine=mujoco) or a list (engine=[pybullet,mujoco]); the checks make one name a list
       of one before validating. Each engine's runs and summaries have folders of their own.
     type: array
     items: {$ref: "#/$defs/engine"}
@@ -28,7 +28,7 @@ properties:
   fitness:
     description: >
       the fitness(es) that score the runs: in conf/sweep.yaml or --config one name
-      (fitness=walking) or a list (fitness=[paper,walking]); common.smk makes one name a list
+      (fitness=walking) or a list (fitness=[paper,walking]); the checks make one name a list
       of one before validating. Each fitness's runs and summaries have folders of their own.
     type: array
     items: {$ref: "#/$defs/fitness"}
@@ -37,7 +37,7 @@ properties:
   legs:
     description: >
       the leg count(s) of the Mantis, Hydra's `robot.legs`: in conf/sweep.yaml or --config one
-      count (legs=8) or a list (legs=[4,6,8]); common.smk makes one count a list of one before
+      count (legs=8) or a list (legs=[4,6,8]); the checks make one count a list of one before
       validating. Each leg count but six has a folder legs-N of its own after the scale's.
     type: array
     items: {type: integer, enum: [4, 6, 8]}
@@ -46,13 +46,13 @@ properties:
   scale:
     description: >
       the Hydra scale of every run (conf/scale/<scale>.yaml; hexapod_ga.config.choices.SCALES,
-      checked in common.smk)
+      checked by hexapod_ga.config.sweep)
     type: string
     default: demo
   strategies:
     description: >
       strategies to run, each a Hydra `strategy=` choice (the strategies' registry,
-      hexapod_ga.evolve.strategies, checked in common.smk)
+      hexapod_ga.evolve.strategies, checked by hexapod_ga.config.sweep)
     type: array
     items:
       type: string
@@ -61,8 +61,8 @@ properties:
   conditions:
     description: >
       leg-ablation conditions, "none" or the disabled leg's index as a string
-      (hexapod_ga.config.choices.CONDITIONS, checked in common.smk); each applies to the leg
-      counts that have that leg
+      (hexapod_ga.config.choices.CONDITIONS, checked by hexapod_ga.config.sweep); each
+      applies to the leg counts that have that leg
     type: array
     items:
       type: string
@@ -77,9 +77,9 @@ properties:
   seeds:
     description: >
       the seeds of every strategy and condition: in conf/sweep.yaml a number n (seeds
-      0..n-1) for each scale (hexapod_ga.config.choices.SCALES, checked in common.smk); or,
-      for one piece of a sweep, a list of seeds on the command line (seeds=[0,1]), whatever
-      the scale
+      0..n-1) for each scale (a sweep at a scale needs its count; checked by
+      hexapod_ga.config.sweep); or, for one piece of a sweep, a list of seeds on the command
+      line (seeds=[0,1]), whatever the scale
     oneOf:
       - type: object
         additionalProperties: {type: integer, minimum: 1}

@@ -73,30 +73,48 @@ def environment_lock_hash(repo: Path = robot.REPO_ROOT) -> str | None:
     return hashlib.sha256(lock.read_bytes()).hexdigest() if lock.exists() else None
 
 
-# The package's folders whose code does not decide a run's result (it reads finished runs).
-NOT_RESULT_CODE = ("report",)
+# The package's code that does not decide a run's result, as paths in the package: the report
+# (it reads finished runs) and the sweep's planning (hexapod_ga.config.sweep: it plans runs).
+NOT_RESULT_CODE = ("report", "config/sweep")
+
+
+def is_result_code(path: Path) -> bool:
+    """Whether a module of the package (its path in the package) can decide a run's result."""
+    return not any(path.parts[: len(Path(p).parts)] == Path(p).parts for p in NOT_RESULT_CODE)
 
 
 def code_hash() -> str:
     """SHA-256 of the code that decides a run's result: every ``.py`` file of the package (its
-    path in the package and its bytes, in path order) but the report's, and the robot's URDFs
-    (the six-legged Mantis's, then the other leg counts').
+    path in the package and its bytes, in path order) but ``NOT_RESULT_CODE``, and the robot's
+    URDFs (the six-legged Mantis's, then the other leg counts').
     Runs with the same code hash, config and environment lock give the same numbers; joining
     pieces of a sweep (``hexapod_ga.report.pieces``) compares it."""
     package = Path(__file__).resolve().parents[1]
     files = sorted(
-        path
+        path.relative_to(package)
         for path in package.rglob("*.py")
-        if path.relative_to(package).parts[0] not in NOT_RESULT_CODE
+        if is_result_code(path.relative_to(package))
     )
     digest = hashlib.sha256()
-    for path in files:
-        digest.update(path.relative_to(package).as_posix().encode() + b"\0")
-        digest.update(hashlib.sha256(path.read_bytes()).digest())
+    add_files(digest, package, [path.as_posix() for path in files])
     for legs in sorted(robot.LEG_COUNTS, key=lambda n: n != robot.SIX_LEGS):
         urdf = robot.mantis(legs).urdf_path
         digest.update(b"urdf\0" + hashlib.sha256(urdf.read_bytes()).digest())
     return digest.hexdigest()
+
+
+def source_hash(root: Path, paths: list[str]) -> str:
+    """SHA-256 of the named files (relative to ``root``), names and contents in order."""
+    digest = hashlib.sha256()
+    add_files(digest, root, paths)
+    return digest.hexdigest()
+
+
+def add_files(digest: Any, root: Path, paths: list[str]) -> None:
+    """Each file's name (relative to ``root``), a zero byte and the SHA-256 of its bytes."""
+    for path in paths:
+        digest.update(path.encode() + b"\0")
+        digest.update(hashlib.sha256((Path(root) / path).read_bytes()).digest())
 
 
 def package_versions() -> dict[str, str | None]:

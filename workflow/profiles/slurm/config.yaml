@@ -13,8 +13,8 @@ executor: slurm
 jobs: 250
 
 # Resources every job asks for unless its rule says more: `evolve` computes runtime (minutes)
-# and mem_mb from the scale, its threads and the attempt (workflow/rules/common.smk); `replay`
-# asks for 10 min and 1 GB (gaits.smk).
+# and mem_mb from the scale's workflow/scales/<scale>.yaml, its threads and the attempt
+# (hexapod_ga.config.sweep.scale_jobs); `replay` asks for 10 min and 1 GB (gaits.smk).
 default-resources:
   # Your site's partition and account; uncomment and fill in. With none, the plugin takes the
   # cluster's default partition (sinfo) and tries to guess an account (sacct).
