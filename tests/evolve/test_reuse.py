@@ -98,11 +98,11 @@ def test_the_memo_survives_a_resume(with_and_without, tmp_path, monkeypatch):
     batches = {"n": 0}
     evaluate = loop.GaitMemo.evaluate
 
-    def interrupted(self, evaluator, genomes):
+    def interrupted(self, evaluator, genomes, damaged=False):
         batches["n"] += 1
         if batches["n"] == 5:
             raise KeyboardInterrupt
-        return evaluate(self, evaluator, genomes)
+        return evaluate(self, evaluator, genomes, damaged)
 
     monkeypatch.setattr(loop.GaitMemo, "evaluate", interrupted)
     with pytest.raises(KeyboardInterrupt):

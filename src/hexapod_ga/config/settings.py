@@ -69,6 +69,13 @@ class FitnessName(StrEnum):
     walking = "walking"  # [choice] the paper's distance up to the first fall (docs/walking.md)
 
 
+class Viewer(StrEnum):
+    """Who watches a run as it goes (``hexapod_ga.tracking.live_view``); never its results."""
+
+    none = "none"  # nobody: the run prints its progress line only
+    live = "live"  # the rerun viewer: fitness, spread, cost and the best gait, each generation
+
+
 class MutationKind(StrEnum):
     """Which mutation operator makes children (``hexapod_ga.evolve.operators``).
 
@@ -174,6 +181,17 @@ class StrategyConfig:
 
 
 @dataclass
+class DamageConfig:
+    """A leg that fails in the middle of a run (``docs/damage.md``): from evaluation ``at`` on,
+    every gait is simulated with leg ``leg`` failed in ``mode``; the strategy is not told and
+    goes on evolving every leg's numbers."""
+
+    leg: str = "none"  # "none" or a leg index 0 to robot.legs - 1
+    at: int = 0  # the evaluation the leg fails at: a generation boundary inside the budget
+    mode: AblateMode = AblateMode.locked
+
+
+@dataclass
 class RobotConfig:
     """Which Mantis evolves (``hexapod_ga.config.robot``; docs/model.md)."""
 
@@ -185,6 +203,12 @@ class RobotConfig:
 # six-legged Mantis, so that its runs keep the paths they had before the leg count was a key;
 # a folder ``legs-8`` below the scale's for eight legs.
 RUN_DIR = "data/runs/{engine}/{fitness}/{scale}{legs}/{strategy}/ablate-{ablate}/seed-{seed}"
+
+
+def damage_folder(leg: str, mode: str, at: int) -> str:
+    """What a damage adds to the run folder's path after the condition: ``""`` for none,
+    ``"/damage-1-locked-at-600"`` for leg 1 locked from evaluation 600."""
+    return "" if str(leg) == "none" else f"/damage-{leg}-{mode}-at-{int(at)}"
 
 
 def legs_folder(legs: int) -> str:
@@ -209,12 +233,14 @@ class RunConfig:
         scale="${scale}",
         legs="${legs_folder:${robot.legs}}",
         strategy="${strategy.name}",
-        ablate="${ablate}",
+        ablate="${ablate}${damage_folder:${damage.leg},${damage.mode},${damage.at}}",
         seed="${seed}",
     )
     progress: bool = True
+    viewer: Viewer = Viewer.none  # [choice] how the run is watched: no part of its identity
     reuse: bool = True  # [choice] a gait bit-identical to one already simulated gets its fitness
     robot: RobotConfig = field(default_factory=RobotConfig)
+    damage: DamageConfig = field(default_factory=DamageConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     fitness: FitnessConfig = field(default_factory=FitnessConfig)

@@ -120,14 +120,20 @@ class EvaluationSettings:
         )
 
 
-def evaluation_settings(cfg: RunConfig) -> EvaluationSettings:
-    """The settings of every evaluation of a run with this config."""
+def evaluation_settings(cfg: RunConfig, damaged: bool = True) -> EvaluationSettings:
+    """The settings of the evaluations of a run with this config: with its damaged leg failed
+    (``cfg.damage``: the run's settings from the damage on, its best gait's), or, with
+    ``damaged=False``, as they are before the damage."""
+    failed = ()
+    if damaged and str(cfg.damage.leg) != "none":
+        failed = ((int(cfg.damage.leg), AblateMode(cfg.damage.mode)),)
     return EvaluationSettings(
         sim=cfg.sim,
         controller=cfg.controller,
         fitness=cfg.fitness,
         ablate=parse_ablate(cfg.ablate),
         ablate_mode=cfg.ablate_mode,
+        failed=failed,
         legs=cfg.robot.legs,
     )
 

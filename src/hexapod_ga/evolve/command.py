@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import logging
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import hydra
 from omegaconf import DictConfig
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig
+from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig, Viewer
 from hexapod_ga.config.usage import UsageError, refuse
 from hexapod_ga.evolve.compose import (
     CONF_DIR,
@@ -34,6 +35,7 @@ from hexapod_ga.evolve.compose import (
     register_configs,
     to_run_config,
 )
+from hexapod_ga.evolve.watch import Watcher
 from hexapod_ga.runfolder import atomic, lock
 from hexapod_ga.runfolder.occupancy import Occupancy, check_occupancy
 
@@ -41,6 +43,10 @@ log = logging.getLogger("hexapod_ga")
 PROGRAM = "hexapod_ga"
 MULTIRUN = {"-m", "--multirun"}
 HELP = {"-h", "--help"}
+# The watcher of each run (its ``viewer`` key's), given by the command line that starts the runs
+# (``hexapod_ga.cli``: the live view lives in a stage above this one)
+WatcherFor = Callable[[RunConfig], Watcher | None]
+_watcher_for: WatcherFor | None = None
 
 
 def _fail(error: UsageError | lock.RunFolderBusy | atomic.DamagedRunFile) -> None:
@@ -71,7 +77,13 @@ def describe(cfg: RunConfig) -> str:
         f"{generations * per_generation // EFFECTIVE_GENERATION} effective generations) "
         f"legs={mantis.legs} engine={cfg.sim.engine} fitness={cfg.fitness.name} "
         f"window={cfg.sim.window:g} s "
-        f"workers={cfg.workers} out={cfg.out}"
+        + (
+            ""
+            if str(cfg.damage.leg) == "none"
+            else f"damage={mantis.leg_label(int(cfg.damage.leg))} {cfg.damage.mode.value} at "
+            f"evaluation {cfg.damage.at} "
+        )
+        + f"workers={cfg.workers} out={cfg.out}"
     )
 
 
@@ -153,7 +165,7 @@ def _evolve(cfg: DictConfig) -> None:
         _fail(error)
     log.info(describe(run_cfg))
     try:
-        run_dir = run(run_cfg, run_cfg.out, resolved)
+        run_dir = run(run_cfg, run_cfg.out, resolved, watcher=_watcher(run_cfg))
     except (UsageError, lock.RunFolderBusy, atomic.DamagedRunFile) as error:
         _fail(error)
     log.info(
@@ -163,8 +175,26 @@ def _evolve(cfg: DictConfig) -> None:
     )
 
 
-def main() -> None:
-    """The command line: checks first (each run of a ``-m`` sweep), then Hydra's run."""
+def _watcher(run_cfg: RunConfig) -> Watcher | None:
+    """The run's watcher, if its ``viewer`` asks for one and the command line gives one."""
+    if _watcher_for is None:
+        if run_cfg.viewer is not Viewer.none:
+            log.warning(
+                "viewer=%s: this command line has no live view (hexapod-ga has)", run_cfg.viewer
+            )
+        return None
+    return _watcher_for(run_cfg)
+
+
+def main(watcher_for: WatcherFor | None = None) -> None:
+    """The command line: checks first (each run of a ``-m`` sweep), then Hydra's run.
+
+    Args:
+        watcher_for: the watcher of each run, from its config (``hexapod_ga.cli`` gives the
+            live view's); none by default.
+    """
+    global _watcher_for
+    _watcher_for = watcher_for
     argv = sys.argv[1:]
     flags = {arg for arg in argv if arg.startswith("-")}
     overrides = [arg for arg in argv if not arg.startswith("-")]

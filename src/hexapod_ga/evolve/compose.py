@@ -18,19 +18,20 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.choices import CONF_DIR, ENGINES, FITNESSES, conditions, group_options
+from hexapod_ga.config.choices import CONF_DIR, ENGINES, FITNESSES, group_options
 from hexapod_ga.config.settings import (
     SIX_LEGS,
     AblateMode,
     Engine,
     FitnessConfig,
     RunConfig,
-    SimConfig,
+    Viewer,
+    damage_folder,
     legs_folder,
     whole_budget,
-    whole_steps,
 )
 from hexapod_ga.config.usage import UsageError
+from hexapod_ga.evolve.run_checks import ALLOWED, check_run_config
 from hexapod_ga.evolve.strategies import STRATEGIES
 
 GROUPS = ("strategy", "fitness", "scale")
@@ -38,12 +39,6 @@ GROUPS = ("strategy", "fitness", "scale")
 
 # What a key allows, where the schema's type alone does not say it: the same words for a value of
 # the wrong type (seed=abc) and for one of the right type that is not allowed (seed=-1)
-ALLOWED = {
-    "ablate": f"none or a leg index 0-{SIX_LEGS - 1}",  # of the wrong type: before the robot
-    "seed": "an integer >= 0",
-    "workers": "an integer >= 1",
-    "budget": "a positive number of evaluations",
-}
 
 
 def by_engine(engine: str, pybullet: Any, mujoco: Any) -> Any:
@@ -68,6 +63,7 @@ def choices(name: str, legs: int = SIX_LEGS) -> str:
         "fitness": list(FITNESSES),
         "engine": list(ENGINES),
         "ablate_mode": [mode.value for mode in AblateMode],
+        "viewer": [viewer.value for viewer in Viewer],
         "legs": [f"{leg} {label}" for leg, label in enumerate(robot.mantis(int(legs)).leg_names)],
         "leg_counts": [str(n) for n in robot.LEG_COUNTS],
     }
@@ -81,6 +77,7 @@ def register_resolvers() -> None:
     budget in whole generations at ``robot.legs``: ``hexapod_ga.config.settings.whole_budget``)."""
     OmegaConf.register_new_resolver("by_engine", by_engine, replace=True)
     OmegaConf.register_new_resolver("legs_folder", legs_folder, replace=True)
+    OmegaConf.register_new_resolver("damage_folder", damage_folder, replace=True)
     OmegaConf.register_new_resolver("whole_budget", whole_budget, replace=True)
     OmegaConf.register_new_resolver("choices", choices, replace=True)
     # hydra.sweep.subdir: a -m sweep's run folder, wherever the sweep's own folder is
@@ -260,7 +257,10 @@ def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
 
     The resolved form names ``robot`` only for a Mantis other than the six-legged one: a
     six-legged run's manifest is the one it had before the leg count was a key, and a manifest
-    without ``robot`` is six-legged (``run_config_from_dict``).
+    without ``robot`` is six-legged (``run_config_from_dict``). Likewise it names ``viewer`` only
+    for a run watched live (how a run is watched changes nothing of it), and ``damage`` only for
+    a run whose leg fails mid-way, so that the runs made before damage was a key keep their
+    identity.
     """
     try:
         resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
@@ -270,107 +270,11 @@ def to_run_config(cfg: DictConfig) -> tuple[RunConfig, dict[str, Any]]:
     check_run_config(run_cfg)
     if run_cfg.robot.legs == SIX_LEGS:
         resolved.pop("robot", None)
+    if run_cfg.viewer is Viewer.none:
+        resolved.pop("viewer", None)
+    if str(run_cfg.damage.leg) == "none":
+        resolved.pop("damage", None)
     return run_cfg, resolved
-
-
-def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
-    if not ok:
-        raise UsageError(key, value, allowed)
-
-
-def check_run_config(cfg: RunConfig) -> None:
-    """Values with the right type that are still not allowed."""
-    _check_run(cfg)
-    _check_sim(cfg.sim)
-    check_mujoco_config(cfg.sim)
-    _check_controller(cfg)
-    _check_ga(cfg)
-    _check_fitness(cfg)
-
-
-def _check_run(cfg: RunConfig) -> None:
-    name = cfg.strategy.name
-    _require(name in STRATEGIES, "strategy.name", name, "one of " + ", ".join(STRATEGIES))
-    legs = cfg.robot.legs
-    allowed_legs = "one of " + ", ".join(map(str, robot.LEG_COUNTS))
-    _require(legs in robot.LEG_COUNTS, "robot.legs", legs, allowed_legs)
-    allowed_ablate = f"none or a leg index 0-{legs - 1}"
-    _require(str(cfg.ablate) in conditions(legs), "ablate", cfg.ablate, allowed_ablate)
-    _require(cfg.seed >= 0, "seed", cfg.seed, ALLOWED["seed"])
-    _require(cfg.workers >= 1, "workers", cfg.workers, ALLOWED["workers"])
-    _require(cfg.budget > 0, "budget", cfg.budget, ALLOWED["budget"])
-
-
-def _require_whole_steps(key: str, step: float, control_step: float) -> None:
-    _require(
-        whole_steps(step, control_step) is not None,
-        key,
-        step,
-        f"> 0 and dividing sim.control_step={control_step} into whole steps",
-    )
-
-
-def _check_sim(sim: SimConfig) -> None:
-    _require(sim.control_step > 0, "sim.control_step", sim.control_step, "> 0 seconds")
-    _require_whole_steps("sim.physics_step", sim.physics_step, sim.control_step)
-    _require(sim.window >= sim.control_step, "sim.window", sim.window, ">= one control step")
-    _require(sim.settle_steps >= 0, "sim.settle_steps", sim.settle_steps, "an integer >= 0")
-    _require(sim.solver_iterations >= 1, "sim.solver_iterations", sim.solver_iterations, ">= 1")
-    _require(sim.friction >= 0, "sim.friction", sim.friction, ">= 0")
-
-
-def check_mujoco_config(sim: SimConfig) -> None:
-    """MuJoCo's own settings (``sim.mujoco``), checked whichever engine runs."""
-    mj = sim.mujoco
-    _require_whole_steps("sim.mujoco.timestep", mj.timestep, sim.control_step)
-    _require(mj.iterations >= 1, "sim.mujoco.iterations", mj.iterations, ">= 1")
-    _require(
-        mj.contact_timeconst >= 2 * mj.timestep,
-        "sim.mujoco.contact_timeconst",
-        mj.contact_timeconst,
-        f">= 2 x sim.mujoco.timestep = {2 * mj.timestep:g} s (MuJoCo's stable range)",
-    )
-    _require(mj.contact_dampratio > 0, "sim.mujoco.contact_dampratio", mj.contact_dampratio, "> 0")
-    _require(mj.motor_damping > 0, "sim.mujoco.motor_damping", mj.motor_damping, "> 0 N m s/rad")
-    _require(mj.armature >= 0, "sim.mujoco.armature", mj.armature, ">= 0 kg m^2")
-
-
-def _check_controller(cfg: RunConfig) -> None:
-    controller = cfg.controller
-    _require(controller.frequency > 0, "controller.frequency", controller.frequency, "> 0")
-    _require(
-        controller.max_step_change_deg > 0,
-        "controller.max_step_change_deg",
-        controller.max_step_change_deg,
-        "> 0 degrees",
-    )
-
-
-def _check_ga(cfg: RunConfig) -> None:
-    ga = cfg.ga
-    _require(ga.population_size >= 2, "ga.population_size", ga.population_size, ">= 2")
-    _require(0 <= ga.elite_fraction < 1, "ga.elite_fraction", ga.elite_fraction, "in [0, 1)")
-    probability = ga.mutation.probability
-    _require(0 <= probability <= 1, "ga.mutation.probability", probability, "in [0, 1]")
-    _require(ga.mutation.size >= 0, "ga.mutation.size", ga.mutation.size, ">= 0 rad")
-
-
-def _check_fitness(cfg: RunConfig) -> None:
-    weight = cfg.fitness.height_weight
-    _require(weight >= 0, "fitness.height_weight", weight, ">= 0")
-    fall = cfg.fitness.fall
-    _require(
-        0 < fall.tilt_limit_deg <= 90,
-        "fitness.fall.tilt_limit_deg",
-        fall.tilt_limit_deg,
-        "an angle in (0, 90] degrees",
-    )
-    _require(
-        fall.max_flight_time is None or fall.max_flight_time > 0,
-        "fitness.fall.max_flight_time",
-        fall.max_flight_time,
-        "null (no limit) or > 0 seconds",
-    )
 
 
 def check_out_dir(out: str) -> Path:

@@ -29,12 +29,18 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga.config import robot
-from hexapod_ga.config.settings import EFFECTIVE_GENERATION, RunConfig, parse_ablate
+from hexapod_ga.config.settings import EFFECTIVE_GENERATION, AblateMode, RunConfig, parse_ablate
 from hexapod_ga.evaluate.gait_evaluator import evaluation_settings
 from hexapod_ga.evaluate.pool import Evaluator
 from hexapod_ga.evolve.memo import BatchResult, GaitMemo, evaluate_batch
 from hexapod_ga.evolve.progress import Progress
-from hexapod_ga.evolve.run_state import RunState, read_state, record_batch, write_state
+from hexapod_ga.evolve.run_state import (
+    RunState,
+    fail_leg,
+    read_state,
+    record_batch,
+    write_state,
+)
 from hexapod_ga.evolve.strategies import STRATEGIES, make_strategy
 from hexapod_ga.evolve.watch import GenerationSeen, Watcher
 from hexapod_ga.runfolder import atomic, layout
@@ -107,7 +113,7 @@ def run(
     )
     memo = GaitMemo() if cfg.reuse else None
     if memo is not None and resumed_records is not None:
-        memo.add_records(resumed_records)
+        memo.add_records(resumed_records, state.damage and state.damage["at"])
     progress = Progress(total, state.evaluations, cfg.progress)
     watch = _Watching(run_dir, total, watcher)
     loop = _Loop(cfg, run_dir, resolved_config, strategy, n_generations, journal, memo)
@@ -213,15 +219,39 @@ class _Loop:
 
 
 def _generations(loop: _Loop, state: RunState, progress: Progress, watch: _Watching) -> None:
-    """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget."""
+    """Ask, evaluate, tell, journal and checkpoint, generation by generation, to the budget;
+    with a damage, up to it with the leg working, then on with it failed."""
+    damage = loop.cfg.damage
+    if str(damage.leg) == "none":
+        _evolve(loop, state, progress, watch, damaged=False)
+        return
+    if state.damage is None:
+        _evolve(loop, state, progress, watch, damaged=False, until=damage.at)
+    _evolve(loop, state, progress, watch, damaged=True)
+
+
+def _evolve(
+    loop: _Loop,
+    state: RunState,
+    progress: Progress,
+    watch: _Watching,
+    damaged: bool,
+    until: int | None = None,
+) -> None:
+    """Generations with one simulator setting (the leg working or failed), to the budget or to
+    evaluation ``until``; the leg fails first if it is to and has not yet."""
     clock = time.monotonic()
     cfg, strategy = loop.cfg, loop.strategy
     checkpoint_path = loop.run_dir / layout.CHECKPOINT
-    with Evaluator(evaluation_settings(cfg), cfg.workers) as evaluator:
-        while strategy.generation < loop.n_generations:
+    with Evaluator(evaluation_settings(cfg, damaged), cfg.workers) as evaluator:
+        if damaged and state.damage is None:
+            _fail_leg(loop, state, evaluator)
+        while strategy.generation < loop.n_generations and (
+            until is None or state.evaluations < until
+        ):
             batch = strategy.ask()
             cpu_before = evaluator.cpu_seconds
-            result = evaluate_batch(evaluator, batch.genomes, loop.memo)
+            result = evaluate_batch(evaluator, batch.genomes, loop.memo, damaged)
             state.cpu_time += evaluator.cpu_seconds - cpu_before
             _report_unstable(loop.run_dir, state.evaluations, result)
             strategy.tell(result.fitness)
@@ -248,6 +278,32 @@ def _generations(loop: _Loop, state: RunState, progress: Progress, watch: _Watch
             write_state(checkpoint_path, loop.resolved_config, state, strategy.checkpoint_types)
             progress.update(state.evaluations, len(result.fitness), state.best_fitness)
             watch.seen(state, batch, result.fitness, best_before)
+
+
+def _fail_leg(loop: _Loop, state: RunState, evaluator: Evaluator) -> None:
+    """The leg fails: the best gait so far scored again with it failed (one simulation, not
+    counted against the budget, its CPU counted with the run's), and the run checkpointed."""
+    damage = loop.cfg.damage
+    cpu_before = evaluator.cpu_seconds
+    [rescored] = evaluator.evaluate(np.asarray(state.best_genome)[None])
+    state.cpu_time += evaluator.cpu_seconds - cpu_before
+    before = state.best_fitness
+    fail_leg(state, int(damage.leg), AblateMode(damage.mode).value, rescored)
+    state.strategy = loop.strategy.state()
+    write_state(
+        loop.run_dir / layout.CHECKPOINT,
+        loop.resolved_config,
+        state,
+        loop.strategy.checkpoint_types,
+    )
+    log.info(
+        "leg %s failed (%s) at evaluation %d: the best gait so far, %.3f m, makes %.3f m with it",
+        damage.leg,
+        AblateMode(damage.mode).value,
+        state.evaluations,
+        before,
+        state.best_fitness,
+    )
 
 
 def _finish(cfg: RunConfig, run_dir: Path, state: RunState, journal: Journal, manifest) -> None:
@@ -295,11 +351,15 @@ def _write_tables(cfg: RunConfig, run_dir: Path, state: RunState, journal) -> No
         EFFECTIVE_GENERATION,
         robot.mantis(cfg.robot.legs),
     )
-    atomic.atomic_write_parquet(run_dir / layout.EVALUATIONS, evaluations)
     generations = pd.DataFrame(state.generation_rows)
     generations["strategy"] = strategy_name
     generations["ablate"] = ablate
     generations["seed"] = np.int64(seed)
+    if state.damage is not None:  # a column only where a leg failed: other runs' tables as before
+        at = state.damage["at"]
+        evaluations["damaged"] = evaluations["evaluation"] >= at
+        generations["damaged"] = generations["evaluations"] > at
+    atomic.atomic_write_parquet(run_dir / layout.EVALUATIONS, evaluations)
     atomic.atomic_write_parquet(run_dir / layout.GENERATIONS, generations)
 
 
@@ -318,5 +378,6 @@ def _write_best(cfg: RunConfig, run_dir: Path, state: RunState) -> None:
             "strategy": strategy_name,
             "ablate": ablate,
             "seed": seed,
-        },
+        }
+        | ({} if state.damage is None else {"damage": state.damage}),
     )

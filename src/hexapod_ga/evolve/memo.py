@@ -40,26 +40,32 @@ class BatchResult:
 
 
 class GaitMemo:
-    """The evaluations of a run by the exact bytes of their genomes (N x 9 float64 numbers)."""
+    """The evaluations of a run by the exact bytes of their genomes (N x 9 float64 numbers) and
+    whether the run's leg had failed (``damage``): an evaluation from before a damage is never
+    given to a gait after it."""
 
     def __init__(self) -> None:
-        self._known: dict[bytes, Evaluation] = {}
+        self._known: dict[tuple[bool, bytes], Evaluation] = {}
 
-    def add_records(self, records_: np.ndarray) -> None:
-        """Learn the evaluations of journal records (on resume)."""
+    def add_records(self, records_: np.ndarray, damaged_from: int | None = None) -> None:
+        """Learn the evaluations of journal records (on resume); those from evaluation
+        ``damaged_from`` on were made with the leg failed."""
         for rec in records_:
+            damaged = damaged_from is not None and int(rec["evaluation"]) >= damaged_from
             self._known.setdefault(
-                rec["genome"].tobytes(),
+                (damaged, rec["genome"].tobytes()),
                 Evaluation(
                     float(rec["fitness"]), Ending.from_code(rec["ending"]), int(rec["end_step"])
                 ),
             )
 
-    def evaluate(self, evaluator: Evaluator, genomes: np.ndarray) -> BatchResult:
+    def evaluate(
+        self, evaluator: Evaluator, genomes: np.ndarray, damaged: bool = False
+    ) -> BatchResult:
         """Simulate the gaits not seen before (each once), and take the rest from the memo."""
         genomes = np.ascontiguousarray(genomes, dtype=np.float64)
-        keys = [g.tobytes() for g in genomes]
-        first: dict[bytes, int] = {}
+        keys = [(damaged, g.tobytes()) for g in genomes]
+        first: dict[tuple[bool, bytes], int] = {}
         for i, key in enumerate(keys):
             if key not in self._known and key not in first:
                 first[key] = i
@@ -74,9 +80,11 @@ class GaitMemo:
         return BatchResult.of(results, reused)
 
 
-def evaluate_batch(evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | None) -> BatchResult:
+def evaluate_batch(
+    evaluator: Evaluator, genomes: np.ndarray, memo: GaitMemo | None, damaged: bool = False
+) -> BatchResult:
     """A batch's evaluations: through the memo, or every gait simulated (``reuse=false``)."""
     if memo is not None:
-        return memo.evaluate(evaluator, genomes)
+        return memo.evaluate(evaluator, genomes, damaged)
     results = evaluator.evaluate(genomes)
     return BatchResult.of(results, [False] * len(results))

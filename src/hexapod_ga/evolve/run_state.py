@@ -19,6 +19,7 @@ import numpy as np
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION
+from hexapod_ga.evaluate.gait_evaluator import Evaluation
 from hexapod_ga.evolve.memo import BatchResult
 from hexapod_ga.evolve.strategies import Batch
 from hexapod_ga.runfolder import atomic
@@ -40,6 +41,9 @@ class RunState:
     best_generation: int = -1
     wall_time: float = 0.0  # seconds the run has spent up to its last checkpoint, all sessions
     cpu_time: float = 0.0  # CPU seconds of its simulations up to then, in whichever process
+    # once the run's leg has failed (cfg.damage): where, the best gait before it, and that gait
+    # scored again with the leg failed, from which the best so far restarts (fail_leg)
+    damage: dict[str, Any] | None = None
 
 
 # RunState's fields that are not plain JSON: the checkpoint's tree
@@ -117,6 +121,8 @@ def _run_problem(run: dict[str, Any], best_genome: Any) -> str | None:
         for row in rows
     ):
         return "its generation rows are not those a run writes"
+    if run["damage"] is not None and _damage_problem(run["damage"]):
+        return f"its damage record is not one a run writes ({_damage_problem(run['damage'])})"
     if best_genome is not None and not (
         isinstance(best_genome, np.ndarray)
         and best_genome.dtype == np.float64
@@ -163,3 +169,43 @@ def record_batch(state: RunState, batch: Batch, result: BatchResult) -> None:
             }
         )
     state.evaluations = first + len(fitness)
+
+
+def fail_leg(state: RunState, leg: int, mode: str, rescored: Evaluation) -> None:
+    """The state at the moment the run's leg fails: the best gait so far kept as the best before
+    the damage, its fitness with the leg failed (``rescored``, one simulation apart from the
+    budget) the best so far from which the run goes on."""
+    state.damage = {
+        "at": state.evaluations,
+        "leg": int(leg),
+        "mode": str(mode),
+        "before": {
+            "fitness": state.best_fitness,
+            "genome": np.asarray(state.best_genome).tolist(),
+            "evaluation": state.best_evaluation,
+            "generation": state.best_generation,
+        },
+        "rescored": {
+            "fitness": float(rescored.fitness),
+            "ending": rescored.ending.value,
+            "end_step": int(rescored.end_step),
+        },
+    }
+    state.best_fitness = float(rescored.fitness)
+
+
+def _damage_problem(damage: Any) -> str | None:
+    """What is wrong with a checkpoint's damage record, or None."""
+    if not isinstance(damage, dict) or set(damage) != {"at", "leg", "mode", "before", "rescored"}:
+        return "its keys"
+    before, rescored = damage["before"], damage["rescored"]
+    if not (_number(damage["at"], int) and _number(damage["leg"], int)):
+        return "where and which leg"
+    if not isinstance(before, dict) or not _number(before.get("fitness"), float):
+        return "the best gait before the damage"
+    genome = np.asarray(before.get("genome"), dtype=object)
+    if genome.ndim != 3 or genome.shape[1:] != robot.CHROMOSOME_SHAPE:
+        return "the genome before the damage"
+    if not isinstance(rescored, dict) or not _number(rescored.get("fitness"), float):
+        return "the fitness with the leg failed"
+    return None

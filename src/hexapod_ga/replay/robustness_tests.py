@@ -19,7 +19,8 @@ family              test                     what changes
                                              run's window, control step, settling and friction
 ``leg failed``      ``fail-RM-locked``, ...  each leg but the run's disabled one failed after
                                              evolution, one at a time, ``locked`` and ``limp``;
-                                             the run's disabled leg stays disabled in its mode
+                                             the run's disabled leg stays disabled in its mode,
+                                             and a leg that failed mid-run stays failed
 ``friction``        ``friction-0.7``,        ground (and foot) friction ``sim.friction``
                     ``friction-1.3``         instead of the run's (1.0)
 ==================  =======================  =================================================
@@ -170,11 +171,13 @@ def other_engine_test(settings: EvaluationSettings) -> RobustnessTest:
 
 
 def failed_leg_tests(settings: EvaluationSettings) -> list[RobustnessTest]:
-    """Each leg but the disabled one failed, one at a time, in each of :data:`FAILED_MODES`."""
+    """Each leg but the disabled one failed, one at a time, in each of :data:`FAILED_MODES`; in
+    a run whose leg failed mid-way (``settings.failed``), each other leg on top of it."""
     tests = []
     mantis = settings.mantis
+    out = {settings.ablate, *(leg for leg, _ in settings.failed)}
     for leg in range(mantis.legs):
-        if leg == settings.ablate:
+        if leg in out:
             continue
         for mode in FAILED_MODES:
             name = mantis.leg_names[leg]
@@ -183,7 +186,7 @@ def failed_leg_tests(settings: EvaluationSettings) -> list[RobustnessTest]:
                     f"fail-{name}-{mode.value}",
                     LEG_FAILED,
                     f"failed={name}:{mode.value}",
-                    replace(settings, failed=((leg, mode),)),
+                    replace(settings, failed=(*settings.failed, (leg, mode))),
                 )
             )
     return tests
