@@ -24,12 +24,16 @@ file                   what
                        bool column per leg (``RP`` ... ``LA``)
 =====================  ======================================================================
 
-``--open`` then starts the rerun viewer on ``best.rrd``.
+``--open`` then starts the rerun viewer on ``best.rrd``; where it cannot show (no display: on
+Linux none of ``DISPLAY``, ``WAYLAND_DISPLAY``, ``WAYLAND_SOCKET`` is set, or the viewer stops
+at its start), one line says so and points to ``rerun best.rrd`` on a machine with one, and the
+command exits with status 1 (the replay's files are written).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 from collections.abc import Sequence
@@ -221,9 +225,45 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
     return paths
 
 
-def open_viewer(path: Path) -> subprocess.Popen:
-    """Start the rerun viewer on a recording (detached: it outlives this command)."""
-    return subprocess.Popen([sys.executable, "-m", "rerun", str(path)], start_new_session=True)
+# What the viewer's windowing library (winit) looks for on Linux and the other Unixes; macOS and
+# Windows always have a display.
+DISPLAY_VARIABLES = ("DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET")
+VIEWER_START_SECONDS = 2.0  # how long the viewer is watched for a failed start
+
+
+def open_viewer(
+    path: Path,
+    environ: Any = os.environ,
+    platform: str = sys.platform,
+    command: Sequence[str] | None = None,
+) -> str | None:
+    """Start the rerun viewer on a recording, detached (it outlives this command); what keeps it
+    from showing, or None. ``command`` replaces ``python -m rerun PATH`` (tests)."""
+    if platform not in ("darwin", "win32") and not any(environ.get(v) for v in DISPLAY_VARIABLES):
+        return f"no display for the rerun viewer (none of {', '.join(DISPLAY_VARIABLES)} is set)"
+    viewer = subprocess.Popen(
+        list(command or [sys.executable, "-m", "rerun", str(path)]), start_new_session=True
+    )
+    try:
+        code = viewer.wait(VIEWER_START_SECONDS)
+    except subprocess.TimeoutExpired:
+        return None  # still running: showing
+    return None if code == 0 else f"the rerun viewer stopped at its start (exit code {code})"
+
+
+def opened(program: str, recording: Path) -> bool:
+    """``--open``: the viewer on the recording, or one line on stderr saying why it cannot
+    show and how to open the recording elsewhere."""
+    problem = open_viewer(recording)
+    if problem:
+        print(
+            f"{program}: --open: {problem}; the replay is written: open its recording with"
+            f" `rerun {recording}` on a machine with a display",
+            file=sys.stderr,
+        )
+        return False
+    print(f"opened the rerun viewer on {recording}")
+    return True
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -274,7 +314,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     for path in paths.values():
         print(f"wrote {path}")
-    if args.open:
-        open_viewer(paths["recording"])
-        print(f"opened the rerun viewer on {paths['recording']}")
+    if args.open and not opened(parser.program, paths["recording"]):
+        return 1
     return 0

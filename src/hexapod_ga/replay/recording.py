@@ -56,7 +56,14 @@ from scipy.spatial.transform import Rotation
 from hexapod_ga.config import robot
 from hexapod_ga.replay.body_measures import tilt_deg
 from hexapod_ga.replay.gait_measures import SET_COLOURS, set_of_leg
-from hexapod_ga.replay.viewer_layout import BODY_FRAME, SIM_TIME, RecordingInfo, blueprint
+from hexapod_ga.replay.viewer_layout import (
+    BAR_SHIFT,
+    BODY_FRAME,
+    FITNESS_SERIES,
+    SIM_TIME,
+    RecordingInfo,
+    blueprint,
+)
 from hexapod_ga.runfolder import atomic
 from hexapod_ga.sim import Rollout, Traces
 from hexapod_ga.sim.simulator import Ending
@@ -314,25 +321,20 @@ def _log_fitness_curve(rec: rr.RecordingStream, generations: pd.DataFrame) -> No
     """The run's fitness curve, on the timeline ``generation`` and as static bars."""
     gen_values = generations["effective_generation"].to_numpy()
     gen = rr.TimeColumn(GENERATION, sequence=gen_values)
-    for column, name, colour in (
-        ("fitness_mean", "mean", (1, 115, 178)),
-        ("fitness_max", "max", (222, 143, 5)),
-        ("best_so_far", "best so far", (2, 158, 115)),
-    ):
+    for column, name, colour, _ in FITNESS_SERIES:
         if column not in generations:
             continue
         entity = f"fitness/{column.removeprefix('fitness_')}"
         values = generations[column].to_numpy(dtype=float)
         rec.log(entity, rr.SeriesLines(colors=[colour], names=[name]), static=True)
         rec.send_columns(entity, indexes=[gen], columns=rr.Scalars.columns(scalars=values))
-        if column != "best_so_far":  # max and mean as bars side by side, not overlapping
-            shift = -0.2 if column == "fitness_max" else 0.2
+        if column in BAR_SHIFT:  # max and mean as bars side by side, not overlapping
             rec.log(
                 f"fitness_bars/{name}",
                 rr.BarChart(
                     values,
                     color=colour,
-                    abscissa=gen_values + shift,
+                    abscissa=gen_values + BAR_SHIFT[column],
                     widths=np.full(len(values), 0.4),
                 ),
                 static=True,

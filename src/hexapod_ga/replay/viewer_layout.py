@@ -11,6 +11,14 @@ from hexapod_ga.config import robot
 ROBOT = "mantis"  # the URDF loader's entity prefix: the URDF's robot name
 BODY_FRAME = "body"  # the URDF's root link
 SIM_TIME = "sim_time"
+# The run's fitness curve (generations.parquet): its column, name, colour and the colour's name.
+# The max and mean are also drawn as bars, max left of mean in each generation's pair.
+FITNESS_SERIES = (
+    ("fitness_mean", "mean", (1, 115, 178), "blue"),
+    ("fitness_max", "max", (222, 143, 5), "orange"),
+    ("best_so_far", "best so far", (2, 158, 115), "green"),
+)
+BAR_SHIFT = {"fitness_max": -0.2, "fitness_mean": 0.2}  # generations apart from the pair's middle
 
 
 @dataclass(frozen=True)
@@ -39,6 +47,19 @@ def footfall_view_name(legs: int) -> str:
     which are the tripods on six legs (docs/gaits.md)."""
     sets = "tripod" if legs == robot.SIX_LEGS else "alternating sets'"
     return f"footfall (stance in {sets} colours)"
+
+
+def fitness_bars_name() -> str:
+    """The bar chart's name: the bars' quantity and, for each bar of a generation's pair, its
+    colour: ``fitness (m) per effective generation: max (orange, left), mean (blue, right)``."""
+    colour = {column: name for column, _, _, name in FITNESS_SERIES}
+    bars = sorted(BAR_SHIFT, key=BAR_SHIFT.get)
+    sides = ("left", "right")
+    named = [
+        f"{column.removeprefix('fitness_')} ({colour[column]}, {side})"
+        for column, side in zip(bars, sides, strict=True)
+    ]
+    return f"fitness (m) per effective generation: {', '.join(named)}"
 
 
 def blueprint(info: RecordingInfo) -> rrb.Blueprint:
@@ -71,10 +92,14 @@ def blueprint(info: RecordingInfo) -> rrb.Blueprint:
         active_tab=0,
     )
     # A time series follows the active timeline (sim_time here), so the fitness curve is also
-    # drawn as bar charts (static: shown whatever the timeline).
+    # drawn as bar charts (static: shown whatever the timeline). The bar chart's legend would
+    # cover the last generations' bars, usually the highest, wherever it sat: its name says
+    # which bar is which instead.
     fitness = rrb.Tabs(
         rrb.BarChartView(
-            name="fitness (m) per effective generation: max, mean", origin="/fitness_bars"
+            name=fitness_bars_name(),
+            origin="/fitness_bars",
+            plot_legend=rrb.PlotLegend(visible=False),
         ),
         rrb.TimeSeriesView(name="fitness (m) on timeline 'generation'", origin="/fitness"),
         active_tab=0,
