@@ -48,3 +48,16 @@ def test_the_studies_are_found_by_scale_and_leg_counts_and_say_what_runs_they_sh
     assert plan.claims_of(None) == tuple(plan.CLAIMS[k] for k in plan.DEFAULT_CLAIMS)
     assert "budget trend" in plan.study_of("budget", (6,)).claims
     assert "legs trend" in plan.study_of("study", (4, 6, 8)).claims
+
+
+def test_the_damage_study_is_its_own_and_its_recovery_family_spans_measures_and_opponents():
+    assert plan.study_of("window", (6,)).name == "window"  # no leg fails mid-run
+    damage = plan.study_of("window", (6,), damage="1@600")
+    assert damage.name == "damage" and damage.claims == ("recovery",)
+    assert damage.family_size("recovery") == 2 * 3  # two measures x coev, centralized, CMA-ES
+    # ten seeds: the best of six comparisons passes Holm from A12 0.85 on
+    assert power.smallest_a12(10, 10, damage.family_size("recovery"))[0] == pytest.approx(0.85)
+    words = plan.CLAIMS["recovery"].words
+    assert words.verdict(+1, 0.01, "coev") == "decentralized recovers faster"
+    assert words.verdict(-1, 0.01, "coev") == "coev recovers faster"
+    assert words.verdict(+1, 0.2, "coev") == plan.UNDECIDED

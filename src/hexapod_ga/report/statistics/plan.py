@@ -37,6 +37,7 @@ CHECKPOINT = "checkpoint"
 OPPONENT = "opponent"
 LEG_COUNT = "leg count"
 ROBUSTNESS_TEST = "robustness test"
+RECOVERY_MEASURE = "recovery measure"
 
 
 @dataclass(frozen=True)
@@ -147,9 +148,23 @@ LEGS_TREND = Claim(
     separate=(),
     words=Words("grows", "shrinks"),
 )
+RECOVERY = Claim(
+    key="recovery",
+    paper="inherently more resilient to disruptions, and adaptive",
+    measure="after a leg fails mid-run: the evaluations until the best so far regains 90 % of "
+    "the fitness before the damage (runs that never do ranked above every run that does: one "
+    "common censoring point), and the fraction of that fitness the best so far holds 900 "
+    "evaluations after the damage",
+    test=MANN_WHITNEY,
+    family=(RECOVERY_MEASURE, OPPONENT),
+    separate=(),
+    words=Words("{a} recovers faster", "{b} recovers faster"),
+)
 CLAIMS = {
-    c.key: c for c in (FINAL, EARLY, VARIANCE, ROBUSTNESS, BUDGET_TREND, LEGS_FINAL, LEGS_TREND)
+    c.key: c
+    for c in (FINAL, EARLY, VARIANCE, ROBUSTNESS, BUDGET_TREND, LEGS_FINAL, LEGS_TREND, RECOVERY)
 }
+RECOVERY_MEASURES = 2  # evaluations to 90 %, the fraction held 900 evaluations after
 # what any sweep's findings test, planned or not (the demo's, a new scale's)
 DEFAULT_CLAIMS = ("final", "early", "variance", "robustness")
 
@@ -188,6 +203,8 @@ class Study:
         common: the common evaluation count (of the six-legged robot).
         claims: the keys of :data:`CLAIMS` it tests.
         shares: the runs it shares with an earlier study.
+        damage: the leg that fails mid-run and when (``"1@600"``: leg 1 at evaluation 600),
+            or None for a study whose legs do not fail while it runs.
     """
 
     name: str
@@ -201,6 +218,7 @@ class Study:
     common: int
     claims: tuple[str, ...]
     shares: tuple[SharedRuns, ...] = ()
+    damage: str | None = None
 
     def shared_runs_sentences(self) -> list[str]:
         """A sentence for each :class:`SharedRuns`, naming the runs and whose they are."""
@@ -226,6 +244,7 @@ class Study:
             OPPONENT: len(self.opponents),
             LEG_COUNT: len(self.legs),
             ROBUSTNESS_TEST: ROBUSTNESS_TESTS,
+            RECOVERY_MEASURE: RECOVERY_MEASURES,
         }
         size = 1
         for axis in CLAIMS[key].family:
@@ -297,14 +316,28 @@ STUDIES = (
             ),
         ),
     ),
+    Study(
+        name="damage",
+        scale="window",
+        legs=(6,),
+        fitness="walking",
+        seeds=10,
+        conditions=("none",),
+        opponents=(*_THREE, "cmaes"),
+        checkpoints=None,
+        common=1500,
+        claims=("recovery",),
+        damage="1@600",
+    ),
 )
 
 
-def study_of(scale: str, legs: tuple[int, ...]) -> Study | None:
+def study_of(scale: str, legs: tuple[int, ...], damage: str | None = None) -> Study | None:
     """The planned study whose runs are of ``scale`` at the leg counts ``legs`` (all the leg
-    counts reported together), or None (the demo, a new scale)."""
+    counts reported together) with ``damage`` (None: no leg fails mid-run), or None (the demo,
+    a new scale)."""
     for study in STUDIES:
-        if study.scale == scale and study.legs == tuple(sorted(legs)):
+        if (study.scale, study.legs, study.damage) == (scale, tuple(sorted(legs)), damage):
             return study
     return None
 
