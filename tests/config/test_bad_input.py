@@ -126,7 +126,7 @@ AGGREGATE = [
 ]
 ROBUSTNESS_SUMMARY = ["--engine=pybullet", "--scale=smoke", "--summary-out", "r.parquet", "r.json"]
 DAMAGED = (
-    "{cut}/manifest.json is damaged (not valid JSON, cut short or overwritten: {damage}); "
+    "{cut}/manifest.json is unreadable (not valid JSON, cut short or overwritten: {damage}); "
     "restore it from a backup, or remove the run folder and run the run again"
 )
 # (program, argv, the line after "PROGRAM: error: "); {complete}, {half}, {cut} and {empty}
@@ -154,10 +154,10 @@ BAD_INPUTS = [
     ("hexapod_ga", ["~seed"], "~seed= is not allowed: a key of the run's configuration cannot be removed"),
     ("hexapod_ga", ["seed=[1,"], "seed=[1, is not allowed: KEY=VALUE in Hydra's syntax (no viable alternative at input '[1,')"),
     ("hexapod_ga", ["scale=smoke", "out={complete}"], "out={complete} is not allowed: it holds a complete run (manifest.json) of another configuration (strategy.name is coev there, decentralized here); choose another out= or remove the folder"),
-    ("hexapod_ga", ["scale=smoke", "seed=4", "out={half}"], "out={half} is not allowed: it holds a run in progress (checkpoint.pkl) of another configuration (seed is 0 there, 4 here); choose another out= or remove the folder"),
+    ("hexapod_ga", ["scale=smoke", "seed=4", "out={half}"], "out={half} is not allowed: it holds a run in progress (checkpoint.npz) of another configuration (seed is 0 there, 4 here); choose another out= or remove the folder"),
     ("hexapod_ga", ["scale=smoke", "out={cut}"], "out={cut} is not allowed: " + DAMAGED),
-    ("hexapod_ga", ["scale=smoke", "out={cut_journal}"], "out={cut_journal} is not allowed: {cut_journal}/evaluations.journal is damaged (cut short: 10 whole records where checkpoint.pkl counts 50); remove it and checkpoint.pkl to start the run again"),
-    ("hexapod_ga", ["-m", "scale=smoke", "seed=0,4", "out={half}"], "out={half} is not allowed: it holds a run in progress (checkpoint.pkl) of another configuration (seed is 0 there, 4 here); choose another out= or remove the folder"),
+    ("hexapod_ga", ["scale=smoke", "out={cut_journal}"], "out={cut_journal} is not allowed: {cut_journal}/evaluations.journal is unreadable (cut short: 10 whole records where checkpoint.npz counts 50); remove it and checkpoint.npz to start the run again"),
+    ("hexapod_ga", ["-m", "scale=smoke", "seed=0,4", "out={half}"], "out={half} is not allowed: it holds a run in progress (checkpoint.npz) of another configuration (seed is 0 there, 4 here); choose another out= or remove the folder"),
     ("hexapod_ga", ["-m", "scale=smoke", "seed=7,8", "out={empty}/sweep"], "out={empty}/sweep is not allowed: one folder for each run of the sweep, not for 2 (scale=smoke seed=7 out={empty}/sweep; scale=smoke seed=8 out={empty}/sweep); the default out= gives each its own"),
     ("hexapod_ga.replay", [], "RUN_DIR= is not allowed: a complete run folder (required)"),
     ("hexapod_ga.replay", ["{empty}"], "RUN_DIR={empty} is not allowed: a complete run folder (it has no manifest.json)"),
@@ -170,7 +170,7 @@ BAD_INPUTS = [
     ("hexapod_ga.demo", ["--seed", "x"], "--seed=x is not allowed: an integer >= 0"),
     ("hexapod_ga.demo", ["--random"], "--random= is not allowed: an integer >= 1 (expected one argument)"),
     ("hexapod_ga.report.aggregate", [*AGGREGATE, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
-    ("hexapod_ga.report.aggregate", [*AGGREGATE, "{complete}"], "RUN_DIR={complete} is not allowed: {complete}/evaluations.parquet is damaged (not a Parquet table hexapod_ga wrote (Parquet file size is 17 bytes, smaller than the size reported by footer's (543517794bytes))); restore it from a backup"),
+    ("hexapod_ga.report.aggregate", [*AGGREGATE, "{complete}"], "RUN_DIR={complete} is not allowed: {complete}/evaluations.parquet is unreadable (not a Parquet table hexapod_ga wrote (Parquet file size is 17 bytes, smaller than the size reported by footer's (543517794bytes))); restore it from a backup"),
     ("hexapod_ga.report.robustness_summary", [*ROBUSTNESS_SUMMARY, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
     ("benchmarks/throughput.py", ["--repeats", "0"], "--repeats=0 is not allowed: an integer >= 1"),
     ("benchmarks/throughput.py", ["--window", "0.01"], "--window=0.01 is not allowed: a number of seconds >= one control step (0.032)"),
@@ -245,7 +245,7 @@ def test_a_cut_manifest_is_named_with_what_to_do_at_every_command_that_reads_it(
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert f"{cut}/manifest.json is damaged" in err and "restore it from a backup" in err
+    assert f"{cut}/manifest.json is unreadable" in err and "restore it from a backup" in err
 
 
 # one row of each command, started as a user starts it: what a process prints outside Python's

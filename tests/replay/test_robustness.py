@@ -307,7 +307,7 @@ def _bad(tmp_path: Path, case: str) -> Path:
         ("missing", "no such folder"),
         ("no best", "it has no best.json"),
         ("running", "its manifest's status is 'running', not 'complete'"),
-        ("bad genome", "its manifest or best.json cannot be read (genome has shape (1, 1)"),
+        ("bad genome", "{folder}/best.json is unreadable (genome[0] is [0.0], not a list of 3)"),
     ],
 )
 def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, case, reason):
@@ -318,7 +318,7 @@ def test_bad_input_is_one_line_naming_the_folder_and_exit_2(tmp_path, capsys, ca
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "Traceback" not in err
     assert err.startswith(f"hexapod_ga.robustness: error: RUN_DIR={folder} ")
-    assert f"is not allowed: a complete run folder ({reason}" in err
+    assert f"is not allowed: a complete run folder ({reason.format(folder=folder)}" in err
     assert not (folder / layout.ROBUSTNESS).exists()
 
 

@@ -13,7 +13,7 @@ from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.config import choices
 from hexapod_ga.report import aggregate
-from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder import atomic, layout, tables
 
 
 def test_curves_hold_one_row_per_run_and_effective_generation(summary):
@@ -60,13 +60,13 @@ def test_finals_name_each_run_folder_and_meta_lists_every_run(summary, sweep):
 
 def test_aggregation_reads_each_log_once_and_only_the_columns_it_needs(sweep, monkeypatch):
     reads: list[tuple[str, tuple[str, ...]]] = []
-    real_read = pd.read_parquet
+    real_read = tables.read_table  # every table of a run folder is read through it
 
-    def recording_read(path, columns=None, **kw):
+    def recording_read(path, table, columns=None):
         reads.append((Path(path).name, tuple(columns or ())))
-        return real_read(path, columns=columns, **kw)
+        return real_read(path, table, columns)
 
-    monkeypatch.setattr(aggregate.pd, "read_parquet", recording_read)
+    monkeypatch.setattr(tables, "read_table", recording_read)
     aggregate.aggregate(sweep, SCALE)
     evaluations = [cols for name, cols in reads if name == layout.EVALUATIONS]
     generations = [cols for name, cols in reads if name == layout.GENERATIONS]

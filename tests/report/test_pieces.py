@@ -16,6 +16,7 @@ import json
 import shutil
 from pathlib import Path
 
+import pandas as pd
 import pytest
 from support.workflow import SMOKE_PIPELINE
 from support.workflow import snakemake as run_snakemake
@@ -159,14 +160,38 @@ def test_overlapping_pieces_are_refused_by_the_sweep_in_one_line(joined, tmp_pat
     assert "both hold the run decentralized, ablate 2, seed 0" in line
 
 
+def without_strategy(piece: Path, destination: Path, strategy: str) -> Path:
+    """A copy of a piece whose summaries of the setting hold no run of ``strategy``: as if its
+    runs were never made (its tables and its listings agree)."""
+    tampered(piece, destination, lambda meta: meta.update(runs=drop(meta["runs"], strategy)))
+    summary = destination / "data/summary" / SETTING
+    for name in ("curves.parquet", "finals.parquet", "gait_runs.parquet", "robustness.parquet"):
+        frame = pd.read_parquet(summary / name)
+        frame[frame["strategy"] != strategy].to_parquet(summary / name, index=False)
+    contacts = pd.read_parquet(summary / "contacts.parquet")
+    kept = ~contacts["run"].str.contains(f"_{strategy}_ablate-")
+    contacts[kept].to_parquet(summary / "contacts.parquet", index=False)
+    return destination
+
+
+def drop(runs: list[dict], strategy: str) -> list[dict]:
+    return [run for run in runs if run["strategy"] != strategy]
+
+
 def test_a_missing_piece_is_refused_as_no_whole_sweep(joined, tmp_path):
     made, _ = joined
-
-    def drop_a_run(meta):
-        meta["runs"] = [r for r in meta["runs"] if r["strategy"] != "coev"]
-
-    partial = tampered(made[1], tmp_path / "partial", drop_a_run)
+    partial = without_strategy(made[1], tmp_path / "partial", "coev")
     assert "do not make a whole sweep" in join_error([made[0], partial])
+
+
+def test_a_piece_whose_listing_and_tables_differ_is_refused_naming_the_file(joined, tmp_path):
+    made, _ = joined
+    unlisted = lambda meta: meta.update(runs=drop(meta["runs"], "coev"))  # noqa: E731
+    summary = tampered(made[1], tmp_path / "listed", unlisted) / "data/summary" / SETTING
+    with pytest.raises(pieces.JoinError) as refusal:
+        pieces.read_piece(summary, with_robustness=True)
+    said = f"{summary}/curves.parquet is unreadable (it and meta.json do not hold the same runs"
+    assert str(refusal.value).startswith(said)
 
 
 def test_the_join_command_refuses_in_one_line_with_exit_2(joined, tmp_path, capsys):

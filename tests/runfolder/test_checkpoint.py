@@ -173,7 +173,7 @@ def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(tmp_path, dam
         read_checkpoint(path, Allowed())
     message = str(caught.value)
     assert caught.value.path == path
-    assert message.startswith(f"{path} is damaged (") and problem in message, message
+    assert message.startswith(f"{path} is unreadable (") and problem in message, message
     assert message.endswith(REMEDY)
 
 
@@ -189,7 +189,7 @@ def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(tmp_path, dam
 def test_counters_that_are_no_counters_are_refused(tmp_path, run, problem):
     path = tmp_path / layout.CHECKPOINT
     write_checkpoint(path, CONFIG, run, None, NOTHING)
-    with pytest.raises(atomic.DamagedRunFile, match="damaged") as caught:
+    with pytest.raises(atomic.DamagedRunFile, match="unreadable") as caught:
         read_checkpoint(path)
     assert problem in str(caught.value)
 

@@ -134,7 +134,7 @@ def test_a_damaged_file_gets_one_line_exit_2_and_nothing_written(
     lines = error_lines(out.stderr)
     assert len(lines) == 1, out.stderr
     assert lines[0].startswith(
-        f"hexapod_ga: error: out=run is not allowed: run/{name} is damaged ("
+        f"hexapod_ga: error: out=run is not allowed: run/{name} is unreadable ("
     )
     assert problem in lines[0] and remedy in lines[0]
     assert "Traceback" not in out.stderr
@@ -153,7 +153,7 @@ def test_a_checkpoint_of_the_pickle_format_is_named_never_loaded_exit_2(tmp_path
     assert out.returncode == 2
     assert error_lines(out.stderr) == [
         f"hexapod_ga: error: out=old is not allowed: {Path('old') / layout.OLD_CHECKPOINT} is "
-        "damaged (a checkpoint of a version before 0.2, a pickle, which this version never "
+        "unreadable (a checkpoint of a version before 0.2, a pickle, which this version never "
         "loads); finish the run with the version that made it (its manifest's git.commit), or "
         f"remove {layout.OLD_CHECKPOINT} and {layout.JOURNAL} to start the run again"
     ]

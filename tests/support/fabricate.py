@@ -177,6 +177,7 @@ def manifest(
         "git": {"commit": "0" * 40, "dirty": False},
         "environment_lock_sha256": None,
         "started": stamp,
+        "resumed": [],
         "finished": stamp if status == "complete" else None,
     }
 

@@ -2,8 +2,11 @@
 ``manifest.json``), the best genome and its fitness (``best.json``).
 
 The replay and the robustness tests read a run through :func:`read_run`, before they simulate or
-write anything; a folder that is not a complete run, or whose manifest or best gait is damaged,
-raises ``RunFolderError`` saying why (the command names the folder and exits with code 2).
+write anything; a folder that is not a complete run (its status, read first), or whose manifest
+or best gait is not what hexapod_ga wrote (``hexapod_ga.runfolder.schemas``: what each may hold),
+or whose manifest's configuration is not one a run may have (``check_run_config``), raises
+``RunFolderError`` saying why (the command names the folder and exits with code 2); so does a
+folder in the place of a file the command writes (:func:`check_outputs`).
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ from hexapod_ga.evaluate.gait_evaluator import (
     validate_genome,
 )
 from hexapod_ga.evolve.compose import run_config_from_dict
-from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.evolve.run_checks import check_run_config
+from hexapod_ga.runfolder import atomic, contents, layout, schemas, tables
 from hexapod_ga.runfolder.occupancy import read_manifest
 
 if TYPE_CHECKING:
@@ -49,24 +53,54 @@ def read_run(run_dir: Path | str) -> FinishedRun:
     if not run_dir.is_dir():
         raise RunFolderError("no such folder")
     for name in (layout.MANIFEST, layout.BEST):
-        if not (run_dir / name).is_file():
+        if not ((run_dir / name).exists() or (run_dir / name).is_symlink()):
             raise RunFolderError(f"it has no {name}")
     try:
-        manifest = read_manifest(run_dir)
-        best = atomic.read_json(run_dir / layout.BEST)
+        # its status first: a run in progress is named as one, whatever else it holds yet
+        manifest = read_manifest(run_dir, schemas.STATUS)
+        if manifest["status"] != "complete":
+            raise RunFolderError(f"its manifest's status is {manifest['status']!r}, not 'complete'")
+        contents.hold(run_dir / layout.MANIFEST, manifest, schemas.RESULTS_MANIFEST)
+        best = contents.read_json(run_dir / layout.BEST, schemas.BEST)
+        cfg = _config(run_dir / layout.MANIFEST, manifest["config"])
+        settings = evaluation_settings(cfg)
+        try:
+            genome = validate_genome(np.asarray(best["genome"], dtype=float), settings.mantis)
+        except ValueError as exc:
+            raise atomic.DamagedRunFile(run_dir / layout.BEST, _first_line(exc)) from None
     except atomic.DamagedRunFile as exc:
         raise RunFolderError(str(exc)) from None
-    if manifest.get("status") != "complete":
-        raise RunFolderError(f"its manifest's status is {manifest.get('status')!r}, not 'complete'")
+    return FinishedRun(cfg, settings, genome, float(best["fitness"]))
+
+
+def _config(path: Path, resolved: dict) -> RunConfig:
+    """The run's typed config from its manifest's; ``DamagedRunFile`` if no run has it."""
     try:
-        cfg = run_config_from_dict(manifest["config"])
-        settings = evaluation_settings(cfg)
-        genome = validate_genome(np.asarray(best["genome"], dtype=float), settings.mantis)
-        own_fitness = float(best["fitness"])
-    except Exception as exc:  # a manifest or best.json this code cannot read: say what
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise RunFolderError(f"its manifest or best.json cannot be read ({first})") from None
-    return FinishedRun(cfg, settings, genome, own_fitness)
+        cfg = run_config_from_dict(resolved)
+        check_run_config(cfg)
+    except Exception as exc:  # any of OmegaConf's or the checks' refusals: say which
+        raise atomic.DamagedRunFile(
+            path, f"its config is not a run's: {_first_line(exc)}"
+        ) from None
+    return cfg
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0][:200] if text else type(exc).__name__
+
+
+def check_outputs(run_dir: Path | str, names: tuple[str, ...]) -> None:
+    """RunFolderError if a folder (or anything but a file or a link, which an atomic write
+    replaces) stands where the command writes one of ``names``."""
+    for name in names:
+        path = Path(run_dir) / name
+        if path.is_symlink():
+            continue
+        try:
+            contents.check_file(path, "remove it: the command writes this file itself")
+        except atomic.DamagedRunFile as exc:
+            raise RunFolderError(str(exc)) from None
 
 
 def refusal(run_dir: Path | str, error: RunFolderError) -> UsageError:
@@ -75,9 +109,11 @@ def refusal(run_dir: Path | str, error: RunFolderError) -> UsageError:
 
 
 def read_generations(run_dir: Path | str) -> pd.DataFrame | None:
-    """The run's ``generations.parquet`` (None if it has none); RunFolderError if damaged."""
+    """The run's ``generations.parquet`` (None if it has none); RunFolderError if it is not
+    what hexapod_ga wrote."""
     path = Path(run_dir) / layout.GENERATIONS
     try:
-        return atomic.read_parquet(path) if path.is_file() else None
+        exists = path.exists() or path.is_symlink()
+        return tables.read_table(path, schemas.GENERATIONS) if exists else None
     except atomic.DamagedRunFile as exc:
         raise RunFolderError(str(exc)) from None

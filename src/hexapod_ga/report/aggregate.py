@@ -39,6 +39,7 @@ from hexapod_ga.config.choices import LEG_COUNTS
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, SIX_LEGS, Engine, FitnessName
 from hexapod_ga.config.usage import refuse
 from hexapod_ga.report import labels, run_order, shared_config
+from hexapod_ga.runfolder import contents, schemas, tables
 
 KEYS = run_order.KEYS
 PROGRAM = "hexapod_ga.report.aggregate"
@@ -49,6 +50,8 @@ CURVE_COLUMNS = [
     "fitness_max",
     "best_so_far",
 ]
+FINAL_COLUMNS = ["evaluation", "fitness"]
+GENERATIONS, EVALUATIONS = records.GENERATIONS, records.EVALUATIONS
 # The settings all runs of one scale must share for their numbers to be comparable.
 SHARED_SETTINGS = {
     "engine": ("sim", "engine"),
@@ -118,7 +121,7 @@ def open_run(path: Path) -> RunFolder:
     manifest_path = path / records.MANIFEST
     if not manifest_path.exists():
         raise AggregationError(f"{path}: no {records.MANIFEST}; is this a run folder?")
-    manifest = records.read_json(manifest_path)
+    manifest = records.read_manifest(path, schemas.RESULTS_MANIFEST)
     evaluations_path = path / records.EVALUATIONS
     n = records.parquet_rows(evaluations_path) if evaluations_path.exists() else 0
     return RunFolder(path=path, manifest=manifest, evaluations=n)
@@ -238,12 +241,10 @@ def aggregate(
 
     curves, finals = [], []
     for run in runs:
-        generations = records.read_parquet(run.path / records.GENERATIONS, CURVE_COLUMNS)
-        evaluations = records.read_parquet(
-            run.path / records.EVALUATIONS, ["evaluation", "fitness"]
-        )
+        generations = tables.read_table(run.path / GENERATIONS, schemas.GENERATIONS, CURVE_COLUMNS)
+        evaluations = tables.read_table(run.path / EVALUATIONS, schemas.EVALUATIONS, FINAL_COLUMNS)
         curve, final = summarise_run(run.key, generations, evaluations, common)
-        best = records.read_json(run.path / records.BEST)
+        best = contents.read_json(run.path / records.BEST, schemas.BEST)
         if not math.isclose(float(best["fitness"]), final["best_fitness"], rel_tol=1e-9):
             raise AggregationError(
                 f"{run.path}: best.json says {best['fitness']} but the best evaluation scored "
@@ -284,9 +285,8 @@ def summary_of(
         runs: every run's record (:func:`_run_record`), in any order.
     """
     curves_frame = run_order.canonical_order(curves, ["effective_generation"])
-    finals_frame = run_order.canonical_order(finals, []).astype(
-        {"seed": "int64", "evaluations": "int64"}
-    )
+    finals_frame = run_order.canonical_order(finals, [])
+    finals_frame = finals_frame.astype({"seed": "int64", "evaluations": "int64"})
     common = min(int(run["evaluations"]) for run in runs)
     strategies = labels.ordered(finals_frame["strategy"], labels.STRATEGIES)
     meta = {
@@ -371,12 +371,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.aggregate", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument(
-        "--engine", required=True, choices=labels.ENGINES, help="the runs' physics engine"
-    )
-    parser.add_argument(
-        "--fitness", required=True, choices=labels.FITNESSES, help="the runs' fitness"
-    )
+    for name, choices in (("engine", labels.ENGINES), ("fitness", labels.FITNESSES)):
+        parser.add_argument(f"--{name}", required=True, choices=choices, help=f"the runs' {name}")
     parser.add_argument("--scale", required=True, help="smoke, demo, study or paper")
     parser.add_argument(
         "--legs", type=int, default=SIX_LEGS, choices=LEG_COUNTS, help="the runs' robot.legs"
@@ -393,11 +389,10 @@ def main(argv: Sequence[str] | None = None) -> None:
     except records.DamagedRunFile as error:  # a run folder's file: one line, exit 2
         refuse(PROGRAM, error.as_usage())
     write_summary(summary, args.curves, args.finals, args.meta)
+    common = summary.meta["common_evaluations"]
     print(
         f"aggregated {len(summary.finals)} runs of engine {args.engine}, fitness {args.fitness}, "
-        f"scale {args.scale}: "
-        "common evaluation count "
-        f"{summary.meta['common_evaluations']}"
+        f"scale {args.scale}: common evaluation count {common}"
     )
 
 

@@ -8,9 +8,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from hexapod_ga.report import labels, run_order
+from hexapod_ga.report import labels, run_order, summary_contents
 from hexapod_ga.report.footfalls import FITNESS_NAME, footfall_stem
-from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder import atomic, layout, schemas, tables
+from hexapod_ga.runfolder.occupancy import read_manifest
 
 # What `python -m hexapod_ga.replay` writes in each run folder
 GAIT, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
@@ -27,11 +28,11 @@ def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, p
     contacts: dict[str, pd.DataFrame] = {}
     for run_dir in map(Path, run_dirs):
         for name in (GAIT, CONTACTS):
-            if not (run_dir / name).is_file():
+            if not ((run_dir / name).exists() or (run_dir / name).is_symlink()):
                 raise FileNotFoundError(
                     f"{run_dir / name} is missing: run `python -m hexapod_ga.replay {run_dir}`"
                 )
-        row = _with_engine(atomic.read_parquet(run_dir / GAIT))
+        row = _with_engine(tables.read_table(run_dir / GAIT, schemas.GAIT))
         if FITNESS_NAME not in row:
             row.insert(1, FITNESS_NAME, _fitness_of_run(run_dir))
         row["run_dir"] = str(run_dir)
@@ -40,7 +41,7 @@ def read_runs(run_dirs: Sequence[Path | str]) -> tuple[pd.DataFrame, dict[str, p
             same = next(str(r.loc[0, "run_dir"]) for r in rows if footfall_stem(r.iloc[0]) == stem)
             raise ValueError(f"{run_dir} and {same} are the same run ({stem})")
         rows.append(row)
-        contacts[stem] = atomic.read_parquet(run_dir / CONTACTS)
+        contacts[stem] = tables.read_table(run_dir / CONTACTS, schemas.CONTACTS)
     if not rows:
         raise ValueError("no run folders given")
     frame = pd.concat(rows, ignore_index=True)
@@ -56,11 +57,11 @@ def _with_engine(frame: pd.DataFrame) -> pd.DataFrame:
 
 def _fitness_of_run(run_dir: Path) -> str:
     """The run's fitness name, from its manifest's resolved config (the paper's if it has none)."""
-    manifest = run_dir / layout.MANIFEST
-    if not manifest.is_file():
+    manifest = read_manifest(run_dir, schemas.FITNESS_OF_RUN)  # what it reads of it
+    if manifest is None:
         return DEFAULT_FITNESS
-    fitness = atomic.read_json(manifest).get("config", {}).get("fitness", {})
-    return str(fitness.get("name", DEFAULT_FITNESS))
+    fitness = manifest["config"].get("fitness") or {}
+    return str(fitness.get("name") or DEFAULT_FITNESS)
 
 
 def write_summary(
@@ -87,11 +88,11 @@ def read_summary(
     gaits_path: Path | str, contacts_path: Path | str
 ) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
     """What ``write_summary`` wrote, as ``read_runs`` returns it."""
-    frame = _with_engine(pd.read_parquet(gaits_path))
+    frame = _with_engine(tables.read_table(gaits_path, summary_contents.GAIT_RUNS))
     if FITNESS_NAME not in frame:  # a summary from before the fitness group: the paper's
         frame.insert(1, FITNESS_NAME, DEFAULT_FITNESS)
     frame["ablate"] = frame["ablate"].astype(str)
-    long = pd.read_parquet(contacts_path)
+    long = tables.read_table(contacts_path, summary_contents.CONTACTS)
     contacts = {
         stem: table.drop(columns="run").reset_index(drop=True)
         for stem, table in long.groupby("run", sort=False)

@@ -29,7 +29,6 @@ Command line (what the Snakemake rule ``join`` calls), one folder per piece, eac
 from __future__ import annotations
 
 import argparse
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,9 +43,10 @@ from hexapod_ga.report import (
     robustness_summary,
     run_order,
     shared_config,
+    summary_contents,
 )
 from hexapod_ga.report.summary_layout import SUMMARY_FILES
-from hexapod_ga.runfolder import atomic
+from hexapod_ga.runfolder import atomic, contents, tables
 
 ROBUSTNESS_PARTS = ("robustness_runs", "robustness_meta")
 # meta.json's keys every piece of a sweep must share.
@@ -77,32 +77,68 @@ def read_piece(folder: Path, with_robustness: bool) -> Piece:
     if not with_robustness:
         parts = [name for name in parts if name not in ROBUSTNESS_PARTS]
     for name in parts:
-        if not (folder / SUMMARY_FILES[name]).is_file():
+        place = folder / SUMMARY_FILES[name]
+        if not (place.exists() or place.is_symlink()):  # a folder or a link there: broken
             raise JoinError(
-                f"{folder / SUMMARY_FILES[name]} is missing: make the piece's summaries with "
+                f"{place} is missing: make the piece's summaries with "
                 "`snakemake ... -- summaries` in its folder"
             )
     path = {name: folder / SUMMARY_FILES[name] for name in parts}
     try:
         gaits, contacts = gait_runs.read_summary(path["gaits_runs"], path["gaits_contacts"])
-        return Piece(
+        piece = Piece(
             folder=folder,
-            curves=pd.read_parquet(path["curves"]),
-            finals=pd.read_parquet(path["finals"]),
-            meta=atomic.read_json(path["meta"]),
+            curves=tables.read_table(path["curves"], summary_contents.CURVES),
+            finals=tables.read_table(path["finals"], summary_contents.FINALS),
+            meta=contents.read_json(path["meta"], summary_contents.META, summary_contents.REMAKE),
             gait_runs=gaits,
             contacts=contacts,
             robustness=(
                 (
-                    pd.read_parquet(path["robustness_runs"]),
-                    atomic.read_json(path["robustness_meta"]),
+                    tables.read_table(path["robustness_runs"], summary_contents.ROBUSTNESS),
+                    contents.read_json(
+                        path["robustness_meta"],
+                        summary_contents.ROBUSTNESS_META,
+                        summary_contents.REMAKE,
+                    ),
                 )
                 if with_robustness
                 else None
             ),
         )
-    except (OSError, ValueError, json.JSONDecodeError) as error:
+        check_runs_listed(piece, path)
+    except atomic.DamagedRunFile as error:  # one line: the file, what is wrong, what to do
+        raise JoinError(str(error)) from None
+    except (OSError, ValueError) as error:
         raise JoinError(f"{folder}: a summary file cannot be read ({error})") from error
+    return piece
+
+
+def check_runs_listed(piece: Piece, path: dict[str, Path]) -> None:
+    """``DamagedRunFile`` unless every table of the piece holds the runs its ``meta.json`` lists
+    (the robustness rows: those its ``robustness.json`` lists), each once in finals."""
+    listed = {_run_key(run)[2:] for run in piece.meta["runs"]}
+    frames = [("curves", piece.curves), ("finals", piece.finals), ("gaits_runs", piece.gait_runs)]
+    if piece.robustness is not None:
+        tested = {_run_key(run)[2:] for run in piece.robustness[1]["runs"]}
+        if tested != listed:
+            raise _unlisted(path["robustness_meta"], sorted(tested ^ listed)[0], "meta.json")
+        frames.append(("robustness_runs", piece.robustness[0]))
+    for name, frame in frames:
+        runs = zip(frame["strategy"], frame["ablate"].astype(str), frame["seed"], strict=True)
+        held = {(strategy, ablate, int(seed)) for strategy, ablate, seed in runs}
+        if held != listed:
+            raise _unlisted(path[name], sorted(held ^ listed)[0], SUMMARY_FILES["meta"])
+    if len(piece.finals) != len(listed):
+        raise atomic.DamagedRunFile(path["finals"], "it holds a run twice", summary_contents.REMAKE)
+
+
+def _unlisted(path: Path, run: tuple, listing: str) -> atomic.DamagedRunFile:
+    return atomic.DamagedRunFile(
+        path,
+        f"it and {listing} do not hold the same runs ({_run_text(('', '', *run))})",
+        summary_contents.REMAKE,
+    )
 
 
 def check_pieces(pieces: Sequence[Piece]) -> None:

@@ -58,7 +58,7 @@ from hexapod_ga.config.usage import refuse
 from hexapod_ga.replay import robustness_tests
 from hexapod_ga.report import aggregate, labels, output, run_order, stats
 from hexapod_ga.report.table import COMPARED, add_comparison_columns
-from hexapod_ga.runfolder import atomic, layout
+from hexapod_ga.runfolder import atomic, layout, schemas, tables
 
 # a run in robustness.parquet: its identity but the scale (one summary is of one scale)
 RUN_KEYS = [column for column in layout.IDENTITY_COLUMNS if column != "scale"]
@@ -86,22 +86,25 @@ def summarise(
 
     Raises:
         aggregate.AggregationError: a run is incomplete, untested, or disagrees with the others
-            on a shared setting (``aggregate.check_runs``), or its tests name another run.
+            on a shared setting (``aggregate.check_runs``).
+        atomic.DamagedRunFile: a run's file is unreadable, or its tests name another run.
     """
     runs = [aggregate.open_run(Path(p)) for p in run_dirs]
     shared = aggregate.check_runs(runs, scale, engine, fitness, legs)
     frames = []
     for run in run_order.sorted_runs(runs):
         path = run.path / layout.ROBUSTNESS
-        if not path.is_file():
+        if not (path.exists() or path.is_symlink()):
             raise aggregate.AggregationError(
                 f"{path} is missing: run `python -m hexapod_ga.robustness {run.path}`"
             )
-        frame = atomic.read_parquet(path)
+        frame = tables.read_table(path, schemas.ROBUSTNESS)
         keys = set(zip(*(frame[k] for k in RUN_KEYS), strict=True))
         if keys != {run.key}:
-            raise aggregate.AggregationError(
-                f"{path} holds the tests of {sorted(keys)}, not of its run {run.key}"
+            raise atomic.DamagedRunFile(
+                path,
+                f"it holds the tests of {sorted(keys)}, not of its run {run.key}",
+                schemas.ROBUSTNESS_AGAIN,
             )
         frames.append(frame)
     return summary_of(

@@ -11,9 +11,9 @@ from hexapod_ga.report.run_order import sorted_runs
 
 # The config keys that name a run within its sweep (the strategy's settings are shared by that
 # strategy's runs only), and those that do not decide its numbers (workers: a run is
-# bit-identical whatever their number).
+# bit-identical whatever their number; viewer: watched live or not).
 RUN_IDENTITY_KEYS = ("strategy", "ablate", "seed", "out")
-NOT_RESULT_KEYS = ("workers", "progress", "reuse")
+NOT_RESULT_KEYS = ("workers", "progress", "reuse", "viewer")
 
 
 class ConfigMismatch(ValueError):

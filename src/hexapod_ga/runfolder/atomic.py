@@ -1,14 +1,16 @@
-"""Atomic writes and checked reads of a run folder's files.
+"""Atomic writes of a run folder's files, and ``DamagedRunFile``.
 
 Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
-renamed over the target), so a crash never leaves a half file. A file damaged from outside (cut
+renamed over the target), so a crash never leaves a half file. A file broken from outside (cut
 short, overwritten, not what hexapod_ga wrote) raises ``DamagedRunFile``, which names the file,
-what is wrong and what to do, before anything is read from it into the run.
+what is wrong and what to do, before anything is read from it into the run; the checks of what
+each file may hold are ``hexapod_ga.runfolder.contents``'s and ``.tables``'s.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import tempfile
@@ -29,7 +31,7 @@ if TYPE_CHECKING:
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
-# What to do about a damaged file of a run in progress: the checkpoint and the journal go together
+# What to do about a broken file of a run in progress: the checkpoint and the journal go together
 _START_AGAIN = "remove it and {other} to start the run again"
 REMEDIES = {
     CHECKPOINT: _START_AGAIN.format(other=JOURNAL) + ", or restore it from a backup",
@@ -50,28 +52,69 @@ class DamagedRunFile(ValueError):
     def __init__(self, path: Path, problem: str, remedy: str | None = None) -> None:
         self.path, self.problem = Path(path), problem
         self.remedy = remedy or REMEDIES.get(self.path.name, "restore it from a backup")
-        super().__init__(f"{path} is damaged ({problem}); {self.remedy}")
+        super().__init__(f"{path} is unreadable ({problem}); {self.remedy}")
 
     def as_usage(self, key: str = "RUN_DIR") -> UsageError:
         """The command's one line for it: ``KEY=<run folder> is not allowed: <this>``."""
         return UsageError(key, self.path.parent, str(self))
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` so that readers see the old file or the new one, never half."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+# The errors of a write that the disk or the folder causes, not the run: the disk full (or the
+# user's quota), the file system read-only, the folder not writable
+UNWRITABLE = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM})
+
+
+class RunFolderUnwritable(UsageError):
+    """A file of a run folder that could not be written (:data:`UNWRITABLE`). Nothing
+    half-written stays: an atomic write's temporary file is removed, and a journal record torn
+    by the failed write is past the checkpoint's count, dropped when the run resumes.
+
+    Args:
+        path: the file.
+        error: the write's ``OSError``.
+    """
+
+    def __init__(self, path: Path, error: OSError) -> None:
+        self.path, self.error = Path(path), error
+        super().__init__(
+            "out",
+            self.path.parent,
+            f"a folder that can be written ({self.path.name}: {error.strerror or error}); "
+            "once it can, the same command resumes the run from its last checkpoint",
+        )
+
+
+@contextlib.contextmanager
+def writing(path: Path):
+    """``RunFolderUnwritable`` for a write of ``path`` that fails with an :data:`UNWRITABLE`."""
     try:
-        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual mode
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+        yield
+    except OSError as exc:
+        if exc.errno not in UNWRITABLE:
+            raise
+        raise RunFolderUnwritable(path, exc) from None
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` so that readers see the old file or the new one, never half.
+
+    Raises:
+        RunFolderUnwritable: the disk is full, or the folder cannot be written.
+    """
+    path = Path(path)
+    with writing(path):
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        try:
+            os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual mode
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+            raise
 
 
 def atomic_write_json(path: Path, obj: Any) -> None:
@@ -130,41 +173,29 @@ def check_writable(folder: Path) -> None:
     os.unlink(tmp)
 
 
+# The checked reads live in hexapod_ga.runfolder.contents and .tables (what each file may
+# hold); these are their names of old, for the files no door holds to a shape or table of its own.
 def read_parquet(path: Path, columns: list[str] | None = None) -> pd.DataFrame:
     """A Parquet table of a run folder (its ``columns``, or all); ``DamagedRunFile`` if it is not
-    one (cut short, overwritten, without those columns)."""
-    import pandas as pd  # imported here: the robustness command imports this module, not pandas
+    one (``tables.read_table``: a link or a folder, cut short, overwritten, without those
+    columns)."""
+    from hexapod_ga.runfolder import tables
 
-    try:
-        return pd.read_parquet(path, columns=columns)
-    except (pa.ArrowException, OSError) as exc:
-        raise _not_parquet(path, exc) from None
+    return tables.read_table(path, tables.Table({}), columns)
 
 
 def parquet_rows(path: Path) -> int:
     """The number of rows of a run folder's Parquet table, from its footer; ``DamagedRunFile`` if
     it is not one."""
-    try:
-        return pq.ParquetFile(path).metadata.num_rows
-    except (pa.ArrowException, OSError) as exc:
-        raise _not_parquet(path, exc) from None
+    from hexapod_ga.runfolder import tables
 
-
-def _not_parquet(path: Path, exc: Exception) -> DamagedRunFile:
-    first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-    return DamagedRunFile(path, f"not a Parquet table hexapod_ga wrote ({first})")
+    return tables.parquet_rows(path)
 
 
 def read_json(path: Path) -> Any:
-    """A JSON file of a run folder or a summary; ``DamagedRunFile`` if it is not JSON (cut short,
-    overwritten, not text)."""
-    try:
-        return json.loads(Path(path).read_bytes().decode())
-    except UnicodeDecodeError:
-        raise DamagedRunFile(path, "not text, so not the JSON hexapod_ga wrote") from None
-    except json.JSONDecodeError as exc:
-        raise DamagedRunFile(
-            path,
-            f"not valid JSON, cut short or overwritten: {exc.msg}: line {exc.lineno} column "
-            f"{exc.colno}",
-        ) from None
+    """A JSON file of a run folder or a summary; ``DamagedRunFile`` if it is not the JSON
+    hexapod_ga writes (``contents.read_json``: a link or a folder, cut short, overwritten, not
+    text, NaN or a number past its range)."""
+    from hexapod_ga.runfolder import contents
+
+    return contents.read_json(path)

@@ -2,20 +2,24 @@
 
 The journal is the one file of a run folder that is not written atomically, by design: the
 checkpoint records how many of its records are committed, and a resumed run truncates whatever a
-crash left beyond that, so a torn last record is harmless.
+crash left beyond that, so a torn last record is harmless. Each record ends with the CRC-32 of
+its other bytes (``check``), so that a committed record altered since it was written is named
+on resume, not taken into the run.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import zlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hexapod_ga.config import robot
-from hexapod_ga.runfolder.atomic import DamagedRunFile
+from hexapod_ga.runfolder.atomic import DamagedRunFile, writing
+from hexapod_ga.runfolder.contents import check_file
 from hexapod_ga.runfolder.layout import CHECKPOINT
 
 if TYPE_CHECKING:
@@ -34,8 +38,17 @@ def journal_dtype(legs: int = robot.SIX_LEGS) -> np.dtype:
             ("ending", "<i1"),  # hexapod_ga.sim.Ending.code
             ("end_step", "<i4"),  # window steps simulated
             ("reused", "?"),  # the fitness of an earlier, bit-identical gait, not simulated
+            ("check", "<u4"),  # CRC-32 of the record's bytes before it (record_checks)
         ]
     )
+
+
+def record_checks(records: np.ndarray) -> np.ndarray:
+    """``(n,)`` uint32: the CRC-32 of each record's bytes before its ``check``."""
+    if not len(records):
+        return np.zeros(0, dtype=np.uint32)
+    raw = np.ascontiguousarray(records).view(np.uint8).reshape(len(records), -1)[:, :-4]
+    return np.fromiter((zlib.crc32(row) for row in raw), dtype=np.uint32, count=len(records))
 
 
 class Journal:
@@ -54,9 +67,11 @@ class Journal:
         """That the journal holds the ``n_records`` the checkpoint counts; reads, writes nothing.
 
         Raises:
-            DamagedRunFile: the journal is missing (with records counted), holds fewer records
-                than ``n_records``, or its first ``n_records`` are not evaluations 0 .. n-1.
+            DamagedRunFile: the journal is missing (with records counted), is not a file (a
+                link, a folder), holds fewer records than ``n_records``, or its first
+                ``n_records`` are not evaluations 0 .. n-1 with their checks and finite fitness.
         """
+        check_file(self.path)
         if not self.path.exists():
             if n_records:
                 raise DamagedRunFile(
@@ -65,6 +80,7 @@ class Journal:
             return
         size = self.path.stat().st_size
         if size < n_records * self.dtype.itemsize:
+            self._refuse_unchecked(n_records)
             raise DamagedRunFile(
                 self.path,
                 f"cut short: {size // self.dtype.itemsize} whole records where {CHECKPOINT} "
@@ -72,8 +88,34 @@ class Journal:
             )
         committed = np.fromfile(self.path, dtype=self.dtype, count=n_records)
         if not np.array_equal(committed["evaluation"], np.arange(n_records)):
+            self._refuse_unchecked(n_records)
             raise DamagedRunFile(
                 self.path, f"its records are not the evaluations 0-{n_records - 1} in order"
+            )
+        altered = np.flatnonzero(record_checks(committed) != committed["check"])
+        if altered.size:
+            raise DamagedRunFile(
+                self.path, f"record {altered[0]} does not match its check: altered since written"
+            )
+        if not np.isfinite(committed["fitness"]).all():
+            row = int(np.flatnonzero(~np.isfinite(committed["fitness"]))[0])
+            raise DamagedRunFile(
+                self.path, f"record {row}'s fitness is {committed['fitness'][row]}, not a number"
+            )
+
+    def _refuse_unchecked(self, n_records: int) -> None:
+        """``DamagedRunFile`` naming the layout of earlier versions (records without their
+        ``check``) if the journal's first ``n_records`` are evaluations 0 .. n-1 in it."""
+        unchecked = np.dtype([(name, self.dtype[name]) for name in self.dtype.names[:-1]])
+        if self.path.stat().st_size < n_records * unchecked.itemsize:
+            return
+        records = np.fromfile(self.path, dtype=unchecked, count=n_records)
+        if np.array_equal(records["evaluation"], np.arange(n_records)):
+            raise DamagedRunFile(
+                self.path,
+                "a journal of a version whose records carried no check",
+                f"finish the run with the version that made it (its manifest's git.commit), or "
+                f"remove it and {CHECKPOINT} to start the run again",
             )
 
     def truncate(self, n_records: int) -> None:
@@ -90,8 +132,16 @@ class Journal:
         os.truncate(self.path, n_records * self.dtype.itemsize)
 
     def append(self, records: np.ndarray) -> None:
-        with open(self.path, "ab") as f:
-            f.write(records.astype(self.dtype, copy=False).tobytes())
+        """Append records (their ``check`` computed here) and flush them to the disk.
+
+        Raises:
+            RunFolderUnwritable: the disk is full, or the folder cannot be written (a record torn
+                by it is past the checkpoint's count: :meth:`truncate` drops it on resume).
+        """
+        records = records.astype(self.dtype, copy=True)
+        records["check"] = record_checks(records)
+        with writing(self.path), open(self.path, "ab") as f:
+            f.write(records.tobytes())
             f.flush()
             os.fsync(f.fileno())
 

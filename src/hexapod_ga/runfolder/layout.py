@@ -16,6 +16,8 @@ file                        what
 ``.hydra/``                 Hydra's record of how the run was composed
 ``robustness.parquet``      the best gait re-simulated under changed conditions, one row per
                             test (``python -m hexapod_ga.robustness``)
+``evolution.rrd``           the run's evolution for the rerun viewer, on request
+                            (``hexapod-ga runs --evolution``)
 =========================  ==================================================================
 
 Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
@@ -51,6 +53,8 @@ GAIT_PARQUET = "gait.parquet"
 CONTACTS = "contacts.parquet"
 # written by `python -m hexapod_ga.robustness` (hexapod_ga.replay.robustness_tests)
 ROBUSTNESS = "robustness.parquet"
+# written on request by `hexapod-ga runs --evolution` (hexapod_ga.tracking.evolution_recording)
+EVOLUTION = "evolution.rrd"
 
 # The folder of a run, fixed by its identity (``RunConfig.out``'s default, the workflow's path);
 # its part below data/runs/ names the run's logs and benchmarks in the workflow

@@ -8,6 +8,7 @@ import logging
 import os
 from pathlib import Path
 
+from hexapod_ga.runfolder.contents import check_file
 from hexapod_ga.runfolder.layout import LOCK
 
 log = logging.getLogger("hexapod_ga")
@@ -50,7 +51,8 @@ class RunFolderLock:
 
     @classmethod
     def hold(cls, run_dir: Path) -> RunFolderLock:
-        """Lock ``run_dir`` (made if missing) for this process, or raise ``RunFolderBusy``."""
+        """Lock ``run_dir`` (made if missing) for this process, or raise ``RunFolderBusy``
+        (``DamagedRunFile`` if ``.lock`` is a link or a folder)."""
         key = Path(run_dir).resolve()
         if key not in cls._held:
             lock = cls(run_dir)
@@ -60,7 +62,9 @@ class RunFolderLock:
 
     def _acquire(self) -> None:
         self.run_dir.mkdir(parents=True, exist_ok=True)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+        check_file(self.path, "remove it: the run writes this file itself")
+        # never through a link, even one made since the check: a lock's pid is written into it
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC | os.O_NOFOLLOW, 0o666)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:

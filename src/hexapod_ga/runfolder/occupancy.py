@@ -3,8 +3,9 @@
 The run command checks a folder with :func:`check_occupancy` before it, or Hydra, writes anything
 in it: a folder holding a run of another configuration (complete, in progress, or stopped before
 its first checkpoint) is refused with one line, and left byte for byte as it was; so is a folder
-whose manifest, checkpoint or journal is damaged. The run loop checks again once it holds the
-folder's lock.
+whose manifest, checkpoint or journal is unreadable, or where a file the run writes in place (its
+lock, its journal, Hydra's record, its log) is a link or a folder. The run loop checks again once
+it holds the folder's lock.
 """
 
 from __future__ import annotations
@@ -15,15 +16,41 @@ from typing import Any
 
 from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.usage import UsageError
-from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
+from hexapod_ga.runfolder import schemas
+from hexapod_ga.runfolder.atomic import DamagedRunFile
 from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
+from hexapod_ga.runfolder.contents import check_arrays, check_file, read_json
 from hexapod_ga.runfolder.journal import Journal
-from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, MANIFEST, RUN_FILES
+from hexapod_ga.runfolder.layout import CHECKPOINT, JOURNAL, LOCK, MANIFEST, RUN_FILES
 
 # Keys of the resolved configuration that do not change a run's numbers: a run may be resumed or
 # asked for again with others (more workers, no progress line, watched live or not, the folder
 # named another way)
 NOT_RESULT_KEYS = ("out", "progress", "workers", "viewer")
+
+
+# What a run writes in place, not atomically: its lock, its journal, Hydra's record and the log
+# (conf/config.yaml: hydra.output_subdir, and the job's name). A link there would be written
+# through, a folder would stop the run midway: either is refused before anything is written.
+HYDRA = ".hydra"
+WRITTEN_IN_PLACE = (
+    LOCK,
+    JOURNAL,
+    *(f"{HYDRA}/{name}.yaml" for name in ("config", "hydra", "overrides")),
+    "evolve.log",
+)
+WRITES_ITSELF = "remove it: the run writes this file itself"
+
+
+def check_places(run_dir: Path) -> None:
+    """``DamagedRunFile`` if a file the run writes in place is a link or a folder, or Hydra's
+    folder is a link or a file."""
+    hydra = Path(run_dir) / HYDRA
+    if hydra.is_symlink() or (hydra.exists() and not hydra.is_dir()):
+        what = "a symbolic link" if hydra.is_symlink() else "a file"
+        raise DamagedRunFile(hydra, f"{what} where Hydra writes its folder", WRITES_ITSELF)
+    for name in WRITTEN_IN_PLACE:
+        check_file(Path(run_dir) / name, WRITES_ITSELF)
 
 
 def result_config(config: dict[str, Any]) -> dict[str, Any]:
@@ -49,16 +76,13 @@ def difference(held: Any, asked: Any, key: str = "") -> str:
     return f"{key or 'the configuration'} is {held} there, {asked} here"
 
 
-def read_manifest(run_dir: Path) -> dict[str, Any] | None:
+def read_manifest(run_dir: Path, shape: schemas.Shape = schemas.MANIFEST) -> dict[str, Any] | None:
     """The folder's ``manifest.json`` (None if it has none); ``DamagedRunFile`` if it is not a
-    manifest that hexapod_ga wrote."""
+    manifest that hexapod_ga wrote, as far as ``shape`` (what the door reads of it) says."""
     path = Path(run_dir) / MANIFEST
-    if not path.is_file():
+    if not (path.exists() or path.is_symlink()):
         return None
-    manifest = read_json(path)
-    if not isinstance(manifest, dict) or not isinstance(manifest.get("config"), dict):
-        raise DamagedRunFile(path, "not a manifest of hexapod_ga: it has no config")
-    return manifest
+    return read_json(path, shape)  # a folder or a link there is a broken file, not absence
 
 
 def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
@@ -66,13 +90,16 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
 
     Raises:
         UsageError: the folder holds a run of another configuration (key ``out``).
-        DamagedRunFile: its manifest, checkpoint or journal is damaged.
+        DamagedRunFile: its manifest, checkpoint or journal is unreadable.
     """
     run_dir = Path(run_dir)
+    check_places(run_dir)
     manifest = read_manifest(run_dir)
     refuse_old_checkpoint(run_dir)
     checkpoint_path = run_dir / CHECKPOINT
     exists = checkpoint_path.exists() or checkpoint_path.is_symlink()
+    if exists:  # every byte of it, not only what the checks below read, before a write
+        check_arrays(checkpoint_path, what="a checkpoint")
     checkpoint = read_checkpoint(checkpoint_path) if exists else None
     complete = (
         manifest is not None
@@ -97,8 +124,13 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
         return Occupancy.complete
     if checkpoint is None:
         return Occupancy.empty
-    # a resume reads the journal's committed records: damaged, it is named now. Their layout
+    # a resume reads the journal's committed records: broken, it is named now. Their layout
     # is the robot's (a six-legged run's config names no robot)
+    evaluations, budget = checkpoint.run["evaluations"], config["budget"]
+    if evaluations > budget:  # its config is this run's (checked above)
+        raise DamagedRunFile(
+            checkpoint_path, f"it counts {evaluations} evaluations, past the budget of {budget}"
+        )
     legs = int((config.get("robot") or {}).get("legs", SIX_LEGS))
-    Journal(run_dir / JOURNAL, legs).check(checkpoint.run["evaluations"])
+    Journal(run_dir / JOURNAL, legs).check(evaluations)
     return Occupancy.in_progress
