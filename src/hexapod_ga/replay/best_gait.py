@@ -49,7 +49,13 @@ from hexapod_ga.config.settings import Engine, FitnessName, RunConfig, parse_abl
 from hexapod_ga.config.usage import CommandParser
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator
 from hexapod_ga.replay import body_measures, gait_measures
-from hexapod_ga.replay.finished_run import RunFolderError, read_generations, read_run, refusal
+from hexapod_ga.replay.finished_run import (
+    RunFolderError,
+    check_outputs,
+    read_generations,
+    read_run,
+    refusal,
+)
 from hexapod_ga.replay.recording import write_recording
 from hexapod_ga.replay.viewer_layout import RecordingInfo
 from hexapod_ga.runfolder import atomic, layout
@@ -111,6 +117,7 @@ def replay(run_dir: Path | str) -> Replay:
     """
     run = read_run(run_dir)  # RunFolderError if it is not a complete run
     generations = read_generations(run_dir)  # read now: a damaged one stops the replay here
+    check_outputs(run_dir, tuple(layout.REPLAY_FILES.values()))
     cfg, settings, genome = run.config, run.settings, run.genome
     with GaitEvaluator(settings) as evaluator:
         fitness, rollout = evaluator.rollout(genome, record=True)

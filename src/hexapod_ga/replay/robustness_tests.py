@@ -77,7 +77,7 @@ from hexapod_ga.evaluate.gait_evaluator import (
     GaitEvaluator,
     validate_genome,
 )
-from hexapod_ga.replay.finished_run import read_run
+from hexapod_ga.replay.finished_run import check_outputs, read_run
 from hexapod_ga.runfolder import atomic, layout
 
 log = logging.getLogger("hexapod_ga.replay.robustness_tests")
@@ -311,6 +311,7 @@ def robustness_of_run(run_dir: Path | str) -> pa.Table:
     """Every test of a run folder's best gait, logged as it goes; the ``robustness.parquet``
     table (not written)."""
     run = read_run(run_dir)
+    check_outputs(run_dir, (OUTPUT,))  # before a test is simulated
     tests = robustness_tests(run.settings)
     log.info("%s: %d tests of the best gait (fitness %r m)", run_dir, len(tests), run.own_fitness)
 
