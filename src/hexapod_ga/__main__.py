@@ -1,7 +1,7 @@
-"""``python -m hexapod_ga [key=value ...]``: evolve gaits of the Mantis, one run
-(:mod:`hexapod_ga.evolve.command`)."""
+"""``python -m hexapod_ga [key=value ...]``: evolve gaits of the Mantis, one run; ``python -m
+hexapod_ga runs``: the catalog of runs (the command family, :mod:`hexapod_ga.cli`)."""
 
-from hexapod_ga.evolve.command import main
+from hexapod_ga.cli import main
 
 if __name__ == "__main__":
     main()

@@ -1,5 +1,6 @@
 """The package as ``pip install .`` makes it: a wheel that carries ``conf/`` and the robot's URDF,
-and a console command, ``hexapod-ga``, that finds them from any folder.
+and a console command, ``hexapod-ga`` (a run, or ``hexapod-ga runs``, the catalog), that finds
+them from any folder.
 
 The wheel is built from a copy of the checkout's files (no build folder is left in the checkout),
 without build isolation (the environment's setuptools: no network), then unpacked and put first
@@ -69,7 +70,9 @@ def test_the_wheel_carries_conf_and_the_urdf_but_not_the_sweep_config(wheel):
     assert not [name for name in names if name.startswith(BUNDLED) and name.endswith(".py")]
     (entry_points,) = [name for name in names if name.endswith("entry_points.txt")]
     text = zipfile.ZipFile(wheel).read(entry_points).decode()
-    assert "hexapod-ga = hexapod_ga.evolve.command:main" in text
+    assert "hexapod-ga = hexapod_ga.cli:main" in text
+    metadata = next(name for name in names if name.endswith(".dist-info/METADATA"))
+    assert "Provides-Extra: tracking" in zipfile.ZipFile(wheel).read(metadata).decode()
 
 
 def test_the_installed_package_finds_its_files_and_answers_help_from_any_folder(wheel, tmp_path):
@@ -101,4 +104,7 @@ def test_the_installed_package_finds_its_files_and_answers_help_from_any_folder(
     assert "budget=1500" in page.stdout
     assert f"how the legs evolve: {', '.join(STRATEGIES)}" in page.stdout
     assert "_schema" not in page.stdout
+    catalog = python("-m", "hexapod_ga", "runs", ".")
+    assert catalog.returncode == 0, catalog.stderr
+    assert catalog.stdout.splitlines()[-1].split() == ["all", "0", "runs"]
     assert not list(elsewhere.iterdir())

@@ -26,6 +26,7 @@ template: |
     budget=${budget}    evaluations (simulated gaits) of the run
     sim.window=${sim.window}    seconds of each evaluation
     workers=${workers}    evaluation processes (the results do not depend on them)
+    viewer=${viewer}    ${choices:viewer}: watch the run in the rerun viewer as it goes
     out=${out}
         the run folder. An interrupted run resumes when the same command runs again; a folder
         holding a run of another configuration is refused and left as it is.
@@ -35,6 +36,9 @@ template: |
   and exit code 2, before anything is written. Several runs: -m, e.g. -m seed=0,1,2.
 
   The other commands:
+    hexapod-ga runs [FOLDER]    every run under FOLDER (data/runs) and its state: finished,
+        running, stopped at k of n, ...; --to-mlflow exports them to MLflow, --evolution RUN_DIR
+        writes a finished run's evolution for rerun (hexapod-ga runs --help; docs/tracking.md)
     python -m hexapod_ga.replay RUN_DIR [--open]    the best gait again, checked bit for bit,
         its measures and its recording (best.rrd, for the rerun viewer)
     python -m hexapod_ga.robustness RUN_DIR    the best gait under changed conditions

@@ -1,0 +1,108 @@
+"""The live view of a run (``viewer=live``): its evolution streamed to the rerun viewer as it goes.
+
+A :class:`LiveView` is the run loop's watcher (``hexapod_ga.evolve.watch``): after each
+generation is checkpointed it logs the generation's fitness (best so far, mean, best, worst),
+its spread and the run's cost so far, and, when the generation found a new best, that gait
+simulated once more with traces in a simulator of its own, walking in 3-D
+(:mod:`hexapod_ga.tracking.evolution_view`). It only reads what the loop gives it and writes
+nothing into the run folder: a run's outputs are the same bytes with it or without it.
+
+The stream goes to the viewer listening at ``127.0.0.1:9876`` (rerun's default), which is
+started if none listens (``rerun``'s native viewer, beside the interpreter); on a machine
+without a display, start ``rerun --serve-web`` first and open ``http://localhost:9090``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+
+from hexapod_ga.config.settings import RunConfig, parse_ablate
+from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
+from hexapod_ga.evolve.watch import GenerationSeen
+from hexapod_ga.replay.recording import APPLICATION_ID
+from hexapod_ga.replay.viewer_layout import RecordingInfo
+from hexapod_ga.runfolder import layout
+from hexapod_ga.tracking.evolution_view import EvolutionLog, GenerationPoint
+
+VIEWER_PORT = 9876  # rerun's default gRPC port
+
+
+def run_title(cfg: RunConfig) -> str:
+    """``pybullet paper smoke coev ablate-none seed-0``: the run's identity."""
+    identity = layout.run_identity(cfg)
+    legs = f" legs-{identity['legs']}" if "legs" in identity else ""
+    return (
+        f"{identity['engine']} {identity[layout.FITNESS_NAME]} {identity['scale']}{legs} "
+        f"{identity['strategy']} ablate-{identity['ablate']} seed-{identity['seed']}"
+    )
+
+
+def recording_info(cfg: RunConfig, fitness: float, title: str) -> RecordingInfo:
+    """What the drawing of one of the run's gaits says besides its traces."""
+    return RecordingInfo(
+        title=title,
+        fitness=fitness,
+        disabled=parse_ablate(cfg.ablate),
+        tilt_limit_deg=cfg.fitness.fall.tilt_limit_deg,
+        legs=cfg.robot.legs,
+    )
+
+
+class LiveView:
+    """Streams a run's evolution to the rerun viewer (the module's docstring).
+
+    Args:
+        cfg: the run's configuration (the best gaits are simulated with its settings).
+        rec: the stream; by default one of its own, connected to the viewer at
+            :data:`VIEWER_PORT` (started if none listens there).
+    """
+
+    def __init__(self, cfg: RunConfig, rec: rr.RecordingStream | None = None) -> None:
+        self.cfg = cfg
+        self.title = run_title(cfg)
+        if rec is None:
+            rec = rr.RecordingStream(APPLICATION_ID, make_default=False)
+            rr.spawn(port=VIEWER_PORT, connect=True, recording=rec, **_rerun_executable())
+        self.rec = rec
+        self.log = EvolutionLog(rec, self.title, cfg.robot.legs)
+        self._evaluator: GaitEvaluator | None = None
+
+    def seen(self, generation: GenerationSeen) -> None:
+        fitness = np.asarray(generation.fitness, dtype=float)
+        self.log.generation(
+            GenerationPoint(
+                evaluations=generation.evaluations,
+                best=generation.best_fitness,
+                mean=float(fitness.mean()),
+                max=float(fitness.max()),
+                min=float(fitness.min()),
+                std=float(fitness.std()),
+                cpu_time=generation.cpu_time,
+                wall_time=generation.wall_time,
+            )
+        )
+        if generation.improved:
+            self._show_best(generation.evaluations, np.asarray(generation.best_genome))
+
+    def _show_best(self, evaluations: int, genome: np.ndarray) -> None:
+        if self._evaluator is None:
+            self._evaluator = GaitEvaluator(evaluation_settings(self.cfg))
+        fitness, rollout = self._evaluator.rollout(genome, record=True)
+        self.log.best_gait(evaluations, rollout, recording_info(self.cfg, fitness, self.title))
+
+    def close(self) -> None:
+        if self._evaluator is not None:
+            self._evaluator.close()
+            self._evaluator = None
+        self.rec.flush()
+        self.rec.disconnect()
+
+
+def _rerun_executable() -> dict[str, str]:
+    """The viewer beside this interpreter (``.venv/bin/rerun``), whether or not it is on PATH."""
+    beside = Path(sys.executable).with_name("rerun")
+    return {"executable_path": str(beside)} if beside.is_file() else {}
