@@ -56,6 +56,7 @@ def test_the_help_page_lists_the_command_family():
     assert runs.returncode == 0 and runs.stdout.startswith("usage: hexapod-ga runs [-h]")
     for option in ("--where", "--state", "--sort", "--format", "--sweep", "--to-mlflow"):
         assert option in runs.stdout
+    assert "``" not in runs.stdout and ":mod:" not in runs.stdout  # the docstring, as text
 
 
 @pytest.mark.parametrize(

@@ -18,6 +18,7 @@ names, beside the run's ``best.rrd``.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -38,7 +39,7 @@ def parser() -> CommandParser:
     command = CommandParser(
         PROGRAM,
         prog=PROGRAM,
-        description=__doc__,
+        description=_plain(__doc__),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     folder = Check("a folder of run folders or of a study's summaries", Path, Path.is_dir)
@@ -155,6 +156,12 @@ def _entries(args) -> tuple[list[Entry], Path]:
         else:
             entries.append(Entry(str(folder), State.empty, **identity_from_path(folder)))
     return entries, root
+
+
+def _plain(text: str) -> str:
+    """A docstring as ``--help`` shows it: without reStructuredText's marks."""
+    text = re.sub(r":\w+:`([^`]+)`", r"\1", text).replace("``", "")
+    return text.replace("Examples::", "Examples:")
 
 
 def _states(given: list[str]) -> list[str]:
