@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import os
 import random
+import shutil
 import signal
 import subprocess
 import sys
@@ -59,10 +60,21 @@ def reference(tmp_path_factory) -> tuple[dict[str, object], float]:
 
 
 def instants(duration: float) -> list[float]:
-    """:data:`INSTANTS` instants in the first 80 % of ``duration`` (a run is not always as fast
-    as the reference: each instant must find it still running), drawn with :data:`SEED`."""
+    """:data:`INSTANTS` instants in ``[0, duration)``, drawn with :data:`SEED`."""
     draw = random.Random(SEED)
-    return sorted(draw.uniform(0.0, 0.8 * duration) for _ in range(INSTANTS))
+    return sorted(draw.uniform(0.0, duration) for _ in range(INSTANTS))
+
+
+def killed_at(folder: Path, at: float) -> bool:
+    """Start the run and SIGKILL it ``at`` seconds later; False if it ended before."""
+    proc = subprocess.Popen(
+        command(folder), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=folder.parent
+    )
+    with contextlib.suppress(subprocess.TimeoutExpired):
+        proc.wait(timeout=at)
+    if proc.returncode is None:
+        os.kill(proc.pid, signal.SIGKILL)
+    return proc.wait() == -signal.SIGKILL
 
 
 @pytest.mark.parametrize("case", range(INSTANTS))
@@ -70,14 +82,13 @@ def test_a_run_killed_at_a_random_instant_resumes_to_the_same_bytes(reference, t
     held, duration = reference
     at = instants(duration)[case]
     folder = tmp_path / "run"
-    proc = subprocess.Popen(
-        command(folder), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp_path
-    )
-    with contextlib.suppress(subprocess.TimeoutExpired):
-        proc.wait(timeout=at)
-    assert proc.returncode is None, f"the run ended before {at:.2f} s: no kill to resume from"
-    os.kill(proc.pid, signal.SIGKILL)
-    assert proc.wait() == -signal.SIGKILL
+    # a run faster than the reference may end first: the instant, earlier, in a fresh folder
+    for attempt in range(3):
+        if killed_at(folder, at / 2**attempt):
+            break
+        shutil.rmtree(folder)
+    else:
+        pytest.fail(f"the run ended before {at:.2f} s, {at / 2:.2f} s and {at / 4:.2f} s")
     again = subprocess.run(
         command(folder), capture_output=True, text=True, timeout=600, cwd=tmp_path
     )
@@ -88,5 +99,6 @@ def test_a_run_killed_at_a_random_instant_resumes_to_the_same_bytes(reference, t
             pd.testing.assert_frame_equal(value, held[name])
         else:
             assert value == held[name], (at, name)
-    assert not list(folder.glob(".*.tmp")), "an atomic write left its temporary file"
+    # a temporary file a kill left before its rename is removed by the run that resumes
+    assert not list(folder.glob(".*.tmp")), "a temporary file of an atomic write is left"
     assert not (folder / layout.CHECKPOINT).exists() and not (folder / layout.JOURNAL).exists()

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import fcntl
+import glob
 import logging
 import os
 from pathlib import Path
 
 from hexapod_ga.runfolder.contents import check_file
-from hexapod_ga.runfolder.layout import LOCK
+from hexapod_ga.runfolder.layout import CHECKPOINT, LOCK, MANIFEST, RUN_FILES
 
 log = logging.getLogger("hexapod_ga")
 
@@ -27,6 +29,10 @@ class RunFolderBusy(RuntimeError):
 
 
 _NO_LOCKS = {errno.ENOLCK, errno.ENOSYS, errno.EOPNOTSUPP}
+# The files the run writes atomically (``hexapod_ga.runfolder.atomic``: ``.NAME.XXXX.tmp``, then
+# a rename): a temporary file of one of them is the run's own, left by a kill before its rename
+# if no process holds the lock, and removed once the lock is held
+RUN_WRITTEN = (MANIFEST, CHECKPOINT, *RUN_FILES.values())
 
 
 class RunFolderLock:
@@ -90,6 +96,18 @@ class RunFolderLock:
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
         self._fd = fd
+        self._remove_left_writes()
+
+    def _remove_left_writes(self) -> None:
+        """Remove the temporary files of :data:`RUN_WRITTEN` that a killed run left."""
+        for name in RUN_WRITTEN:
+            for left in self.run_dir.glob(f".{glob.escape(name)}.*.tmp"):
+                if left.is_file() and not left.is_symlink():
+                    with contextlib.suppress(OSError):  # a folder that cannot be written
+                        left.unlink()
+                        log.info(
+                            "%s: removed %s, left by a run that was killed", self.run_dir, left.name
+                        )
 
     def release(self) -> None:
         """Let another process run the folder (the file stays)."""
