@@ -89,15 +89,16 @@ def _benchmark(name):
 def _doors():
     from hexapod_ga.evolve import reference_gaits
     from hexapod_ga.replay import best_gait, robustness_command
-    from hexapod_ga.report import aggregate, robustness_summary
+    from hexapod_ga.report.summaries import aggregate
+    from hexapod_ga.report.tables import robustness_summary
 
     return {
         "hexapod_ga": _run,
         "hexapod_ga.replay": best_gait.main,
         "hexapod_ga.robustness": robustness_command.main,
         "hexapod_ga.demo": reference_gaits.main,
-        "hexapod_ga.report.aggregate": aggregate.main,
-        "hexapod_ga.report.robustness_summary": robustness_summary.main,
+        "hexapod_ga.report.summaries.aggregate": aggregate.main,
+        "hexapod_ga.report.tables.robustness_summary": robustness_summary.main,
         **{f"benchmarks/{name}.py": _benchmark(name) for name in BENCHMARK_NAMES},
     }
 
@@ -169,9 +170,9 @@ BAD_INPUTS = [
     ("hexapod_ga.demo", ["--random", "-3"], "--random=-3 is not allowed: an integer >= 1"),
     ("hexapod_ga.demo", ["--seed", "x"], "--seed=x is not allowed: an integer >= 0"),
     ("hexapod_ga.demo", ["--random"], "--random= is not allowed: an integer >= 1 (expected one argument)"),
-    ("hexapod_ga.report.aggregate", [*AGGREGATE, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
-    ("hexapod_ga.report.aggregate", [*AGGREGATE, "{complete}"], "RUN_DIR={complete} is not allowed: {complete}/evaluations.parquet is unreadable (not a Parquet table hexapod_ga wrote (Parquet file size is 17 bytes, smaller than the size reported by footer's (543517794bytes))); restore it from a backup"),
-    ("hexapod_ga.report.robustness_summary", [*ROBUSTNESS_SUMMARY, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
+    ("hexapod_ga.report.summaries.aggregate", [*AGGREGATE, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
+    ("hexapod_ga.report.summaries.aggregate", [*AGGREGATE, "{complete}"], "RUN_DIR={complete} is not allowed: {complete}/evaluations.parquet is unreadable (not a Parquet table hexapod_ga wrote (Parquet file size is 17 bytes, smaller than the size reported by footer's (543517794bytes))); restore it from a backup"),
+    ("hexapod_ga.report.tables.robustness_summary", [*ROBUSTNESS_SUMMARY, "{cut}"], "RUN_DIR={cut} is not allowed: " + DAMAGED),
     ("benchmarks/throughput.py", ["--repeats", "0"], "--repeats=0 is not allowed: an integer >= 1"),
     ("benchmarks/throughput.py", ["--window", "0.01"], "--window=0.01 is not allowed: a number of seconds >= one control step (0.032)"),
     ("benchmarks/engine_throughput.py", ["--gaits", "0"], "--gaits=0 is not allowed: an integer >= 1"),
@@ -228,8 +229,8 @@ def test_a_folder_of_another_run_is_left_byte_for_byte_as_it_was(run_folders, mo
 
 
 @pytest.mark.parametrize("program", ["hexapod_ga", "hexapod_ga.replay", "hexapod_ga.robustness",
-                                     "hexapod_ga.report.aggregate",
-                                     "hexapod_ga.report.robustness_summary"])  # fmt: skip
+                                     "hexapod_ga.report.summaries.aggregate",
+                                     "hexapod_ga.report.tables.robustness_summary"])  # fmt: skip
 def test_a_cut_manifest_is_named_with_what_to_do_at_every_command_that_reads_it(
     run_folders, tmp_path, monkeypatch, capsys, program
 ):
@@ -237,8 +238,8 @@ def test_a_cut_manifest_is_named_with_what_to_do_at_every_command_that_reads_it(
     cut = run_folders.paths["cut"]
     argv = {
         "hexapod_ga": ["scale=smoke", f"out={cut}"],
-        "hexapod_ga.report.aggregate": [*AGGREGATE, cut],
-        "hexapod_ga.report.robustness_summary": [*ROBUSTNESS_SUMMARY, cut],
+        "hexapod_ga.report.summaries.aggregate": [*AGGREGATE, cut],
+        "hexapod_ga.report.tables.robustness_summary": [*ROBUSTNESS_SUMMARY, cut],
     }.get(program, [cut])
     with pytest.raises(SystemExit) as exit_:
         _doors()[program](argv)
@@ -255,9 +256,9 @@ STARTED = {
     "hexapod_ga.replay": ["-m", "hexapod_ga.replay", "{cut}"],
     "hexapod_ga.robustness": ["-m", "hexapod_ga.robustness", "{cut}"],
     "hexapod_ga.demo": ["-m", "hexapod_ga.demo", "--random", "-3"],
-    "hexapod_ga.report.aggregate": ["-m", "hexapod_ga.report.aggregate", *AGGREGATE, "{cut}"],
-    "hexapod_ga.report.robustness_summary": [
-        "-m", "hexapod_ga.report.robustness_summary", *ROBUSTNESS_SUMMARY, "{cut}",
+    "hexapod_ga.report.summaries.aggregate": ["-m", "hexapod_ga.report.summaries.aggregate", *AGGREGATE, "{cut}"],
+    "hexapod_ga.report.tables.robustness_summary": [
+        "-m", "hexapod_ga.report.tables.robustness_summary", *ROBUSTNESS_SUMMARY, "{cut}",
     ],
     **{
         f"benchmarks/{name}.py": [str(robot.REPO_ROOT / "benchmarks" / f"{name}.py"), "--bogus"]

@@ -9,7 +9,7 @@ from types import SimpleNamespace
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.sweep import checks, targets
-from hexapod_ga.report.summary_layout import SUMMARY_FILES
+from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
 from hexapod_ga.runfolder import layout, manifest
 
 NAMES = targets.FileNames(
@@ -107,7 +107,7 @@ def test_summary_arguments_pair_each_settings_files():
     given = Files(robustness_runs=["a/r.parquet", "b/r.parquet"], robustness_meta=["a/m", "b/m"])
     assert (
         plan().robustness_figures_command(SIX, given, "reports/figures")
-        == " && python -m hexapod_ga.report.robustness_summary --summary-in a/r.parquet a/m"
+        == " && python -m hexapod_ga.report.tables.robustness_summary --summary-in a/r.parquet a/m"
         " --summary-in b/r.parquet b/m --figures reports/figures"
     )
     gaits = Files(gaits_runs=["a/g"], gaits_contacts=["a/c"])

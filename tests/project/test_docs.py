@@ -251,7 +251,7 @@ PACKAGE_NAME = re.compile(r"\bhexapod_ga(?:\.\w+)+")
 
 
 def package_name_resolves(name: str) -> bool:
-    """``hexapod_ga.report.gait_summary`` or ``hexapod_ga.config.Engine``: the longest module
+    """``hexapod_ga.report.tables.gait_summary`` or ``hexapod_ga.config.Engine``: the longest module
     prefix imports and the rest are its attributes."""
     parts = name.split(".")
     for i in range(len(parts), 0, -1):

@@ -37,7 +37,7 @@ def copy_project(tmp_path: Path) -> Path:
 def test_the_package_keeps_its_stages_contract(tmp_path):
     out = lint_imports(copy_project(tmp_path))
     assert out.returncode == 0, out.stdout + out.stderr
-    assert "1 kept, 0 broken" in out.stdout
+    assert "2 kept, 0 broken" in out.stdout
 
 
 def test_a_lower_stage_importing_a_higher_one_breaks_the_contract(tmp_path):
@@ -49,15 +49,28 @@ def test_a_lower_stage_importing_a_higher_one_breaks_the_contract(tmp_path):
     assert "hexapod_ga.sim is not allowed to import hexapod_ga.evolve" in out.stdout
 
 
+def test_a_room_of_the_report_importing_a_higher_one_breaks_the_rooms_contract(tmp_path):
+    project = copy_project(tmp_path)
+    summaries = project / "src" / "hexapod_ga" / "report" / "summaries" / "run_order.py"
+    summaries.write_text(
+        summaries.read_text() + "\nfrom hexapod_ga.report import findings  # noqa\n"
+    )
+    out = lint_imports(project)
+    assert out.returncode != 0
+    assert "hexapod_ga.report.summaries is not allowed to import hexapod_ga.report.findings" in (
+        out.stdout
+    )
+
+
 # The report's commands that write tables and summaries draw nothing: started as Snakemake
 # starts them, they must not load the plotting libraries (about 1.5 s each) or scipy.stats
 # (about 1 s) before they need them.
 TABLE_COMMANDS = (
-    "hexapod_ga.report.aggregate",
-    "hexapod_ga.report.table",
+    "hexapod_ga.report.summaries.aggregate",
+    "hexapod_ga.report.tables.table",
     "hexapod_ga.report.findings",
-    "hexapod_ga.report.gait_summary",
-    "hexapod_ga.report.robustness_summary",
+    "hexapod_ga.report.tables.gait_summary",
+    "hexapod_ga.report.tables.robustness_summary",
     "hexapod_ga.report.pieces",
 )
 DEFERRED = ("matplotlib", "seaborn", "scipy.stats")

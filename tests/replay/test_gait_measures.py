@@ -11,8 +11,8 @@ from support.gaits import DT, TRIPOD_PHASES, F, W, contacts_of, upright_body
 from hexapod_ga.config import robot
 from hexapod_ga.config.settings import Engine
 from hexapod_ga.replay import best_gait, gait_measures
-from hexapod_ga.report import footfalls
-from hexapod_ga.report import gait_summary as report_gaits
+from hexapod_ga.report.figures import footfalls
+from hexapod_ga.report.tables import gait_summary as report_gaits
 from hexapod_ga.runfolder import atomic
 
 

@@ -1,5 +1,5 @@
-"""The aggregation of a sweep's run folders into a summary (hexapod_ga.report.aggregate), on
-made-up runs (``support.report_sweep``): its curves, finals and meta, and the runs it refuses."""
+"""The aggregation of a sweep's run folders into a summary (hexapod_ga.report.summaries.aggregate),
+on made-up runs (``support.report_sweep``): its curves, finals and meta, and the runs it refuses."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from support.report_sweep import BUDGET, ENGINE, FITNESS, SCALE, SEEDS, WINDOW
 from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.config import choices
-from hexapod_ga.report import aggregate
+from hexapod_ga.report.summaries import aggregate
 from hexapod_ga.runfolder import atomic, layout, tables
 
 

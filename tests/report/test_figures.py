@@ -1,4 +1,4 @@
-"""The figures of one setting's made-up summary (hexapod_ga.report.figures,
+"""The figures of one setting's made-up summary (hexapod_ga.report.figures.fitness_figures,
 ``support.report_sweep``): every one a PDF and a PNG, drawn again byte for byte, and their
 titles, footers, colours and curves."""
 
@@ -14,13 +14,14 @@ from support.report_sweep import ENGINE, FITNESS, summary_args
 from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.config import robot
-from hexapod_ga.report import figures, labels
+from hexapod_ga.report import labels
+from hexapod_ga.report.figures import fitness_figures, provenance
 
 
 @pytest.fixture(scope="module")
 def figure_dir(summary_files, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("figures") / "figures"
-    figures.main(summary_args(out, summary_files))
+    fitness_figures.main(summary_args(out, summary_files))
     return out
 
 
@@ -47,7 +48,7 @@ def test_every_figure_is_written_as_a_pdf_and_a_png(figure_dir):
 def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
     curves, finals, meta = summary
     meta = dict(meta, conditions=["2"])
-    figures.write_figures([(curves, finals, meta)], tmp_path)
+    fitness_figures.write_figures([(curves, finals, meta)], tmp_path)
     for name in ("max-fitness_ablate-2.pdf", "max-fitness_ablate-2.png"):
         here, there = (folder / ENGINE / FITNESS / name for folder in (tmp_path, figure_dir))
         assert here.read_bytes() == there.read_bytes()
@@ -55,7 +56,7 @@ def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
 
 def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     curves, _, meta = summary
-    fig = figures.condition_figure(curves, "2", "fitness_max", meta)
+    fig = fitness_figures.condition_figure(curves, "2", "fitness_max", meta)
     ax = fig.axes[0]
     assert ax.get_title() == (
         "Maximum fitness over time in PyBullet, paper fitness "
@@ -64,7 +65,7 @@ def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     footer = " ".join(t.get_text() for t in fig.texts)
     assert "engine pybullet, fitness paper, scale demo" in footer and "3 seeds" in footer
     assert "budget 600 evaluations" in footer and "window 5 s" in footer
-    figures.plt.close(fig)
+    fitness_figures.plt.close(fig)
 
 
 LEG_METAS = [
@@ -89,8 +90,8 @@ def test_settings_drawn_together_share_one_provenance_and_each_names_its_own_fie
 
 @pytest.mark.parametrize("width", [4.0, 6.0, 9.6])
 def test_a_footer_is_broken_between_fields_into_lines_the_figure_holds(width):
-    fig = figures.plt.figure(figsize=(width, 4), layout="constrained")
-    figures._footer(fig, *LEG_METAS)
+    fig = fitness_figures.plt.figure(figsize=(width, 4), layout="constrained")
+    provenance.provenance_footer(fig, *LEG_METAS)
     (footer,) = fig.texts
     renderer = fig.canvas.get_renderer()
     lines = footer.get_text().splitlines()
@@ -102,27 +103,27 @@ def test_a_footer_is_broken_between_fields_into_lines_the_figure_holds(width):
     # no field is broken: every line ends at a field's end
     fields = {f for group in labels.provenance_groups(LEG_METAS) for f in group}
     assert all(line.rstrip(",;").split(", ")[-1].split("; ")[-1] in fields for line in lines)
-    figures.plt.close(fig)
+    fitness_figures.plt.close(fig)
 
 
 def test_each_strategy_keeps_its_colour_in_every_figure(summary):
     curves, _, meta = summary
     for ablate, column in (("none", "fitness_mean"), ("4", "fitness_max")):
-        fig = figures.condition_figure(curves, ablate, column, meta)
+        fig = fitness_figures.condition_figure(curves, ablate, column, meta)
         colours = {
             line.get_label().split(" (n=")[0]: line.get_color() for line in fig.axes[0].lines
         }
         assert colours == {s: labels.STRATEGY_COLOURS[s] for s in SWEEP_STRATEGIES}
         assert len(set(colours.values())) == len(colours)  # and no two strategies share one
-        figures.plt.close(fig)
+        fitness_figures.plt.close(fig)
 
 
 def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
     curves, _, meta = summary
-    fig = figures.condition_figure(curves, "none", "fitness_max", meta)
+    fig = fitness_figures.condition_figure(curves, "none", "fitness_max", meta)
     line = next(ln for ln in fig.axes[0].lines if ln.get_label().startswith("coev"))
     rows = curves[(curves["strategy"] == "coev") & (curves["ablate"] == "none")]
     expected = rows.groupby("evaluations")["fitness_max"].mean()
     np.testing.assert_allclose(line.get_xdata(), expected.index / 50)
     np.testing.assert_allclose(line.get_ydata(), expected.to_numpy())
-    figures.plt.close(fig)
+    fitness_figures.plt.close(fig)

@@ -15,7 +15,11 @@ from scipy import stats as scipy_stats
 from support import fabricate
 from support.workflow import SWEEP_STRATEGIES
 
-from hexapod_ga.report import aggregate, findings, labels, stats, table
+from hexapod_ga.report import findings, labels
+from hexapod_ga.report.figures import lead
+from hexapod_ga.report.statistics import stats
+from hexapod_ga.report.summaries import aggregate
+from hexapod_ga.report.tables import table
 
 CONDITIONS = ("none", "1")
 SEEDS = tuple(range(5))
@@ -305,7 +309,7 @@ def test_command_line_writes_the_file_and_refuses_unmatched_summaries(summary, t
 
 def test_figure_draws_a12_and_the_spread_of_each_condition(summary):
     curves, _, meta = summary
-    fig = findings.comparison_figure(curves, meta)
+    fig = lead.comparison_figure(curves, meta)
     axes = np.array(fig.axes).reshape(2, len(CONDITIONS))
     line = axes[0, 0].get_lines()[0]  # the A12 curve (the 0.5 line comes after)
     at = curves[(curves["ablate"] == "none") & (curves["evaluations"] == 300)]
@@ -322,11 +326,11 @@ def test_figure_draws_a12_and_the_spread_of_each_condition(summary):
 
 def test_the_figure_of_one_condition_holds_its_legend_and_footer(summary):
     """A study of one condition (the budget study's): nothing is drawn outside the figure."""
-    from hexapod_ga.report import figures
+    from hexapod_ga.report.figures import fitness_figures
 
     curves, _, meta = summary
     one = {**meta, "conditions": ["none"]}
-    fig = figures.decentralized_vs_others_figure(curves[curves["ablate"] == "none"], one)
+    fig = fitness_figures.decentralized_vs_others_figure(curves[curves["ablate"] == "none"], one)
     fig.canvas.draw()
     drawn = fig.get_tightbbox(fig.canvas.get_renderer())
     whole = fig.bbox_inches

@@ -1,4 +1,4 @@
-"""The gaits report (hexapod_ga.report.gait_summary) on made-up replays: the gaits table, its
+"""The gaits report (hexapod_ga.report.tables.gait_summary) on made-up replays: the gaits table, its
 command line, two engines and two fitnesses side by side, the fall measures and the speed."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import pytest
 from support.gaits import fabricate_gaits, fall_measures
 from support.report import compile_together
 
-from hexapod_ga.report import gait_summary as report_gaits
+from hexapod_ga.report.tables import gait_summary as report_gaits
 
 
 @pytest.fixture()

@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from hexapod_ga.report import leg_counts, stats
+from hexapod_ga.report.figures import legs
+from hexapod_ga.report.statistics import leg_counts, stats
 
 SEEDS = range(5)
 DECENTRALIZED = [10.0, 11.0, 12.0, 13.0, 14.0]
@@ -95,7 +96,7 @@ def test_findings_name_each_leg_count_and_the_trend_verdict(group):
 
 
 def test_the_figure_has_a_line_per_strategy_and_a_dot_per_seed_at_each_leg_count(group):
-    fig = leg_counts.figure(group)
+    fig = legs.figure(group)
     ax = fig.axes[0]
     lines = [line for line in ax.get_lines() if line.get_label() in group.strategies]
     assert [line.get_label() for line in lines] == group.strategies

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from support.commands import evolve
 
-from hexapod_ga.report import stats
+from hexapod_ga.report.statistics import stats
 from hexapod_ga.report.summaries import recovery
 from hexapod_ga.report.summaries.recovery import Damage
 

@@ -1,4 +1,4 @@
-"""The results table of one setting's made-up summary (hexapod_ga.report.table,
+"""The results table of one setting's made-up summary (hexapod_ga.report.tables.table,
 ``support.report_sweep``): its cells, tests and convergence recomputed from the summary, its
 caption, and that it compiles."""
 
@@ -13,7 +13,8 @@ from support.report import CELL, compile_latex, table_rows
 from support.report_sweep import summary_args
 
 from hexapod_ga.config import choices
-from hexapod_ga.report import labels, table
+from hexapod_ga.report import labels
+from hexapod_ga.report.tables import table
 
 
 @pytest.fixture(scope="module")

@@ -19,9 +19,13 @@ from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 from hexapod_ga.config import choices, robot
 from hexapod_ga.evaluate.gait_evaluator import EvaluationSettings
 from hexapod_ga.replay import robustness_tests
-from hexapod_ga.report import aggregate, labels, robustness_figure, stats, table
-from hexapod_ga.report import gait_summary as report_gaits
-from hexapod_ga.report import robustness_summary as report
+from hexapod_ga.report import labels
+from hexapod_ga.report.figures import robustness_figure
+from hexapod_ga.report.statistics import stats
+from hexapod_ga.report.summaries import aggregate, robustness_runs
+from hexapod_ga.report.tables import gait_summary as report_gaits
+from hexapod_ga.report.tables import robustness_summary as report
+from hexapod_ga.report.tables import table
 from hexapod_ga.runfolder import atomic, layout
 
 SCALE, ENGINE = "demo", "pybullet"
@@ -90,7 +94,7 @@ def summary_files(sweep, tmp_path_factory) -> tuple[Path, Path]:
 
 @pytest.fixture(scope="module")
 def summary(summary_files):
-    (only,) = report.read_summaries([summary_files])
+    (only,) = robustness_runs.read_summaries([summary_files])
     return only
 
 
@@ -113,12 +117,12 @@ def test_summary_holds_every_runs_tests_once_with_its_provenance(summary, sweep)
 def test_summary_refuses_a_run_that_was_not_tested(tmp_path):
     run = fabricate.fabricate_run(tmp_path / "run", "coev", "none", 0, SCALE)
     with pytest.raises(aggregate.AggregationError, match="python -m hexapod_ga.robustness"):
-        report.summarise([run], SCALE, ENGINE)
+        robustness_runs.summarise([run], SCALE, ENGINE)
 
 
 def test_a_runs_family_value_is_the_median_of_its_tests(summary):
     rows, _ = summary
-    fractions = report.run_fractions(rows)
+    fractions = robustness_runs.run_fractions(rows)
     assert len(fractions) == 18 * 4 and set(fractions["family"]) == set(robustness_tests.FAMILIES)
     one = rows[(rows["strategy"] == "coev") & (rows["ablate"] == "2") & (rows["seed"] == 0)]
     got = fractions[
@@ -137,7 +141,7 @@ def test_a_runs_family_value_is_the_median_of_its_tests(summary):
 def test_table_numbers_are_medians_over_runs_and_the_tests_of_results_tex(summary):
     rows, meta = summary
     numbers = report.results(rows, meta)
-    fractions = report.run_fractions(rows)
+    fractions = robustness_runs.run_fractions(rows)
     assert list(numbers["family"]) == list(robustness_tests.FAMILIES)
     for _, row in numbers.iterrows():
         of = fractions[fractions["family"] == row["family"]]
@@ -231,7 +235,7 @@ def test_figure_has_a_panel_per_condition_and_a_dot_per_seed_strategy_and_family
         dots = sum(len(c.get_offsets()) for c in ax.collections)
         assert dots == len(STRATEGIES) * len(SEEDS) * len(robustness_tests.FAMILIES)
     ticks = [t.get_text() for t in panels[0].get_xticklabels()]
-    assert ticks == [report.FAMILY_LABELS[f] for f in robustness_tests.FAMILIES]
+    assert ticks == [robustness_runs.FAMILY_LABELS[f] for f in robustness_tests.FAMILIES]
     assert "median over the failed legs" in fig.legends[0].get_title().get_text()
 
 

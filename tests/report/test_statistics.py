@@ -1,5 +1,6 @@
-"""The report's tests check their own preconditions (hexapod_ga.report.stats): a comparison its
-seeds cannot support gets "too few seeds" or "cannot be tested", never a p-value or a verdict.
+"""The report's tests check their own preconditions (hexapod_ga.report.statistics.stats): a
+comparison its seeds cannot support gets "too few seeds" or "cannot be tested", never a p-value or a
+verdict.
 
 Each statistic the report prints is put to 2 seeds per strategy (the demo's) and to 5 (a
 study's); tests/report/test_findings.py puts findings.md and results.tex to the same seeds.
@@ -11,7 +12,7 @@ import numpy as np
 import pytest
 from scipy import stats as scipy_stats
 
-from hexapod_ga.report import stats
+from hexapod_ga.report.statistics import stats
 from hexapod_ga.report.statistics.power import brown_forsythe_p
 
 SEPARATED_5 = ([5.0, 6, 7, 8, 9], [1.0, 2, 3, 4, 4.5])

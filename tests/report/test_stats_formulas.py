@@ -1,13 +1,13 @@
-"""The report's statistics (hexapod_ga.report.stats) against their formulas worked by hand: the
-confidence band, Holm's adjustment, Vargha and Delaney's A12, the Mann-Whitney U test and the
-generations to a fraction of the final value."""
+"""The report's statistics (hexapod_ga.report.statistics.stats) against their formulas worked by
+hand: the confidence band, Holm's adjustment, Vargha and Delaney's A12, the Mann-Whitney U test and
+the generations to a fraction of the final value."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from hexapod_ga.report import stats
+from hexapod_ga.report.statistics import stats
 
 
 def test_confidence_interval_matches_the_t_formula_by_hand():

@@ -30,7 +30,9 @@ from support.report_sweep import (
 from support.workflow import SWEEP_STRATEGIES
 
 from hexapod_ga.config import choices
-from hexapod_ga.report import figures, labels, table
+from hexapod_ga.report import labels
+from hexapod_ga.report.figures import fitness_figures
+from hexapod_ga.report.tables import table
 
 ENGINES = ("pybullet", "mujoco")
 
@@ -60,7 +62,7 @@ def engines_figure_dir(tmp_path_factory) -> Path:
     }
     out = root / "figures"
     # MuJoCo's summary first: the report puts PyBullet, the reference, first all the same
-    figures.main(summary_args(out, summaries["mujoco"], summaries["pybullet"]))
+    fitness_figures.main(summary_args(out, summaries["mujoco"], summaries["pybullet"]))
     return out
 
 
@@ -90,7 +92,7 @@ def test_comparison_of_final_best_has_one_panel_per_engine_with_its_own_numbers(
     engine_summaries,
 ):
     summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
-    fig = figures.comparison_final_best_figure(summaries)
+    fig = fitness_figures.comparison_final_best_figure(summaries)
     panels = [ax for ax in fig.axes if ax.get_title()]
     assert [ax.get_title().split(":")[0] for ax in panels] == ["PyBullet", "MuJoCo"]
     for ax, (_, finals, meta) in zip(panels, summaries, strict=True):
@@ -102,14 +104,14 @@ def test_comparison_of_final_best_has_one_panel_per_engine_with_its_own_numbers(
     # the fields both share once, then each engine's own, in the panels' order
     assert footer.startswith("fitness paper, scale") and footer.count("engine") == 2
     assert footer.index("engine pybullet") < footer.index("; engine mujoco")
-    figures.plt.close(fig)
+    fitness_figures.plt.close(fig)
 
 
 def test_comparison_of_max_fitness_has_one_row_per_engine_and_column_per_condition(
     engine_summaries,
 ):
     summaries = [read_summary(engine_summaries[engine]) for engine in ENGINES]
-    fig = figures.comparison_max_fitness_figure(summaries)
+    fig = fitness_figures.comparison_max_fitness_figure(summaries)
     axes = np.array(fig.axes).reshape(len(ENGINES), len(choices.conditions(6)))
     assert axes[0, 0].get_ylabel().startswith("PyBullet")
     assert axes[1, 0].get_ylabel().startswith("MuJoCo")
@@ -123,7 +125,7 @@ def test_comparison_of_max_fitness_has_one_row_per_engine_and_column_per_conditi
         np.testing.assert_allclose(
             line.get_ydata(), rows.groupby("evaluations")["fitness_max"].mean().to_numpy()
         )
-    figures.plt.close(fig)
+    fitness_figures.plt.close(fig)
 
 
 def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
@@ -162,7 +164,7 @@ def test_two_engines_table_caption_names_both_and_compiles(engines_tex, tmp_path
     assert "Overfull \\hbox" not in out.stdout
 
 
-@pytest.mark.parametrize("module", [figures, table])
+@pytest.mark.parametrize("module", [fitness_figures, table])
 def test_report_command_lines_refuse_summaries_that_do_not_pair_up(
     module, engine_summaries, tmp_path, capsys
 ):

@@ -26,7 +26,9 @@ from support.report_sweep import (
 )
 from support.workflow import SWEEP_STRATEGIES
 
-from hexapod_ga.report import figures, labels, table
+from hexapod_ga.report import labels
+from hexapod_ga.report.figures import fitness_figures
+from hexapod_ga.report.tables import table
 
 FITNESSES = ("paper", "walking")
 
@@ -46,7 +48,7 @@ def fitness_report(tmp_path_factory) -> tuple[Path, Path, dict[str, dict[str, Pa
         for fitness in FITNESSES
     }
     out, tex = root / "figures", root / "results.tex"
-    figures.main(summary_args(out, summaries["walking"], summaries["paper"]))
+    fitness_figures.main(summary_args(out, summaries["walking"], summaries["paper"]))
     table.main(summary_args(tex, summaries["walking"], summaries["paper"]))
     return out, tex, summaries
 
@@ -66,7 +68,7 @@ def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fi
     for stem in FITNESS_COMPARISON_STEMS:
         assert pdf_pages(out / f"{stem}.pdf") == 1
     read = [read_summary(summaries[fitness]) for fitness in FITNESSES]
-    fig = figures.comparison_final_best_figure(read)
+    fig = fitness_figures.comparison_final_best_figure(read)
     panels = [ax for ax in fig.axes if ax.get_title()]
     # one engine: the panels are named by their fitness only, the paper's first
     assert [ax.get_title().split(":")[0] for ax in panels] == ["paper fitness", "walking fitness"]
@@ -77,14 +79,14 @@ def test_two_fitnesses_get_their_figures_each_and_the_comparison_side_by_side(fi
     # what the settings share, once; then what each has of its own
     assert footer[0].startswith("engine pybullet, scale") and "fitness" not in footer[0]
     assert footer[-1] == "fitness paper; fitness walking"
-    figures.plt.close(fig)
-    fig = figures.comparison_max_fitness_figure(read)
+    fitness_figures.plt.close(fig)
+    fig = fitness_figures.comparison_max_fitness_figure(read)
     rows = np.array(fig.axes).reshape(len(FITNESSES), len(FEW_CONDITIONS))
     assert [row[0].get_ylabel().split("\n")[0] for row in rows] == [
         "paper fitness",
         "walking fitness",
     ]
-    figures.plt.close(fig)
+    fitness_figures.plt.close(fig)
 
 
 def test_two_fitnesses_table_shows_each_fitnesss_numbers_in_its_own_block(fitness_report):

@@ -19,7 +19,7 @@ from hexapod_ga.runfolder import manifest
         ("evolve/loop.py", True),
         ("config/sweep/checks.py", False),
         ("config/sweep/__init__.py", False),
-        ("report/aggregate.py", False),
+        ("report/summaries/aggregate.py", False),
         ("config/sweeping.py", True),  # a name that starts alike is not the folder
     ],
 )

@@ -20,7 +20,7 @@ from support.studies import (
 )
 
 from hexapod_ga.config import robot
-from hexapod_ga.report.summary_layout import SUMMARY_FILES
+from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
 
 REPO = robot.REPO_ROOT
 STUDY = REPO / "docs" / "results" / "legs"

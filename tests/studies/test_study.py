@@ -16,7 +16,8 @@ from support.studies import (
 )
 
 from hexapod_ga.config import robot
-from hexapod_ga.report import findings, gait_summary, robustness_summary, table
+from hexapod_ga.report import findings
+from hexapod_ga.report.tables import gait_summary, robustness_summary, table
 
 REPO = robot.REPO_ROOT
 STUDY = REPO / "docs" / "results" / "study"

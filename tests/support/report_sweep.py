@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 
 from hexapod_ga.config import choices
-from hexapod_ga.report import aggregate
+from hexapod_ga.report.summaries import aggregate
 from support import fabricate
 from support.workflow import SWEEP_STRATEGIES
 

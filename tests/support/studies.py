@@ -9,7 +9,7 @@ from pathlib import Path
 
 from hexapod_ga.config import robot
 from hexapod_ga.report import pieces
-from hexapod_ga.report.summary_layout import SUMMARY_FILES
+from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
 from support.workflow import REPO, snakemake
 
 # A number with decimals, as the pages and tables print them (not a part of a word or a path)

@@ -22,7 +22,8 @@ import pytest
 from support.pipeline import TIMEOUT, run_folders, summary_dir
 from support.workflow import SNAKEFILE, SNAKEMAKE, SWEEP_STRATEGIES
 
-from hexapod_ga.report import aggregate, table
+from hexapod_ga.report.summaries import aggregate
+from hexapod_ga.report.tables import table
 from hexapod_ga.runfolder import atomic, layout
 
 pytestmark = [pytest.mark.slow, pytest.mark.pipeline]

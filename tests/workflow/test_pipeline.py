@@ -164,7 +164,7 @@ def test_smoke_pipeline_tests_every_best_gait_after_evolution(smoke_pipeline, tm
     from support.report import compile_together
 
     from hexapod_ga.replay import robustness_tests
-    from hexapod_ga.report import robustness_summary as robustness_report
+    from hexapod_ga.report.tables import robustness_summary as robustness_report
     from hexapod_ga.runfolder import atomic, layout
 
     for run in run_folders(smoke_pipeline):

@@ -188,13 +188,13 @@ def test_robustness_false_leaves_the_post_evolution_tests_out_of_the_sweep(tmp_p
     assert not {"robustness", "robustness_summary", "robustness_table"} & set(jobs)
     assert "hexapod_ga.robustness" not in out.stdout
     assert (
-        "hexapod_ga.report.robustness_summary" not in out.stdout
+        "hexapod_ga.report.tables.robustness_summary" not in out.stdout
         and "robustness.tex" not in out.stdout
     )
     # the default keeps them, and the figures job then draws the robustness figures too
     default = snakemake("-n", "-p", "--config", "scale=smoke", cwd=tmp_path)
     assert planned_jobs(default.stdout)["robustness"] == 42
-    assert "python -m hexapod_ga.report.robustness_summary --summary-in" in default.stdout
+    assert "python -m hexapod_ga.report.tables.robustness_summary --summary-in" in default.stdout
 
 
 def test_a_strategy_outside_the_registry_stops_the_sweep_naming_the_registered_ones(tmp_path):

@@ -9,7 +9,7 @@ from hexapod_ga.config import choices, usage
 from hexapod_ga.config.settings import legs_folder
 from hexapod_ga.config.sweep import checks, scale_jobs, targets
 from hexapod_ga.evolve.strategies import strategy_names
-from hexapod_ga.report.summary_layout import SUMMARY_FILES
+from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
 from hexapod_ga.runfolder import layout, manifest
 
 # The sweep checked (its schema, and the names of the package's registries: the one list that

@@ -49,7 +49,7 @@ rule gaits_summary:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.gait_summary --runs {params.runs}"
+        "python -m hexapod_ga.report.tables.gait_summary --runs {params.runs}"
         " --summary-out {output.gaits_runs} {output.gaits_contacts}"
         " --parquet {output.parquet} > {log} 2>&1"
 
@@ -69,4 +69,4 @@ rule gaits_table:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.gait_summary {params.summaries} --table {output} > {log} 2>&1"
+        "python -m hexapod_ga.report.tables.gait_summary {params.summaries} --table {output} > {log} 2>&1"

@@ -65,7 +65,7 @@ rule aggregate:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.aggregate --engine {wildcards.engine}"
+        "python -m hexapod_ga.report.summaries.aggregate --engine {wildcards.engine}"
         " --fitness {wildcards.fitness} --scale {wildcards.scale}{params.legs}"
         " --curves {output.curves} --finals {output.finals} --meta {output.meta}"
         " {params.runs} > {log} 2>&1"
@@ -83,7 +83,7 @@ rule table:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.table --curves {input.curves} --finals {input.finals}"
+        "python -m hexapod_ga.report.tables.table --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output} > {log} 2>&1"
 
 
@@ -129,8 +129,8 @@ rule figures:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "(python -m hexapod_ga.report.figures --curves {input.curves} --finals {input.finals}"
+        "(python -m hexapod_ga.report.figures.fitness_figures --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output}"
-        " && python -m hexapod_ga.report.gait_summary {params.gaits} --figures {output}/gaits"
+        " && python -m hexapod_ga.report.tables.gait_summary {params.gaits} --figures {output}/gaits"
         "{params.robustness})"
         " > {log} 2>&1"

@@ -53,7 +53,7 @@ rule robustness_summary:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.robustness_summary --engine {wildcards.engine}"
+        "python -m hexapod_ga.report.tables.robustness_summary --engine {wildcards.engine}"
         " --fitness {wildcards.fitness} --scale {wildcards.scale}{params.legs}"
         " --summary-out {output.robustness_runs} {output.robustness_meta}"
         " {params.runs} > {log} 2>&1"
@@ -73,4 +73,4 @@ rule robustness_table:
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
-        "python -m hexapod_ga.report.robustness_summary {params.summaries} --table {output} > {log} 2>&1"
+        "python -m hexapod_ga.report.tables.robustness_summary {params.summaries} --table {output} > {log} 2>&1"

@@ -1,35 +1,33 @@
-"""The report: aggregation of run folders (or of a sweep's pieces), statistics, figures, tables.
-
-Each step is a module with a command line that a Snakemake rule calls
+"""The report: the runs' summaries, their statistics, and the tables, figures and findings drawn
+from them. Each step is a module with a command line that a Snakemake rule calls
 (``workflow/rules/report.smk``); see ``docs/pipeline.md``.
 
-========================  ===================================================================
-module                    what
-========================  ===================================================================
-``aggregate``             every run folder of an engine, fitness, scale and leg count, read once,
-                          into ``data/summary/{engine}/{fitness}/{scale}/`` (``.../legs-N/``)
-``run_order``             the canonical order of runs, in which every summary lists them
-``shared_config``         the config a sweep's runs share, and where two configs differ
-``pieces``                the summaries of a sweep's pieces, joined into those of one sweep
-``summary_layout``        the file names of a setting's summary folder
-``command_line``          the table, findings and figures steps' shared command line
-``figures``               ``reports/figures/``: fitness over time per condition, grid, final best,
-                          per engine and fitness; two engines or fitnesses side by side
-``table``                 ``reports/results.tex``: final best per condition and strategy, tests
-``findings``              ``reports/findings.md``: the paper's claims put to the summaries
-``checkpoints``           the evaluation counts compared, and whether the lead grows over them
-``generation_counts``     each strategy's generations after a number of evaluations
-``statistics``            the analysis plan, the exact and trend tests, their power (a folder)
-``gait_runs``             every run's gait measures and contacts, read once (the gaits summary)
-``gait_summary``          ``reports/gaits.tex`` and ``gaits.parquet``
-``footfalls``             the footfall diagrams
-``robustness_summary``    every run's robustness tests read once; ``reports/robustness.tex``
-``robustness_figure``     the fraction kept per test family, ``reports/figures/{engine}/{fitness}/``
-``leg_counts``            the strategies as legs are added: best fitness against the number of
-                          legs, and whether decentralized's lead grows with them
-``stats``                 Mann-Whitney U, Brown-Forsythe, Holm, A12, bands, convergence; each test
-                          done only where its seeds can support it
-``labels``                names, order and colours of engines, fitnesses, strategies, conditions
-``output``                figures as PDF and PNG, booktabs tables, written atomically
-========================  ===================================================================
+The rooms, each importing only the rooms below it (the import contract ``report-rooms`` in
+``pyproject.toml``):
+
+===============  ===========================================================================
+room             what it holds
+===============  ===========================================================================
+``pieces``       the summaries of a sweep's pieces, joined into those of one sweep
+``tables``       ``table`` (``reports/results.tex``), ``gait_summary`` (``reports/gaits.tex``
+                 and ``gaits.parquet``), ``robustness_summary`` (``reports/robustness.tex``):
+                 each command writes its table and the figures that go with it
+``figures``      ``fitness_figures`` (fitness over time per condition, grid, final best, the
+                 settings side by side, every figure of a setting), ``lead`` (decentralized
+                 against each other strategy over the evaluations), ``legs`` (final best by leg
+                 count), ``footfalls``, ``robustness_figure``, ``provenance`` (the footer)
+``findings``     ``reports/findings.md``: the paper's claims put to the summaries, as the plan
+                 says
+``statistics``   the analysis plan (``plan``), the tests and effect sizes (``stats``), the exact
+                 U distribution, the trend test and the power; the evaluation counts compared
+                 (``checkpoints``, ``generation_counts``) and the strategies by leg count
+                 (``leg_counts``)
+``summaries``    every run folder read once: ``aggregate`` (curves, finals, meta),
+                 ``gait_runs``, ``robustness_runs``, ``recovery`` (a damaged run's recovery);
+                 the runs' order (``run_order``), the config they share (``shared_config``),
+                 the summary folder's files (``summary_layout``, ``summary_contents``)
+``labels``,      names, order and colours of engines, fitnesses, strategies and conditions;
+``output``,      figures as PDF and PNG and booktabs tables, written atomically; the command
+``command_line`` line the table, findings and figures steps share
+===============  ===========================================================================
 """

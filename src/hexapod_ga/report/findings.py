@@ -37,36 +37,18 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import runfolder as records
-from hexapod_ga.report import (
-    checkpoints,
-    command_line,
-    generation_counts,
-    labels,
-    leg_counts,
-    output,
-    stats,
-)
-from hexapod_ga.report.checkpoints import best_so_far_at, checkpoint_evaluations
-from hexapod_ga.report.statistics import plan
-from hexapod_ga.report.table import COMPARED
+from hexapod_ga import runfolder
+from hexapod_ga.report import command_line, labels
+from hexapod_ga.report.statistics import checkpoints, generation_counts, leg_counts, plan, stats
+from hexapod_ga.report.statistics.checkpoints import best_so_far_at, checkpoint_evaluations
+from hexapod_ga.report.statistics.plan import DECENTRALIZED, opponents
 
 if TYPE_CHECKING:
-    import matplotlib.pyplot as plt
+    pass
 
 ALPHA = plan.ALPHA
 # a checkpoint shown but in no family of the plan: its A12 is descriptive
 NOT_PLANNED = "not in the plan"
-DECENTRALIZED = COMPARED[0]
-FIGURE_STEM = "decentralized-vs-others"
-
-
-def opponents(meta: dict) -> list[str]:
-    """The strategies decentralized is compared with: every other strategy of the setting (none
-    if decentralized is not among them)."""
-    if DECENTRALIZED not in meta["strategies"]:
-        return []
-    return [s for s in meta["strategies"] if s != DECENTRALIZED]
 
 
 def ahead(
@@ -251,58 +233,6 @@ def _spread_lines(spread_table: pd.DataFrame, meta: dict) -> list[str]:
     return lines
 
 
-def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
-    """Over the whole budget, per condition (columns): A12 of decentralized against each other
-    strategy on the best fitness so far (top, a line per opponent, 0.5 dashed), and each
-    strategy's s.d. over seeds (bottom). The caller adds the provenance footer (``figures``)."""
-    conditions = meta["conditions"]
-    fig, axes = output.pyplot().subplots(
-        2,
-        len(conditions),
-        # 3.2 in per condition, and at least 7 in, so that the legend and the caller's
-        # provenance footer fit beside one condition
-        figsize=(max(3.2 * len(conditions) + 0.6, 7.0), 4.8),
-        sharex=True,
-        squeeze=False,
-        layout="constrained",
-    )
-    for column, ablate in enumerate(conditions):
-        one = curves[curves["ablate"] == ablate]
-        wide = one.pivot_table(
-            index="evaluations", columns=["strategy", "seed"], values="best_so_far"
-        )
-        generations = wide.index.to_numpy() / meta["effective_generation"]
-        top, bottom = axes[0, column], axes[1, column]
-        present = set(wide.columns.get_level_values(0))
-        for opponent in opponents(meta):
-            if DECENTRALIZED in present and opponent in present:
-                a12 = [
-                    stats.vargha_delaney_a12(wide.loc[e, DECENTRALIZED], wide.loc[e, opponent])
-                    for e in wide.index
-                ]
-                colour = labels.STRATEGY_COLOURS.get(opponent, "grey")
-                top.plot(generations, a12, color=colour, linewidth=1.2)
-        top.axhline(0.5, color="grey", linestyle="--", linewidth=0.8)
-        top.set_ylim(-0.02, 1.02)
-        top.set_title(labels.condition_label(ablate, labels.legs_of(meta)))
-        for strategy in meta["strategies"]:
-            if strategy in present:
-                sd = wide[strategy].std(axis=1, ddof=1)
-                bottom.plot(
-                    generations,
-                    sd,
-                    color=labels.STRATEGY_COLOURS.get(strategy, "grey"),
-                    label=strategy,
-                )
-        bottom.set_xlabel(labels.GENERATIONS_AXIS)
-        if column == 0:
-            top.set_ylabel(f"A12, {DECENTRALIZED}\nagainst (colour)")
-            bottom.set_ylabel("s.d. over seeds of\nbest fitness so far (m)")
-    handles, names = axes[1, 0].get_legend_handles_labels()
-    fig.legend(handles, names, loc="outside upper center", ncols=len(names))
-    return fig
-
-
 def _row_head(meta: dict, ablate: str, evaluations: int) -> dict[str, float | str | int]:
     """The columns every row of both tables starts with: which setting, condition and count."""
     return {
@@ -393,7 +323,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     text = to_markdown(parts, study) + checkpoints.to_markdown(summaries, anchors, study)
     text += leg_counts.to_markdown(leg_counts.leg_counts(summaries))
     out.parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_bytes(out, text.encode())
+    runfolder.atomic_write_bytes(out, text.encode())
     print(f"wrote {out} ({'; '.join(labels.setting_label(m) for _, _, m in parts)})")
 
 

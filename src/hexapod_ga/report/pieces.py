@@ -4,7 +4,7 @@ A sweep too large for one sitting runs in pieces (by seeds, conditions or strate
 folder of its own, on any machine, each keeping its summaries (``snakemake ... -- summaries``).
 This module joins the summaries of one setting (engine, fitness, scale) from every piece into the
 summaries that one uninterrupted sweep of all their runs would have written, through the same
-functions (``aggregate.summary_of``, ``robustness_summary.summary_of``,
+functions (``aggregate.summary_of``, ``robustness_runs.summary_of``,
 ``gait_runs.write_summary``): the tables, figures and findings drawn from them are byte for byte
 those of the uninterrupted sweep.
 
@@ -36,16 +36,16 @@ from typing import Any
 
 import pandas as pd
 
-from hexapod_ga.report import (
+from hexapod_ga.report.summaries import (
     aggregate,
     gait_runs,
-    gait_summary,
-    robustness_summary,
+    robustness_runs,
     run_order,
     shared_config,
     summary_contents,
 )
-from hexapod_ga.report.summary_layout import SUMMARY_FILES
+from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
+from hexapod_ga.report.tables import gait_summary
 from hexapod_ga.runfolder import atomic, contents, tables
 
 ROBUSTNESS_PARTS = ("robustness_runs", "robustness_meta")
@@ -67,7 +67,7 @@ class Piece:
     meta: dict[str, Any]
     gait_runs: pd.DataFrame
     contacts: dict[str, pd.DataFrame]
-    robustness: robustness_summary.Summary | None
+    robustness: robustness_runs.Summary | None
 
 
 def read_piece(folder: Path, with_robustness: bool) -> Piece:
@@ -182,7 +182,7 @@ def check_pieces(pieces: Sequence[Piece]) -> None:
 
 def join(
     pieces: Sequence[Piece],
-) -> tuple[aggregate.Summary, tuple, robustness_summary.Summary | None]:
+) -> tuple[aggregate.Summary, tuple, robustness_runs.Summary | None]:
     """The summaries of the union of the pieces' runs: the fitness summary, the gaits summary
     ``(gait_runs, contacts)`` and the robustness summary (None without one)."""
     check_pieces(pieces)
@@ -221,10 +221,10 @@ def write(folder: Path, summary, gaits_and_contacts, tests) -> None:
     gait_runs.write_summary(gaits, contacts, path["gaits_runs"], path["gaits_contacts"])
     gait_summary.write_table(gaits, parquet=path["gaits_parquet"])
     if tests is not None:
-        robustness_summary.write_summary(tests, path["robustness_runs"], path["robustness_meta"])
+        robustness_runs.write_summary(tests, path["robustness_runs"], path["robustness_meta"])
 
 
-def _join_robustness(pieces: Sequence[Piece]) -> robustness_summary.Summary:
+def _join_robustness(pieces: Sequence[Piece]) -> robustness_runs.Summary:
     metas = [piece.robustness[1] for piece in pieces]
     for piece, meta in zip(pieces[1:], metas[1:], strict=True):
         for key in aggregate.SHARED_SETTINGS:
@@ -242,7 +242,7 @@ def _join_robustness(pieces: Sequence[Piece]) -> robustness_summary.Summary:
     rows = rows.iloc[sorted(range(len(rows)), key=lambda i: ranks[i])].reset_index(drop=True)
     shared = aggregate.shared_settings(metas[0])
     runs = [run for meta in metas for run in meta["runs"]]
-    return robustness_summary.summary_of(rows, shared, runs)
+    return robustness_runs.summary_of(rows, shared, runs)
 
 
 def _finals_at(finals: pd.DataFrame, curves: pd.DataFrame, common: int) -> pd.DataFrame:

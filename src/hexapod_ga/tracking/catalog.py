@@ -37,7 +37,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from hexapod_ga.config.settings import SIX_LEGS
-from hexapod_ga.report.aggregate import LEGS, MANIFEST_DEFAULTS
+from hexapod_ga.report.summaries.aggregate import LEGS, MANIFEST_DEFAULTS
 from hexapod_ga.runfolder import layout
 from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
 from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
@@ -368,7 +368,7 @@ def _text(value: Any) -> str | None:
 
 # folders a catalog never looks into: Hydra's and Snakemake's records, caches
 SKIPPED = frozenset({".hydra", ".snakemake", ".git", "__pycache__", ".venv", "node_modules"})
-SUMMARY_META = "meta.json"  # hexapod_ga.report.summary_layout.SUMMARY_FILES["meta"]
+SUMMARY_META = "meta.json"  # hexapod_ga.report.summaries.summary_layout.SUMMARY_FILES["meta"]
 
 
 def find_folders(root: Path) -> tuple[list[Path], list[Path]]:

@@ -24,7 +24,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from hexapod_ga.config.usage import UsageError
-from hexapod_ga.report.run_order import run_rank
+from hexapod_ga.report.summaries.run_order import run_rank
 from hexapod_ga.tracking.catalog import Entry, State, find_folders, read_run_folder
 from hexapod_ga.tracking.lock_view import LockTable
 from hexapod_ga.tracking.summary_runs import joined_from_pieces, summary_entries
@@ -73,8 +73,8 @@ def catalog(root: Path, locks: LockTable | None = None) -> list[Entry]:
 
 def catalog_order(entry: Entry) -> tuple:
     """The catalog's order: by the folder of a run's setting, then strategies, conditions and
-    seeds in the report's order (``hexapod_ga.report.run_order``); folders outside the layout
-    by path."""
+    seeds in the report's order (``hexapod_ga.report.summaries.run_order``); folders outside the
+    layout by path."""
     if entry.strategy is None or entry.seed is None or not RUN_TAIL.search(entry.path):
         return (entry.path, (), entry.path)
     setting = RUN_TAIL.sub("", entry.path)

@@ -258,10 +258,11 @@ def _artifacts(client, run, record: Record) -> None:
 
 
 def _footfall_png(folder: Path, out: Path) -> Path:
-    """The best gait's footfall diagram (``hexapod_ga.report.footfalls``), as a PNG."""
+    """The best gait's footfall diagram (``hexapod_ga.report.figures.footfalls``), as a PNG."""
     import pandas as pd
 
-    from hexapod_ga.report import footfalls, output
+    from hexapod_ga.report import output
+    from hexapod_ga.report.figures import footfalls
 
     row = pd.read_parquet(folder / layout.GAIT_PARQUET).iloc[0]
     figure = footfalls.footfall_figure(row, pd.read_parquet(folder / layout.CONTACTS))

@@ -22,7 +22,7 @@ from hexapod_ga.config.settings import SIX_LEGS
 from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
 from hexapod_ga.tracking.catalog import SUMMARY_META, Entry, State, damage_text
 
-FINALS = "finals.parquet"  # hexapod_ga.report.summary_layout.SUMMARY_FILES["finals"]
+FINALS = "finals.parquet"  # hexapod_ga.report.summaries.summary_layout.SUMMARY_FILES["finals"]
 SUMMARY = Path("data/summary")
 PIECES = "pieces"
 RUN_KEY = ("strategy", "ablate", "seed")

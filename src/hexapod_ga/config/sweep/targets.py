@@ -1,12 +1,13 @@
 """The files of a sweep's jobs: what each rule reads and writes, as Snakemake asks for them.
 
 A ``Targets`` holds a checked ``Sweep`` and the names of the files (the run folder's, from
-``hexapod_ga.runfolder.layout``; the summaries', from ``hexapod_ga.report.summary_layout``),
-which the workflow passes in. Its methods are the rules' input and params functions: each takes
-the job's ``wildcards`` (and its ``input`` or ``output`` where it reads them), by the names
-Snakemake passes. A setting is the sweep's axes but strategy, condition and seed: one summary
-folder each, ``data/summary/{engine}/{fitness}/{scale}{legs}``, where ``{legs}`` is "" for six
-legs or "/legs-8" (so six-legged paths are those of a sweep from before the axis existed).
+``hexapod_ga.runfolder.layout``; the summaries', from
+``hexapod_ga.report.summaries.summary_layout``), which the workflow passes in. Its methods are the
+rules' input and params functions: each takes the job's ``wildcards`` (and its ``input`` or
+``output`` where it reads them), by the names Snakemake passes. A setting is the sweep's axes but
+strategy, condition and seed: one summary folder each,
+``data/summary/{engine}/{fitness}/{scale}{legs}``, where ``{legs}`` is "" for six legs or "/legs-8"
+(so six-legged paths are those of a sweep from before the axis existed).
 """
 
 from __future__ import annotations
@@ -185,7 +186,9 @@ class Targets:
         if not self.sweep.robustness:
             return ""
         args = self.robustness_summary_args(wildcards, input)
-        return f" && python -m hexapod_ga.report.robustness_summary {args} --figures {output}"
+        return (
+            f" && python -m hexapod_ga.report.tables.robustness_summary {args} --figures {output}"
+        )
 
     # -- a sweep in pieces -------------------------------------------------------------------
     def piece_summary_folders(self, setting: Mapping[str, str]) -> list[str]:

@@ -354,3 +354,15 @@ def claims_of(study: Study | None) -> tuple[Claim, ...]:
     """The claims a report of ``study`` tests (the default claims where it is not planned)."""
     keys = study.claims if study is not None else DEFAULT_CLAIMS
     return tuple(CLAIMS[key] for key in keys)
+
+
+# The paper's comparison: (a, b) for the tables' test and A12
+COMPARED = (DECENTRALIZED, "coev")
+
+
+def opponents(meta: dict) -> list[str]:
+    """The strategies decentralized is compared with: every other strategy of the setting (none
+    if decentralized is not among them)."""
+    if DECENTRALIZED not in meta["strategies"]:
+        return []
+    return [s for s in meta["strategies"] if s != DECENTRALIZED]

@@ -3,7 +3,7 @@
 a bar while the foot is on the ground, coloured by the alternating gait's set (the tripods on six
 legs); the disabled leg hatched and labelled. A robot other than the six-legged Mantis adds
 ``_legs-N`` to the name.
-Drawn from the gaits summary (:mod:`hexapod_ga.report.gait_summary`)."""
+Drawn from the gaits summary (:mod:`hexapod_ga.report.tables.gait_summary`)."""
 
 from __future__ import annotations
 
@@ -16,14 +16,13 @@ import pandas as pd
 from hexapod_ga.config import robot
 from hexapod_ga.replay import gait_measures
 from hexapod_ga.report import labels, output
-from hexapod_ga.runfolder import layout
+from hexapod_ga.report.summaries.gait_runs import FITNESS_NAME, footfall_stem
 
 if TYPE_CHECKING:
     import matplotlib.pyplot as plt
 
 DISABLED_COLOUR = "#949494"
 # The fitness's name in the gaits frames: `fitness` is the replayed fitness (m) in gait.parquet.
-FITNESS_NAME = layout.FITNESS_NAME
 
 
 def _setting(row: pd.Series) -> dict[str, str]:
@@ -33,17 +32,6 @@ def _setting(row: pd.Series) -> dict[str, str]:
         "fitness": str(row[FITNESS_NAME]),
         "legs": labels.legs_of(row),
     }
-
-
-def footfall_stem(row: pd.Series) -> str:
-    """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ...;
-    ``footfall_pybullet_paper_demo_legs-8_coev_ablate-2_seed-0`` on eight legs."""
-    legs = labels.legs_of(row)
-    robot_part = "" if legs == labels.SIX_LEGS else f"_legs-{legs}"
-    return (
-        f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}{robot_part}_{row['strategy']}"
-        f"_ablate-{row['ablate']}_seed-{row['seed']}"
-    )
 
 
 def contact_legs(contacts: pd.DataFrame) -> robot.Mantis:

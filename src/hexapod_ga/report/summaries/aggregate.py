@@ -16,8 +16,8 @@ budget, window, steps, legs), are refused: each setting is summarised apart.
 
 Command line (what the Snakemake rule ``aggregate`` calls)::
 
-    python -m hexapod_ga.report.aggregate --engine pybullet --fitness paper --scale demo \\
-        --curves data/summary/pybullet/paper/demo/curves.parquet \\
+    python -m hexapod_ga.report.summaries.aggregate --engine pybullet --fitness paper \\
+        --scale demo --curves data/summary/pybullet/paper/demo/curves.parquet \\
         --finals data/summary/pybullet/paper/demo/finals.parquet \\
         --meta data/summary/pybullet/paper/demo/meta.json RUN_DIR...
 """
@@ -34,15 +34,16 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from hexapod_ga import runfolder as records
+from hexapod_ga import runfolder
 from hexapod_ga.config.choices import LEG_COUNTS
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, SIX_LEGS, Engine, FitnessName
 from hexapod_ga.config.usage import refuse
-from hexapod_ga.report import labels, run_order, shared_config
+from hexapod_ga.report import labels
+from hexapod_ga.report.summaries import run_order, shared_config
 from hexapod_ga.runfolder import contents, schemas, tables
 
 KEYS = run_order.KEYS
-PROGRAM = "hexapod_ga.report.aggregate"
+PROGRAM = "hexapod_ga.report.summaries.aggregate"
 CURVE_COLUMNS = [
     "effective_generation",
     "evaluations",
@@ -51,7 +52,7 @@ CURVE_COLUMNS = [
     "best_so_far",
 ]
 FINAL_COLUMNS = ["evaluation", "fitness"]
-GENERATIONS, EVALUATIONS = records.GENERATIONS, records.EVALUATIONS
+GENERATIONS, EVALUATIONS = runfolder.GENERATIONS, runfolder.EVALUATIONS
 # The settings all runs of one scale must share for their numbers to be comparable.
 SHARED_SETTINGS = {
     "engine": ("sim", "engine"),
@@ -63,9 +64,8 @@ SHARED_SETTINGS = {
     "control_step": ("sim", "control_step"),
 }
 MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
-# A manifest written before runs named their engine is PyBullet's, the only engine then; one
-# written before the fitness group is the paper's fitness, the only one then (as
-# `hexapod_ga.replay`, which rebuilds the config on the defaults, also takes them).
+# A manifest from before runs named their engine is PyBullet's, from before the fitness group the
+# paper's fitness: the only ones then (the replay, rebuilding the config, takes the same).
 MANIFEST_DEFAULTS = {
     ("sim", "engine"): Engine.pybullet.value,
     ("fitness", "name"): FitnessName.paper.value,
@@ -118,12 +118,12 @@ class Summary:
 def open_run(path: Path) -> RunFolder:
     """Read a run's manifest and its number of evaluations (from the parquet footer only)."""
     path = Path(path)
-    manifest_path = path / records.MANIFEST
+    manifest_path = path / runfolder.MANIFEST
     if not manifest_path.exists():
-        raise AggregationError(f"{path}: no {records.MANIFEST}; is this a run folder?")
-    manifest = records.read_manifest(path, schemas.RESULTS_MANIFEST)
-    evaluations_path = path / records.EVALUATIONS
-    n = records.parquet_rows(evaluations_path) if evaluations_path.exists() else 0
+        raise AggregationError(f"{path}: no {runfolder.MANIFEST}; is this a run folder?")
+    manifest = runfolder.read_manifest(path, schemas.RESULTS_MANIFEST)
+    evaluations_path = path / runfolder.EVALUATIONS
+    n = runfolder.parquet_rows(evaluations_path) if evaluations_path.exists() else 0
     return RunFolder(path=path, manifest=manifest, evaluations=n)
 
 
@@ -244,7 +244,7 @@ def aggregate(
         generations = tables.read_table(run.path / GENERATIONS, schemas.GENERATIONS, CURVE_COLUMNS)
         evaluations = tables.read_table(run.path / EVALUATIONS, schemas.EVALUATIONS, FINAL_COLUMNS)
         curve, final = summarise_run(run.key, generations, evaluations, common)
-        best = contents.read_json(run.path / records.BEST, schemas.BEST)
+        best = contents.read_json(run.path / runfolder.BEST, schemas.BEST)
         if not math.isclose(float(best["fitness"]), final["best_fitness"], rel_tol=1e-9):
             raise AggregationError(
                 f"{run.path}: best.json says {best['fitness']} but the best evaluation scored "
@@ -260,7 +260,7 @@ def aggregate(
         shared,
         settings=_config(shared_config.shared_config, runs),
         strategy_settings=_config(shared_config.strategy_configs, runs),
-        runs=[_run_record(run) for run in runs],
+        runs=[run_record(run) for run in runs],
     )
 
 
@@ -282,7 +282,7 @@ def summary_of(
         shared: the settings the runs share (:func:`check_runs`).
         settings: the config the runs share (:func:`shared_config`).
         strategy_settings: each strategy's settings (:func:`strategy_configs`).
-        runs: every run's record (:func:`_run_record`), in any order.
+        runs: every run's record (:func:`run_record`), in any order.
     """
     curves_frame = run_order.canonical_order(curves, ["effective_generation"])
     finals_frame = run_order.canonical_order(finals, [])
@@ -316,9 +316,9 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
     """Write the three summary files, each atomically."""
     for path in (curves, finals, meta):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-    records.atomic_write_parquet(Path(curves), summary.curves)
-    records.atomic_write_parquet(Path(finals), summary.finals)
-    records.atomic_write_json(Path(meta), summary.meta)
+    runfolder.atomic_write_parquet(Path(curves), summary.curves)
+    runfolder.atomic_write_parquet(Path(finals), summary.finals)
+    runfolder.atomic_write_json(Path(meta), summary.meta)
 
 
 def _shared_value(runs: list[RunFolder], name: str, keys: tuple[str, ...]) -> Any:
@@ -346,7 +346,7 @@ def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:
     return value
 
 
-def _run_record(run: RunFolder) -> dict[str, Any]:
+def run_record(run: RunFolder) -> dict[str, Any]:
     git = run.manifest.get("git") or {}
     engine, fitness, strategy, ablate, seed = run.key
     return {
@@ -369,7 +369,7 @@ def _run_record(run: RunFolder) -> dict[str, Any]:
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.aggregate", description=__doc__.split("\n\n")[0]
+        prog="python -m hexapod_ga.report.summaries.aggregate", description=__doc__.split("\n\n")[0]
     )
     for name, choices in (("engine", labels.ENGINES), ("fitness", labels.FITNESSES)):
         parser.add_argument(f"--{name}", required=True, choices=choices, help=f"the runs' {name}")
@@ -386,7 +386,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         summary = aggregate(args.runs, args.scale, args.engine, args.fitness, args.legs)
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
-    except records.DamagedRunFile as error:  # a run folder's file: one line, exit 2
+    except runfolder.DamagedRunFile as error:  # a run folder's file: one line, exit 2
         refuse(PROGRAM, error.as_usage())
     write_summary(summary, args.curves, args.finals, args.meta)
     common = summary.meta["common_evaluations"]

@@ -21,7 +21,8 @@ preamble).
 Command line (what the Snakemake rule ``table`` calls); ``--curves``, ``--finals`` and
 ``--meta`` take one file per setting, in the same order::
 
-    python -m hexapod_ga.report.table --curves data/summary/pybullet/paper/demo/curves.parquet \\
+    python -m hexapod_ga.report.tables.table \\
+        --curves data/summary/pybullet/paper/demo/curves.parquet \\
         --finals data/summary/pybullet/paper/demo/finals.parquet \\
         --meta data/summary/pybullet/paper/demo/meta.json --out reports/results.tex
 """
@@ -33,11 +34,12 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from hexapod_ga.report import command_line, labels, output, stats
+from hexapod_ga.report import command_line, labels, output
+from hexapod_ga.report.statistics import stats
+from hexapod_ga.report.statistics.plan import COMPARED
 from hexapod_ga.runfolder import atomic
 
 CONVERGENCE_FRACTION = 0.9
-COMPARED = ("decentralized", "coev")  # the paper's comparison: (a, b) for the test and A12
 
 
 def add_comparison_columns(
@@ -227,7 +229,10 @@ def _generations(value: float) -> str:
 
 def main(argv: Sequence[str] | None = None) -> None:
     summaries, args = command_line.summaries_from_command_line(
-        "python -m hexapod_ga.report.table", __doc__.split("\n\n")[0], "results.tex to write", argv
+        "python -m hexapod_ga.report.tables.table",
+        __doc__.split("\n\n")[0],
+        "results.tex to write",
+        argv,
     )
     out = args.out
     parts = [(results(curves, finals, meta), meta) for curves, finals, meta in summaries]

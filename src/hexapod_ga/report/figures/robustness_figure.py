@@ -1,6 +1,7 @@
 """The robustness figure: ``{figures}/{engine}/{fitness}/robustness.{pdf,png}``, the fraction of
-its fitness each run's best gait keeps per test family (:mod:`hexapod_ga.report.robustness_summary`
-has the numbers and the command line)."""
+its fitness each run's best gait keeps per test family (the numbers from
+:mod:`hexapod_ga.report.summaries.robustness_runs`; the command line is
+:mod:`hexapod_ga.report.tables.robustness_summary`'s)."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import seaborn as sns  # noqa: E402
 
 from hexapod_ga.replay import robustness_tests  # noqa: E402
 from hexapod_ga.report import labels, output  # noqa: E402
-from hexapod_ga.report.robustness_summary import (  # noqa: E402
+from hexapod_ga.report.summaries.robustness_runs import (  # noqa: E402
     FAMILY_LABELS,
     FIGURE_STEM,
     Summary,

@@ -25,7 +25,7 @@ from hexapod_ga.runfolder.contents import (
 from hexapod_ga.runfolder.tables import Column, Table
 
 REMAKE = "make the piece's summaries again (`snakemake ... -- summaries` in its folder)"
-# a run in a summary (hexapod_ga.report.run_order.KEYS)
+# a run in a summary (hexapod_ga.report.summaries.run_order.KEYS)
 KEYS = {
     "engine": schemas.NAME,
     "fitness": schemas.NAME,

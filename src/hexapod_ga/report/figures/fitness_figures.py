@@ -16,7 +16,8 @@ states its engine, fitness, scale, seeds, budget and window.
 Command line (what the Snakemake rule ``figures`` calls); ``--curves``, ``--finals`` and
 ``--meta`` take one file per setting, in the same order::
 
-    python -m hexapod_ga.report.figures --curves data/summary/pybullet/paper/demo/curves.parquet \\
+    python -m hexapod_ga.report.figures.fitness_figures \\
+        --curves data/summary/pybullet/paper/demo/curves.parquet \\
         --finals data/summary/pybullet/paper/demo/finals.parquet \\
         --meta data/summary/pybullet/paper/demo/meta.json --out reports/figures
 """
@@ -36,7 +37,10 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from hexapod_ga.report import command_line, findings, labels, leg_counts, output, stats  # noqa: E402
+from hexapod_ga.report import command_line, labels, output  # noqa: E402
+from hexapod_ga.report.figures import lead, legs
+from hexapod_ga.report.figures.provenance import provenance_footer
+from hexapod_ga.report.statistics import leg_counts, plan, stats  # noqa: E402
 
 
 class Metric(NamedTuple):
@@ -120,7 +124,7 @@ def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict)
         loc="upper left",
         bbox_to_anchor=(1.02, 1.0),
     )
-    _footer(fig, meta)
+    provenance_footer(fig, meta)
     return fig
 
 
@@ -147,7 +151,7 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
             ax.set_xlabel(XLABEL if row == len(METRICS) - 1 else "")
             ax.set_ylabel(METRICS[column].short if col == 0 else "")
     _strategy_legend(fig, axes[0, 0], f"mean and {CONFIDENCE:.0%} t-CI over seeds")
-    _footer(fig, meta)
+    provenance_footer(fig, meta)
     return fig
 
 
@@ -188,7 +192,7 @@ def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
         f"{meta['common_evaluations']:,} evaluations ({meta['common_generations']} effective "
         "generations); bar: mean over seeds"
     )
-    _footer(fig, meta)
+    provenance_footer(fig, meta)
     return fig
 
 
@@ -225,7 +229,7 @@ def comparison_final_best_figure(summaries: Sequence[Summary]) -> plt.Figure:
         ncols=len(strategies),
         title="Best fitness per condition and strategy: one dot per seed, bar at the mean",
     )
-    _footer(fig, *(meta for _, _, meta in summaries))
+    provenance_footer(fig, *(meta for _, _, meta in summaries))
     return fig
 
 
@@ -264,7 +268,7 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
         f"{' and '.join(labels.AXIS_NOUNS[axis] for axis in axes_named)}: mean and "
         f"{CONFIDENCE:.0%} t-CI over seeds",
     )
-    _footer(fig, *(meta for _, _, meta in summaries))
+    provenance_footer(fig, *(meta for _, _, meta in summaries))
     return fig
 
 
@@ -291,22 +295,22 @@ def figure_set(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> dict[s
             )
     figures["summary-grid"] = (summary_grid, (curves, meta))
     figures["final-best"] = (final_best_figure, (finals, meta))
-    if findings.DECENTRALIZED in meta["strategies"] and findings.opponents(meta):
-        figures[findings.FIGURE_STEM] = (decentralized_vs_others_figure, (curves, meta))
+    if plan.DECENTRALIZED in meta["strategies"] and plan.opponents(meta):
+        figures[lead.FIGURE_STEM] = (decentralized_vs_others_figure, (curves, meta))
     return figures
 
 
 def decentralized_vs_others_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
-    """The paper's two claims over the whole budget (:func:`findings.comparison_figure`)."""
-    fig = findings.comparison_figure(curves, meta)
-    _footer(fig, meta)
+    """The paper's two claims over the whole budget (:func:`lead.comparison_figure`)."""
+    fig = lead.comparison_figure(curves, meta)
+    provenance_footer(fig, meta)
     return fig
 
 
 def legs_figure(group: leg_counts.LegCounts) -> plt.Figure:
-    """Best fitness against the number of legs (:func:`leg_counts.figure`), with its footer."""
-    fig = leg_counts.figure(group)
-    _footer(fig, *group.metas)
+    """Best fitness against the number of legs (:func:`legs.figure`), with its footer."""
+    fig = legs.figure(group)
+    provenance_footer(fig, *group.metas)
     return fig
 
 
@@ -343,7 +347,7 @@ def write_figures(summaries: Sequence[Summary], out: Path) -> list[Path]:
     sets.append((out, comparison_set(summaries)))
     for group in leg_counts.leg_counts(summaries):
         folder = out / group.engine / group.fitness  # the six-legged setting's folder
-        sets.append((folder, {leg_counts.FIGURE_STEM: (legs_figure, (group,))}))
+        sets.append((folder, {legs.FIGURE_STEM: (legs_figure, (group,))}))
     written = []
     with sns.axes_style("whitegrid"), sns.plotting_context("paper"):
         for folder, figures in sets:
@@ -364,47 +368,12 @@ def _dot(colour: str, label: str) -> plt.Line2D:
     return plt.Line2D([], [], color=colour, marker="o", linestyle="none", label=label)
 
 
-FOOTER_WIDTH = 0.96  # of the figure's width, that a footer line may take
-
-
-def _footer(fig: plt.Figure, *metas: dict) -> None:
-    """The provenance of the settings drawn, below the axes: the fields they share, then each
-    setting's own, broken between fields into lines that fit the figure's width."""
-    shared, *own = labels.provenance_groups(metas)
-    lines = _fit(fig, shared, ", ") + _fit(fig, [", ".join(group) for group in own], "; ")
-    # 5 % of the height for one line, and ~0.17 in for each further line of small text
-    bottom = 0.05 + 0.17 * (len(lines) - 1) / fig.get_size_inches()[1]
-    fig.get_layout_engine().set(rect=(0, bottom, 1, 1 - bottom))
-    fig.text(0.5, 0.01, "\n".join(lines), ha="center", va="bottom", fontsize="small")
-
-
-def _fit(fig: plt.Figure, pieces: Sequence[str], separator: str) -> list[str]:
-    """The pieces joined by the separator, a new line begun before a piece that would make the
-    line wider than the figure allows (measured as drawn, in the footer's font)."""
-    renderer = fig.canvas.get_renderer()
-    limit = FOOTER_WIDTH * fig.bbox.width
-
-    def width(text: str) -> float:
-        probe = fig.text(0, 0, text, fontsize="small")
-        extent = probe.get_window_extent(renderer).width
-        probe.remove()
-        return extent
-
-    lines: list[str] = []
-    for piece in pieces:
-        joined = f"{lines[-1]}{separator}{piece}" if lines else piece
-        if lines and width(joined) <= limit:
-            lines[-1] = joined
-        else:
-            if lines:
-                lines[-1] += separator.rstrip()
-            lines.append(piece)
-    return lines
-
-
 def main(argv: Sequence[str] | None = None) -> None:
     summaries, args = command_line.summaries_from_command_line(
-        "python -m hexapod_ga.report.figures", __doc__.split("\n\n")[0], "folder to draw into", argv
+        "python -m hexapod_ga.report.figures.fitness_figures",
+        __doc__.split("\n\n")[0],
+        "folder to draw into",
+        argv,
     )
     out = args.out
     written = write_figures(summaries, out)

@@ -37,16 +37,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
-from hexapod_ga.report import labels, output, stats
-from hexapod_ga.report.statistics import plan, trend
+from hexapod_ga.report import labels
+from hexapod_ga.report.statistics import plan, stats, trend
 
 if TYPE_CHECKING:
-    import matplotlib.pyplot as plt
+    pass
 
 DECENTRALIZED = "decentralized"
 CONDITION = "none"  # all legs working: the only condition every leg count shares
 COLUMN = "best_fitness_common"
-FIGURE_STEM = "final-best-by-legs"
 Summary = tuple[pd.DataFrame, pd.DataFrame, dict]
 
 
@@ -247,36 +246,3 @@ def to_markdown(groups: Sequence[LegCounts]) -> str:
 def _mean_sd(row: pd.Series, which: str) -> str:
     sd = row[f"{which}_sd"]
     return f"{row[f'{which}_mean']:.2f}" + ("" if np.isnan(sd) else f" ± {sd:.2f}")
-
-
-# -- the figure ------------------------------------------------------------------------------
-def figure(group: LegCounts) -> plt.Figure:
-    """Best fitness against the number of legs: a line per strategy through the means, one dot
-    per seed (nudged apart by strategy)."""
-    fig, ax = output.pyplot().subplots(figsize=(6.4, 4.4), layout="constrained")
-    strategies = group.strategies
-    rng = np.random.default_rng(0)  # the dots' jitter: the same figure every time
-    width = 0.5  # of a leg pair's spacing of 2, shared by the strategies' dots
-    for k, strategy in enumerate(strategies):
-        colour = labels.STRATEGY_COLOURS.get(strategy, "grey")
-        shift = (k - (len(strategies) - 1) / 2) * width / max(len(strategies), 1)
-        means = []
-        for i, legs in enumerate(group.legs):
-            values = group.sample(strategy, i)
-            x = legs + shift + rng.uniform(-0.04, 0.04, values.size)
-            ax.scatter(x, values, s=16, color=colour, alpha=0.8, zorder=3)
-            means.append(values.mean() if values.size else np.nan)
-        ax.plot(
-            np.asarray(group.legs) + shift, means, color=colour, marker="_", ms=14, label=strategy
-        )
-    ax.set_xticks(group.legs, [labels.legs_label(str(n)) for n in group.legs])
-    ax.set_xlabel("the Mantis's number of legs")
-    ax.set_ylabel("best fitness (m)")
-    name = labels.setting_label({"engine": group.engine, "fitness": group.fitness})
-    ax.set_title(f"{name}: best fitness against the number of legs, all legs working")
-    fig.legend(
-        loc="outside upper center",
-        ncols=len(strategies),
-        title="strategy: mean over seeds (line), one dot per seed",
-    )
-    return fig

@@ -35,7 +35,7 @@ output                                                    what
 
 Command line (for a Snakemake rule)::
 
-    python -m hexapod_ga.report.gait_summary \\
+    python -m hexapod_ga.report.tables.gait_summary \\
         --runs data/runs/pybullet/paper/demo/*/ablate-*/seed-* \\
         --figures reports/figures/gaits --table reports/gaits.tex \\
         --parquet data/summary/pybullet/paper/demo/gaits.parquet
@@ -59,8 +59,8 @@ from hexapod_ga.config import robot
 from hexapod_ga.config.usage import refuse
 from hexapod_ga.replay import gait_measures
 from hexapod_ga.report import labels, output
-from hexapod_ga.report.footfalls import FITNESS_NAME, write_footfall_figures
-from hexapod_ga.report.gait_runs import read_runs, read_summaries, write_summary
+from hexapod_ga.report.figures.footfalls import FITNESS_NAME, write_footfall_figures
+from hexapod_ga.report.summaries.gait_runs import read_runs, read_summaries, write_summary
 from hexapod_ga.runfolder import atomic, layout
 
 # What `hexapod_ga.replay.best_gait` writes in each run folder (names kept in hexapod_ga.runfolder)
@@ -329,7 +329,7 @@ def write_table(
 
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
-        prog="python -m hexapod_ga.report.gait_summary", description=__doc__.split("\n\n")[0]
+        prog="python -m hexapod_ga.report.tables.gait_summary", description=__doc__.split("\n\n")[0]
     )
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--runs", nargs="+", type=Path, help="run folders (replayed)")
@@ -367,7 +367,7 @@ def main(argv: Sequence[str] | None = None) -> None:
                 run_dirs = args.runs
             frame, contacts = read_runs(run_dirs)
     except atomic.DamagedRunFile as error:  # a run folder's file: one line, exit 2
-        refuse("hexapod_ga.report.gait_summary", error.as_usage())
+        refuse("hexapod_ga.report.tables.gait_summary", error.as_usage())
     except ValueError as error:
         parser.error(str(error))
     if args.summary_out is not None:

@@ -17,8 +17,8 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from hexapod_ga.report import labels, stats
-from hexapod_ga.report.statistics import plan, trend
+from hexapod_ga.report import labels
+from hexapod_ga.report.statistics import plan, stats, trend
 
 CHECKPOINTS = (*plan.EARLY_FRACTIONS, 1.0)  # of the common count, and of each anchor count
 Summary = tuple[pd.DataFrame, pd.DataFrame, dict]

@@ -1,5 +1,6 @@
 """The gaits summary's input: every replayed run's ``gait.parquet`` and ``contacts.parquet``, read
-once, and the summary of a setting written and read back (:mod:`hexapod_ga.report.gait_summary`)."""
+once, and the summary of a setting written and read back
+(:mod:`hexapod_ga.report.tables.gait_summary` makes the table)."""
 
 from __future__ import annotations
 
@@ -8,8 +9,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from hexapod_ga.report import labels, run_order, summary_contents
-from hexapod_ga.report.footfalls import FITNESS_NAME, footfall_stem
+from hexapod_ga.report import labels
+from hexapod_ga.report.summaries import run_order, summary_contents
 from hexapod_ga.runfolder import atomic, layout, schemas, tables
 from hexapod_ga.runfolder.occupancy import read_manifest
 
@@ -115,3 +116,18 @@ def read_summaries(
     if not frames:
         raise ValueError("no gaits summaries given")
     return pd.concat(frames, ignore_index=True), contacts
+
+
+# the fitness's column in the gaits tables
+FITNESS_NAME = layout.FITNESS_NAME
+
+
+def footfall_stem(row: pd.Series) -> str:
+    """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ...;
+    ``footfall_pybullet_paper_demo_legs-8_coev_ablate-2_seed-0`` on eight legs."""
+    legs = labels.legs_of(row)
+    robot_part = "" if legs == labels.SIX_LEGS else f"_legs-{legs}"
+    return (
+        f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}{robot_part}_{row['strategy']}"
+        f"_ablate-{row['ablate']}_seed-{row['seed']}"
+    )

@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from hexapod_ga.report.run_order import sorted_runs
+from hexapod_ga.report.summaries.run_order import sorted_runs
 
 # The config keys that name a run within its sweep (the strategy's settings are shared by that
 # strategy's runs only), and those that do not decide its numbers (workers: a run is
