@@ -92,7 +92,8 @@ def _cwd(folder: Path):
 
 def make_folders(root: Path) -> Folders:
     from hexapod_ga.replay import best_gait, robustness_command
-    from hexapod_ga.report import aggregate, gait_summary, robustness_summary
+    from hexapod_ga.report.summaries import aggregate
+    from hexapod_ga.report.tables import gait_summary, robustness_summary
 
     folders = Folders(root)
     _evolve(folders.run, COMPLETE)
@@ -143,17 +144,17 @@ def command_lines(f: Folders, out: Path) -> dict[str, list[str]]:
         "hexapod_ga": [*HALF_RUN, f"out={f.half}"],
         "hexapod_ga.replay": [str(f.run)],
         "hexapod_ga.robustness": [str(f.run)],
-        "hexapod_ga.report.aggregate": [
+        "hexapod_ga.report.summaries.aggregate": [
             *SETTING,
             "--fitness",
             "paper",
             *_summary_out(out),
             str(f.run),
         ],
-        "hexapod_ga.report.gait_summary": [
+        "hexapod_ga.report.tables.gait_summary": [
             *("--runs", str(f.run), "--summary-out", str(out / "g"), str(out / "c"))
         ],
-        "hexapod_ga.report.robustness_summary": [
+        "hexapod_ga.report.tables.robustness_summary": [
             *(str(f.run), *SETTING, "--summary-out", str(out / "r"), str(out / "j"))
         ],
         "hexapod_ga.report.pieces": ["--out", str(out / "joined"), str(f.summary)],
@@ -170,15 +171,17 @@ def _run_command(args: list[str]) -> None:
 def doors() -> dict[str, Callable[[list[str]], None]]:
     """Each door by its program's name: its ``main``, called in-process with its arguments."""
     from hexapod_ga.replay import best_gait, robustness_command
-    from hexapod_ga.report import aggregate, gait_summary, pieces, robustness_summary
+    from hexapod_ga.report import pieces
+    from hexapod_ga.report.summaries import aggregate
+    from hexapod_ga.report.tables import gait_summary, robustness_summary
 
     return {
         "hexapod_ga": _run_command,
         "hexapod_ga.replay": best_gait.main,
         "hexapod_ga.robustness": robustness_command.main,
-        "hexapod_ga.report.aggregate": aggregate.main,
-        "hexapod_ga.report.gait_summary": gait_summary.main,
-        "hexapod_ga.report.robustness_summary": robustness_summary.main,
+        "hexapod_ga.report.summaries.aggregate": aggregate.main,
+        "hexapod_ga.report.tables.gait_summary": gait_summary.main,
+        "hexapod_ga.report.tables.robustness_summary": robustness_summary.main,
         "hexapod_ga.report.pieces": pieces.main,
     }
 
@@ -187,10 +190,10 @@ def doors() -> dict[str, Callable[[list[str]], None]]:
 RUN, SUMMARY, HALF = "run", "summary", "half"
 REPLAY, ROBUSTNESS = "hexapod_ga.replay", "hexapod_ga.robustness"
 RUN_DOOR = "hexapod_ga"
-GAITS = "hexapod_ga.report.gait_summary"
-TESTS = "hexapod_ga.report.robustness_summary"
+GAITS = "hexapod_ga.report.tables.gait_summary"
+TESTS = "hexapod_ga.report.tables.robustness_summary"
 JOIN = "hexapod_ga.report.pieces"
-AGGREGATE = "hexapod_ga.report.aggregate"
+AGGREGATE = "hexapod_ga.report.summaries.aggregate"
 # the join's name in its one line (its argparse's)
 PROGRAMS = {JOIN: "python -m hexapod_ga.report.pieces"}
 ALL = None  # every kind that applies to the file
@@ -295,9 +298,7 @@ CATALOG_CASES = [
     for kind in target.kinds
 ]
 # cases the catalog does not yet answer as promised: (folder, file, kind) -> what it does
-CATALOG_KNOWN = {
-    (RUN, layout.BEST, "wrong type"): "a traceback (ValueError) for a fitness that is text",
-}
+CATALOG_KNOWN: dict[tuple, str] = {}  # cases the catalog is known to answer wrongly: none
 
 
 # -- the campaign's figure and matrix, as docs/guarantees.md gives them --------------------------
@@ -353,7 +354,8 @@ def figure_line() -> str:
         f"pairs of a file and a door): **{n['cases']} cases**, each answered in one line with "
         f"exit 2 and no byte changed; {n['subprocess']} more through the doors' command lines. "
         f"The catalog (`{CATALOG}`): **{n['catalog']} cases**, each listed with exit 0, no "
-        f"error and no byte changed, but {n['catalog_known']} (below)"
+        "error and no byte changed"
+        + (f", but {n['catalog_known']} (below)" if n["catalog_known"] else "")
     )
 
 

@@ -208,7 +208,10 @@ def _finished(entry: Entry, folder: Path, manifest: dict[str, Any]) -> None:
     best = read_json(folder / layout.BEST)
     if not isinstance(best, dict) or "fitness" not in best:
         raise DamagedRunFile(folder / layout.BEST, "not the best gait of a run: it has no fitness")
-    entry.best_fitness = float(best["fitness"])
+    fitness = best["fitness"]
+    if isinstance(fitness, bool) or not isinstance(fitness, int | float):
+        raise DamagedRunFile(folder / layout.BEST, f"its fitness is {fitness!r}, not a number")
+    entry.best_fitness = float(fitness)
     last = last_generation(folder / layout.GENERATIONS)
     check_parquet_tail(folder / layout.EVALUATIONS)
     entry.evaluations = int(last.get("evaluations", manifest.get("evaluations") or 0))
