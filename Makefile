@@ -11,7 +11,7 @@
 #   make sizes      the longest modules and functions of src/ and the workflow's files
 #               (limits: 400 and 60 lines; 400 a Snakefile or .smk)
 #   make system     install the Debian packages the tests need, if any is missing
-#   make lock   regenerate environment.lock from pyproject.toml
+#   make lock   regenerate environment.lock from pyproject.toml (its extras dev and tracking)
 PYTHON ?= python3.11
 VENV := .venv
 BIN := $(VENV)/bin
@@ -65,7 +65,8 @@ sizes: setup
 	$(BIN)/python tests/support/sizes.py src workflow Snakefile
 
 lock: setup
-	$(BIN)/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev --strip-extras \
+	$(BIN)/pip-compile --quiet --generate-hashes --allow-unsafe --extra dev --extra tracking \
+		--strip-extras \
 		--no-emit-index-url --no-emit-find-links --output-file environment.lock pyproject.toml
 
 clean:

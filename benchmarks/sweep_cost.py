@@ -2,12 +2,13 @@
 run's own clocks, summed by setting and strategy.
 
 Reads every finished run under FOLDER/data/runs (the working folder of a sweep or of a piece of
-one): the last row of its ``generations.parquet`` holds ``cpu_time`` (CPU seconds of its
-simulations, in whichever process ran them) and ``wall_time``, both summed over the run's
-sessions, so a run stopped and resumed is counted once, whole; gaits reused from the memo cost
-nothing. These are the run's own figures, not Snakemake's benchmark files (which time a job's
-last attempt only, and the Python start-up beside it). Runs made before runs kept a CPU clock
-show ``--`` and are not in the sums.
+one) as the catalog of runs does (``hexapod-ga runs``, ``hexapod_ga.tracking``): the last row of
+its ``generations.parquet`` holds ``cpu_time`` (CPU seconds of its simulations, in whichever
+process ran them) and ``wall_time``, both summed over the run's sessions, so a run stopped and
+resumed is counted once, whole; gaits reused from the memo cost nothing. These are the run's
+own figures, not Snakemake's benchmark files (which time a job's last attempt only, and the
+Python start-up beside it). Runs made before runs kept a CPU clock show ``--`` and are not in
+the sums.
 
 Prints a markdown table: for each setting (engine, fitness, scale, legs) and strategy, the runs,
 their evaluations and how many of them were simulated (the others reused a gait the run had
@@ -30,30 +31,29 @@ RUNS = Path("data/runs")
 
 def run_costs(folder: Path) -> pd.DataFrame:
     """One row per finished run under ``folder/data/runs``: its setting, strategy, evaluations
-    and clocks (``cpu_time`` NaN where the run kept no CPU clock)."""
-    from hexapod_ga.report import aggregate
+    and clocks (``cpu_time`` NaN where the run kept no CPU clock), as the catalog of runs reads
+    them (``hexapod_ga.tracking``), and how many of its evaluations were simulated."""
     from hexapod_ga.runfolder import layout
+    from hexapod_ga.tracking.catalog import State
+    from hexapod_ga.tracking.listing import catalog
 
     rows = []
-    for manifest in sorted((folder / RUNS).rglob(layout.MANIFEST)):
-        run = aggregate.open_run(manifest.parent)
-        if run.manifest.get("status") != "complete":
+    for run in catalog(folder / RUNS):
+        if run.state is not State.finished:
             continue
-        generations = pd.read_parquet(manifest.parent / layout.GENERATIONS)
-        last = generations.iloc[-1]
-        engine, fitness, strategy, _, seed = run.key
+        reused = pd.read_parquet(Path(run.path) / layout.GENERATIONS, columns=["reused"])
         rows.append(
             {
-                "engine": engine,
-                "fitness": fitness,
-                "scale": str(run.setting(("scale",))),
-                "legs": int(run.setting(aggregate.LEGS)),
-                "strategy": strategy,
-                "seed": seed,
-                "evaluations": int(last["evaluations"]),
-                "simulated": int(last["evaluations"] - generations["reused"].sum()),
-                "cpu_time": float(last["cpu_time"]) if "cpu_time" in last else float("nan"),
-                "wall_time": float(last["wall_time"]),
+                "engine": run.engine,
+                "fitness": run.fitness,
+                "scale": run.scale,
+                "legs": run.legs,
+                "strategy": run.strategy,
+                "seed": run.seed,
+                "evaluations": run.evaluations,
+                "simulated": run.evaluations - int(reused["reused"].sum()),
+                "cpu_time": float("nan") if run.cpu_time is None else run.cpu_time,
+                "wall_time": run.wall_time,
             }
         )
     return pd.DataFrame(rows)
