@@ -68,6 +68,18 @@ def complete_and_half_done_runs(workdir: Path) -> tuple[list[Path], list[Path]]:
     return complete, half_done
 
 
+def writing_outputs(workdir: Path) -> bool:
+    """Whether a run is between writing its first declared output and Snakemake recording its
+    job done: a Ctrl-C then leaves outputs Snakemake calls incomplete, the rare case the
+    profile's ``rerun-incomplete`` is for (docs/pipeline.md), not the case under test."""
+    unfinished = incomplete_outputs(workdir)
+    return any(
+        (workdir / output).exists()
+        for output in unfinished
+        if Path(output).name in layout.RUN_FILES.values()
+    )
+
+
 def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
@@ -91,7 +103,7 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
             deadline = time.monotonic() + TIMEOUT
             while time.monotonic() < deadline and first.poll() is None:
                 complete, half_done = complete_and_half_done_runs(tmp_path)
-                if len(complete) >= 2 and half_done:
+                if len(complete) >= 2 and half_done and not writing_outputs(tmp_path):
                     break
                 time.sleep(0.05)
             assert first.poll() is None, "the pipeline ended before it could be interrupted"
