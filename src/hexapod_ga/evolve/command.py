@@ -11,7 +11,7 @@ The configuration lives in ``conf/`` (Hydra); its schema in ``hexapod_ga.config.
 check that can refuse a command runs before anything is written, Hydra's ``.hydra/`` and log
 included, for each run of a ``-m`` sweep too: a wrong key or value, a run folder that holds a run
 of another configuration, that another process is running, or whose manifest, checkpoint or
-journal is damaged, gets one line naming the key, the value and what is allowed, and exit code 2.
+journal is unreadable, gets one line naming the key, the value and what is allowed, and exit code 2.
 """
 
 from __future__ import annotations

@@ -94,7 +94,7 @@ def run(
     Raises:
         RunFolderBusy: another process runs the folder.
         UsageError: the folder holds a run of another configuration.
-        atomic.DamagedRunFile: the manifest, the checkpoint or the journal is damaged.
+        atomic.DamagedRunFile: the manifest, the checkpoint or the journal is unreadable.
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)

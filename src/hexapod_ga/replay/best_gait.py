@@ -116,7 +116,7 @@ def replay(run_dir: Path | str) -> Replay:
     then).
     """
     run = read_run(run_dir)  # RunFolderError if it is not a complete run
-    generations = read_generations(run_dir)  # read now: a damaged one stops the replay here
+    generations = read_generations(run_dir)  # read now: an unreadable one stops the replay here
     check_outputs(run_dir, tuple(layout.REPLAY_FILES.values()))
     cfg, settings, genome = run.config, run.settings, run.genome
     with GaitEvaluator(settings) as evaluator:

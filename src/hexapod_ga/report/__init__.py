@@ -23,9 +23,10 @@ room             what it holds
                  (``checkpoints``, ``generation_counts``) and the strategies by leg count
                  (``leg_counts``)
 ``summaries``    every run folder read once: ``aggregate`` (curves, finals, meta),
-                 ``gait_runs``, ``robustness_runs``, ``recovery`` (a damaged run's recovery);
-                 the runs' order (``run_order``), the config they share (``shared_config``),
-                 the summary folder's files (``summary_layout``, ``summary_contents``)
+                 ``gait_runs``, ``robustness_runs``, ``recovery`` (how a run whose leg fails
+                 recovers); the runs' order (``run_order``), the config they share
+                 (``shared_config``), the summary folder's files (``summary_layout``,
+                 ``summary_contents``)
 ``labels``,      names, order and colours of engines, fitnesses, strategies and conditions;
 ``output``,      figures as PDF and PNG and booktabs tables, written atomically; the command
 ``command_line`` line the table, findings and figures steps share

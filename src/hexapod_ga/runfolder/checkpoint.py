@@ -25,7 +25,7 @@ or array met before, by its ``id``).
 Shared objects stay shared and cycles are kept, as pickle keeps them, so a strategy resumes
 bit-identically. What a file may name is an explicit allow-list (:class:`Allowed`): the classes,
 functions and methods of the strategy that wrote it (``Strategy.checkpoint_types``: CMA-ES's
-``cma`` objects); anything else is refused as a damaged file before an object is made. Making an
+``cma`` objects); anything else is refused as an unreadable file before an object is made. Making an
 object calls no ``__init__``, ``__setstate__`` or ``__setattr__`` of its class.
 
 A checkpoint of versions before this format (``checkpoint.pkl``, a pickle) is refused in one line
