@@ -90,6 +90,13 @@ def test_a_real_damaged_run_restarts_its_curve_from_the_rescored_best(tmp_path):
     assert damaged["evaluations"].iloc[0] == 650
     assert damaged["best_so_far"].iloc[0] >= after  # from the rescored best, or past it
     assert np.all(np.diff(damaged["best_so_far"].to_numpy()) >= 0)
+    # exactly the rescored best or a gait evaluated since the damage, never the intact best
+    evaluations = pd.read_parquet(out / "evaluations.parquet", columns=["evaluation", "fitness"])
+    since = evaluations[evaluations["evaluation"] >= 600]
+    expected = [
+        max(after, since[since["evaluation"] < n]["fitness"].max()) for n in damaged["evaluations"]
+    ]
+    assert damaged["best_so_far"].tolist() == expected
     row = recovery.recovery(generations, Damage(600, damage["before"]["fitness"], after, 1500, 300))
     assert row["before"] == damage["before"]["fitness"]
     assert row["best_after_900"] == generations["best_so_far"].iloc[-1]
