@@ -20,9 +20,11 @@ def summaries_from_command_line(
     out_help: str,
     argv: Sequence[str] | None = None,
     options: dict[str, dict[str, Any]] | None = None,
+    out_flag: str = "--out",
 ) -> tuple[list[tuple[pd.DataFrame, pd.DataFrame, dict]], argparse.Namespace]:
     """The command line the report steps share (``table``, ``findings``, ``figures``): one
-    ``--curves``, ``--finals`` and ``--meta`` file per setting and an ``--out``, and a step's own
+    ``--curves``, ``--finals`` and ``--meta`` file per setting, an ``--out`` (or ``out_flag``,
+    such as ``--figures``: ``args.out`` either way), and a step's own
     ``options`` (flag -> ``add_argument`` keywords); returns the summaries
     (:func:`read_summaries`) and the parsed arguments. Files that do not pair up exit with one
     line (argparse's usage error, exit 2)."""
@@ -30,7 +32,7 @@ def summaries_from_command_line(
     parser.add_argument("--curves", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--finals", required=True, nargs="+", type=Path, help="one per setting")
     parser.add_argument("--meta", required=True, nargs="+", type=Path, help="one per setting")
-    parser.add_argument("--out", required=True, type=Path, help=out_help)
+    parser.add_argument(out_flag, dest="out", required=True, type=Path, help=out_help)
     for flag, keywords in (options or {}).items():
         parser.add_argument(flag, **keywords)
     args = parser.parse_args(argv)
@@ -48,7 +50,7 @@ def read_summaries(
 
     Raises:
         ValueError: the three lists differ in length, or two summaries are of one setting
-            (engine and fitness).
+            (engine, fitness, leg count and damage).
     """
     if not len(curves) == len(finals) == len(metas):
         raise ValueError(
@@ -59,7 +61,7 @@ def read_summaries(
         (pd.read_parquet(c), pd.read_parquet(f), atomic.read_json(m))
         for c, f, m in zip(curves, finals, metas, strict=True)
     ]
-    settings = [labels.setting(meta) for _, _, meta in summaries]
+    settings = [(labels.setting(meta), str(meta.get("damage"))) for _, _, meta in summaries]
     if len(set(settings)) != len(settings):
         raise ValueError(f"two summaries of one engine and fitness: {', '.join(map(str, metas))}")
     return sorted(summaries, key=lambda summary: labels.setting_rank(labels.setting(summary[2])))

@@ -34,6 +34,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from hexapod_ga.report.summaries import run_order
+
 AFTER = (300, 600, 900)  # evaluations after the damage at which the best so far is read
 LEVEL = 0.9  # the fraction of the pre-damage fitness whose regaining is timed
 
@@ -106,3 +108,40 @@ def ranked_evaluations_to(values: np.ndarray, censored: np.ndarray) -> np.ndarra
     values = np.asarray(values, dtype=float)
     censored = np.asarray(censored, dtype=bool)
     return np.where(censored, values.max(initial=0.0) + 1.0, values)
+
+
+RUN = ["strategy", "ablate", "seed"]  # a run of a setting
+
+
+def recovery_runs(curves: pd.DataFrame, finals: pd.DataFrame, meta: dict) -> pd.DataFrame:
+    """The recovery measures of every damaged run of a setting's summary: one row per run
+    (``strategy``, ``ablate``, ``seed``, then every column of :func:`recovery`), in the
+    canonical run order (:mod:`run_order`).
+
+    Args:
+        curves: the setting's ``curves.parquet`` (``evaluations``, ``best_so_far`` per run).
+        finals: its ``finals.parquet``, with a damaged setting's ``damage_at``,
+            ``before_damage``, ``at_damage`` and ``generation_size`` per run.
+        meta: its ``meta.json`` (``budget``: every run's evaluations in all).
+    """
+    by_run = {key: curve for key, curve in curves.groupby(RUN, sort=False)}
+    rows = []
+    for run in finals.itertuples(index=False):
+        key = (str(run.strategy), str(run.ablate), int(run.seed))
+        damage = Damage(
+            at=int(run.damage_at),
+            before=float(run.before_damage),
+            after=float(run.at_damage),
+            budget=int(meta["budget"]),
+            generation=int(run.generation_size),
+        )
+        curve = by_run.get(key, curves.iloc[:0])
+        rows.append(dict(zip(RUN, key, strict=True)) | recovery(curve, damage))
+    rows.sort(key=lambda row: run_order.run_rank(row["strategy"], row["ablate"], row["seed"]))
+    return pd.DataFrame(rows, columns=[*RUN, *MEASURES])
+
+
+# the columns of :func:`recovery`, in its order
+MEASURES = tuple(
+    recovery(pd.DataFrame({"evaluations": [], "best_so_far": []}), Damage(0, 1, 1, 0, 1))
+)
