@@ -21,6 +21,10 @@ direction only where ``p_Holm < ALPHA``, "cannot tell" otherwise.
 summaries); :func:`to_markdown` typesets them; :func:`comparison_figure` draws A12 and the
 spread over the whole budget (``reports/figures/{engine}/{fitness}/decentralized-vs-others.*``).
 
+A damaged setting (its ``meta.json`` has a ``damage`` entry: a leg fails mid-run) is put to the
+plan's one claim for it, recovery (:mod:`statistics.recovery_tests`), in a section after the
+others; the claims above are of the undamaged settings only.
+
 Command line (what the Snakemake rule ``findings`` calls), one file per setting for each of
 ``--curves``, ``--finals`` and ``--meta``, in the same order::
 
@@ -38,10 +42,19 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import runfolder
+from hexapod_ga.config.usage import UsageError, refuse
 from hexapod_ga.report import command_line, labels
-from hexapod_ga.report.statistics import checkpoints, generation_counts, leg_counts, plan, stats
+from hexapod_ga.report.statistics import (
+    checkpoints,
+    generation_counts,
+    leg_counts,
+    plan,
+    recovery_tests,
+    stats,
+)
 from hexapod_ga.report.statistics.checkpoints import best_so_far_at, checkpoint_evaluations
 from hexapod_ga.report.statistics.plan import DECENTRALIZED, opponents
+from hexapod_ga.report.summaries.damaged_settings import NONE, damage_of
 
 if TYPE_CHECKING:
     pass
@@ -313,6 +326,11 @@ def main(argv: Sequence[str] | None = None) -> None:
         },
     )
     out, anchors = args.out, args.anchors
+    try:
+        recovery = recovery_tests.findings_section(summaries)  # the damaged settings' one claim
+    except UsageError as error:
+        refuse("python -m hexapod_ga.report.findings", error)
+    summaries = [s for s in summaries if damage_of(s[2]) == NONE]
     study = plan.study_of(
         str(summaries[0][2]["scale"]), tuple(int(labels.legs_of(m)) for _, _, m in summaries)
     )
@@ -321,7 +339,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         for curves, finals, meta in summaries
     ]
     text = to_markdown(parts, study) + checkpoints.to_markdown(summaries, anchors, study)
-    text += leg_counts.to_markdown(leg_counts.leg_counts(summaries))
+    text += leg_counts.to_markdown(leg_counts.leg_counts(summaries)) + recovery
     out.parent.mkdir(parents=True, exist_ok=True)
     runfolder.atomic_write_bytes(out, text.encode())
     print(f"wrote {out} ({'; '.join(labels.setting_label(m) for _, _, m in parts)})")
