@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 from support.report import compile_together
 
+from hexapod_ga.config.usage import UsageError
 from hexapod_ga.report import findings
 from hexapod_ga.report.figures import recovery_figure
 from hexapod_ga.report.statistics import recovery_tests
@@ -297,6 +298,14 @@ def test_bad_inputs_are_one_line_and_exit_2(sweep, tmp_path, capsys, given, extr
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and says in err, err
     assert not (tmp_path / "x").exists()
+
+
+def test_a_damaged_setting_whose_finals_lack_the_damage_columns_is_refused():
+    curves, finals, meta = damaged({"decentralized": FAST, "coev": NEVER})
+    with pytest.raises(UsageError, match="it has no at_damage"):
+        damaged_settings.damaged_settings(
+            [twin(10), (curves, finals.drop(columns="at_damage"), meta)]
+        )
 
 
 def test_findings_of_a_damaged_setting_without_its_twin_are_one_line_and_exit_2(

@@ -39,6 +39,8 @@ from hexapod_ga.report.summaries import recovery
 from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
 
 NONE = "none"
+# finals.parquet's columns of a damaged setting's runs (docs/damage.md)
+DAMAGE_COLUMNS = ("damage_at", "before_damage", "at_damage", "generation_size")
 DEFAULT_MODE = "locked"  # the mode the damage's text leaves out
 
 # One setting's summary: curves.parquet, finals.parquet, meta.json.
@@ -103,8 +105,9 @@ def damaged_settings(
     its twin and, where ``baseline`` is of the same robot, the baseline summary.
 
     Raises:
-        UsageError: no damaged setting; a damaged setting without its twin; a ``baseline`` that
-            is damaged or of no damaged setting's robot.
+        UsageError: no damaged setting; a damaged setting without its twin or whose finals lack
+            :data:`DAMAGE_COLUMNS`; a ``baseline`` that is damaged or of no damaged setting's
+            robot.
     """
     damaged = [s for s in summaries if damage_of(s[2]) != NONE]
     twins = {robot_of(s[2]): s for s in summaries if damage_of(s[2]) == NONE}
@@ -116,6 +119,14 @@ def damaged_settings(
     pairs = []
     for summary in damaged:
         meta = summary[2]
+        missing = [c for c in DAMAGE_COLUMNS if c not in summary[1].columns]
+        if missing:
+            raise UsageError(
+                "--finals",
+                "/".join(figure_folder(meta)),
+                f"a damaged setting's finals.parquet with {', '.join(DAMAGE_COLUMNS)}; it has "
+                f"no {', '.join(missing)}",
+            )
         if robot_of(meta) not in twins:
             raise UsageError(
                 "--meta",
