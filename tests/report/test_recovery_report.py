@@ -238,7 +238,7 @@ def test_a_baseline_summary_fills_in_where_the_twin_has_none(sweep, tmp_path):
         [*arguments(sweep["twin"], sweep["damaged"]), "--baseline", baseline, "--out", str(out)]
     )
     tex = out.read_text()
-    assert "from another summary" in tex
+    assert "for centralized, cmaes from another summary" in tex  # the twin has the others'
     assert "centralized & 900 & 10 of 10 & $2.00 \\pm 0.00$ & $0.72 \\pm 0.00$" in tex
 
 

@@ -267,7 +267,11 @@ def _baseline_sentence(parts: Sequence[tuple[pd.DataFrame, DamagedSetting]]) -> 
     extra = [setting.baseline for _, setting in parts if setting.baseline is not None]
     if "baseline" in sources and extra:
         provenance = labels.provenance(extra[0][2]).replace("-", "--")
-        text += f", from another summary ({provenance})"
+        whose = ""
+        if "twin" in sources:  # some from the twin, some from the other summary: say whose
+            taken = [t.loc[t["baseline_from"] == "baseline", "strategy"] for t, _ in parts]
+            whose = f" for {', '.join(labels.ordered(pd.concat(taken), labels.STRATEGIES))}"
+        text += f",{whose} from another summary ({provenance})"
     if not sources:
         text += "; none among the summaries given (--)"
     return text + "."
