@@ -40,6 +40,14 @@ strategies:
 # strings.
 conditions: ["none", "0", "1", "2", "3", "4", "5"]
 
+# Which leg fails in the middle of the runs (docs/damage.md): none, or LEG@EVALUATION with an
+# optional :MODE (locked, the default, limp or lifted), e.g. `--config 'damage=[none,1@600]'` to
+# run every strategy, condition and seed without damage and with leg 1 (RM) failing at evaluation
+# 600, side by side (a folder damage-1-locked-at-600 after the condition's in data/runs/ and
+# after the scale's in data/summary/), and report how each recovers (reports/recovery.tex, the
+# recovery figures). A condition that disables the failing leg is left out of that damage's runs.
+damage: none
+
 # Whether every run's best gait is tested after its evolution (hexapod_ga.robustness: a 1 ms
 # physics step, the other engine, each leg failed, other ground friction) and reported
 # (reports/robustness.tex, the robustness figures). It adds about a tenth to the demo's wall time

@@ -87,7 +87,7 @@ def test_settings_go_engine_by_engine_then_fitness_then_legs():
 
 STRATEGIES = ", ".join(strategy_names())
 SCALES = ", ".join(choices.SCALES)
-KEYS = "engine, fitness, legs, scale, strategies, conditions, robustness, seeds, pieces"
+KEYS = "engine, fitness, legs, scale, strategies, conditions, robustness, seeds, pieces, damage"
 SEEDS_ALLOWED = (
     "a list of distinct seeds >= 0, such as seeds=[0,1] (or, in conf/sweep.yaml, a count for "
     "each scale)"
@@ -95,6 +95,10 @@ SEEDS_ALLOWED = (
 PIECES_ALLOWED = (
     "each piece is a folder holding a piece's summaries (data/summary/...), such as "
     "pieces=[docs/results/window/pieces/seeds-0]"
+)
+DAMAGE_ALLOWED = (
+    "none, or LEG@EVALUATION with an optional :MODE (locked, limp, lifted), such as 1@600; or a "
+    "list of distinct ones such as damage=[none,1@600]"
 )
 # one case per check, in the order they run: the overrides and the whole line
 REFUSALS = {
@@ -126,6 +130,18 @@ REFUSALS = {
         {"legs": ["4", "4"]},
         "legs=[4,4] is not allowed: 4 or 6 or 8, or a list of distinct ones such as legs=[4,6,8]",
     ),
+    "damage": (
+        {"damage": "1@"},
+        f"damage=1@ is not allowed: {DAMAGE_ALLOWED}",
+    ),
+    "damage, an unknown mode": (
+        {"damage": ["none", "1@600:wobbly"]},
+        f"damage=[none,1@600:wobbly] is not allowed: {DAMAGE_ALLOWED}",
+    ),
+    "damage, repeated": (
+        {"damage": ["1@600", "1@600:locked"]},
+        f"damage=[1@600,1@600:locked] is not allowed: {DAMAGE_ALLOWED}",
+    ),
     "schema, unknown key": ({"nope": 1}, f"nope=1 is not allowed: the sweep's keys are {KEYS}"),
     "schema, no strategies": (
         {"strategies": []},
@@ -155,6 +171,11 @@ REFUSALS = {
         {"legs": ["4", "6"], "conditions": ["7"]},
         "conditions=[7] is not allowed with legs=[4,6]: none or a leg index 0-5 (leg 7 is a "
         "leg of no configured Mantis)",
+    ),
+    "damage with legs": (
+        {"legs": 4, "conditions": ["none"], "damage": ["none", "5@600"]},
+        "damage=[none,5@600] is not allowed with legs=4: a leg index 0-3 (leg 5 is a leg of no "
+        "configured Mantis)",
     ),
 }
 
@@ -190,3 +211,53 @@ def test_a_piece_is_a_folder_and_keeps_its_name_without_a_trailing_slash(tmp_pat
 def test_a_scale_with_a_count_of_seeds_needs_no_count_for_the_others():
     only = sweep(scale="smoke", seeds={"smoke": 1})
     assert only.seeds_of("smoke") == [0]
+
+
+def test_a_damage_is_a_setting_of_its_own_after_the_undamaged_twin_without_its_failing_leg():
+    planned = sweep(
+        scale="window", legs=["4", "6"], conditions=["none", "1", "5"], damage=["5@600", "none"]
+    )
+    assert planned.damages == ("none", "5@600")
+    assert [(s["legs"], s["damage"]) for s in planned.settings()] == [
+        ("/legs-4", ""),  # a four-legged Mantis has no leg 5 to lose
+        ("", ""),
+        ("", "/damage-5-locked-at-600"),
+    ]
+    assert planned.conditions_of(6, "/damage-5-locked-at-600") == ["none", "1"]
+    damaged = planned.run_folders("pybullet", "paper", "window", "", "/damage-5-locked-at-600")
+    assert damaged[0] == (
+        "data/runs/pybullet/paper/window/decentralized/ablate-none/damage-5-locked-at-600/seed-0"
+    )
+    assert len(damaged) == 3 * 2 * 5
+    # without the axis, the paths of every run and summary are those they always had
+    assert sweep().damages == ("none",) and {s["damage"] for s in sweep().settings()} == {""}
+
+
+@pytest.mark.parametrize(
+    ("damage", "line"),
+    [
+        (["none", "1@600"], None),
+        (
+            ["none", "1@500"],
+            "damage=[none,1@500] is not allowed with strategy coev, ablate none: a generation "
+            "boundary of coev inside the budget: a multiple of 300 from 300 to 1200",
+        ),
+        (
+            ["1@1500"],
+            "damage=[1@1500] is not allowed with strategy decentralized, ablate none: a "
+            "generation boundary of decentralized inside the budget: a multiple of 50 from 50 to "
+            "1450",
+        ),
+    ],
+)
+def test_a_damage_off_a_generation_boundary_of_a_swept_run_is_refused_naming_the_run(damage, line):
+    from hexapod_ga.evolve.sweep_runs import check_damages
+
+    planned = sweep(scale="window", conditions=["none"], strategies=["decentralized", "coev"])
+    planned = checks.Sweep(**{**planned.__dict__, "damages": tuple(damage)})
+    if line is None:
+        check_damages(planned)
+        return
+    with pytest.raises(UsageError) as refused:
+        check_damages(planned)
+    assert str(refused.value) == line

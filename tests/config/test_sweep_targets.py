@@ -43,8 +43,9 @@ class Files(list):
             setattr(self, kind, paths)
 
 
-SIX = SimpleNamespace(engine="pybullet", fitness="paper", scale="smoke", legs="")
-FOUR = SimpleNamespace(engine="pybullet", fitness="paper", scale="smoke", legs="/legs-4")
+SIX = SimpleNamespace(engine="pybullet", fitness="paper", scale="smoke", legs="", damage="")
+FOUR = SimpleNamespace(engine="pybullet", fitness="paper", scale="smoke", legs="/legs-4", damage="")
+LOSING_1 = SimpleNamespace(**{**SIX.__dict__, "damage": "/damage-1-locked-at-300"})
 
 
 def test_a_settings_runs_are_its_strategies_conditions_and_seeds():
@@ -69,9 +70,37 @@ def test_the_run_folders_behind_a_jobs_input_each_once_in_order():
 
 
 def test_other_leg_counts_pass_their_count_and_six_legs_nothing():
-    assert targets.Targets.robot_override(SIX) == "" and targets.Targets.legs_argument(SIX) == ""
+    assert (
+        targets.Targets.robot_override(SIX) == "" and targets.Targets.setting_arguments(SIX) == ""
+    )
     assert targets.Targets.robot_override(FOUR) == " robot.legs=4"
-    assert targets.Targets.legs_argument(FOUR) == " --legs 4"
+    assert targets.Targets.setting_arguments(FOUR) == " --legs 4"
+
+
+def test_a_damage_passes_its_keys_to_the_run_and_its_text_to_the_summaries():
+    assert targets.Targets.damage_override(SIX) == ""
+    assert targets.Targets.damage_override(LOSING_1) == (
+        " damage.leg=1 damage.at=300 damage.mode=locked"
+    )
+    assert targets.Targets.setting_arguments(LOSING_1) == " --damage 1@300"
+    damaged = plan(damages=("none", "1@300"))
+    runs = damaged.runs_of_setting(LOSING_1)["best"]
+    assert runs[0] == (
+        "data/runs/pybullet/paper/smoke/decentralized/ablate-none/damage-1-locked-at-300/seed-0/"
+        "best.json"
+    )
+    assert damaged.summaries()["meta"] == [
+        "data/summary/pybullet/paper/smoke/meta.json",
+        "data/summary/pybullet/paper/smoke/damage-1-locked-at-300/meta.json",
+    ]
+    assert "reports/recovery.tex" in damaged.report_targets()
+    assert "reports/recovery.tex" not in plan().report_targets()
+    files = Files(curves=["a/c", "b/c"], finals=["a/f", "b/f"], meta=["a/m", "b/m"])
+    assert damaged.recovery_figures_command(SIX, files, "reports/figures") == (
+        " && python -m hexapod_ga.report.figures.recovery_figure --curves a/c b/c"
+        " --finals a/f b/f --meta a/m b/m --figures reports/figures"
+    )
+    assert plan().recovery_figures_command(SIX, files, "reports/figures") == ""
 
 
 def test_the_report_reads_every_setting_and_leaves_robustness_out_without_the_step():

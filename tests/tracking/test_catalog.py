@@ -118,7 +118,12 @@ def test_a_damaged_run_shows_its_damage_in_a_column(tmp_path):
     manifest = json.loads((folder / layout.MANIFEST).read_text())
     manifest["config"]["damage"] = {"leg": 2, "at": 0.5}
     (folder / layout.MANIFEST).write_text(json.dumps(manifest))
-    assert read_run_folder(folder, LockTable()).damage == "leg 2 at 0.5"
+    assert (
+        read_run_folder(folder, LockTable()).damage == "leg 2 at 0.5"
+    )  # not as the project writes
+    manifest["config"]["damage"] = {"leg": "1", "at": 600, "mode": "locked"}
+    (folder / layout.MANIFEST).write_text(json.dumps(manifest))
+    assert read_run_folder(folder, LockTable()).damage == "1@600"
 
 
 def test_the_catalog_writes_nothing_into_a_folder_and_takes_no_lock(folders, monkeypatch):

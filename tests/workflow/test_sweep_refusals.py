@@ -35,14 +35,19 @@ pytestmark = pytest.mark.pipeline
         (
             ["seed=3"],
             "seed=3 is not allowed: the sweep's keys are engine, fitness, legs, scale, strategies, "
-            "conditions, robustness, seeds, pieces",
+            "conditions, robustness, seeds, pieces, damage",
         ),
         (
             ["conditions=[none,left]"],
             "conditions=[none,left] is not allowed: one of none, 0, 1, 2, 3, 4, 5, 6, 7",
         ),
+        (
+            ["scale=window", "conditions=[none]", "damage=[none,1@500]"],
+            "damage=[none,1@500] is not allowed with strategy coev, ablate none: a generation "
+            "boundary of coev inside the budget: a multiple of 300 from 300 to 1200",
+        ),
     ],
-    ids=["engine", "seeds", "pieces", "unknown key", "conditions"],
+    ids=["engine", "seeds", "pieces", "unknown key", "conditions", "damage off a boundary"],
 )
 def test_a_sweeps_mistake_is_one_line_and_exit_2(tmp_path, config, line):
     out = snakemake("-n", "--config", *config, cwd=tmp_path)

@@ -5,7 +5,7 @@
 import os
 import sys
 
-from hexapod_ga.config import choices, usage
+from hexapod_ga.config import choices, damage, usage
 from hexapod_ga.config.settings import legs_folder
 from hexapod_ga.config.sweep import checks, scale_jobs, targets
 from hexapod_ga.evolve.strategies import strategy_names
@@ -24,6 +24,10 @@ try:
         strategy_names(),
     )
     FINDINGS_ANCHORS = SCALE_JOBS.of(SWEEP.scale).anchors_option()
+    if SWEEP.damages != (damage.NONE,):  # composes runs (Hydra): only for a sweep with a damage
+        from hexapod_ga.evolve.sweep_runs import check_damages
+
+        check_damages(SWEEP)
 except usage.UsageError as error:
     usage.refuse("snakemake", error)
 
@@ -51,6 +55,7 @@ wildcard_constraints:
     ablate="|".join(choices.CONDITIONS),
     seed=r"\d+",
     legs="|".join(legs_folder(n) for n in choices.LEG_COUNTS),
+    damage=damage.FOLDER_PATTERN,
 
 
 # A run's folder is fixed by its wildcards; the default `out` of `python -m hexapod_ga` is the
@@ -76,6 +81,7 @@ FIGURES = targets.FIGURES
 TABLE = targets.TABLE
 GAITS_TABLE = targets.GAITS_TABLE
 ROBUSTNESS_TABLE = targets.ROBUSTNESS_TABLE
+RECOVERY_TABLE = targets.RECOVERY_TABLE
 FINDINGS = targets.FINDINGS
 LOGS = "data/logs"
 # Snakemake's measure of each run, replay and robustness job: wall and CPU seconds, memory.

@@ -1,5 +1,5 @@
-# One job per run: engine x fitness x leg count x strategy x leg-ablation condition x seed at the
-# configured scale.
+# One job per run: engine x fitness x leg count x damage x strategy x leg-ablation condition x
+# seed at the configured scale.
 
 
 rule evolve:
@@ -19,6 +19,7 @@ rule evolve:
     params:
         out=TARGETS.folder_of_output,
         robot=TARGETS.robot_override,
+        damage=TARGETS.damage_override,
     threads: 1  # evaluation workers; profiles raise it (workflow/profiles/slurm)
     resources:
         runtime=SCALE_JOBS.evolve_runtime,
@@ -28,6 +29,6 @@ rule evolve:
     shell:
         "python -m hexapod_ga sim.engine={wildcards.engine} fitness={wildcards.fitness}"
         " strategy={wildcards.strategy}{params.robot}"
-        " ablate={wildcards.ablate} seed={wildcards.seed} scale={wildcards.scale}"
+        " ablate={wildcards.ablate}{params.damage} seed={wildcards.seed} scale={wildcards.scale}"
         " workers={threads} out={params.out}"
         " > {log} 2>&1"

@@ -8,6 +8,7 @@ localrules:
     summaries,
     aggregate,
     table,
+    recovery_table,
     findings,
     figures,
     gaits_summary,
@@ -61,7 +62,7 @@ rule aggregate:
         f"{LOGS}/aggregate/{SETTING}.log",
     params:
         runs=TARGETS.folders_of_input,
-        legs=TARGETS.legs_argument,
+        legs=TARGETS.setting_arguments,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
@@ -85,6 +86,24 @@ rule table:
     shell:
         "python -m hexapod_ga.report.tables.table --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output} > {log} 2>&1"
+
+
+rule recovery_table:
+    """reports/recovery.tex (a sweep with a damage only): per damaged setting and strategy, the
+    fitness before the damage, at it, 300, 600 and 900 evaluations after, the evaluations to
+    regain 90 %, beside the undamaged twins and the runs with the leg disabled from the start
+    (docs/damage.md)."""
+    input:
+        unpack(TARGETS.summaries),
+    output:
+        report(RECOVERY_TABLE, caption="../report/recovery.rst", category="Results"),
+    log:
+        f"{LOGS}/recovery_table.log",
+    conda:
+        "../envs/hexapod_ga.yaml"
+    shell:
+        "python -m hexapod_ga.report.tables.recovery_table --curves {input.curves}"
+        " --finals {input.finals} --meta {input.meta} --out {output} > {log} 2>&1"
 
 
 rule findings:
@@ -126,11 +145,12 @@ rule figures:
     params:
         gaits=TARGETS.gaits_summary_args,
         robustness=TARGETS.robustness_figures_command,
+        recovery=TARGETS.recovery_figures_command,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "(python -m hexapod_ga.report.figures.fitness_figures --curves {input.curves} --finals {input.finals}"
         " --meta {input.meta} --out {output}"
         " && python -m hexapod_ga.report.tables.gait_summary {params.gaits} --figures {output}/gaits"
-        "{params.robustness})"
+        "{params.robustness}{params.recovery})"
         " > {log} 2>&1"

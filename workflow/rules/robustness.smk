@@ -49,7 +49,7 @@ rule robustness_summary:
         f"{LOGS}/robustness_summary/{SETTING}.log",
     params:
         runs=TARGETS.folders_of_input,
-        legs=TARGETS.legs_argument,
+        legs=TARGETS.setting_arguments,
     conda:
         "../envs/hexapod_ga.yaml"
     shell:

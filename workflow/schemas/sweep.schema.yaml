@@ -96,5 +96,17 @@ properties:
     items: {type: string}
     uniqueItems: true
     default: []
+  damage:
+    description: >
+      the legs that fail mid-run (docs/damage.md): none, or LEG@EVALUATION with an optional
+      :MODE (1@600, 1@600:limp), or a list (damage=[none,1@600]); the checks make one a list of
+      one before validating. Each damage is a setting of its own, a folder
+      damage-1-locked-at-600 after the condition's in data/runs/ and after the scale's (and
+      the leg count's) in data/summary/; "none" is its undamaged twin.
+    type: array
+    items: {type: string}
+    minItems: 1
+    uniqueItems: true
+    default: [none]
 required: [engine, fitness, legs, scale, strategies, conditions, robustness, seeds]
 additionalProperties: false

@@ -201,14 +201,11 @@ class RobotConfig:
 # A run's folder, fixed by its identity: ``RunConfig.out``'s default, and the workflow's path
 # (``hexapod_ga.runfolder.layout``). ``{legs}`` is ``legs_folder(legs)``: nothing for the
 # six-legged Mantis, so that its runs keep the paths they had before the leg count was a key;
-# a folder ``legs-8`` below the scale's for eight legs.
-RUN_DIR = "data/runs/{engine}/{fitness}/{scale}{legs}/{strategy}/ablate-{ablate}/seed-{seed}"
-
-
-def damage_folder(leg: str, mode: str, at: int) -> str:
-    """What a damage adds to the run folder's path after the condition: ``""`` for none,
-    ``"/damage-1-locked-at-600"`` for leg 1 locked from evaluation 600."""
-    return "" if str(leg) == "none" else f"/damage-{leg}-{mode}-at-{int(at)}"
+# a folder ``legs-8`` below the scale's for eight legs. ``{damage}`` is nothing without damage,
+# a folder ``damage-1-locked-at-600`` below the condition's with it (``hexapod_ga.config.damage``).
+RUN_DIR = (
+    "data/runs/{engine}/{fitness}/{scale}{legs}/{strategy}/ablate-{ablate}{damage}/seed-{seed}"
+)
 
 
 def legs_folder(legs: int) -> str:
@@ -233,7 +230,8 @@ class RunConfig:
         scale="${scale}",
         legs="${legs_folder:${robot.legs}}",
         strategy="${strategy.name}",
-        ablate="${ablate}${damage_folder:${damage.leg},${damage.mode},${damage.at}}",
+        ablate="${ablate}",
+        damage="${damage_folder:${damage.leg},${damage.mode},${damage.at}}",
         seed="${seed}",
     )
     progress: bool = True

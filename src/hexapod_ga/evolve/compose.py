@@ -19,6 +19,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from hexapod_ga.config import robot
 from hexapod_ga.config.choices import CONF_DIR, ENGINES, FITNESSES, group_options
+from hexapod_ga.config.damage import damage_folder
 from hexapod_ga.config.settings import (
     SIX_LEGS,
     AblateMode,
@@ -26,7 +27,6 @@ from hexapod_ga.config.settings import (
     FitnessConfig,
     RunConfig,
     Viewer,
-    damage_folder,
     legs_folder,
     whole_budget,
 )

@@ -9,9 +9,10 @@ are ``hexapod_ga.config.settings.Engine`` values, PyBullet (the reference) first
 ``hexapod_ga.config.settings.FitnessName`` values, the paper's first.
 
 A *setting* is one summary's place on the sweep's axes other than strategy, condition and seed:
-its engine, its fitness and its robot's leg count (:data:`SETTING_AXES`; a summary, a run's
-manifest or a gait row that names no leg count is of the six-legged Mantis). The report
-compares the strategies under each setting side by side when the sweep has more than one.
+its engine, its fitness, its robot's leg count and the leg that fails mid-run
+(:data:`SETTING_AXES`; a summary, a run's manifest or a gait row that names no leg count is of
+the six-legged Mantis, one that names no damage has none). The report compares the strategies
+under each setting side by side when the sweep has more than one.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 from hexapod_ga.config import choices, robot
+from hexapod_ga.config import damage as damages
 from hexapod_ga.evolve.strategies import STRATEGIES as _REGISTRY
 
 ENGINES: tuple[str, ...] = choices.ENGINES
@@ -29,17 +31,30 @@ FITNESSES: tuple[str, ...] = choices.FITNESSES
 FITNESS_NAMES: dict[str, str] = {"paper": "paper fitness", "walking": "walking fitness"}
 # The axes of a setting, in the order the report sorts and names them, with their canonical
 # order, their labels, and their plural in file names (engines-final-best, fitnesses-...).
-SETTING_AXES: tuple[str, ...] = ("engine", "fitness", "legs")
+SETTING_AXES: tuple[str, ...] = ("engine", "fitness", "legs", "damage")
 LEG_COUNTS: tuple[str, ...] = tuple(str(legs) for legs in choices.LEG_COUNTS)
 SIX_LEGS = str(robot.SIX_LEGS)  # the leg count of a summary or a row that names none
 AXIS_ORDER: dict[str, tuple[str, ...]] = {
     "engine": ENGINES,
     "fitness": FITNESSES,
     "legs": LEG_COUNTS,
+    "damage": (damages.NONE,),  # then every damage, in the order of its text
 }
-AXIS_PLURALS: dict[str, str] = {"engine": "engines", "fitness": "fitnesses", "legs": "legs"}
+AXIS_PLURALS: dict[str, str] = {
+    "engine": "engines",
+    "fitness": "fitnesses",
+    "legs": "legs",
+    "damage": "damages",
+}
 # An axis as a noun in "under each engine", "at each leg count".
-AXIS_NOUNS: dict[str, str] = {"engine": "engine", "fitness": "fitness", "legs": "leg count"}
+AXIS_NOUNS: dict[str, str] = {
+    "engine": "engine",
+    "fitness": "fitness",
+    "legs": "leg count",
+    "damage": "damage",
+}
+# The value of an axis that a setting's label leaves out: six legs, no damage.
+AXIS_DEFAULTS: dict[str, str] = {"legs": SIX_LEGS, "damage": damages.NONE}
 # Every registered strategy, in its report order (hexapod_ga.evolve.strategies).
 STRATEGIES: tuple[str, ...] = tuple(_REGISTRY)
 # The x axis of every curve: strategies with generations of different sizes line up.
@@ -65,10 +80,25 @@ def legs_label(legs: str) -> str:
     return f"{legs} legs"
 
 
+def damage_label(text: str, legs: int | str = robot.SIX_LEGS) -> str:
+    """``"leg 1 (RM) locked at evaluation 600"`` (of ``"1@600"``), or ``"no damage"``."""
+    damage = damages.parse(text)
+    if damage is None:
+        return "no damage"
+    leg = robot.mantis(int(legs)).leg_label(damage.leg)
+    return f"{leg} {damage.mode} at evaluation {damage.at:,}"
+
+
 def axis_label(axis: str, value: str) -> str:
     """One axis of a setting as the report writes it: ``"MuJoCo"``, ``"walking fitness"``,
-    ``"8 legs"``."""
-    return {"engine": engine_label, "fitness": fitness_label, "legs": legs_label}[axis](value)
+    ``"8 legs"``, ``"leg 1 (RM) locked at evaluation 600"``."""
+    labels = {
+        "engine": engine_label,
+        "fitness": fitness_label,
+        "legs": legs_label,
+        "damage": damage_label,
+    }
+    return labels[axis](value)
 
 
 def legs_of(meta: dict[str, Any]) -> str:
@@ -77,26 +107,38 @@ def legs_of(meta: dict[str, Any]) -> str:
     return SIX_LEGS if legs is None or legs != legs else str(int(legs))  # NaN: a six-legged row
 
 
+def damage_of(meta: dict[str, Any]) -> str:
+    """The leg a summary's runs lose mid-run, as text (``"1@600"``), ``"none"`` where its
+    ``meta.json`` names none."""
+    return damages.text_of(meta.get("damage"))
+
+
 def setting(meta: dict[str, Any]) -> tuple[str, ...]:
-    """A summary's setting, ``(engine, fitness, legs)``, from its ``meta.json``."""
-    return (str(meta["engine"]), str(meta["fitness"]), legs_of(meta))
+    """A summary's setting, ``(engine, fitness, legs, damage)``, from its ``meta.json``."""
+    return (str(meta["engine"]), str(meta["fitness"]), legs_of(meta), damage_of(meta))
 
 
 def setting_folder(meta: dict[str, Any]) -> tuple[str, ...]:
     """The folders of a setting's figures: ``("pybullet", "paper")``, with ``"legs-8"`` after
-    them for a robot other than the six-legged one (whose figures keep their folders)."""
+    them for a robot other than the six-legged one and ``"damage-1-locked-at-600"`` after
+    those for a damage (a six-legged, undamaged setting's figures keep their folders)."""
     legs = legs_of(meta)
-    return (str(meta["engine"]), str(meta["fitness"])) + (
-        () if legs == SIX_LEGS else (f"legs-{legs}",)
+    damage = damages.parse(damage_of(meta))
+    return (
+        (str(meta["engine"]), str(meta["fitness"]))
+        + (() if legs == SIX_LEGS else (f"legs-{legs}",))
+        + (() if damage is None else (damage.folder.lstrip("/"),))
     )
 
 
-def setting_rank(values: tuple[str, ...]) -> tuple[int, ...]:
-    """Sort key of a setting: PyBullet before MuJoCo, then the paper's fitness first."""
-    return tuple(
+def setting_rank(values: tuple[str, ...]) -> tuple[int | str, ...]:
+    """Sort key of a setting: PyBullet before MuJoCo, then the paper's fitness first, fewer
+    legs first, no damage before a damage (damages in the order of their text)."""
+    ranks: list[int | str] = [
         AXIS_ORDER[axis].index(v) if v in AXIS_ORDER[axis] else len(AXIS_ORDER[axis])
         for axis, v in zip(SETTING_AXES, values, strict=True)
-    )
+    ]
+    return (*ranks, values[SETTING_AXES.index("damage")])
 
 
 def varying_axes(metas: Iterable[dict[str, Any]]) -> list[str]:
@@ -107,11 +149,18 @@ def varying_axes(metas: Iterable[dict[str, Any]]) -> list[str]:
 
 def setting_label(meta: dict[str, Any], axes: Iterable[str] | None = None) -> str:
     """``"PyBullet, walking fitness"`` (``"PyBullet, walking fitness, 8 legs"`` for a robot other
-    than the six-legged Mantis), or only the named axes (``"walking fitness"``)."""
+    than the six-legged Mantis, ``", leg 1 (RM) locked at evaluation 600"`` after it for a
+    damage), or only the named axes (``"walking fitness"``)."""
     values = dict(zip(SETTING_AXES, setting(meta), strict=True))
     if axes is None:
-        axes = [axis for axis in SETTING_AXES if axis != "legs" or values[axis] != SIX_LEGS]
-    return ", ".join(axis_label(axis, values[axis]) for axis in axes)
+        axes = [axis for axis in SETTING_AXES if values[axis] != AXIS_DEFAULTS.get(axis)]
+    parts = [
+        damage_label(values[axis], values["legs"])
+        if axis == "damage"
+        else axis_label(axis, values[axis])
+        for axis in axes
+    ]
+    return ", ".join(parts)
 
 
 def condition_label(ablate: str, legs: int | str = robot.SIX_LEGS) -> str:
@@ -151,6 +200,8 @@ def provenance_fields(meta: dict[str, Any], with_legs: bool = False) -> list[str
     ]
     if with_legs or legs_of(meta) != SIX_LEGS:
         fields.append(legs_label(legs_of(meta)))
+    if damage_of(meta) != damages.NONE:
+        fields.append(damage_label(damage_of(meta), legs_of(meta)))
     return fields
 
 

@@ -41,6 +41,7 @@ from hexapod_ga.report.summaries import (
     gait_runs,
     robustness_runs,
     run_order,
+    run_set,
     shared_config,
     summary_contents,
 )
@@ -50,7 +51,7 @@ from hexapod_ga.runfolder import atomic, contents, tables
 
 ROBUSTNESS_PARTS = ("robustness_runs", "robustness_meta")
 # meta.json's keys every piece of a sweep must share.
-SHARED_KEYS = (*aggregate.SHARED_SETTINGS, "effective_generation", "settings")
+SHARED_KEYS = (*run_set.SHARED_SETTINGS, "effective_generation", "settings")
 
 
 class JoinError(ValueError):
@@ -196,7 +197,7 @@ def join(
     strategy_settings: dict[str, Any] = {}
     for piece in pieces:
         strategy_settings |= piece.meta.get("strategy_settings", {})
-    shared = aggregate.shared_settings(pieces[0].meta)
+    shared = run_set.shared_settings(pieces[0].meta)
     summary = aggregate.summary_of(
         curves, finals, shared, pieces[0].meta["settings"], strategy_settings, runs
     )
@@ -227,7 +228,7 @@ def write(folder: Path, summary, gaits_and_contacts, tests) -> None:
 def _join_robustness(pieces: Sequence[Piece]) -> robustness_runs.Summary:
     metas = [piece.robustness[1] for piece in pieces]
     for piece, meta in zip(pieces[1:], metas[1:], strict=True):
-        for key in aggregate.SHARED_SETTINGS:
+        for key in run_set.SHARED_SETTINGS:
             if meta.get(key) != metas[0].get(key):
                 raise JoinError(
                     f"the pieces' robustness summaries differ in {key}: {pieces[0].folder} and "
@@ -240,7 +241,7 @@ def _join_robustness(pieces: Sequence[Piece]) -> robustness_runs.Summary:
     ]
     # the runs in the canonical order, each run's rows in the order its tests ran
     rows = rows.iloc[sorted(range(len(rows)), key=lambda i: ranks[i])].reset_index(drop=True)
-    shared = aggregate.shared_settings(metas[0])
+    shared = run_set.shared_settings(metas[0])
     runs = [run for meta in metas for run in meta["runs"]]
     return robustness_runs.summary_of(rows, shared, runs)
 

@@ -29,9 +29,10 @@ Every other module and the workflow (``workflow/rules/common.smk``) take these n
 
 from __future__ import annotations
 
+from dataclasses import asdict
 from typing import Any
 
-from hexapod_ga.config import settings
+from hexapod_ga.config import damage, settings
 from hexapod_ga.config.settings import SIX_LEGS, Engine, FitnessName, RunConfig
 
 EVALUATIONS = "evaluations.parquet"
@@ -80,7 +81,8 @@ IDENTITY_COLUMNS: tuple[str, ...] = ("engine", FITNESS_NAME, "scale", "strategy"
 def run_identity(cfg: RunConfig) -> dict[str, Any]:
     """engine, fitness_name, scale, strategy, ablate, seed of a run, as its tables store them;
     and ``legs`` after them for a robot other than the six-legged Mantis (a row without it is
-    six-legged, so a six-legged run's tables are those it had before the leg count was a key)."""
+    six-legged, so a six-legged run's tables are those it had before the leg count was a key),
+    and ``damage`` (``"1@600"``) for a run that loses a leg mid-run."""
     identity: dict[str, Any] = {
         "engine": Engine(cfg.sim.engine).value,
         FITNESS_NAME: FitnessName(cfg.fitness.name).value,
@@ -91,4 +93,7 @@ def run_identity(cfg: RunConfig) -> dict[str, Any]:
     }
     if cfg.robot.legs != SIX_LEGS:
         identity["legs"] = int(cfg.robot.legs)
+    failing = damage.of_mapping(asdict(cfg.damage))
+    if failing is not None:
+        identity["damage"] = failing.text
     return identity

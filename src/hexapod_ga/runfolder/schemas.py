@@ -7,8 +7,8 @@ file                        what is checked                                     
 ``manifest.json``           status; the config's identity (names, seed), budget,      every door
                             the settings a summary shares; git, hashes, times; the
                             resumptions (the run command)
-``best.json``               fitness, the genome's numbers (legs x 3 x 3)              replay,
-                                                                                      robustness,
+``best.json``               fitness, the genome's numbers (legs x 3 x 3); a damaged   replay,
+                            run's damage (at, the fitness before and rescored)        robustness,
                                                                                       aggregate
 ``evaluations.parquet``     evaluation (numbered 0, 1, ...), fitness                  aggregate
 ``generations.parquet``     effective generation (numbered), evaluations, fitness     replay,
@@ -63,6 +63,8 @@ RUN_CONFIG = Fields(
         "sim": SIM,
         "fitness": Maybe(Fields({"name": Maybe(Name())})),  # before the fitness group: paper's
         "robot": Maybe(Fields({"legs": Integer(1)})),  # a six-legged run's names no robot
+        # a leg failing mid-run: no entry in a run without one (hexapod_ga.config.damage)
+        "damage": Maybe(Fields({"leg": Name(), "at": Integer(0), "mode": Name()})),
     }
 )
 # a manifest as each door reads it: its status first (a run in progress is named as one, before
@@ -86,6 +88,14 @@ MANIFEST = Fields({**RESULTS_MANIFEST.fields, "resumed": ListOf(Shape())})
 FITNESS_OF_RUN = Fields({"config": Fields({"fitness": RUN_CONFIG.fields["fitness"]})})
 GENOME = ListOf(ListOf(ListOf(Number(), 3), 3))  # legs x joints x (A, phi, O)
 BEST = Fields({"fitness": Number(), "genome": GENOME})
+# a damaged run's best.json: where the leg failed, the best before it and that gait scored again
+FITNESS = Fields({"fitness": Number()})
+DAMAGED_BEST = Fields(
+    {
+        **BEST.fields,
+        "damage": Fields({"at": Integer(0), "before": FITNESS, "rescored": FITNESS}),
+    }
+)
 
 # -- Parquet ------------------------------------------------------------------------------
 NAME = Column("name")
@@ -120,7 +130,8 @@ GENERATIONS = Table(
     numbered="effective_generation",
 )
 # a run's identity in its own tables (layout.IDENTITY_COLUMNS); engine and fitness_name may be
-# absent from a replay of a version before them, legs from a six-legged run's
+# absent from a replay of a version before them, legs from a six-legged run's, damage from an
+# undamaged run's
 IDENTITY = {
     "engine": Column("name", optional=True),
     "fitness_name": Column("name", optional=True),
@@ -129,6 +140,7 @@ IDENTITY = {
     "ablate": NAME,
     "seed": SEED,
     "legs": Column("int", low=1, optional=True),
+    "damage": Column("text", optional=True),
 }
 GAIT = Table(
     {

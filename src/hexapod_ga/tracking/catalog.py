@@ -36,8 +36,9 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS
-from hexapod_ga.report.summaries.aggregate import LEGS, MANIFEST_DEFAULTS
+from hexapod_ga.report.summaries.run_set import LEGS, MANIFEST_DEFAULTS
 from hexapod_ga.runfolder import layout
 from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
 from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
@@ -51,7 +52,8 @@ SEED_FOLDER = re.compile(r"seed-\d+")
 # a run folder's path under data/runs/ (hexapod_ga.runfolder.layout.RUN_DIR), from its end
 RUN_PATH = re.compile(
     r"(?P<engine>[^/]+)/(?P<fitness>[^/]+)/(?P<scale>[^/]+)(?:/legs-(?P<legs>\d+))?"
-    r"/(?P<strategy>[^/]+)/ablate-(?P<ablate>[^/]+)/seed-(?P<seed>\d+)$"
+    r"/(?P<strategy>[^/]+)/ablate-(?P<ablate>[^/]+)(?P<damage>/damage-\d+-[a-z]+-at-\d+)?"
+    r"/seed-(?P<seed>\d+)$"
 )
 GENERATION_COLUMNS = ("evaluations", "best_so_far", *layout.CLOCK_COLUMNS)
 ENGINE, FITNESS = ("sim", "engine"), ("fitness", "name")
@@ -159,6 +161,7 @@ def identity_from_path(folder: Path) -> dict[str, Any]:
         "legs": int(found["legs"] or SIX_LEGS),
         "strategy": found["strategy"],
         "ablate": found["ablate"],
+        "damage": damages.of_folder(found["damage"]).text if found["damage"] else damages.NONE,
         "seed": int(found["seed"]),
     }
 
@@ -193,14 +196,12 @@ def _from_manifest(entry: Entry, manifest: dict[str, Any]) -> None:
 
 
 def damage_text(damage: Any) -> str:
-    """The run's leg failure (its config's ``damage``): ``leg 2 at 0.5`` or ``none``."""
-    if not isinstance(damage, dict):
-        return "none" if damage in (None, "none", False) else str(damage)
-    leg = damage.get("leg")
-    if leg in (None, "none"):
-        return "none"
-    rest = " ".join(f"{key} {value}" for key, value in damage.items() if key != "leg")
-    return f"leg {leg}" + (f" {rest}" if rest else "")
+    """The run's leg failure (its config's ``damage``) as the sweep writes it, ``1@600`` or
+    ``none``; one the project would not write, as it stands (``leg 2 at 0.5``)."""
+    try:
+        return damages.text_of(damage)
+    except (KeyError, TypeError, ValueError):
+        return " ".join(f"{key} {value}" for key, value in damage.items())
 
 
 def _finished(entry: Entry, folder: Path, manifest: dict[str, Any]) -> None:

@@ -2,10 +2,11 @@
 
 The sweep's config is ``conf/sweep.yaml`` (Snakemake's, not Hydra's), with ``--config
 KEY=VALUE`` overrides as Snakemake takes them (each value read as YAML). Its runs are every
-engine x fitness x leg count x strategy x condition (those the robot has: leg 5 is not a leg of
-four) x seed at its scale, each in ``data/runs/...`` (``hexapod_ga.runfolder.layout.RUN_DIR``)
-of the sweep's working folder, as ``workflow/rules/common.smk`` plans them; the workflow itself
-checks a config before it runs, this module only lists.
+engine x fitness x leg count x damage x strategy x condition (those the robot has: leg 5 is not
+a leg of four; with a damage, not its failing leg) x seed at its scale, each in
+``data/runs/...`` (``hexapod_ga.runfolder.layout.RUN_DIR``) of the sweep's working folder, as
+``workflow/rules/common.smk`` plans them; the workflow itself checks a config before it runs,
+this module only lists.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Any
 import yaml
 
 from hexapod_ga.config import choices
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS, legs_folder
 from hexapod_ga.config.usage import UsageError, shown
 from hexapod_ga.runfolder import layout
@@ -46,9 +48,28 @@ def sweep_config(path: Path = SWEEP_CONFIG, overrides: list[str] = ()) -> dict[s
     return config
 
 
-def conditions_of(conditions: list[str], legs: int) -> list[str]:
-    """The conditions a Mantis of ``legs`` legs has: "none" and its legs'."""
-    return [c for c in conditions if c == "none" or int(c) < legs]
+def conditions_of(
+    conditions: list[str], legs: int, damage: damages.Damage | None = None
+) -> list[str]:
+    """The conditions a Mantis of ``legs`` legs has: "none" and its legs' (but the leg that
+    fails mid-run, with a damage)."""
+    return [
+        c
+        for c in conditions
+        if c == "none" or (int(c) < legs and (damage is None or int(c) != damage.leg))
+    ]
+
+
+def sweep_damages(value: Any) -> list[damages.Damage | None]:
+    """The sweep's damages (``none``, ``1@600`` or a list), None for no damage.
+
+    Raises:
+        UsageError: a damage the workflow would refuse.
+    """
+    try:
+        return [damages.parse(text) for text in (value if isinstance(value, list) else [value])]
+    except ValueError:
+        raise UsageError("damage", shown(value), damages.ALLOWED) from None
 
 
 def sweep_seeds(seeds: Any, scale: str) -> list[int]:
@@ -72,6 +93,7 @@ def planned_runs(config: dict[str, Any]) -> list[str]:
         seeds = sweep_seeds(config.get("seeds"), scale)
         strategies = [str(name) for name in config["strategies"]]
         conditions = [str(name) for name in config["conditions"]]
+        failing = sweep_damages(config.get("damage", damages.NONE))
     except (KeyError, TypeError, ValueError):
         raise UsageError(
             "seeds",
@@ -86,13 +108,16 @@ def planned_runs(config: dict[str, Any]) -> list[str]:
             legs=legs_folder(legs),
             strategy=strategy,
             ablate=ablate,
+            damage="" if damage is None else damage.folder,
             seed=seed,
         )
         for engine in axes["engine"]
         for fitness in axes["fitness"]
         for legs in sorted(axes["legs"])
+        for damage in failing
+        if damage is None or damage.leg < legs
         for strategy in strategies
-        for ablate in conditions_of(conditions, legs)
+        for ablate in conditions_of(conditions, legs, damage)
         for seed in seeds
     ]
 

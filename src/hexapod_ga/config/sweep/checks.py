@@ -13,6 +13,8 @@ key                 allowed
 ``engine``          a name of ``choices.ENGINES``, or a list of distinct ones
 ``fitness``         a name of ``choices.FITNESSES``, or a list of distinct ones
 ``legs``            a count of ``choices.LEG_COUNTS``, or a list of distinct ones
+``damage``          ``none`` or ``LEG@EVALUATION[:MODE]`` (``hexapod_ga.config.damage``), or
+                    a list of distinct ones, each leg one of some configured Mantis
 (every key)         the sweep's schema (``workflow/schemas/sweep.schema.yaml``)
 ``strategies``      the strategies' registry's names (the caller passes them)
 ``conditions``      ``choices.CONDITIONS``, each a leg of some configured Mantis
@@ -34,6 +36,7 @@ import jsonschema
 import yaml
 
 from hexapod_ga.config import choices
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import RUN_DIR, SIX_LEGS, legs_folder
 from hexapod_ga.config.usage import UsageError, shown
 
@@ -62,6 +65,9 @@ class Sweep:
         robustness: whether every best gait is tested after its evolution.
         seeds: a piece's seeds (a tuple), or conf/sweep.yaml's count for each scale.
         pieces: the folders of the pieces to join instead of running; none by default.
+        damages: the legs that fail mid-run, as text (``"none"``, ``"1@600"``): "none" first.
+            A damage is a setting of its own (its runs' summaries, figures and tables apart
+            from the undamaged runs', which are its twins).
     """
 
     engines: tuple[str, ...]
@@ -73,6 +79,7 @@ class Sweep:
     robustness: bool
     seeds: tuple[int, ...] | Mapping[str, int]
     pieces: tuple[str, ...] = ()
+    damages: tuple[str, ...] = (damages.NONE,)
 
     def seeds_of(self, scale: str) -> list[int]:
         """The seeds of a scale's runs: a piece's, or 0 .. n-1 for the scale."""
@@ -80,25 +87,47 @@ class Sweep:
             return sorted(self.seeds)
         return list(range(self.seeds[scale]))
 
-    def conditions_of(self, legs: int) -> list[str]:
+    def conditions_of(self, legs: int, damage: str = "") -> list[str]:
         """The configured conditions the Mantis with ``legs`` legs has: "none" and its legs
-        (leg 5 disabled is a condition of six and eight legs, not of four)."""
-        return [c for c in self.conditions if c == "none" or int(c) < legs]
+        (leg 5 disabled is a condition of six and eight legs, not of four); with a damage (its
+        folder segment), all but the failing leg, which cannot be disabled from the start."""
+        failing = damages.of_folder(damage)
+        return [
+            c
+            for c in self.conditions
+            if c == "none" or (int(c) < legs and (failing is None or int(c) != failing.leg))
+        ]
+
+    def damages_of(self, legs: int) -> list[str]:
+        """The folder segments of the configured damages the Mantis with ``legs`` legs can
+        have: "" (none) and each damage of one of its legs."""
+        parsed = [damages.parse(text) for text in self.damages]
+        return [d.folder if d else "" for d in parsed if d is None or d.leg < legs]
 
     def settings(self) -> list[dict[str, str]]:
-        """Every setting of the sweep (its wildcards engine, fitness, scale and legs, the leg
-        count's folder), engine by engine, each with its fitnesses, each with its leg counts:
-        the order of the report's inputs."""
+        """Every setting of the sweep (its wildcards engine, fitness, scale, legs, the leg
+        count's folder, and damage, the damage's), engine by engine, each with its fitnesses,
+        each with its leg counts, each with its damages (none first): the order of the
+        report's inputs."""
         return [
-            {"engine": engine, "fitness": fitness, "scale": self.scale, "legs": legs_folder(n)}
+            {
+                "engine": engine,
+                "fitness": fitness,
+                "scale": self.scale,
+                "legs": legs_folder(n),
+                "damage": damage,
+            }
             for engine in self.engines
             for fitness in self.fitnesses
             for n in self.legs
+            for damage in self.damages_of(n)
         ]
 
-    def run_folders(self, engine: str, fitness: str, scale: str, legs: str) -> list[str]:
-        """Every run folder of a setting (``legs`` is the leg count's folder): strategy by
-        strategy, each with its conditions, each with its seeds."""
+    def run_folders(
+        self, engine: str, fitness: str, scale: str, legs: str, damage: str = ""
+    ) -> list[str]:
+        """Every run folder of a setting (``legs`` is the leg count's folder, ``damage`` the
+        damage's): strategy by strategy, each with its conditions, each with its seeds."""
         return [
             RUN_DIR.format(
                 engine=engine,
@@ -107,10 +136,11 @@ class Sweep:
                 legs=legs,
                 strategy=strategy,
                 ablate=ablate,
+                damage=damage,
                 seed=seed,
             )
             for strategy in self.strategies
-            for ablate in self.conditions_of(legs_of_folder(legs))
+            for ablate in self.conditions_of(legs_of_folder(legs), damage)
             for seed in self.seeds_of(scale)
         ]
 
@@ -134,6 +164,7 @@ def read_sweep(config: Mapping[str, Any], schema: Path, strategies: Sequence[str
     checked["engine"] = axis_list("engine", config.get("engine"), choices.ENGINES)
     checked["fitness"] = axis_list("fitness", config.get("fitness"), choices.FITNESSES)
     checked["legs"] = legs_list(config.get("legs", SIX_LEGS))
+    checked["damage"] = damage_list(config.get("damage", damages.NONE))
     check_schema(checked, schema)
     names_in("strategies", checked["strategies"], strategies)
     names_in("conditions", checked["conditions"], choices.CONDITIONS)
@@ -148,6 +179,7 @@ def read_sweep(config: Mapping[str, Any], schema: Path, strategies: Sequence[str
         )
     legs = sorted(checked["legs"])
     check_conditions(checked["conditions"], legs)
+    check_damage_legs(checked["damage"], legs)
     return Sweep(
         engines=tuple(name for name in choices.ENGINES if name in checked["engine"]),
         fitnesses=tuple(name for name in choices.FITNESSES if name in checked["fitness"]),
@@ -158,6 +190,7 @@ def read_sweep(config: Mapping[str, Any], schema: Path, strategies: Sequence[str
         robustness=checked["robustness"],
         seeds=tuple(seeds) if isinstance(seeds, list) else dict(seeds),
         pieces=tuple(checked["pieces"]),
+        damages=tuple(checked["damage"]),
     )
 
 
@@ -209,6 +242,22 @@ def legs_list(value: Any) -> list[int]:
     if not text or len(set(text)) != len(text) or any(t not in allowed for t in text):
         raise UsageError("legs", value, one_or_distinct("legs", allowed))
     return [int(t) for t in text]
+
+
+def damage_list(value: Any) -> list[str]:
+    """The ``damage`` axis as a list of texts, "none" first, each as
+    ``hexapod_ga.config.damage`` writes it (``1@600``; ``1@600:locked`` is the same damage):
+    one (``damage=1@600``) or a list of distinct ones (``damage=[none,1@600]``)."""
+    items = value if isinstance(value, list) else [value]
+    allowed = f"{damages.ALLOWED}; or a list of distinct ones such as damage=[none,1@600]"
+    try:
+        parsed = [damages.parse(item) for item in items]
+    except ValueError:
+        raise UsageError("damage", value, allowed) from None
+    texts = [d.text if d else damages.NONE for d in parsed]
+    if not texts or len(set(texts)) != len(texts):
+        raise UsageError("damage", value, allowed)
+    return sorted(texts, key=lambda text: text != damages.NONE)
 
 
 def one_or_distinct(key: str, allowed: Sequence[str]) -> str:
@@ -277,5 +326,19 @@ def check_conditions(conditions: Sequence[str], legs: Sequence[int]) -> None:
                 conditions,
                 f"none or a leg index 0-{max(legs) - 1} (leg {condition} is a leg of no "
                 "configured Mantis)",
+                besides=f"legs={shown(list(legs) if len(legs) > 1 else legs[0])}",
+            )
+
+
+def check_damage_legs(texts: Sequence[str], legs: Sequence[int]) -> None:
+    """Every damage fails a leg of some configured Mantis (leg 7 fails only on eight legs)."""
+    for text in texts:
+        damage = damages.parse(text)
+        if damage is not None and damage.leg >= max(legs):
+            raise SweepError(
+                "damage",
+                list(texts),
+                f"a leg index 0-{max(legs) - 1} (leg {damage.leg} is a leg of no configured "
+                "Mantis)",
                 besides=f"legs={shown(list(legs) if len(legs) > 1 else legs[0])}",
             )

@@ -6,8 +6,9 @@ A ``Targets`` holds a checked ``Sweep`` and the names of the files (the run fold
 rules' input and params functions: each takes the job's ``wildcards`` (and its ``input`` or
 ``output`` where it reads them), by the names Snakemake passes. A setting is the sweep's axes but
 strategy, condition and seed: one summary folder each,
-``data/summary/{engine}/{fitness}/{scale}{legs}``, where ``{legs}`` is "" for six legs or "/legs-8"
-(so six-legged paths are those of a sweep from before the axis existed).
+``data/summary/{engine}/{fitness}/{scale}{legs}{damage}``, where ``{legs}`` is "" for six legs or
+"/legs-8" and ``{damage}`` "" without damage or "/damage-1-locked-at-600" (so six-legged,
+undamaged paths are those of a sweep from before the axes existed).
 """
 
 from __future__ import annotations
@@ -18,15 +19,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS
 from hexapod_ga.config.sweep.checks import Sweep, legs_of_folder
 
-SETTING = "{engine}/{fitness}/{scale}{legs}"
+SETTING = "{engine}/{fitness}/{scale}{legs}{damage}"
 SUMMARY_DIR = f"data/summary/{SETTING}"
 FIGURES = "reports/figures"
 TABLE = "reports/results.tex"
 GAITS_TABLE = "reports/gaits.tex"
 ROBUSTNESS_TABLE = "reports/robustness.tex"
+# How the damaged runs recover, beside their undamaged twins (a sweep with a damage only).
+RECOVERY_TABLE = "reports/recovery.tex"
 # The paper's claims put to the summaries (hexapod_ga.report.findings).
 FINDINGS = "reports/findings.md"
 # The summaries of each kind, by the names of the summary files.
@@ -80,7 +84,7 @@ class Targets:
     def run_folders(self, wildcards: Any) -> list[str]:
         """Every run folder of the wildcards' setting."""
         return self.sweep.run_folders(
-            wildcards.engine, wildcards.fitness, wildcards.scale, wildcards.legs
+            wildcards.engine, wildcards.fitness, wildcards.scale, wildcards.legs, wildcards.damage
         )
 
     def runs_of_setting(self, wildcards: Any) -> dict[str, list[str]]:
@@ -115,10 +119,21 @@ class Targets:
         return "" if legs == SIX_LEGS else f" robot.legs={legs}"
 
     @staticmethod
-    def legs_argument(wildcards: Any) -> str:
-        """`` --legs N`` of a summary command for other than six legs; nothing for six."""
+    def damage_override(wildcards: Any) -> str:
+        """`` damage.leg=1 damage.at=600 damage.mode=locked`` of a damaged run; nothing for an
+        undamaged one."""
+        damage = damages.of_folder(wildcards.damage)
+        return "" if damage is None else " " + " ".join(damage.overrides())
+
+    @staticmethod
+    def setting_arguments(wildcards: Any) -> str:
+        """`` --legs N`` of a summary command for other than six legs and `` --damage 1@600``
+        for a damage; nothing for six legs without damage."""
         legs = legs_of_folder(wildcards.legs)
-        return "" if legs == SIX_LEGS else f" --legs {legs}"
+        damage = damages.of_folder(wildcards.damage)
+        return ("" if legs == SIX_LEGS else f" --legs {legs}") + (
+            "" if damage is None else f" --damage {damage.text}"
+        )
 
     # -- the report: every configured setting -----------------------------------------------
     def configured(self, paths: Mapping[str, str]) -> dict[str, list[str]]:
@@ -152,7 +167,12 @@ class Targets:
     def report_targets(self) -> list[str]:
         """What the default target builds: the figures, the tables and the findings."""
         tables = [TABLE, GAITS_TABLE, *([ROBUSTNESS_TABLE] if self.sweep.robustness else [])]
-        return [FIGURES, *tables, FINDINGS]
+        return [FIGURES, *tables, *([RECOVERY_TABLE] if self.damaged else []), FINDINGS]
+
+    @property
+    def damaged(self) -> bool:
+        """Whether the sweep has a damaged setting (and so a recovery table and figures)."""
+        return any(s["damage"] for s in self.sweep.settings())
 
     def figures_input(self, wildcards: Any = None) -> dict[str, Any]:
         """Input of ``figures``: the summaries, and the tables and findings, so that the main
@@ -160,6 +180,8 @@ class Targets:
         tables = {"table": TABLE, "gaits_table": GAITS_TABLE}
         if self.sweep.robustness:
             tables["robustness_table"] = ROBUSTNESS_TABLE
+        if self.damaged:
+            tables["recovery_table"] = RECOVERY_TABLE
         return {
             **self.summaries(),
             **self.gaits_summaries(),
@@ -190,6 +212,16 @@ class Targets:
             f" && python -m hexapod_ga.report.tables.robustness_summary {args} --figures {output}"
         )
 
+    def recovery_figures_command(self, wildcards: Any, input: Any, output: Any) -> str:
+        """What ``figures`` runs after its own commands: the recovery figures of a sweep with a
+        damage, or nothing."""
+        if not self.damaged:
+            return ""
+        files = " ".join(
+            f"--{kind} {' '.join(getattr(input, kind))}" for kind in ("curves", "finals", "meta")
+        )
+        return f" && python -m hexapod_ga.report.figures.recovery_figure {files} --figures {output}"
+
     # -- a sweep in pieces -------------------------------------------------------------------
     def piece_summary_folders(self, setting: Mapping[str, str]) -> list[str]:
         """Every piece's summary folder of a setting (its wildcards)."""
@@ -197,7 +229,8 @@ class Targets:
 
     def piece_summaries(self, wildcards: Any) -> dict[str, list[str]]:
         """Input of ``join``: every piece's summary files of the wildcards' setting, by kind."""
-        setting = {key: getattr(wildcards, key) for key in ("engine", "fitness", "scale", "legs")}
+        keys = ("engine", "fitness", "scale", "legs", "damage")
+        setting = {key: getattr(wildcards, key) for key in keys}
         folders = self.piece_summary_folders(setting)
         names = [name for name in self.joined if name != GAITS_TABLE_PART]
         return {name: [f"{d}/{self.names.summary[name]}" for d in folders] for name in names}

@@ -84,7 +84,8 @@ def leg_counts(summaries: Sequence[Summary]) -> list[LegCounts]:
     groups: dict[tuple[str, str], list[Summary]] = {}
     for summary in summaries:
         meta = summary[2]
-        if CONDITION in meta["conditions"]:
+        # a damaged setting is compared with its undamaged twin, not across leg counts
+        if CONDITION in meta["conditions"] and labels.damage_of(meta) == "none":
             groups.setdefault((str(meta["engine"]), str(meta["fitness"])), []).append(summary)
     found = []
     for (engine, fitness), group in groups.items():
@@ -100,7 +101,9 @@ def leg_counts(summaries: Sequence[Summary]) -> list[LegCounts]:
                 metas=tuple(meta for _, _, meta in group),
             )
         )
-    return sorted(found, key=lambda g: labels.setting_rank((g.engine, g.fitness, "6")))
+    return sorted(
+        found, key=lambda g: labels.setting_rank((g.engine, g.fitness, labels.SIX_LEGS, "none"))
+    )
 
 
 # -- the tests ------------------------------------------------------------------------------

@@ -35,11 +35,19 @@ import numpy as np
 import pandas as pd
 
 from hexapod_ga import runfolder
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.choices import LEG_COUNTS
 from hexapod_ga.config.settings import EFFECTIVE_GENERATION, SIX_LEGS, Engine, FitnessName
 from hexapod_ga.config.usage import refuse
 from hexapod_ga.report import labels
 from hexapod_ga.report.summaries import run_order, shared_config
+from hexapod_ga.report.summaries.run_set import (
+    AggregationError,
+    RunFolder,
+    check_runs,
+    open_run,
+    run_record,
+)
 from hexapod_ga.runfolder import contents, schemas, tables
 
 KEYS = run_order.KEYS
@@ -52,60 +60,11 @@ CURVE_COLUMNS = [
     "best_so_far",
 ]
 FINAL_COLUMNS = ["evaluation", "fitness"]
+# finals.parquet's columns of a damaged run (docs/damage.md): the evaluation the leg failed at,
+# the best fitness before it, that gait scored with the leg failed, the strategy's generation
+DAMAGE_COLUMNS = ["damage_at", "before_damage", "at_damage", "generation_size"]
+DAMAGE_INTEGERS = ("damage_at", "generation_size")
 GENERATIONS, EVALUATIONS = runfolder.GENERATIONS, runfolder.EVALUATIONS
-# The settings all runs of one scale must share for their numbers to be comparable.
-SHARED_SETTINGS = {
-    "engine": ("sim", "engine"),
-    "fitness": ("fitness", "name"),
-    "scale": ("scale",),
-    "budget": ("budget",),
-    "window": ("sim", "window"),
-    "physics_step": ("sim", "physics_step"),
-    "control_step": ("sim", "control_step"),
-}
-MUJOCO_STEP = ("sim", "mujoco", "timestep")  # a MuJoCo run's physics step
-# A manifest from before runs named their engine is PyBullet's, from before the fitness group the
-# paper's fitness: the only ones then (the replay, rebuilding the config, takes the same).
-MANIFEST_DEFAULTS = {
-    ("sim", "engine"): Engine.pybullet.value,
-    ("fitness", "name"): FitnessName.paper.value,
-    # a six-legged run's manifest names no robot (hexapod_ga.evolve.compose.to_run_config)
-    ("robot", "legs"): SIX_LEGS,
-}
-LEGS = ("robot", "legs")
-
-
-class AggregationError(RuntimeError):
-    """The run folders cannot be summarised together; the message says which and why."""
-
-
-@dataclass(frozen=True)
-class RunFolder:
-    """What is known of a run before its logs are read."""
-
-    path: Path
-    manifest: dict[str, Any]
-    evaluations: int  # rows of evaluations.parquet, read from the file's footer
-
-    @property
-    def config(self) -> dict[str, Any]:
-        return self.manifest.get("config", {})
-
-    def setting(self, keys: tuple[str, ...]) -> Any:
-        """A value of the run's resolved config (``("robot", "legs")``), or its default where a
-        manifest written before the key existed names none (:data:`MANIFEST_DEFAULTS`)."""
-        return _lookup(self, keys)
-
-    @property
-    def key(self) -> tuple[str, str, str, str, int]:
-        """(engine, fitness, strategy, ablate, seed), from the manifest's resolved config."""
-        return (
-            str(_lookup(self, ("sim", "engine"))),
-            str(_lookup(self, ("fitness", "name"))),
-            str(_lookup(self, ("strategy", "name"))),
-            str(_lookup(self, ("ablate",))),
-            int(_lookup(self, ("seed",))),
-        )
 
 
 @dataclass(frozen=True)
@@ -115,86 +74,28 @@ class Summary:
     meta: dict[str, Any]
 
 
-def open_run(path: Path) -> RunFolder:
-    """Read a run's manifest and its number of evaluations (from the parquet footer only)."""
-    path = Path(path)
-    manifest_path = path / runfolder.MANIFEST
-    if not manifest_path.exists():
-        raise AggregationError(f"{path}: no {runfolder.MANIFEST}; is this a run folder?")
-    manifest = runfolder.read_manifest(path, schemas.RESULTS_MANIFEST)
-    evaluations_path = path / runfolder.EVALUATIONS
-    n = runfolder.parquet_rows(evaluations_path) if evaluations_path.exists() else 0
-    return RunFolder(path=path, manifest=manifest, evaluations=n)
-
-
-def check_runs(
-    runs: Sequence[RunFolder],
-    scale: str,
-    engine: str = Engine.pybullet.value,
-    fitness: str = FitnessName.paper.value,
-    legs: int = SIX_LEGS,
-) -> dict[str, Any]:
-    """Refuse runs that are unfinished, duplicated, or disagree on a shared setting; return the
-    settings they share (:data:`SHARED_SETTINGS`), and ``legs`` for a robot other than the
-    six-legged Mantis (a summary without it is six-legged)."""
-    if not runs:
-        raise AggregationError(
-            f"no run folders given for engine {engine!r}, fitness {fitness!r}, scale {scale!r}"
-        )
-    unfinished = [
-        f"{run.path} (status {run.manifest.get('status')!r})"
-        for run in runs
-        if run.manifest.get("status") != "complete"
-    ]
-    if unfinished:
-        raise AggregationError(
-            f"{len(unfinished)} run(s) are not complete; finish them (rerun the workflow, which "
-            "resumes them) before aggregating:\n  " + "\n  ".join(unfinished)
-        )
-    seen: dict[tuple[str, str, str, str, int], Path] = {}
-    for run in runs:
-        if run.key in seen:
-            raise AggregationError(f"{run.path} and {seen[run.key]} are the same run {run.key}")
-        seen[run.key] = run.path
-
-    shared = {name: _shared_value(runs, name, keys) for name, keys in SHARED_SETTINGS.items()}
-    if shared["engine"] == Engine.mujoco:  # MuJoCo's own step, not PyBullet's sim.physics_step
-        shared["physics_step"] = _shared_value(runs, "physics_step", MUJOCO_STEP)
-    shared["legs"] = int(_shared_value(runs, "legs", LEGS))
-    for name, asked in (("engine", engine), ("fitness", fitness), ("scale", scale), ("legs", legs)):
-        if shared[name] != asked:
-            raise AggregationError(
-                f"the runs are of {name} {shared[name]!r}, not {asked!r} as asked "
-                f"(e.g. {runs[0].path})"
-            )
-    if shared["legs"] == SIX_LEGS:
-        del shared["legs"]
-    return shared
-
-
-def shared_settings(meta: dict[str, Any]) -> dict[str, Any]:
-    """What :func:`check_runs` returned for a summary's runs, read back from its ``meta``."""
-    legs = {"legs": meta["legs"]} if "legs" in meta else {}
-    return {key: meta[key] for key in SHARED_SETTINGS} | legs
-
-
 def summarise_run(
     key: tuple[str, str, str, str, int],
     generations: pd.DataFrame,
     evaluations: pd.DataFrame,
     common_evaluations: int,
+    damage: dict[str, Any] | None = None,
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """One run's curve and final numbers from its logs.
 
     Args:
         key: (engine, fitness, strategy, ablate, seed).
-        generations: ``generations.parquet`` with at least :data:`CURVE_COLUMNS`.
+        generations: ``generations.parquet`` with at least :data:`CURVE_COLUMNS` (and
+            ``generation`` for a damaged run).
         evaluations: ``evaluations.parquet`` with at least ``evaluation`` and ``fitness``.
         common_evaluations: the evaluation count every run of the scale reached.
+        damage: a damaged run's ``best.json`` entry ``damage`` (None: no damage). From its
+            ``at`` on the best so far restarts from the rescored fitness, so the run's best and
+            its best at the common count are those of the gaits since, or the rescored one.
 
     Returns:
         The curve (``KEYS`` + :data:`CURVE_COLUMNS`, one row per effective generation) and the
-        run's row of ``finals`` (without its path).
+        run's row of ``finals`` (without its path; with :data:`DAMAGE_COLUMNS` if damaged).
     """
     evaluation = evaluations["evaluation"].to_numpy()
     order = np.argsort(evaluation, kind="stable")
@@ -216,12 +117,37 @@ def summarise_run(
         curve.insert(i, name, np.int64(value) if name == "seed" else value)
     final = {
         **dict(zip(KEYS, key, strict=True)),
-        "best_fitness_common": float(fitness[:common_evaluations].max()),
-        "best_fitness": float(fitness.max()),
+        "best_fitness_common": best_up_to(fitness, common_evaluations, damage),
+        "best_fitness": best_up_to(fitness, n, damage),
         "evaluations": n,
         "generations": n // EFFECTIVE_GENERATION,
     }
+    if damage is not None:
+        final |= damage_numbers(key, generations, damage)
     return curve.reset_index(drop=True), final
+
+
+def best_up_to(fitness: np.ndarray, count: int, damage: dict[str, Any] | None) -> float:
+    """The best so far after ``count`` evaluations: the best of them; in a damaged run past its
+    damage, the best of those since it and the rescored fitness."""
+    if damage is None or count <= int(damage["at"]):
+        return float(fitness[:count].max())
+    since = fitness[int(damage["at"]) : count]
+    return float(max(float(damage["rescored"]["fitness"]), since.max(initial=-np.inf)))
+
+
+def damage_numbers(key: tuple, generations: pd.DataFrame, damage: dict[str, Any]) -> dict:
+    """A damaged run's :data:`DAMAGE_COLUMNS`: the generation size is the evaluations of its
+    strategy's first generation (``generations.parquet``'s rows of generation 0)."""
+    first = generations.loc[generations["generation"] == 0, "evaluations"]
+    if not len(first):
+        raise AggregationError(f"run {key}: generations.parquet has no row of generation 0")
+    return {
+        "damage_at": int(damage["at"]),
+        "before_damage": float(damage["before"]["fitness"]),
+        "at_damage": float(damage["rescored"]["fitness"]),
+        "generation_size": int(first.max()),
+    }
 
 
 def aggregate(
@@ -230,10 +156,11 @@ def aggregate(
     engine: str = Engine.pybullet.value,
     fitness: str = FitnessName.paper.value,
     legs: int = SIX_LEGS,
+    damage: str = damages.NONE,
 ) -> Summary:
     """Read every run folder once and summarise them (see the module's docstring)."""
     runs = [open_run(Path(p)) for p in run_dirs]
-    shared = check_runs(runs, scale, engine, fitness, legs)
+    shared = check_runs(runs, scale, engine, fitness, legs, damage)
     common = min(run.evaluations for run in runs)
     if common == 0:
         empty = [str(run.path) for run in runs if run.evaluations == 0]
@@ -241,14 +168,21 @@ def aggregate(
 
     curves, finals = [], []
     for run in runs:
-        generations = tables.read_table(run.path / GENERATIONS, schemas.GENERATIONS, CURVE_COLUMNS)
+        damaged = run.damage is not None
+        generations = tables.read_table(
+            run.path / GENERATIONS,
+            schemas.GENERATIONS,
+            CURVE_COLUMNS + (["generation"] if damaged else []),
+        )
         evaluations = tables.read_table(run.path / EVALUATIONS, schemas.EVALUATIONS, FINAL_COLUMNS)
-        curve, final = summarise_run(run.key, generations, evaluations, common)
-        best = contents.read_json(run.path / runfolder.BEST, schemas.BEST)
+        best_schema = schemas.DAMAGED_BEST if damaged else schemas.BEST
+        best = contents.read_json(run.path / runfolder.BEST, best_schema)
+        at_damage = best["damage"] if damaged else None
+        curve, final = summarise_run(run.key, generations, evaluations, common, at_damage)
         if not math.isclose(float(best["fitness"]), final["best_fitness"], rel_tol=1e-9):
             raise AggregationError(
-                f"{run.path}: best.json says {best['fitness']} but the best evaluation scored "
-                f"{final['best_fitness']}"
+                f"{run.path}: best.json says {best['fitness']} but the best evaluation "
+                f"{'since the damage ' if damaged else ''}scored {final['best_fitness']}"
             )
         final["run"] = str(run.path)
         curves.append(curve)
@@ -286,7 +220,8 @@ def summary_of(
     """
     curves_frame = run_order.canonical_order(curves, ["effective_generation"])
     finals_frame = run_order.canonical_order(finals, [])
-    finals_frame = finals_frame.astype({"seed": "int64", "evaluations": "int64"})
+    integers = ["seed", "evaluations", *(c for c in DAMAGE_INTEGERS if c in finals_frame)]
+    finals_frame = finals_frame.astype(dict.fromkeys(integers, "int64"))
     common = min(int(run["evaluations"]) for run in runs)
     strategies = labels.ordered(finals_frame["strategy"], labels.STRATEGIES)
     meta = {
@@ -321,52 +256,6 @@ def write_summary(summary: Summary, curves: Path, finals: Path, meta: Path) -> N
     runfolder.atomic_write_json(Path(meta), summary.meta)
 
 
-def _shared_value(runs: list[RunFolder], name: str, keys: tuple[str, ...]) -> Any:
-    """The one value of a setting that all runs share; AggregationError if they disagree."""
-    values: dict[Any, list[Path]] = {}
-    for run in runs:
-        values.setdefault(_lookup(run, keys), []).append(run.path)
-    if len(values) > 1:
-        listing = "\n  ".join(
-            f"{name} = {value!r}: {len(paths)} run(s), e.g. {paths[0]}"
-            for value, paths in values.items()
-        )
-        raise AggregationError(f"the runs disagree on {name}:\n  {listing}")
-    return next(iter(values))
-
-
-def _lookup(run: RunFolder, keys: tuple[str, ...]) -> Any:
-    value: Any = run.config
-    for k in keys:
-        if not isinstance(value, dict) or k not in value:
-            if keys in MANIFEST_DEFAULTS:
-                return MANIFEST_DEFAULTS[keys]
-            raise AggregationError(f"{run.path}: manifest config has no {'.'.join(keys)}")
-        value = value[k]
-    return value
-
-
-def run_record(run: RunFolder) -> dict[str, Any]:
-    git = run.manifest.get("git") or {}
-    engine, fitness, strategy, ablate, seed = run.key
-    return {
-        "engine": engine,
-        "fitness": fitness,
-        "strategy": strategy,
-        "ablate": ablate,
-        "seed": seed,
-        "run": str(run.path),
-        "status": run.manifest.get("status"),
-        "evaluations": run.evaluations,
-        "git_commit": git.get("commit"),
-        "git_dirty": git.get("dirty"),
-        "environment_lock_sha256": run.manifest.get("environment_lock_sha256"),
-        "code_sha256": run.manifest.get("code_sha256"),
-        "started": run.manifest.get("started"),
-        "finished": run.manifest.get("finished"),
-    }
-
-
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.summaries.aggregate", description=__doc__.split("\n\n")[0]
@@ -377,13 +266,20 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument(
         "--legs", type=int, default=SIX_LEGS, choices=LEG_COUNTS, help="the runs' robot.legs"
     )
+    parser.add_argument(
+        "--damage",
+        default=damages.NONE,
+        help="the leg the runs lose mid-run, as the sweep writes it (1@600), or none",
+    )
     parser.add_argument("--curves", required=True, type=Path, help="curves.parquet to write")
     parser.add_argument("--finals", required=True, type=Path, help="finals.parquet to write")
     parser.add_argument("--meta", required=True, type=Path, help="meta.json to write")
     parser.add_argument("runs", nargs="+", type=Path, help="run folders")
     args = parser.parse_args(argv)
     try:
-        summary = aggregate(args.runs, args.scale, args.engine, args.fitness, args.legs)
+        summary = aggregate(
+            args.runs, args.scale, args.engine, args.fitness, args.legs, args.damage
+        )
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
     except runfolder.DamagedRunFile as error:  # a run folder's file: one line, exit 2

@@ -7,8 +7,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
+from hexapod_ga.config import damage as damages
 from hexapod_ga.report import labels
 from hexapod_ga.report.summaries import run_order, summary_contents
 from hexapod_ga.runfolder import atomic, layout, schemas, tables
@@ -16,6 +18,7 @@ from hexapod_ga.runfolder.occupancy import read_manifest
 
 # What `python -m hexapod_ga.replay` writes in each run folder
 GAIT, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
+FITNESS_NAME = layout.FITNESS_NAME
 
 # gait.parquet written before replays named their engine is PyBullet's, the only engine then;
 # a run from before the fitness group was scored by the paper's fitness, the only one then.
@@ -65,6 +68,54 @@ def _fitness_of_run(run_dir: Path) -> str:
     return str(fitness.get("name") or DEFAULT_FITNESS)
 
 
+# a frame without `legs` is six-legged, one without `damage` undamaged
+SETTING_COLUMNS = ("engine", FITNESS_NAME, "legs", "damage")
+
+
+def legs_column(frame: pd.DataFrame) -> pd.Series:
+    """Each row's leg count, as a setting names it (``"6"`` where the frame names none)."""
+    if "legs" not in frame:
+        return pd.Series(labels.SIX_LEGS, index=frame.index)
+    return frame["legs"].map(lambda legs: labels.legs_of({"legs": legs}))
+
+
+def damage_column(frame: pd.DataFrame) -> pd.Series:
+    """Each row's damage, as a setting names it (``"none"`` where the frame names none)."""
+    if "damage" not in frame:
+        return pd.Series(labels.AXIS_DEFAULTS["damage"], index=frame.index)
+    return frame["damage"].fillna(labels.AXIS_DEFAULTS["damage"]).astype(str)
+
+
+def setting_columns(frame: pd.DataFrame) -> list[pd.Series]:
+    """Each row's setting, axis by axis (``labels.SETTING_AXES``)."""
+    return [
+        frame["engine"].astype(str),
+        frame[FITNESS_NAME].astype(str),
+        legs_column(frame),
+        damage_column(frame),
+    ]
+
+
+def settings_of(frame: pd.DataFrame) -> list[tuple[str, ...]]:
+    """The (engine, fitness, legs, damage) of a frame, PyBullet first, then the paper's fitness
+    first, then by leg count, then no damage first."""
+    return sorted(set(zip(*setting_columns(frame), strict=True)), key=labels.setting_rank)
+
+
+def rows_of_setting(frame: pd.DataFrame, setting: tuple[str, ...]) -> pd.DataFrame:
+    """The rows of one setting (as :func:`settings_of` names it)."""
+    chosen = np.logical_and.reduce(
+        [values == value for values, value in zip(setting_columns(frame), setting, strict=True)]
+    )
+    return frame[chosen]
+
+
+def damage(row: pd.Series) -> str:
+    """A gait row's damage, as a setting names it: ``"none"`` where the row names none."""
+    value = row.get("damage")
+    return labels.AXIS_DEFAULTS["damage"] if value is None or value != value else str(value)
+
+
 def write_summary(
     frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
 ) -> None:
@@ -72,7 +123,7 @@ def write_summary(
     the runs in the canonical order (``run_order.run_rank``), however they were read."""
 
     def rank(row: pd.Series) -> tuple:
-        setting = (str(row["engine"]), str(row[FITNESS_NAME]), labels.legs_of(row))
+        setting = (str(row["engine"]), str(row[FITNESS_NAME]), labels.legs_of(row), damage(row))
         return labels.setting_rank(setting), run_order.run_rank(
             row["strategy"], row["ablate"], row["seed"]
         )
@@ -119,15 +170,17 @@ def read_summaries(
 
 
 # the fitness's column in the gaits tables
-FITNESS_NAME = layout.FITNESS_NAME
 
 
 def footfall_stem(row: pd.Series) -> str:
     """``footfall_pybullet_paper_demo_coev_ablate-2_seed-0``: engine, fitness, scale, ...;
-    ``footfall_pybullet_paper_demo_legs-8_coev_ablate-2_seed-0`` on eight legs."""
+    ``footfall_pybullet_paper_demo_legs-8_coev_ablate-2_seed-0`` on eight legs,
+    ``..._ablate-none_damage-1-locked-at-600_seed-0`` for a damaged run."""
     legs = labels.legs_of(row)
     robot_part = "" if legs == labels.SIX_LEGS else f"_legs-{legs}"
+    failing = damages.parse(damage(row))
+    damage_part = "" if failing is None else "_" + failing.folder.lstrip("/")
     return (
         f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}{robot_part}_{row['strategy']}"
-        f"_ablate-{row['ablate']}_seed-{row['seed']}"
+        f"_ablate-{row['ablate']}{damage_part}_seed-{row['seed']}"
     )

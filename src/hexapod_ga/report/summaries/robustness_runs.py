@@ -11,10 +11,11 @@ from pathlib import Path
 
 import pandas as pd
 
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS
 from hexapod_ga.replay import robustness_tests
 from hexapod_ga.report import labels
-from hexapod_ga.report.summaries import aggregate, run_order
+from hexapod_ga.report.summaries import run_order, run_set
 from hexapod_ga.runfolder import atomic, layout, schemas, tables
 
 # a run in robustness.parquet: its identity but the scale (one summary is of one scale)
@@ -43,21 +44,22 @@ def summarise(
     engine: str,
     fitness: str = "paper",
     legs: int = SIX_LEGS,
+    damage: str = damages.NONE,
 ) -> Summary:
     """Every run's ``robustness.parquet`` and manifest, read once.
 
     Raises:
-        aggregate.AggregationError: a run is incomplete, untested, or disagrees with the others
-            on a shared setting (``aggregate.check_runs``).
+        run_set.AggregationError: a run is incomplete, untested, or disagrees with the others
+            on a shared setting (``run_set.check_runs``).
         atomic.DamagedRunFile: a run's file is unreadable, or its tests name another run.
     """
-    runs = [aggregate.open_run(Path(p)) for p in run_dirs]
-    shared = aggregate.check_runs(runs, scale, engine, fitness, legs)
+    runs = [run_set.open_run(Path(p)) for p in run_dirs]
+    shared = run_set.check_runs(runs, scale, engine, fitness, legs, damage)
     frames = []
     for run in run_order.sorted_runs(runs):
         path = run.path / layout.ROBUSTNESS
         if not (path.exists() or path.is_symlink()):
-            raise aggregate.AggregationError(
+            raise run_set.AggregationError(
                 f"{path} is missing: run `python -m hexapod_ga.robustness {run.path}`"
             )
         frame = tables.read_table(path, schemas.ROBUSTNESS)
@@ -70,7 +72,7 @@ def summarise(
             )
         frames.append(frame)
     return summary_of(
-        pd.concat(frames, ignore_index=True), shared, [aggregate.run_record(r) for r in runs]
+        pd.concat(frames, ignore_index=True), shared, [run_set.run_record(r) for r in runs]
     )
 
 
@@ -81,7 +83,7 @@ def summary_of(rows: pd.DataFrame, shared: dict, runs: Sequence[dict]) -> Summar
     Args:
         rows: every run's test rows, the runs in the canonical order (each run's own rows in the
             order its tests ran): the tests are listed in their order of first appearance.
-        shared: the settings the runs share (``aggregate.check_runs``).
+        shared: the settings the runs share (``run_set.check_runs``).
         runs: every run's record, in any order.
     """
     order = {name: i for i, name in enumerate(dict.fromkeys(rows["test"]))}

@@ -60,6 +60,7 @@ from hexapod_ga.config.usage import refuse
 from hexapod_ga.replay import gait_measures
 from hexapod_ga.report import labels, output
 from hexapod_ga.report.figures.footfalls import FITNESS_NAME, write_footfall_figures
+from hexapod_ga.report.summaries import gait_runs
 from hexapod_ga.report.summaries.gait_runs import read_runs, read_summaries, write_summary
 from hexapod_ga.runfolder import atomic, layout
 
@@ -83,32 +84,9 @@ FALL_MEASURES: tuple[tuple[str, str, str], ...] = (
     ("max_tilt_deg", r"tilt ($^\circ$)", "{:.0f}"),
     ("fell", r"fell", "{}"),
 )
+
+
 # -- the table ----------------------------------------------------------------------------
-SETTING_COLUMNS = ("engine", FITNESS_NAME, "legs")  # a frame without `legs` is six-legged
-
-
-def _legs(frame: pd.DataFrame) -> pd.Series:
-    """Each row's leg count, as a setting names it (``"6"`` where the frame names none)."""
-    if "legs" not in frame:
-        return pd.Series(labels.SIX_LEGS, index=frame.index)
-    return frame["legs"].map(lambda legs: labels.legs_of({"legs": legs}))
-
-
-def _settings(frame: pd.DataFrame) -> list[tuple[str, str, str]]:
-    """The (engine, fitness, legs) of a frame, PyBullet first, then the paper's fitness first,
-    then by leg count."""
-    engines, fitnesses = frame["engine"].astype(str), frame[FITNESS_NAME].astype(str)
-    triples = set(zip(engines, fitnesses, _legs(frame), strict=True))
-    return sorted(triples, key=labels.setting_rank)
-
-
-def _of_setting(frame: pd.DataFrame, setting: tuple[str, str, str]) -> pd.DataFrame:
-    engine, fitness, legs = setting
-    return frame[
-        (frame["engine"] == engine) & (frame[FITNESS_NAME] == fitness) & (_legs(frame) == legs)
-    ]
-
-
 def _fall_columns(frame: pd.DataFrame) -> list[str]:
     """The fall measures the replays recorded (none for replays from before them), the speed
     first where they have it."""
@@ -135,18 +113,23 @@ def summary(frame: pd.DataFrame) -> pd.DataFrame:
     """
     measures = [column for column, *_ in MEASURES] + _fall_columns(frame)
     rows = []
-    for setting in _settings(frame):
-        of_setting = _of_setting(frame, setting)
+    for setting in gait_runs.settings_of(frame):
+        of_setting = gait_runs.rows_of_setting(frame, setting)
         for ablate in labels.ordered(of_setting["ablate"], labels.CONDITIONS):
             for strategy in labels.ordered(of_setting["strategy"], labels.STRATEGIES):
                 chosen = (of_setting["ablate"] == ablate) & (of_setting["strategy"] == strategy)
                 runs = of_setting[chosen]
                 if runs.empty:
                     continue
-                # `legs` only where a frame names it: a six-legged summary keeps its columns
-                named = SETTING_COLUMNS if "legs" in frame else SETTING_COLUMNS[:2]
+                # `legs` and `damage` only where a frame names them: a six-legged, undamaged
+                # summary keeps its columns
+                named = dict(zip(gait_runs.SETTING_COLUMNS, setting, strict=True))
                 row: dict[str, object] = {
-                    **dict(zip(named, setting, strict=False)),
+                    **{
+                        k: v
+                        for k, v in named.items()
+                        if k in gait_runs.SETTING_COLUMNS[:2] or k in frame
+                    },
                     "ablate": ablate,
                     "strategy": strategy,
                     "seeds": int(runs["seed"].nunique()),
@@ -188,9 +171,9 @@ def _tabular(
     k = len(measures)
     head2 = ["condition"] + [header for _, header, *_ in measures] * len(strategies)
     body = []
-    settings = _settings(table)
+    settings = gait_runs.settings_of(table)
     for i, setting in enumerate(settings):
-        of_setting = _of_setting(table, setting)
+        of_setting = gait_runs.rows_of_setting(table, setting)
         if len(settings) > 1:
             body += [r"\midrule"] if i else []
             name = labels.setting_label(dict(zip(labels.SETTING_AXES, setting, strict=True)), axes)
@@ -230,7 +213,9 @@ def to_latex(table: pd.DataFrame, frame: pd.DataFrame) -> str:
     """``gaits.tex``: a booktabs ``table`` (see the module's table); below the gait measures, a
     second tabular of the fall measures where the replays have them."""
     strategies = labels.ordered(table["strategy"], labels.STRATEGIES)
-    settings = [dict(zip(labels.SETTING_AXES, s, strict=True)) for s in _settings(table)]
+    settings = [
+        dict(zip(labels.SETTING_AXES, s, strict=True)) for s in gait_runs.settings_of(table)
+    ]
     axes = labels.varying_axes(settings)
     gait = _tabular(table, strategies, list(MEASURES), _gait_cell, axes)
     falls = _fall_columns(frame)
@@ -272,7 +257,9 @@ def _index_text(legs: pd.Series) -> str:
 
 
 def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
-    settings = [dict(zip(labels.SETTING_AXES, s, strict=True)) for s in _settings(frame)]
+    settings = [
+        dict(zip(labels.SETTING_AXES, s, strict=True)) for s in gait_runs.settings_of(frame)
+    ]
     engines = labels.ordered(frame["engine"], labels.ENGINES)
     fitnesses = labels.ordered(frame[FITNESS_NAME], labels.FITNESSES)
     blocks = " (one block of rows each)" if len(settings) > 1 else ""
@@ -285,7 +272,7 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
         windows += " (a gait that fell is measured up to its fall)"
     text = (
         "Gaits of the best gait of each run, replayed: mean $\\pm$ s.d. over seeds of the "
-        + _index_text(_legs(frame))
+        + _index_text(gait_runs.legs_column(frame))
         + " -- where the window holds fewer than "
         f"{gait_measures.MIN_CYCLES:g} CPG cycles), the mean duty factor $\\beta$ (fraction of the "
         "window a working foot is on the ground) and the stride frequency $f_s$ (Hz, from "

@@ -60,7 +60,7 @@ from hexapod_ga.config.usage import refuse
 from hexapod_ga.replay import robustness_tests
 from hexapod_ga.report import labels, output
 from hexapod_ga.report.statistics import stats
-from hexapod_ga.report.summaries import aggregate
+from hexapod_ga.report.summaries import run_set
 from hexapod_ga.report.summaries.robustness_runs import (
     Summary,
     read_summaries,
@@ -193,7 +193,8 @@ def write_table(summaries: Sequence[Summary], out: Path) -> None:
 
 
 # -- command line -------------------------------------------------------------------------
-def main(argv: Sequence[str] | None = None) -> None:
+def _parser() -> argparse.ArgumentParser:
+    """The command line: run folders to summarise, summaries to draw or tabulate, or both."""
     parser = argparse.ArgumentParser(
         prog="python -m hexapod_ga.report.tables.robustness_summary",
         description=__doc__.split("\n\n")[0],
@@ -205,6 +206,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     parser.add_argument(
         "--legs", type=int, default=SIX_LEGS, choices=LEG_COUNTS, help="the runs' robot.legs"
     )
+    parser.add_argument("--damage", default="none", help="the runs' damage (1@600), or none")
     parser.add_argument("--summary-out", nargs=2, type=Path, metavar=("PARQUET", "META"))
     parser.add_argument(
         "--summary-in",
@@ -219,13 +221,20 @@ def main(argv: Sequence[str] | None = None) -> None:
         "--figures", type=Path, help="folder to draw into ({engine}/{fitness}/robustness.*)"
     )
     parser.add_argument("--table", type=Path, help="robustness.tex to write")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = _parser()
     args = parser.parse_args(argv)
     if args.runs:
         if not (args.summary_out and args.engine and args.scale):
             parser.error("run folders need --engine, --scale and --summary-out PARQUET META")
         try:
-            summary = summarise(args.runs, args.scale, args.engine, args.fitness, args.legs)
-        except aggregate.AggregationError as error:
+            summary = summarise(
+                args.runs, args.scale, args.engine, args.fitness, args.legs, args.damage
+            )
+        except run_set.AggregationError as error:
             parser.exit(1, f"robustness summary: {error}\n")
         except atomic.DamagedRunFile as error:  # a run folder's file: one line, exit 2
             refuse("hexapod_ga.report.tables.robustness_summary", error.as_usage())
