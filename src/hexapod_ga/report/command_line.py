@@ -61,7 +61,7 @@ def read_summaries(
         (pd.read_parquet(c), pd.read_parquet(f), atomic.read_json(m))
         for c, f, m in zip(curves, finals, metas, strict=True)
     ]
-    settings = [(labels.setting(meta), str(meta.get("damage"))) for _, _, meta in summaries]
+    settings = [labels.setting(meta) for _, _, meta in summaries]
     if len(set(settings)) != len(settings):
         raise ValueError(f"two summaries of one engine and fitness: {', '.join(map(str, metas))}")
     return sorted(summaries, key=lambda summary: labels.setting_rank(labels.setting(summary[2])))

@@ -32,16 +32,15 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from hexapod_ga.config import robot
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config.usage import UsageError
 from hexapod_ga.report import command_line, labels
 from hexapod_ga.report.summaries import recovery
 from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
 
-NONE = "none"
+NONE = damages.NONE
 # finals.parquet's columns of a damaged setting's runs (docs/damage.md)
 DAMAGE_COLUMNS = ("damage_at", "before_damage", "at_damage", "generation_size")
-DEFAULT_MODE = "locked"  # the mode the damage's text leaves out
 
 # One setting's summary: curves.parquet, finals.parquet, meta.json.
 Summary = tuple[pd.DataFrame, pd.DataFrame, dict]
@@ -58,24 +57,12 @@ class DamagedSetting(NamedTuple):
 
 def damage_of(meta: dict) -> str:
     """A summary's damage as text: ``"none"``, ``"1@600"`` (locked) or ``"1@600:limp"``."""
-    damage = meta.get("damage")
-    if not damage:
-        return NONE
-    mode = "" if damage.get("mode", DEFAULT_MODE) == DEFAULT_MODE else f":{damage['mode']}"
-    return f"{damage['leg']}@{int(damage['at'])}{mode}"
-
-
-def damage_segment(meta: dict) -> str:
-    """The folder of a damaged setting below its twin's: ``"damage-1-locked-at-600"``."""
-    damage = meta["damage"]
-    return f"damage-{damage['leg']}-{damage.get('mode', DEFAULT_MODE)}-at-{int(damage['at'])}"
+    return labels.damage_of(meta)
 
 
 def damage_label(meta: dict) -> str:
     """``leg 1 (RM) locked at evaluation 600``."""
-    damage = meta["damage"]
-    leg = robot.mantis(int(labels.legs_of(meta))).leg_label(int(damage["leg"]))
-    return f"{leg} {damage.get('mode', DEFAULT_MODE)} at evaluation {int(damage['at']):,}"
+    return labels.damage_label(labels.damage_of(meta), labels.legs_of(meta))
 
 
 def heading(meta: dict) -> str:
@@ -88,9 +75,7 @@ def heading(meta: dict) -> str:
 def figure_folder(meta: dict) -> tuple[str, ...]:
     """The folders of a damaged setting's figures: ``("pybullet", "walking",
     "damage-1-locked-at-600")`` (``"legs-8"`` before the last for eight legs)."""
-    folder = labels.setting_folder(meta)
-    segment = damage_segment(meta)
-    return folder if folder[-1] == segment else (*folder, segment)
+    return labels.setting_folder(meta)
 
 
 def robot_of(meta: dict) -> tuple[str, str, str]:
