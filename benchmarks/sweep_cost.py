@@ -10,9 +10,9 @@ own figures, not Snakemake's benchmark files (which time a job's last attempt on
 Python start-up beside it). Runs made before runs kept a CPU clock show ``--`` and are not in
 the sums.
 
-Prints a markdown table: for each setting (engine, fitness, scale, legs) and strategy, the runs,
-their evaluations and how many of them were simulated (the others reused a gait the run had
-simulated before: the centralized GA's elites), the simulation CPU seconds, CPU s per
+Prints a markdown table: for each setting (engine, fitness, scale, legs, damage) and strategy,
+the runs, their evaluations and how many of them were simulated (the others reused a gait the
+run had simulated before: the centralized GA's elites), the simulation CPU seconds, CPU s per
 evaluation and per simulated gait, and the wall seconds; then the whole sweep. Give the
 throughput figure of the same hour beside it (``python benchmarks/throughput.py``).
 
@@ -48,6 +48,7 @@ def run_costs(folder: Path) -> pd.DataFrame:
                 "fitness": run.fitness,
                 "scale": run.scale,
                 "legs": run.legs,
+                "damage": run.damage,
                 "strategy": run.strategy,
                 "seed": run.seed,
                 "evaluations": run.evaluations,
@@ -62,15 +63,15 @@ def run_costs(folder: Path) -> pd.DataFrame:
 def cost_table(costs: pd.DataFrame) -> str:
     """The markdown table of :func:`run_costs`' rows, by setting and strategy, then in all."""
     header = (
-        "| engine | fitness | scale | legs | strategy | runs | evaluations | simulated "
+        "| engine | fitness | scale | legs | damage | strategy | runs | evaluations | simulated "
         "| simulation CPU s | CPU s per evaluation | CPU s per simulated gait | wall s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     )
-    keys = ["engine", "fitness", "scale", "legs", "strategy"]
+    keys = ["engine", "fitness", "scale", "legs", "damage", "strategy"]
     lines = [header]
     for key, group in costs.groupby(keys, sort=False):
         lines.append(_row([str(k) for k in key], group))
-    lines.append(_row(["**all**", "", "", "", ""], costs))
+    lines.append(_row(["**all**", "", "", "", "", ""], costs))
     return "\n".join(lines)
 
 
