@@ -68,7 +68,7 @@ def test_the_sweep_cost_sums_each_strategys_runs_from_their_own_clocks(tmp_path)
         check=True,
     )
     rows = {
-        cells[4]: cells
+        cells[5]: cells
         for line in out.stdout.splitlines()[2:]
         if (cells := [cell.strip() for cell in line.strip("|").split("|")])
     }
@@ -81,10 +81,10 @@ def test_the_sweep_cost_sums_each_strategys_runs_from_their_own_clocks(tmp_path)
         for p in (tmp_path / "data/runs").rglob("evaluations.parquet")
     )
     whole = rows[""]
-    assert whole[5] == "4" and int(whole[6].replace(",", "")) == evaluations
-    assert int(whole[7].replace(",", "")) == evaluations - reused
-    assert float(whole[9]) == pytest.approx(cpu / evaluations, abs=0.0006) and cpu > 0
-    assert float(whole[10]) == pytest.approx(cpu / (evaluations - reused), abs=0.0006)
+    assert whole[6] == "4" and int(whole[7].replace(",", "")) == evaluations
+    assert int(whole[8].replace(",", "")) == evaluations - reused
+    assert float(whole[10]) == pytest.approx(cpu / evaluations, abs=0.0006) and cpu > 0
+    assert float(whole[11]) == pytest.approx(cpu / (evaluations - reused), abs=0.0006)
     for strategy in ("decentralized", "coev"):
-        assert rows[strategy][:4] == ["pybullet", "paper", "smoke", "6"]
-        assert rows[strategy][5] == "2"
+        assert rows[strategy][:5] == ["pybullet", "paper", "smoke", "6", "none"]
+        assert rows[strategy][6] == "2"
