@@ -89,8 +89,8 @@ def test_the_paper_scales_jobs_ask_what_a_cluster_needs():
         ),
         (
             "- 30\n",
-            "workflow/scales/bad.yaml=[30] is not allowed: a mapping of some of core_minutes, mem_mb, "
-            "findings_anchors",
+            "workflow/scales/bad.yaml=[30] is not allowed: a mapping of some of core_minutes, "
+            "mem_mb, findings_anchors",
         ),
     ],
 )

@@ -169,7 +169,7 @@ def written(tmp_path) -> bytes:
 def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(tmp_path, damage, problem):
     path = tmp_path / layout.CHECKPOINT
     path.write_bytes(damage(written(tmp_path)))
-    with pytest.raises(atomic.DamagedRunFile) as caught:
+    with pytest.raises(atomic.UnreadableRunFile) as caught:
         read_checkpoint(path, Allowed())
     message = str(caught.value)
     assert caught.value.path == path
@@ -189,7 +189,7 @@ def test_a_damaged_checkpoint_is_named_with_its_problem_and_remedy(tmp_path, dam
 def test_counters_that_are_no_counters_are_refused(tmp_path, run, problem):
     path = tmp_path / layout.CHECKPOINT
     write_checkpoint(path, CONFIG, run, None, NOTHING)
-    with pytest.raises(atomic.DamagedRunFile, match="unreadable") as caught:
+    with pytest.raises(atomic.UnreadableRunFile, match="unreadable") as caught:
         read_checkpoint(path)
     assert problem in str(caught.value)
 
@@ -199,7 +199,7 @@ def test_a_pickle_in_its_place_is_refused_and_never_loaded(tmp_path):
     path = tmp_path / layout.CHECKPOINT
     for data in (harmful_pickle(marker), harmful_pickle(marker)[60:]):  # with and without header
         path.write_bytes(data)
-        with pytest.raises(atomic.DamagedRunFile, match="not a checkpoint hexapod_ga wrote"):
+        with pytest.raises(atomic.UnreadableRunFile, match="not a checkpoint hexapod_ga wrote"):
             read_checkpoint(path, Allowed())
     assert not marker.exists()
 
@@ -207,7 +207,7 @@ def test_a_pickle_in_its_place_is_refused_and_never_loaded(tmp_path):
 def test_a_checkpoint_of_the_pickle_format_is_named_and_never_loaded(tmp_path):
     marker = tmp_path / "ran"
     (tmp_path / layout.OLD_CHECKPOINT).write_bytes(harmful_pickle(marker))
-    with pytest.raises(atomic.DamagedRunFile) as caught:
+    with pytest.raises(atomic.UnreadableRunFile) as caught:
         refuse_old_checkpoint(tmp_path)
     assert "a checkpoint of a version before 0.2, a pickle, which this version never" in str(
         caught.value
@@ -224,11 +224,11 @@ def test_a_symlink_or_a_folder_in_its_place_is_refused(tmp_path):
     link = tmp_path / "link" / layout.CHECKPOINT
     link.parent.mkdir()
     link.symlink_to(outside)
-    with pytest.raises(atomic.DamagedRunFile, match="a symbolic link"):
+    with pytest.raises(atomic.UnreadableRunFile, match="a symbolic link"):
         read_checkpoint(link)
     folder = tmp_path / "folder" / layout.CHECKPOINT
     folder.mkdir(parents=True)
-    with pytest.raises(atomic.DamagedRunFile, match="not a checkpoint hexapod_ga wrote"):
+    with pytest.raises(atomic.UnreadableRunFile, match="not a checkpoint hexapod_ga wrote"):
         read_checkpoint(folder)
 
 

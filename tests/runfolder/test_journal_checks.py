@@ -33,7 +33,7 @@ def test_a_record_altered_since_written_is_named(tmp_path):
     records["fitness"][3] = 99.0  # its check left as it was: what a stray write does
     records.tofile(journal.path)
     before = journal.path.read_bytes()
-    with pytest.raises(atomic.DamagedRunFile, match="record 3 does not match its check"):
+    with pytest.raises(atomic.UnreadableRunFile, match="record 3 does not match its check"):
         journal.check(6)
     journal.check(3)  # the records before it are whole: a run counting 3 resumes
     assert journal.path.read_bytes() == before
@@ -46,7 +46,7 @@ def test_a_fitness_that_is_no_number_is_named_even_with_its_check(tmp_path, valu
     records["fitness"][2] = value
     records["check"] = record_checks(records)
     records.tofile(journal.path)
-    with pytest.raises(atomic.DamagedRunFile, match="record 2's fitness is .*, not a number"):
+    with pytest.raises(atomic.UnreadableRunFile, match="record 2's fitness is .*, not a number"):
         journal.check(4)
 
 
@@ -58,7 +58,7 @@ def test_a_journal_of_the_layout_before_the_checks_is_named_with_what_to_do(tmp_
     records["evaluation"] = np.arange(10 + beyond)
     path = tmp_path / layout.JOURNAL
     records.tofile(path)
-    with pytest.raises(atomic.DamagedRunFile) as refused:
+    with pytest.raises(atomic.UnreadableRunFile) as refused:
         Journal(path).check(10)
     assert str(refused.value) == (
         f"{path} is unreadable (a journal of a version whose records carried no check); finish "

@@ -41,11 +41,11 @@ def test_a_journal_longer_than_the_checkpoint_is_cut_to_its_count(tmp_path):
 def test_a_journal_shorter_than_the_checkpoint_or_missing_is_damaged(tmp_path):
     journal = journal_with(tmp_path / layout.JOURNAL, 10)
     size = journal.path.stat().st_size
-    with pytest.raises(atomic.DamagedRunFile, match=r"cut short: 10 whole records where"):
+    with pytest.raises(atomic.UnreadableRunFile, match=r"cut short: 10 whole records where"):
         journal.truncate(11)
     assert journal.path.stat().st_size == size  # left as it was, for the user to look at
     journal.remove()
-    with pytest.raises(atomic.DamagedRunFile, match=r"missing, and checkpoint.npz counts 5"):
+    with pytest.raises(atomic.UnreadableRunFile, match=r"missing, and checkpoint.npz counts 5"):
         journal.truncate(5)
 
 
@@ -54,7 +54,7 @@ def test_a_journal_whose_records_are_out_of_order_is_damaged(tmp_path):
     data = bytearray(journal.path.read_bytes())
     data[: journal_dtype().itemsize] = b"\xff" * journal_dtype().itemsize
     journal.path.write_bytes(bytes(data))
-    with pytest.raises(atomic.DamagedRunFile, match=r"not the evaluations 0-9 in order") as e:
+    with pytest.raises(atomic.UnreadableRunFile, match=r"not the evaluations 0-9 in order") as e:
         journal.truncate(10)
     assert str(e.value).endswith("remove it and checkpoint.npz to start the run again")
 

@@ -49,9 +49,9 @@ WatcherFor = Callable[[RunConfig], Watcher | None]
 _watcher_for: WatcherFor | None = None
 
 
-def _fail(error: UsageError | lock.RunFolderBusy | atomic.DamagedRunFile) -> None:
+def _fail(error: UsageError | lock.RunFolderBusy | atomic.UnreadableRunFile) -> None:
     """One line and exit code 2; a run folder's trouble is named by the key that chose it."""
-    if isinstance(error, atomic.DamagedRunFile):
+    if isinstance(error, atomic.UnreadableRunFile):
         error = error.as_usage("out")
     elif isinstance(error, lock.RunFolderBusy):
         error = UsageError("out", error.run_dir, str(error))
@@ -106,7 +106,7 @@ def check_run(overrides: list[str]) -> tuple[RunConfig, dict, Occupancy]:
     Nothing is written (:func:`claim` comes after every run is checked).
 
     Raises:
-        UsageError, atomic.DamagedRunFile: the command is refused.
+        UsageError, atomic.UnreadableRunFile: the command is refused.
     """
     run_cfg, resolved = _checked(compose_config(overrides))
     return run_cfg, resolved, check_occupancy(run_cfg.out, resolved)
@@ -166,7 +166,7 @@ def _evolve(cfg: DictConfig) -> None:
     log.info(describe(run_cfg))
     try:
         run_dir = run(run_cfg, run_cfg.out, resolved, watcher=_watcher(run_cfg))
-    except (UsageError, lock.RunFolderBusy, atomic.DamagedRunFile) as error:
+    except (UsageError, lock.RunFolderBusy, atomic.UnreadableRunFile) as error:
         _fail(error)
     log.info(
         "hexapod_ga: outputs in %s/ (evaluations.parquet, generations.parquet, best.json, "
@@ -209,7 +209,7 @@ def main(watcher_for: WatcherFor | None = None) -> None:
             check_sweep(sweep_jobs(overrides))
         elif flags <= HELP:
             compose_config(overrides)  # a help page of a configuration that composes
-    except (UsageError, lock.RunFolderBusy, atomic.DamagedRunFile) as error:
+    except (UsageError, lock.RunFolderBusy, atomic.UnreadableRunFile) as error:
         _fail(error)
     _evolve()
 

@@ -94,7 +94,7 @@ def run(
     Raises:
         RunFolderBusy: another process runs the folder.
         UsageError: the folder holds a run of another configuration.
-        atomic.DamagedRunFile: the manifest, the checkpoint or the journal is unreadable.
+        atomic.UnreadableRunFile: the manifest, the checkpoint or the journal is unreadable.
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -185,7 +185,7 @@ def _start_or_resume(cfg, run_dir, resolved_config, strategy, journal, total):
         try:
             strategy.restore(state.strategy)
         except (ValueError, TypeError, KeyError) as exc:
-            raise atomic.DamagedRunFile(
+            raise atomic.UnreadableRunFile(
                 checkpoint_path, f"not this run's strategy: {exc}"
             ) from None
         journal.truncate(state.evaluations)

@@ -61,17 +61,17 @@ def write_state(
 
 
 def read_state(path: Path, allowed: Allowed) -> RunState:
-    """The RunState of a checkpoint; ``DamagedRunFile`` if it is not one."""
+    """The RunState of a checkpoint; ``UnreadableRunFile`` if it is not one."""
     saved = read_checkpoint(path, allowed)
     tree = saved.tree
     names = {f.name for f in dataclasses.fields(RunState)}
     if not isinstance(tree, dict) or set(tree) != set(_TREE_FIELDS):
-        raise atomic.DamagedRunFile(path, "its tree is not a run's state")
+        raise atomic.UnreadableRunFile(path, "its tree is not a run's state")
     if set(saved.run) | set(_TREE_FIELDS) != names:
-        raise atomic.DamagedRunFile(path, "its run's counters are not those of this version")
+        raise atomic.UnreadableRunFile(path, "its run's counters are not those of this version")
     problem = _run_problem(saved.run, tree["best_genome"])
     if problem:
-        raise atomic.DamagedRunFile(path, problem)
+        raise atomic.UnreadableRunFile(path, problem)
     return RunState(**saved.run, **tree)
 
 

@@ -41,9 +41,7 @@ def check_damages(sweep: Sweep) -> None:
                     _check_run(sweep, damage, strategy, legs, ablate)
 
 
-def _check_run(
-    sweep: Sweep, damage: damages.Damage, strategy: str, legs: int, ablate: str
-) -> None:
+def _check_run(sweep: Sweep, damage: damages.Damage, strategy: str, legs: int, ablate: str) -> None:
     """One run of the sweep composed with its damage; its refusal as the sweep's."""
     overrides = [
         f"strategy={strategy}",

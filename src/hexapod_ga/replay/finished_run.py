@@ -67,19 +67,19 @@ def read_run(run_dir: Path | str) -> FinishedRun:
         try:
             genome = validate_genome(np.asarray(best["genome"], dtype=float), settings.mantis)
         except ValueError as exc:
-            raise atomic.DamagedRunFile(run_dir / layout.BEST, _first_line(exc)) from None
-    except atomic.DamagedRunFile as exc:
+            raise atomic.UnreadableRunFile(run_dir / layout.BEST, _first_line(exc)) from None
+    except atomic.UnreadableRunFile as exc:
         raise RunFolderError(str(exc)) from None
     return FinishedRun(cfg, settings, genome, float(best["fitness"]))
 
 
 def _config(path: Path, resolved: dict) -> RunConfig:
-    """The run's typed config from its manifest's; ``DamagedRunFile`` if no run has it."""
+    """The run's typed config from its manifest's; ``UnreadableRunFile`` if no run has it."""
     try:
         cfg = run_config_from_dict(resolved)
         check_run_config(cfg)
     except Exception as exc:  # any of OmegaConf's or the checks' refusals: say which
-        raise atomic.DamagedRunFile(
+        raise atomic.UnreadableRunFile(
             path, f"its config is not a run's: {_first_line(exc)}"
         ) from None
     return cfg
@@ -99,7 +99,7 @@ def check_outputs(run_dir: Path | str, names: tuple[str, ...]) -> None:
             continue
         try:
             contents.check_file(path, "remove it: the command writes this file itself")
-        except atomic.DamagedRunFile as exc:
+        except atomic.UnreadableRunFile as exc:
             raise RunFolderError(str(exc)) from None
 
 
@@ -115,5 +115,5 @@ def read_generations(run_dir: Path | str) -> pd.DataFrame | None:
     try:
         exists = path.exists() or path.is_symlink()
         return tables.read_table(path, schemas.GENERATIONS) if exists else None
-    except atomic.DamagedRunFile as exc:
+    except atomic.UnreadableRunFile as exc:
         raise RunFolderError(str(exc)) from None

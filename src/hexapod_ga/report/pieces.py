@@ -108,7 +108,7 @@ def read_piece(folder: Path, with_robustness: bool) -> Piece:
             ),
         )
         check_runs_listed(piece, path)
-    except atomic.DamagedRunFile as error:  # one line: the file, what is wrong, what to do
+    except atomic.UnreadableRunFile as error:  # one line: the file, what is wrong, what to do
         raise JoinError(str(error)) from None
     except (OSError, ValueError) as error:
         raise JoinError(f"{folder}: a summary file cannot be read ({error})") from error
@@ -116,7 +116,7 @@ def read_piece(folder: Path, with_robustness: bool) -> Piece:
 
 
 def check_runs_listed(piece: Piece, path: dict[str, Path]) -> None:
-    """``DamagedRunFile`` unless every table of the piece holds the runs its ``meta.json`` lists
+    """``UnreadableRunFile`` unless every table of the piece holds the runs its ``meta.json`` lists
     (the robustness rows: those its ``robustness.json`` lists), each once in finals."""
     listed = {_run_key(run)[2:] for run in piece.meta["runs"]}
     frames = [("curves", piece.curves), ("finals", piece.finals), ("gaits_runs", piece.gait_runs)]
@@ -131,11 +131,13 @@ def check_runs_listed(piece: Piece, path: dict[str, Path]) -> None:
         if held != listed:
             raise _unlisted(path[name], sorted(held ^ listed)[0], SUMMARY_FILES["meta"])
     if len(piece.finals) != len(listed):
-        raise atomic.DamagedRunFile(path["finals"], "it holds a run twice", summary_contents.REMAKE)
+        raise atomic.UnreadableRunFile(
+            path["finals"], "it holds a run twice", summary_contents.REMAKE
+        )
 
 
-def _unlisted(path: Path, run: tuple, listing: str) -> atomic.DamagedRunFile:
-    return atomic.DamagedRunFile(
+def _unlisted(path: Path, run: tuple, listing: str) -> atomic.UnreadableRunFile:
+    return atomic.UnreadableRunFile(
         path,
         f"it and {listing} do not hold the same runs ({_run_text(('', '', *run))})",
         summary_contents.REMAKE,

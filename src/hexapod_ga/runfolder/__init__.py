@@ -4,7 +4,7 @@
 module          what
 ==============  ==========================================================================
 ``layout``      every file's name, the folder's path, the run's identity (its columns)
-``atomic``      atomic writes, checked Parquet and JSON, ``DamagedRunFile``
+``atomic``      atomic writes, checked Parquet and JSON, ``UnreadableRunFile``
 ``checkpoint``  the checkpoint as data (JSON and arrays), read without running code
 ``journal``     the append-only evaluation journal and ``evaluations.parquet`` from it
 ``lock``        one process per folder: ``flock`` on ``.lock``
@@ -18,7 +18,7 @@ May import: ``hexapod_ga.config`` (its ``usage``: a folder a command refuses),
 """
 
 from hexapod_ga.runfolder.atomic import (
-    DamagedRunFile,
+    UnreadableRunFile,
     arrow_table,
     atomic_write_bytes,
     atomic_write_json,
@@ -70,7 +70,7 @@ __all__ = [
     "ROBUSTNESS",
     "Allowed",
     "Checkpoint",
-    "DamagedRunFile",
+    "UnreadableRunFile",
     "Journal",
     "RunFolderBusy",
     "RunFolderLock",

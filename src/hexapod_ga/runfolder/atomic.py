@@ -1,8 +1,8 @@
-"""Atomic writes of a run folder's files, and ``DamagedRunFile``.
+"""Atomic writes of a run folder's files, and ``UnreadableRunFile``.
 
 Every file is written atomically (a temporary file in the same folder, flushed, fsynced, then
 renamed over the target), so a crash never leaves a half file. A file broken from outside (cut
-short, overwritten, not what hexapod_ga wrote) raises ``DamagedRunFile``, which names the file,
+short, overwritten, not what hexapod_ga wrote) raises ``UnreadableRunFile``, which names the file,
 what is wrong and what to do, before anything is read from it into the run; the checks of what
 each file may hold are ``hexapod_ga.runfolder.contents``'s and ``.tables``'s.
 """
@@ -40,7 +40,7 @@ REMEDIES = {
 }
 
 
-class DamagedRunFile(ValueError):
+class UnreadableRunFile(ValueError):
     """A file of a run folder that is cut short or is not what hexapod_ga wrote.
 
     Args:
@@ -176,7 +176,7 @@ def check_writable(folder: Path) -> None:
 # The checked reads live in hexapod_ga.runfolder.contents and .tables (what each file may
 # hold); these are their names of old, for the files no door holds to a shape or table of its own.
 def read_parquet(path: Path, columns: list[str] | None = None) -> pd.DataFrame:
-    """A Parquet table of a run folder (its ``columns``, or all); ``DamagedRunFile`` if it is not
+    """A Parquet table of a run folder (its ``columns``, or all); ``UnreadableRunFile`` if it is not
     one (``tables.read_table``: a link or a folder, cut short, overwritten, without those
     columns)."""
     from hexapod_ga.runfolder import tables
@@ -185,7 +185,7 @@ def read_parquet(path: Path, columns: list[str] | None = None) -> pd.DataFrame:
 
 
 def parquet_rows(path: Path) -> int:
-    """The number of rows of a run folder's Parquet table, from its footer; ``DamagedRunFile`` if
+    """The number of rows of a run folder's Parquet table, from its footer; ``UnreadableRunFile`` if
     it is not one."""
     from hexapod_ga.runfolder import tables
 
@@ -193,7 +193,7 @@ def parquet_rows(path: Path) -> int:
 
 
 def read_json(path: Path) -> Any:
-    """A JSON file of a run folder or a summary; ``DamagedRunFile`` if it is not the JSON
+    """A JSON file of a run folder or a summary; ``UnreadableRunFile`` if it is not the JSON
     hexapod_ga writes (``contents.read_json``: a link or a folder, cut short, overwritten, not
     text, NaN or a number past its range)."""
     from hexapod_ga.runfolder import contents

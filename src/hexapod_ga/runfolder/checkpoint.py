@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from hexapod_ga.runfolder.atomic import DamagedRunFile, atomic_write_bytes
+from hexapod_ga.runfolder.atomic import UnreadableRunFile, atomic_write_bytes
 from hexapod_ga.runfolder.layout import JOURNAL, OLD_CHECKPOINT
 
 FORMAT = "hexapod_ga checkpoint 2"
@@ -110,12 +110,12 @@ def read_checkpoint(path: Path, allowed: Allowed | None = None) -> Checkpoint:
     """A checkpoint's config and run; its tree too when ``allowed`` is given.
 
     Raises:
-        DamagedRunFile: the file is not a whole checkpoint of this format, or names what
+        UnreadableRunFile: the file is not a whole checkpoint of this format, or names what
             ``allowed`` does not allow.
     """
     path = Path(path)
     if path.is_symlink():
-        raise DamagedRunFile(path, "a symbolic link, where hexapod_ga writes a file")
+        raise UnreadableRunFile(path, "a symbolic link, where hexapod_ga writes a file")
     try:
         with np.load(path, allow_pickle=False) as npz:
             document = json.loads(bytes(npz[JSON_MEMBER]).decode())
@@ -123,10 +123,10 @@ def read_checkpoint(path: Path, allowed: Allowed | None = None) -> Checkpoint:
             tree = None
             if allowed is not None:
                 tree = _Decoder(path, npz, allowed).value(document["tree"])
-    except DamagedRunFile:
+    except UnreadableRunFile:
         raise
     except RecursionError:
-        raise DamagedRunFile(path, "nested deeper than a checkpoint of hexapod_ga") from None
+        raise UnreadableRunFile(path, "nested deeper than a checkpoint of hexapod_ga") from None
     except (
         OSError,
         ValueError,
@@ -136,15 +136,16 @@ def read_checkpoint(path: Path, allowed: Allowed | None = None) -> Checkpoint:
         AttributeError,
         zipfile.BadZipFile,
     ) as exc:
-        raise DamagedRunFile(path, f"not a checkpoint hexapod_ga wrote ({_reason(exc)})") from None
+        problem = f"not a checkpoint hexapod_ga wrote ({_reason(exc)})"
+        raise UnreadableRunFile(path, problem) from None
     return Checkpoint(document["config"], document["run"], tree)
 
 
 def refuse_old_checkpoint(run_dir: Path) -> None:
-    """DamagedRunFile if ``run_dir`` holds a checkpoint of the format before this one."""
+    """UnreadableRunFile if ``run_dir`` holds a checkpoint of the format before this one."""
     old = Path(run_dir) / OLD_CHECKPOINT
     if old.exists() or old.is_symlink():
-        raise DamagedRunFile(
+        raise UnreadableRunFile(
             old,
             "a checkpoint of a version before 0.2, a pickle, which this version never loads",
             f"finish the run with the version that made it (its manifest's git.commit), or "
@@ -159,19 +160,19 @@ def _reason(exc: BaseException) -> str:
 
 def _check_document(path: Path, document: Any) -> None:
     if not isinstance(document, dict) or document.get("format") != FORMAT:
-        raise DamagedRunFile(path, f"not a checkpoint of format {FORMAT!r}")
+        raise UnreadableRunFile(path, f"not a checkpoint of format {FORMAT!r}")
     for key, kind in (("config", dict), ("run", dict)):
         if not isinstance(document.get(key), kind):
-            raise DamagedRunFile(path, f"its {key} is not a JSON object")
+            raise UnreadableRunFile(path, f"its {key} is not a JSON object")
     if "tree" not in document:
-        raise DamagedRunFile(path, "it has no tree")
+        raise UnreadableRunFile(path, "it has no tree")
     evaluations = document["run"].get("evaluations")
     if not (isinstance(evaluations, int) and not isinstance(evaluations, bool)) or evaluations < 0:
-        raise DamagedRunFile(path, f"its evaluations are {evaluations!r}, not a count")
+        raise UnreadableRunFile(path, f"its evaluations are {evaluations!r}, not a count")
     for clock in ("wall_time", "cpu_time"):
         value = document["run"].get(clock, 0.0)
         if not isinstance(value, int | float) or not math.isfinite(value) or value < 0:
-            raise DamagedRunFile(path, f"its {clock} is {value!r}, not seconds")
+            raise UnreadableRunFile(path, f"its {clock} is {value!r}, not seconds")
 
 
 def _name(obj: Any) -> str:
@@ -254,14 +255,14 @@ class _Encoder:
 
 
 class _Decoder:
-    """Turns nodes back into values; every node checked, DamagedRunFile on the first bad one."""
+    """Turns nodes back into values; every node checked, UnreadableRunFile on the first bad one."""
 
     def __init__(self, path: Path, npz: Any, allowed: Allowed) -> None:
         self.path, self.npz, self.allowed = path, npz, allowed
         self.made: dict[int, Any] = {}
 
-    def bad(self, what: str) -> DamagedRunFile:
-        return DamagedRunFile(self.path, what)
+    def bad(self, what: str) -> UnreadableRunFile:
+        return UnreadableRunFile(self.path, what)
 
     def value(self, node: Any) -> Any:
         if type(node) in _PLAIN:

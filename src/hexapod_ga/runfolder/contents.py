@@ -3,7 +3,7 @@ JSON (Parquet tables: ``hexapod_ga.runfolder.tables``).
 
 A folder from elsewhere (a colleague's half-done run, a piece from a cluster node, a study's
 supplement) may hold anything. The doors that read one read its files through this module and
-``tables``, which raise ``DamagedRunFile`` (one line: the file, what is wrong, what to do) before
+``tables``, which raise ``UnreadableRunFile`` (one line: the file, what is wrong, what to do) before
 a value of the file is used:
 
 - the file itself (:func:`check_file`): a regular file; not a folder, not a symbolic link
@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from hexapod_ga.runfolder.atomic import DamagedRunFile
+from hexapod_ga.runfolder.atomic import UnreadableRunFile
 
 # A JSON file of hexapod_ga is a few kB (a manifest) to a few MB (a paper-scale summary's meta)
 JSON_LIMIT = 64 * 2**20
@@ -42,7 +42,7 @@ NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}")
 
 
 def check_file(path: Path, remedy: str | None = None) -> None:
-    """``DamagedRunFile`` unless ``path`` is a regular file (a missing one is the caller's)."""
+    """``UnreadableRunFile`` unless ``path`` is a regular file (a missing one is the caller's)."""
     path = Path(path)
     try:
         mode = path.lstat().st_mode
@@ -50,17 +50,17 @@ def check_file(path: Path, remedy: str | None = None) -> None:
         return
     if stat.S_ISLNK(mode):
         target = os.readlink(path)
-        raise DamagedRunFile(
+        raise UnreadableRunFile(
             path, f"a symbolic link (to {target}), not a file hexapod_ga wrote", remedy
         )
     if stat.S_ISDIR(mode):
-        raise DamagedRunFile(path, "a folder where hexapod_ga writes a file", remedy)
+        raise UnreadableRunFile(path, "a folder where hexapod_ga writes a file", remedy)
     if not stat.S_ISREG(mode):
-        raise DamagedRunFile(path, "not a regular file (a pipe, a socket or a device)", remedy)
+        raise UnreadableRunFile(path, "not a regular file (a pipe, a socket or a device)", remedy)
 
 
 def check_arrays(path: Path, remedy: str | None = None, what: str = "an archive of arrays") -> None:
-    """``DamagedRunFile`` unless ``path`` is a whole ``.npz``: every member matches its CRC-32
+    """``UnreadableRunFile`` unless ``path`` is a whole ``.npz``: every member matches its CRC-32
     (numpy reads an array's bytes without reading to the member's end, where zip checks it) and
     is an array of plain values (an object array is a pickle: refused before a byte of it is
     unpickled). ``what``: the file as the message names it."""
@@ -70,15 +70,15 @@ def check_arrays(path: Path, remedy: str | None = None, what: str = "an archive 
         with zipfile.ZipFile(path) as archive:
             altered = archive.testzip()
         if altered is not None:
-            raise DamagedRunFile(path, f"its member {altered} does not match its CRC-32", remedy)
+            raise UnreadableRunFile(path, f"its member {altered} does not match its CRC-32", remedy)
         with np.load(path, allow_pickle=False) as npz:
             for name in npz.files:
                 npz[name]  # ValueError for an object array, before it is unpickled
-    except DamagedRunFile:
+    except UnreadableRunFile:
         raise
     except (OSError, ValueError, EOFError, MemoryError, zipfile.BadZipFile) as exc:
         text = str(exc).strip().splitlines()[0][:200] if str(exc).strip() else ""
-        raise DamagedRunFile(
+        raise UnreadableRunFile(
             path,
             f"not {what} hexapod_ga wrote ({type(exc).__name__}: {text})",
             remedy,
@@ -114,47 +114,48 @@ def _int(token: str) -> int:
 
 
 def parse_json(path: Path, data: bytes) -> Any:
-    """The value of JSON ``data`` read from ``path``, strictly; ``DamagedRunFile`` if it is not."""
+    """The value of JSON ``data`` read from ``path``, strictly; ``UnreadableRunFile`` if it is
+    not."""
     try:
         return json.loads(
             data.decode(), parse_constant=_constant, parse_float=_float, parse_int=_int
         )
     except UnicodeDecodeError:
-        raise DamagedRunFile(path, "not text, so not the JSON hexapod_ga wrote") from None
+        raise UnreadableRunFile(path, "not text, so not the JSON hexapod_ga wrote") from None
     except _NotJson as exc:
-        raise DamagedRunFile(path, str(exc)) from None
+        raise UnreadableRunFile(path, str(exc)) from None
     except json.JSONDecodeError as exc:
-        raise DamagedRunFile(
+        raise UnreadableRunFile(
             path,
             f"not valid JSON, cut short or overwritten: {exc.msg}: line {exc.lineno} column "
             f"{exc.colno}",
         ) from None
     except RecursionError:
-        raise DamagedRunFile(path, "nested deeper than any JSON hexapod_ga writes") from None
+        raise UnreadableRunFile(path, "nested deeper than any JSON hexapod_ga writes") from None
 
 
 def read_json(path: Path, shape: Shape | None = None, remedy: str | None = None) -> Any:
     """A JSON file of a run folder or a summary, checked (the module's docstring) and held to
-    ``shape``; ``DamagedRunFile`` if it is not what hexapod_ga wrote."""
+    ``shape``; ``UnreadableRunFile`` if it is not what hexapod_ga wrote."""
     path = Path(path)
     check_file(path, remedy)
     size = path.stat().st_size
     if size > JSON_LIMIT:
-        raise DamagedRunFile(
+        raise UnreadableRunFile(
             path, f"{size} bytes, more than any JSON file hexapod_ga writes", remedy
         )
     try:
         value = parse_json(path, path.read_bytes())
-    except DamagedRunFile as exc:
-        raise DamagedRunFile(path, exc.problem, remedy) from None
+    except UnreadableRunFile as exc:
+        raise UnreadableRunFile(path, exc.problem, remedy) from None
     return value if shape is None else hold(path, value, shape, remedy)
 
 
 def hold(path: Path, value: Any, shape: Shape, remedy: str | None = None) -> Any:
-    """``value`` (read from ``path``) if it is what ``shape`` says; ``DamagedRunFile`` if not."""
+    """``value`` (read from ``path``) if it is what ``shape`` says; ``UnreadableRunFile`` if not."""
     problem = shape.problem(value, "")
     if problem is not None:
-        raise DamagedRunFile(path, problem, remedy)
+        raise UnreadableRunFile(path, problem, remedy)
     return value
 
 

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hexapod_ga.config import robot
-from hexapod_ga.runfolder.atomic import DamagedRunFile, writing
+from hexapod_ga.runfolder.atomic import UnreadableRunFile, writing
 from hexapod_ga.runfolder.contents import check_file
 from hexapod_ga.runfolder.layout import CHECKPOINT
 
@@ -67,21 +67,21 @@ class Journal:
         """That the journal holds the ``n_records`` the checkpoint counts; reads, writes nothing.
 
         Raises:
-            DamagedRunFile: the journal is missing (with records counted), is not a file (a
+            UnreadableRunFile: the journal is missing (with records counted), is not a file (a
                 link, a folder), holds fewer records than ``n_records``, or its first
                 ``n_records`` are not evaluations 0 .. n-1 with their checks and finite fitness.
         """
         check_file(self.path)
         if not self.path.exists():
             if n_records:
-                raise DamagedRunFile(
+                raise UnreadableRunFile(
                     self.path, f"missing, and {CHECKPOINT} counts {n_records} evaluations in it"
                 )
             return
         size = self.path.stat().st_size
         if size < n_records * self.dtype.itemsize:
             self._refuse_unchecked(n_records)
-            raise DamagedRunFile(
+            raise UnreadableRunFile(
                 self.path,
                 f"cut short: {size // self.dtype.itemsize} whole records where {CHECKPOINT} "
                 f"counts {n_records}",
@@ -89,29 +89,29 @@ class Journal:
         committed = np.fromfile(self.path, dtype=self.dtype, count=n_records)
         if not np.array_equal(committed["evaluation"], np.arange(n_records)):
             self._refuse_unchecked(n_records)
-            raise DamagedRunFile(
+            raise UnreadableRunFile(
                 self.path, f"its records are not the evaluations 0-{n_records - 1} in order"
             )
         altered = np.flatnonzero(record_checks(committed) != committed["check"])
         if altered.size:
-            raise DamagedRunFile(
+            raise UnreadableRunFile(
                 self.path, f"record {altered[0]} does not match its check: altered since written"
             )
         if not np.isfinite(committed["fitness"]).all():
             row = int(np.flatnonzero(~np.isfinite(committed["fitness"]))[0])
-            raise DamagedRunFile(
+            raise UnreadableRunFile(
                 self.path, f"record {row}'s fitness is {committed['fitness'][row]}, not a number"
             )
 
     def _refuse_unchecked(self, n_records: int) -> None:
-        """``DamagedRunFile`` naming the layout of earlier versions (records without their
+        """``UnreadableRunFile`` naming the layout of earlier versions (records without their
         ``check``) if the journal's first ``n_records`` are evaluations 0 .. n-1 in it."""
         unchecked = np.dtype([(name, self.dtype[name]) for name in self.dtype.names[:-1]])
         if self.path.stat().st_size < n_records * unchecked.itemsize:
             return
         records = np.fromfile(self.path, dtype=unchecked, count=n_records)
         if np.array_equal(records["evaluation"], np.arange(n_records)):
-            raise DamagedRunFile(
+            raise UnreadableRunFile(
                 self.path,
                 "a journal of a version whose records carried no check",
                 f"finish the run with the version that made it (its manifest's git.commit), or "
@@ -122,7 +122,7 @@ class Journal:
         """Keep the first ``n_records`` (creating the file if needed), drop anything after.
 
         Raises:
-            DamagedRunFile: as :meth:`check`.
+            UnreadableRunFile: as :meth:`check`.
         """
         self.check(n_records)
         if not self.path.exists():

@@ -58,7 +58,7 @@ class RunFolderLock:
     @classmethod
     def hold(cls, run_dir: Path) -> RunFolderLock:
         """Lock ``run_dir`` (made if missing) for this process, or raise ``RunFolderBusy``
-        (``DamagedRunFile`` if ``.lock`` is a link or a folder)."""
+        (``UnreadableRunFile`` if ``.lock`` is a link or a folder)."""
         key = Path(run_dir).resolve()
         if key not in cls._held:
             lock = cls(run_dir)

@@ -17,7 +17,7 @@ from typing import Any
 from hexapod_ga.config.robot import SIX_LEGS
 from hexapod_ga.config.usage import UsageError
 from hexapod_ga.runfolder import schemas
-from hexapod_ga.runfolder.atomic import DamagedRunFile
+from hexapod_ga.runfolder.atomic import UnreadableRunFile
 from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
 from hexapod_ga.runfolder.contents import check_arrays, check_file, read_json
 from hexapod_ga.runfolder.journal import Journal
@@ -43,12 +43,12 @@ WRITES_ITSELF = "remove it: the run writes this file itself"
 
 
 def check_places(run_dir: Path) -> None:
-    """``DamagedRunFile`` if a file the run writes in place is a link or a folder, or Hydra's
+    """``UnreadableRunFile`` if a file the run writes in place is a link or a folder, or Hydra's
     folder is a link or a file."""
     hydra = Path(run_dir) / HYDRA
     if hydra.is_symlink() or (hydra.exists() and not hydra.is_dir()):
         what = "a symbolic link" if hydra.is_symlink() else "a file"
-        raise DamagedRunFile(hydra, f"{what} where Hydra writes its folder", WRITES_ITSELF)
+        raise UnreadableRunFile(hydra, f"{what} where Hydra writes its folder", WRITES_ITSELF)
     for name in WRITTEN_IN_PLACE:
         check_file(Path(run_dir) / name, WRITES_ITSELF)
 
@@ -77,7 +77,7 @@ def difference(held: Any, asked: Any, key: str = "") -> str:
 
 
 def read_manifest(run_dir: Path, shape: schemas.Shape = schemas.MANIFEST) -> dict[str, Any] | None:
-    """The folder's ``manifest.json`` (None if it has none); ``DamagedRunFile`` if it is not a
+    """The folder's ``manifest.json`` (None if it has none); ``UnreadableRunFile`` if it is not a
     manifest that hexapod_ga wrote, as far as ``shape`` (what the door reads of it) says."""
     path = Path(run_dir) / MANIFEST
     if not (path.exists() or path.is_symlink()):
@@ -90,7 +90,7 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
 
     Raises:
         UsageError: the folder holds a run of another configuration (key ``out``).
-        DamagedRunFile: its manifest, checkpoint or journal is unreadable.
+        UnreadableRunFile: its manifest, checkpoint or journal is unreadable.
     """
     run_dir = Path(run_dir)
     check_places(run_dir)
@@ -128,7 +128,7 @@ def check_occupancy(run_dir: Path, config: dict[str, Any]) -> Occupancy:
     # is the robot's (a six-legged run's config names no robot)
     evaluations, budget = checkpoint.run["evaluations"], config["budget"]
     if evaluations > budget:  # its config is this run's (checked above)
-        raise DamagedRunFile(
+        raise UnreadableRunFile(
             checkpoint_path, f"it counts {evaluations} evaluations, past the budget of {budget}"
         )
     legs = int((config.get("robot") or {}).get("legs", SIX_LEGS))

@@ -1,6 +1,6 @@
 """What a Parquet table of a run folder or a summary may hold, checked as it is read.
 
-:func:`read_table` raises ``DamagedRunFile`` (one line: the file, what is wrong, what to do)
+:func:`read_table` raises ``UnreadableRunFile`` (one line: the file, what is wrong, what to do)
 before a value of the table is used: the file is a regular one (``contents.check_file``), a
 Parquet table whose columns its :class:`Table` names are there, each of its kind
 (:class:`Column`): whole numbers, finite numbers (empty or NaN only where allowed) in their
@@ -20,7 +20,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from hexapod_ga.runfolder.atomic import DamagedRunFile
+from hexapod_ga.runfolder.atomic import UnreadableRunFile
 from hexapod_ga.runfolder.contents import Name, RunPath, check_file, shown
 
 if TYPE_CHECKING:
@@ -68,7 +68,7 @@ class Table:
         numbered: a column that numbers the rows 0, 1, ... in order; apart for each run of
             rows that share the ``within`` columns' values.
         within: the columns whose runs of rows are numbered apart.
-        remedy: what to do about a broken one (``DamagedRunFile``'s default if None).
+        remedy: what to do about a broken one (``UnreadableRunFile``'s default if None).
     """
 
     columns: Mapping[str, Column]
@@ -84,7 +84,7 @@ class Table:
 
 def read_table(path: Path, table: Table, columns: list[str] | None = None) -> pd.DataFrame:
     """A Parquet table of a run folder or a summary (its ``columns``, or all), held to
-    ``table``; ``DamagedRunFile`` if it is not one hexapod_ga wrote."""
+    ``table``; ``UnreadableRunFile`` if it is not one hexapod_ga wrote."""
     path = Path(path)
     check_file(path, table.remedy)
     try:
@@ -93,26 +93,26 @@ def read_table(path: Path, table: Table, columns: list[str] | None = None) -> pd
             present = None if columns is None else [name for name in columns if name in names]
             arrow = parquet.read(columns=present)
     except Exception as exc:  # any reader's error on bytes it cannot decode: not a table
-        raise DamagedRunFile(path, _not_parquet(exc), table.remedy) from None
+        raise UnreadableRunFile(path, _not_parquet(exc), table.remedy) from None
     missing = [name for name in columns or () if name not in names]
     problem = f"it has no column {missing[0]}" if missing else table_problem(arrow, table, columns)
     if problem is not None:
-        raise DamagedRunFile(path, problem, table.remedy)
+        raise UnreadableRunFile(path, problem, table.remedy)
     try:
         return arrow.to_pandas()
     except Exception as exc:  # its pandas metadata is not pandas's
-        raise DamagedRunFile(path, _not_parquet(exc), table.remedy) from None
+        raise UnreadableRunFile(path, _not_parquet(exc), table.remedy) from None
 
 
 def parquet_rows(path: Path, remedy: str | None = None) -> int:
-    """The number of rows of a Parquet table, from its footer; ``DamagedRunFile`` if it is not
+    """The number of rows of a Parquet table, from its footer; ``UnreadableRunFile`` if it is not
     one."""
     path = Path(path)
     check_file(path, remedy)
     try:
         return pq.ParquetFile(path).metadata.num_rows
     except Exception as exc:  # any reader's error on bytes it cannot decode: not a table
-        raise DamagedRunFile(path, _not_parquet(exc), remedy) from None
+        raise UnreadableRunFile(path, _not_parquet(exc), remedy) from None
 
 
 def _not_parquet(exc: BaseException) -> str:

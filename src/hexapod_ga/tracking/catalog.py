@@ -40,7 +40,7 @@ from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS
 from hexapod_ga.report.summaries.run_set import LEGS, MANIFEST_DEFAULTS
 from hexapod_ga.runfolder import layout
-from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
+from hexapod_ga.runfolder.atomic import UnreadableRunFile, read_json
 from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
 from hexapod_ga.runfolder.journal import journal_dtype
 from hexapod_ga.runfolder.occupancy import result_config
@@ -143,7 +143,7 @@ def read_run_folder(folder: Path, locks: LockTable) -> Entry:
             _finished(entry, folder, manifest)
         elif holder.held or manifest is not None or _started(names):
             _unfinished(entry, folder, names, manifest, holder)
-    except DamagedRunFile as damaged:
+    except UnreadableRunFile as damaged:
         entry.state, entry.detail = State.unreadable, damaged.path.name
     return entry
 
@@ -175,7 +175,7 @@ def _manifest(folder: Path, names: set[str]) -> dict[str, Any] | None:
         return None
     manifest = read_json(folder / layout.MANIFEST)
     if not isinstance(manifest, dict) or not isinstance(manifest.get("config"), dict):
-        raise DamagedRunFile(folder / layout.MANIFEST, "not a manifest of hexapod_ga")
+        raise UnreadableRunFile(folder / layout.MANIFEST, "not a manifest of hexapod_ga")
     return manifest
 
 
@@ -208,10 +208,12 @@ def _finished(entry: Entry, folder: Path, manifest: dict[str, Any]) -> None:
     entry.state = State.finished
     best = read_json(folder / layout.BEST)
     if not isinstance(best, dict) or "fitness" not in best:
-        raise DamagedRunFile(folder / layout.BEST, "not the best gait of a run: it has no fitness")
+        raise UnreadableRunFile(
+            folder / layout.BEST, "not the best gait of a run: it has no fitness"
+        )
     fitness = best["fitness"]
     if isinstance(fitness, bool) or not isinstance(fitness, int | float):
-        raise DamagedRunFile(folder / layout.BEST, f"its fitness is {fitness!r}, not a number")
+        raise UnreadableRunFile(folder / layout.BEST, f"its fitness is {fitness!r}, not a number")
     entry.best_fitness = float(fitness)
     last = last_generation(folder / layout.GENERATIONS)
     check_parquet_tail(folder / layout.EVALUATIONS)
@@ -238,7 +240,7 @@ def last_generation(path: Path) -> dict[str, Any]:
                     return _last_row(path)
                 last[column.path_in_schema] = stats.max
     except (pa.ArrowException, OSError) as exc:
-        raise DamagedRunFile(path, f"not a Parquet table hexapod_ga wrote ({exc})") from None
+        raise UnreadableRunFile(path, f"not a Parquet table hexapod_ga wrote ({exc})") from None
     return last
 
 
@@ -255,16 +257,16 @@ PARQUET_MAGIC = b"PAR1"
 
 def check_parquet_tail(path: Path) -> None:
     """That a Parquet file ends as one does (its footer's length, then ``PAR1``) and its footer
-    fits in it: a file cut short does not. Eight bytes read; ``DamagedRunFile`` if not."""
+    fits in it: a file cut short does not. Eight bytes read; ``UnreadableRunFile`` if not."""
     try:
         with open(path, "rb") as file:
             size = file.seek(0, os.SEEK_END)
             file.seek(max(size - 8, 0))
             tail = file.read(8)
     except OSError as exc:
-        raise DamagedRunFile(path, f"cannot be read ({exc.strerror})") from None
+        raise UnreadableRunFile(path, f"cannot be read ({exc.strerror})") from None
     if len(tail) < 8 or tail[4:] != PARQUET_MAGIC or int.from_bytes(tail[:4], "little") > size - 12:
-        raise DamagedRunFile(path, "not a whole Parquet table: cut short or overwritten")
+        raise UnreadableRunFile(path, "not a whole Parquet table: cut short or overwritten")
 
 
 def _unfinished(entry, folder, names, manifest, holder: Holder) -> None:
@@ -299,16 +301,18 @@ def _unfinished(entry, folder, names, manifest, holder: Holder) -> None:
 
 def check_journal(path: Path, legs: int, committed: int) -> None:
     """That a journal holds the ``committed`` records its checkpoint counts, the last of them
-    evaluation ``committed - 1``: its size, and one record read. ``DamagedRunFile`` if not."""
+    evaluation ``committed - 1``: its size, and one record read. ``UnreadableRunFile`` if not."""
     if committed == 0:
         return
     dtype = journal_dtype(legs)
     size = path.stat().st_size if path.is_file() else 0
     if size < committed * dtype.itemsize:
-        raise DamagedRunFile(path, f"{size // dtype.itemsize} whole records of {committed}")
+        raise UnreadableRunFile(path, f"{size // dtype.itemsize} whole records of {committed}")
     last = np.fromfile(path, dtype=dtype, count=1, offset=(committed - 1) * dtype.itemsize)
     if int(last["evaluation"][0]) != committed - 1:
-        raise DamagedRunFile(path, f"its record {committed - 1} is not evaluation {committed - 1}")
+        raise UnreadableRunFile(
+            path, f"its record {committed - 1} is not evaluation {committed - 1}"
+        )
 
 
 def checkpoint_rows(folder: Path) -> list[dict[str, Any]]:

@@ -19,7 +19,7 @@ from typing import Any
 import pyarrow.parquet as pq
 
 from hexapod_ga.config.settings import SIX_LEGS
-from hexapod_ga.runfolder.atomic import DamagedRunFile, read_json
+from hexapod_ga.runfolder.atomic import UnreadableRunFile, read_json
 from hexapod_ga.tracking.catalog import SUMMARY_META, Entry, State, damage_text
 
 FINALS = "finals.parquet"  # hexapod_ga.report.summaries.summary_layout.SUMMARY_FILES["finals"]
@@ -50,9 +50,9 @@ def summary_entries(summary: Path) -> list[Entry]:
     try:
         meta = read_json(summary / SUMMARY_META)
         if not isinstance(meta, dict) or not isinstance(meta.get("runs"), list):
-            raise DamagedRunFile(summary / SUMMARY_META, "not a summary's meta.json: no runs")
+            raise UnreadableRunFile(summary / SUMMARY_META, "not a summary's meta.json: no runs")
         best = _best_fitness(summary / FINALS)
-    except DamagedRunFile as damaged:
+    except UnreadableRunFile as damaged:
         return [Entry(str(summary), State.unreadable, damaged.path.name)]
     folder = working_folder(summary) or summary
     return [_entry(summary, folder, meta, run, best) for run in meta["runs"]]
@@ -93,7 +93,7 @@ def _best_fitness(path: Path) -> dict[tuple[str, ...], float]:
     try:
         table = pq.read_table(path, columns=[*RUN_KEY, "best_fitness"])
     except Exception as exc:  # pyarrow's errors: cut short, overwritten, other columns
-        raise DamagedRunFile(path, f"not a summary's finals ({type(exc).__name__})") from None
+        raise UnreadableRunFile(path, f"not a summary's finals ({type(exc).__name__})") from None
     columns = table.to_pydict()
     keys = zip(*(map(str, columns[name]) for name in RUN_KEY), strict=True)
     return dict(zip(keys, map(float, columns["best_fitness"]), strict=True))

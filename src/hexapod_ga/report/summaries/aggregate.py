@@ -282,7 +282,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         )
     except AggregationError as error:
         parser.exit(1, f"aggregate: {error}\n")
-    except runfolder.DamagedRunFile as error:  # a run folder's file: one line, exit 2
+    except runfolder.UnreadableRunFile as error:  # a run folder's file: one line, exit 2
         refuse(PROGRAM, error.as_usage())
     write_summary(summary, args.curves, args.finals, args.meta)
     common = summary.meta["common_evaluations"]

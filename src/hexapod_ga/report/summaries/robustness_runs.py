@@ -51,7 +51,7 @@ def summarise(
     Raises:
         run_set.AggregationError: a run is incomplete, untested, or disagrees with the others
             on a shared setting (``run_set.check_runs``).
-        atomic.DamagedRunFile: a run's file is unreadable, or its tests name another run.
+        atomic.UnreadableRunFile: a run's file is unreadable, or its tests name another run.
     """
     runs = [run_set.open_run(Path(p)) for p in run_dirs]
     shared = run_set.check_runs(runs, scale, engine, fitness, legs, damage)
@@ -65,7 +65,7 @@ def summarise(
         frame = tables.read_table(path, schemas.ROBUSTNESS)
         keys = set(zip(*(frame[k] for k in RUN_KEYS), strict=True))
         if keys != {run.key}:
-            raise atomic.DamagedRunFile(
+            raise atomic.UnreadableRunFile(
                 path,
                 f"it holds the tests of {sorted(keys)}, not of its run {run.key}",
                 schemas.ROBUSTNESS_AGAIN,

@@ -353,7 +353,7 @@ def main(argv: Sequence[str] | None = None) -> None:
             else:
                 run_dirs = args.runs
             frame, contacts = read_runs(run_dirs)
-    except atomic.DamagedRunFile as error:  # a run folder's file: one line, exit 2
+    except atomic.UnreadableRunFile as error:  # a run folder's file: one line, exit 2
         refuse("hexapod_ga.report.tables.gait_summary", error.as_usage())
     except ValueError as error:
         parser.error(str(error))

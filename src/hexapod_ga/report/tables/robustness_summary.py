@@ -236,7 +236,7 @@ def main(argv: Sequence[str] | None = None) -> None:
             )
         except run_set.AggregationError as error:
             parser.exit(1, f"robustness summary: {error}\n")
-        except atomic.DamagedRunFile as error:  # a run folder's file: one line, exit 2
+        except atomic.UnreadableRunFile as error:  # a run folder's file: one line, exit 2
             refuse("hexapod_ga.report.tables.robustness_summary", error.as_usage())
         write_summary(summary, *args.summary_out)
         print(
