@@ -4,7 +4,8 @@ setting of its own, summarised, tabulated, drawn and tested apart from its undam
 the recovery table and figures set them side by side. The same sweep made in two pieces, seed by
 seed, joins to the same summaries and report.
 
-Smoke scale, decentralized and coev, 2 seeds, all legs working, no robustness step (the
+The recovery table, figure and findings are read back against the runs' own best.json and
+curves. Smoke scale, decentralized and coev, 2 seeds, all legs working, no robustness step (the
 robustness tests of a damaged run: tests/evolve/test_damage.py): 8 runs of 1,500 gaits.
 """
 
@@ -19,6 +20,7 @@ import pytest
 from support.workflow import snakemake as run_snakemake
 
 from hexapod_ga.report import pieces
+from hexapod_ga.report.summaries import damaged_settings, recovery
 
 pytestmark = [pytest.mark.slow, pytest.mark.pipeline]
 
@@ -103,6 +105,31 @@ def test_the_report_sets_each_damaged_setting_beside_its_twin(sweep):
     assert "recovers faster" in (sweep / "reports/findings.md").read_text() or (
         "too few seeds" in (sweep / "reports/findings.md").read_text()
     )
+
+
+def test_the_recovery_outputs_read_the_runs_own_numbers(sweep):
+    measures = recovery.recovery_runs(*damaged_settings.read_baseline(sweep / DAMAGED))
+    table = (sweep / "reports/recovery.tex").read_text()
+    for strategy in ("decentralized", "coev"):
+        rows = measures[measures["strategy"] == strategy]
+        for _, row in rows.iterrows():
+            run = (
+                sweep / RUNS / strategy / "ablate-none/damage-1-locked-at-300" / f"seed-{row.seed}"
+            )
+            best = json.loads((run / "best.json").read_text())
+            assert row["before"] == best["damage"]["before"]["fitness"]
+            assert row["after"] == best["damage"]["rescored"]["fitness"]
+            curve = pd.read_parquet(run / "generations.parquet")
+            assert row["best_after_900"] == curve.set_index("evaluations").loc[1200, "best_so_far"]
+        before = rows["before"]
+        assert f"{strategy} & ${before.mean():.2f} \\pm {before.std():.2f}$" in table
+    # coev's generations are 300 evaluations, decentralized's 50
+    assert set(zip(measures["strategy"], measures["generations_after_300"], strict=True)) == {
+        ("decentralized", 6),
+        ("coev", 1),
+    }
+    section = (sweep / "reports/findings.md").read_text().split("# Recovery: a leg fails mid-run")
+    assert section[1].count("too few seeds") == 2  # two seeds each: no test can pass
 
 
 def make_piece(whole: Path, folder: Path, seed: int) -> Path:
