@@ -84,3 +84,12 @@ def test_the_table_and_summary_commands_import_no_plotting_or_test_library():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+def test_the_catalog_of_runs_imports_no_pandas():
+    """``hexapod-ga runs`` reads thousands of folders' JSON and footers: pandas (about 0.3 s)
+    is for the summaries, not for it."""
+    code = "import sys, hexapod_ga.tracking.runs_command; print('pandas' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"

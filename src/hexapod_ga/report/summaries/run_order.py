@@ -6,11 +6,12 @@ or from the pieces of a sweep)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
-
-import pandas as pd
+from typing import TYPE_CHECKING, Any
 
 from hexapod_ga.report import labels
+
+if TYPE_CHECKING:  # only named in annotations: the catalog and the workflow import no pandas here
+    import pandas as pd
 
 KEYS = ["engine", "fitness", "strategy", "ablate", "seed"]
 
