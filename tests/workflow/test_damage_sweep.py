@@ -101,7 +101,9 @@ def test_the_report_sets_each_damaged_setting_beside_its_twin(sweep):
     assert (figures / "damage-1-locked-at-300/summary-grid.png").exists()
     assert (figures / "summary-grid.png").exists()  # the twin's figures keep their folder
     label = "leg 1 (RM) locked at evaluation 300"
-    assert label in (sweep / "reports/results.tex").read_text()
+    for table in ("results.tex", "gaits.tex"):  # a block each, headed by the damage
+        text = (sweep / "reports" / table).read_text()
+        assert label in text and "no damage" in text, table
     assert "recovers faster" in (sweep / "reports/findings.md").read_text() or (
         "too few seeds" in (sweep / "reports/findings.md").read_text()
     )

@@ -109,8 +109,12 @@ def legs_of(meta: dict[str, Any]) -> str:
 
 def damage_of(meta: dict[str, Any]) -> str:
     """The leg a summary's runs lose mid-run, as text (``"1@600"``), ``"none"`` where its
-    ``meta.json`` names none."""
-    return damages.text_of(meta.get("damage"))
+    ``meta.json`` names none; a gait row's or a setting's ``damage`` is that text already."""
+    value = meta.get("damage")
+    if isinstance(value, str):
+        damage = damages.parse(value)
+        return damages.NONE if damage is None else damage.text
+    return damages.text_of(None if value != value else value)  # NaN: an undamaged row
 
 
 def setting(meta: dict[str, Any]) -> tuple[str, ...]:

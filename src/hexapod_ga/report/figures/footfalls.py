@@ -31,6 +31,7 @@ def _setting(row: pd.Series) -> dict[str, str]:
         "engine": str(row["engine"]),
         "fitness": str(row[FITNESS_NAME]),
         "legs": labels.legs_of(row),
+        "damage": labels.damage_of(row),
     }
 
 
