@@ -174,11 +174,12 @@ def _caption(metas: Sequence[dict], n_conditions: int) -> str:
             "mean best-so-far curve over seeds of that strategy and condition reaches "
             "90\\,\\% of its value at that count."
         )
-        family = f"the {n_conditions} conditions"
+        family = _conditions(n_conditions)
     else:
         axes = labels.varying_axes(metas)
         names = _and([labels.setting_label(meta, axes) for meta in metas])
-        block = " and ".join(axes)  # what a block of rows is of: engine, fitness, or both
+        # what a block of rows is of: engine, fitness, leg count, damage, or two of them
+        block = " and ".join(labels.AXIS_NOUNS[axis] for axis in axes)
         text = (
             f"The same sweep under {names}, one block of rows each. Best fitness (m) after the "
             f"largest evaluation count all runs of the {block} reached (in its heading): mean "
@@ -186,7 +187,7 @@ def _caption(metas: Sequence[dict], n_conditions: int) -> str:
             f"generations until the mean best-so-far curve over seeds of that {block}, strategy "
             "and condition reaches 90\\,\\% of its value at that count."
         )
-        family = f"the {n_conditions} conditions of each {block}"
+        family = f"{_conditions(n_conditions)} of each {block}"
     strategies = {s for meta in metas for s in meta["strategies"]}
     if all(s in strategies for s in COMPARED):
         text += (
@@ -199,6 +200,11 @@ def _caption(metas: Sequence[dict], n_conditions: int) -> str:
         provenance = labels.provenance(meta).replace("-", "--")
         text += f" {provenance[0].upper()}{provenance[1:]}."
     return text
+
+
+def _conditions(n: int) -> str:
+    """``"the 4 conditions"``, or ``"the one condition"``."""
+    return "the one condition" if n == 1 else f"the {n} conditions"
 
 
 def _and(names: Sequence[str]) -> str:
