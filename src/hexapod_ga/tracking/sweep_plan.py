@@ -19,6 +19,7 @@ import yaml
 from hexapod_ga.config import choices
 from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS, legs_folder
+from hexapod_ga.config.sweep.checks import swept_conditions
 from hexapod_ga.config.usage import UsageError, shown
 from hexapod_ga.runfolder import layout
 
@@ -46,18 +47,6 @@ def sweep_config(path: Path = SWEEP_CONFIG, overrides: list[str] = ()) -> dict[s
             raise UsageError("--config", override, "KEY=VALUE, as snakemake --config takes it")
         config[key] = yaml.safe_load(value) if value else None
     return config
-
-
-def conditions_of(
-    conditions: list[str], legs: int, damage: damages.Damage | None = None
-) -> list[str]:
-    """The conditions a Mantis of ``legs`` legs has: "none" and its legs' (but the leg that
-    fails mid-run, with a damage)."""
-    return [
-        c
-        for c in conditions
-        if c == "none" or (int(c) < legs and (damage is None or int(c) != damage.leg))
-    ]
 
 
 def sweep_damages(value: Any) -> list[damages.Damage | None]:
@@ -117,7 +106,7 @@ def planned_runs(config: dict[str, Any]) -> list[str]:
         for damage in failing
         if damage is None or damage.leg < legs
         for strategy in strategies
-        for ablate in conditions_of(conditions, legs, damage)
+        for ablate in swept_conditions(conditions, legs, damage)
         for seed in seeds
     ]
 

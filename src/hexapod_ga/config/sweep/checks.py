@@ -91,12 +91,7 @@ class Sweep:
         """The configured conditions the Mantis with ``legs`` legs has: "none" and its legs
         (leg 5 disabled is a condition of six and eight legs, not of four); with a damage (its
         folder segment), all but the failing leg, which cannot be disabled from the start."""
-        failing = damages.of_folder(damage)
-        return [
-            c
-            for c in self.conditions
-            if c == "none" or (int(c) < legs and (failing is None or int(c) != failing.leg))
-        ]
+        return swept_conditions(self.conditions, legs, damages.of_folder(damage))
 
     def damages_of(self, legs: int) -> list[str]:
         """The folder segments of the configured damages the Mantis with ``legs`` legs can
@@ -143,6 +138,19 @@ class Sweep:
             for ablate in self.conditions_of(legs_of_folder(legs), damage)
             for seed in self.seeds_of(scale)
         ]
+
+
+def swept_conditions(
+    conditions: Sequence[str], legs: int, failing: damages.Damage | None = None
+) -> list[str]:
+    """The conditions of ``conditions`` a run of the Mantis with ``legs`` legs can have: "none"
+    and its legs, but the leg that fails mid-run (``failing``), which cannot be disabled from
+    the start."""
+    return [
+        c
+        for c in conditions
+        if c == "none" or (int(c) < legs and (failing is None or int(c) != failing.leg))
+    ]
 
 
 def legs_of_folder(folder: str) -> int:

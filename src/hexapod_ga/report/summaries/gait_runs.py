@@ -110,12 +110,6 @@ def rows_of_setting(frame: pd.DataFrame, setting: tuple[str, ...]) -> pd.DataFra
     return frame[chosen]
 
 
-def damage(row: pd.Series) -> str:
-    """A gait row's damage, as a setting names it: ``"none"`` where the row names none."""
-    value = row.get("damage")
-    return labels.AXIS_DEFAULTS["damage"] if value is None or value != value else str(value)
-
-
 def write_summary(
     frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
 ) -> None:
@@ -123,7 +117,12 @@ def write_summary(
     the runs in the canonical order (``run_order.run_rank``), however they were read."""
 
     def rank(row: pd.Series) -> tuple:
-        setting = (str(row["engine"]), str(row[FITNESS_NAME]), labels.legs_of(row), damage(row))
+        setting = (
+            str(row["engine"]),
+            str(row[FITNESS_NAME]),
+            labels.legs_of(row),
+            labels.damage_of(row),
+        )
         return labels.setting_rank(setting), run_order.run_rank(
             row["strategy"], row["ablate"], row["seed"]
         )
@@ -178,7 +177,7 @@ def footfall_stem(row: pd.Series) -> str:
     ``..._ablate-none_damage-1-locked-at-600_seed-0`` for a damaged run."""
     legs = labels.legs_of(row)
     robot_part = "" if legs == labels.SIX_LEGS else f"_legs-{legs}"
-    failing = damages.parse(damage(row))
+    failing = damages.parse(labels.damage_of(row))
     damage_part = "" if failing is None else "_" + failing.folder.lstrip("/")
     return (
         f"footfall_{row['engine']}_{row[FITNESS_NAME]}_{row['scale']}{robot_part}_{row['strategy']}"
