@@ -57,7 +57,7 @@ from hexapod_ga.replay.finished_run import (
     refusal,
 )
 from hexapod_ga.replay.recording import write_recording
-from hexapod_ga.replay.viewer_layout import RecordingInfo
+from hexapod_ga.replay.viewer_layout import recording_info, run_title
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.sim import Rollout, Traces
 from hexapod_ga.sim.simulator import Ending
@@ -201,26 +201,23 @@ def write_outputs(run_dir: Path | str, result: Replay) -> dict[str, Path]:
     """Write the recording, the gait's measures and its contacts into the run folder."""
     run_dir = Path(run_dir)
     ident = result.identity()
-    title = (
-        f"{ident['engine']} {ident['fitness_name']} {ident['scale']} {ident['strategy']} "
-        f"ablate-{ident['ablate']} seed-{ident['seed']}"
-    )
     paths = {
         "recording": run_dir / RECORDING,
         "gait_json": run_dir / GAIT_JSON,
         "gait_parquet": run_dir / GAIT_PARQUET,
         "contacts": run_dir / CONTACTS,
     }
+    cfg = result.config
     write_recording(
         paths["recording"],
         result.rollout,
-        RecordingInfo(
-            title=title,
-            fitness=result.fitness,
-            disabled=result.disabled,
-            tilt_limit_deg=result.config.fitness.fall.tilt_limit_deg,
-            ending_note=ending_note(result.rollout, result.config.sim.control_step),
-            legs=result.config.robot.legs,
+        # a damaged run's best gait is simulated with its leg failed, as the run scored it
+        recording_info(
+            cfg,
+            result.fitness,
+            run_title(cfg),
+            damaged=True,
+            ending_note=ending_note(result.rollout, cfg.sim.control_step),
         ),
         result.generations,
     )

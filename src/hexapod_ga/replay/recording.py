@@ -135,7 +135,7 @@ def log_gait(
     Args:
         rec: the stream to log to.
         rollout: a rollout made with ``record=True``.
-        info: title, fitness, disabled leg.
+        info: title, fitness, the leg disabled or failed.
         generations: the run's ``generations.parquet`` (``effective_generation``,
             ``fitness_mean``, ``fitness_max``, ``best_so_far``), or None.
         urdf_path: the robot model the rollout was simulated with (by default the model of the
@@ -239,7 +239,8 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
     mantis = robot.mantis(info.legs)
     in_set = set_of_leg(mantis.legs)
     for leg in range(mantis.legs):
-        label = mantis.leg_label(leg) + (" disabled" if leg == info.disabled else "")
+        out = info.leg_state(leg)  # "disabled", "failed" or ""
+        label = mantis.leg_label(leg) + (f" {out}" if out else "")
         stance = _rgb(SET_COLOURS[in_set[leg]])
         rec.log(
             f"contacts/{mantis.leg_names[leg]}",
@@ -259,9 +260,7 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
             footfall_entity(leg, mantis),
             rr.StateConfiguration(
                 values=["stance", "swing"],
-                labels=["stance", "swing"]
-                if leg != info.disabled
-                else ["disabled: stance", "swing"],
+                labels=[f"{out}: stance" if out else "stance", "swing"],
                 colors=[stance, SWING_COLOUR],
             ),
             static=True,

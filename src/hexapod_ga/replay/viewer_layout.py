@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import rerun.blueprint as rrb
 
 from hexapod_ga.config import robot
+from hexapod_ga.config.settings import RunConfig, parse_ablate
+from hexapod_ga.runfolder import layout
 
 ROBOT = "mantis"  # the URDF loader's entity prefix: the URDF's robot name
 BODY_FRAME = "body"  # the URDF's root link
@@ -28,7 +30,9 @@ class RecordingInfo:
     Attributes:
         title: a line naming the run, e.g. ``"smoke decentralized ablate-none seed-0"``.
         fitness: the gait's fitness (m).
-        disabled: the disabled leg, or None.
+        disabled: the disabled leg (``ablate``), or None.
+        failed: the leg that failed mid-run (``damage``), if the gait was simulated with it
+            failed; or None.
         tilt_limit_deg: the fall limit drawn beside the body's tilt, or None.
         ending_note: appended to the 3D view's name, e.g. ", fell (tilt) at 1.25 s".
         legs: the robot's leg count (``robot.mantis(legs)``).
@@ -40,6 +44,42 @@ class RecordingInfo:
     tilt_limit_deg: float | None = None
     ending_note: str = ""
     legs: int = robot.SIX_LEGS
+    failed: int | None = None
+
+    def leg_state(self, leg: int) -> str:
+        """``"disabled"``, ``"failed"`` or ``""``: what the legends say of a leg that is out."""
+        if leg == self.disabled:
+            return "disabled"
+        return "failed" if leg == self.failed else ""
+
+
+def run_title(cfg: RunConfig) -> str:
+    """``pybullet walking window coev ablate-none damage-1@600 seed-0``: the run's identity, as a
+    recording's and the live view's title name it."""
+    identity = layout.run_identity(cfg)
+    legs = f" legs-{identity['legs']}" if "legs" in identity else ""
+    damage = f" damage-{identity['damage']}" if "damage" in identity else ""
+    return (
+        f"{identity['engine']} {identity[layout.FITNESS_NAME]} {identity['scale']}{legs} "
+        f"{identity['strategy']} ablate-{identity['ablate']}{damage} seed-{identity['seed']}"
+    )
+
+
+def recording_info(
+    cfg: RunConfig, fitness: float, title: str, damaged: bool = False, ending_note: str = ""
+) -> RecordingInfo:
+    """What the drawing of one of a run's gaits says besides its traces; ``damaged``: the gait
+    was simulated with the run's damaged leg failed (``cfg.damage``)."""
+    failed = str(cfg.damage.leg)
+    return RecordingInfo(
+        title=title,
+        fitness=fitness,
+        disabled=parse_ablate(cfg.ablate),
+        tilt_limit_deg=cfg.fitness.fall.tilt_limit_deg,
+        ending_note=ending_note,
+        legs=cfg.robot.legs,
+        failed=int(failed) if damaged and failed != "none" else None,
+    )
 
 
 def footfall_view_name(legs: int) -> str:
@@ -65,9 +105,10 @@ def fitness_bars_name() -> str:
 def blueprint(info: RecordingInfo) -> rrb.Blueprint:
     """The viewer's layout: 3D view and footfalls left, joint plots and fitness right."""
     mantis = robot.mantis(info.legs)
+    out = {leg: info.leg_state(leg) for leg in range(mantis.legs)}
     joints = [
         rrb.TimeSeriesView(
-            name=mantis.leg_label(leg) + (" (disabled)" if leg == info.disabled else ""),
+            name=mantis.leg_label(leg) + (f" ({out[leg]})" if out[leg] else ""),
             origin=f"/joints/{mantis.leg_names[leg]}",
             plot_legend=rrb.PlotLegend(visible=False),
         )

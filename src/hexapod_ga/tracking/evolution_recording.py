@@ -22,10 +22,10 @@ from hexapod_ga.config.settings import EFFECTIVE_GENERATION
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
 from hexapod_ga.evolve.compose import run_config_from_dict
 from hexapod_ga.replay.recording import APPLICATION_ID
+from hexapod_ga.replay.viewer_layout import recording_info, run_title
 from hexapod_ga.runfolder import atomic, layout
 from hexapod_ga.tracking.catalog import State, read_run_folder
 from hexapod_ga.tracking.evolution_view import EvolutionLog, GenerationPoint
-from hexapod_ga.tracking.live_view import recording_info, run_title
 from hexapod_ga.tracking.lock_view import LockTable
 
 

@@ -20,36 +20,14 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 
-from hexapod_ga.config.settings import RunConfig, parse_ablate
+from hexapod_ga.config.settings import RunConfig
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
 from hexapod_ga.evolve.watch import GenerationSeen
 from hexapod_ga.replay.recording import APPLICATION_ID
-from hexapod_ga.replay.viewer_layout import RecordingInfo
-from hexapod_ga.runfolder import layout
+from hexapod_ga.replay.viewer_layout import recording_info, run_title
 from hexapod_ga.tracking.evolution_view import EvolutionLog, GenerationPoint
 
 VIEWER_PORT = 9876  # rerun's default gRPC port
-
-
-def run_title(cfg: RunConfig) -> str:
-    """``pybullet paper smoke coev ablate-none seed-0``: the run's identity."""
-    identity = layout.run_identity(cfg)
-    legs = f" legs-{identity['legs']}" if "legs" in identity else ""
-    return (
-        f"{identity['engine']} {identity[layout.FITNESS_NAME]} {identity['scale']}{legs} "
-        f"{identity['strategy']} ablate-{identity['ablate']} seed-{identity['seed']}"
-    )
-
-
-def recording_info(cfg: RunConfig, fitness: float, title: str) -> RecordingInfo:
-    """What the drawing of one of the run's gaits says besides its traces."""
-    return RecordingInfo(
-        title=title,
-        fitness=fitness,
-        disabled=parse_ablate(cfg.ablate),
-        tilt_limit_deg=cfg.fitness.fall.tilt_limit_deg,
-        legs=cfg.robot.legs,
-    )
 
 
 class LiveView:
