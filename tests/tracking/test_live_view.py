@@ -15,6 +15,7 @@ import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
 from support.commands import evolve
+from support.recordings import gait_steps
 
 from hexapod_ga.runfolder import layout
 from hexapod_ga.tracking.evolution_recording import improvements
@@ -44,15 +45,6 @@ def scalars_by_entity(path) -> dict[str, list[tuple[int, float]]]:
         for step, value in zip(columns["evaluations"], columns["Scalars:scalars"], strict=True):
             found[chunk.entity_path].append((int(step), float(value[0])))
     return {entity: sorted(rows) for entity, rows in found.items()}
-
-
-def gait_steps(path) -> set[int]:
-    """The evaluations at which a best gait was drawn (its body's pose rows)."""
-    steps = set()
-    for chunk in RrdReader(path).stream().to_chunks():
-        if chunk.entity_path == "/transforms/body" and not chunk.is_static:
-            steps |= set(chunk.to_record_batch().to_pydict()["evaluations"])
-    return steps
 
 
 @pytest.fixture(scope="module")

@@ -138,6 +138,16 @@ def evaluation_settings(cfg: RunConfig, damaged: bool = True) -> EvaluationSetti
     )
 
 
+def with_leg_failed(cfg: RunConfig, evaluation: int | np.ndarray) -> bool | np.ndarray:
+    """Whether a run with this config simulated its evaluation ``evaluation`` (0-based; or an
+    array of them) with its damaged leg failed: from ``cfg.damage.at`` on, never without a
+    damage. The settings it was simulated with are ``evaluation_settings(cfg, damaged=...)``."""
+    if str(cfg.damage.leg) == "none":
+        return np.zeros(np.shape(evaluation), dtype=bool) if np.ndim(evaluation) else False
+    failed = np.asarray(evaluation) >= int(cfg.damage.at)
+    return failed if np.ndim(evaluation) else bool(failed)
+
+
 @dataclass(frozen=True)
 class Evaluation:
     """The outcome of one evaluation.

@@ -12,7 +12,8 @@ module                     what
 ``listing``                the catalog of a folder, filtered, sorted, as a table, CSV or JSON
 ``runs_command``           ``hexapod-ga runs``
 ``mlflow_export``          one MLflow run per run folder, from its records; idempotent
-``evolution_view``         a run's evolution drawn in rerun: curves, and the best gait so far
+``evolution_view``         a run's evolution drawn in rerun: curves, and the best gait so far,
+                           simulated as the run did (a damaged leg failed from the damage on)
 ``live_view``              the run loop's watcher for ``viewer=live``: the same, streamed
 ``evolution_recording``    a finished run's ``evolution.rrd``, from its logs
 =========================  =====================================================================

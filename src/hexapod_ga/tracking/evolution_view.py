@@ -7,6 +7,9 @@ best gaits one after another: the gait that became best at evaluation k walks fr
 one before it ended, plus a pause, as its recording's ``sim_time``; each gait's rows are also on
 ``evaluations`` at k, so scrubbing the evaluations shows the best gait so far where it ended).
 
+A run whose leg fails mid-run (``docs/damage.md``) has its best gaits simulated as the run
+simulated them (:class:`RunGaits`): with the leg working before the damage, failed from it on.
+
 ==================================  =========================================================
 entity                              what
 ==================================  =========================================================
@@ -15,7 +18,8 @@ max,min}``                          the generation's mean, best and worst
 ``/evolution/spread/std``           ``Scalars`` (m): the generation's standard deviation
 ``/evolution/cost/{cpu_time,        ``Scalars`` (s): the run's simulation CPU and wall
 wall_time}``                        seconds so far
-``/evolution/improved``             ``TextLog``: each new best, its fitness and evaluation
+``/evolution/improved``             ``TextLog``: each new best, its fitness and evaluation;
+                                    the failing of a damaged run's leg
 ``/mantis``, ``/transforms``, ...   the best gait so far, drawn by
                                     ``hexapod_ga.replay.recording.log_gait``
 ==================================  =========================================================
@@ -30,6 +34,8 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from hexapod_ga.config import robot
+from hexapod_ga.config.settings import AblateMode, RunConfig
+from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
 from hexapod_ga.replay.recording import log_gait
 from hexapod_ga.replay.viewer_layout import BODY_FRAME, ROBOT, SIM_TIME, RecordingInfo
 from hexapod_ga.sim import Rollout
@@ -134,17 +140,68 @@ class EvolutionLog:
             if value is not None and np.isfinite(value):
                 self.rec.log(f"evolution/{entity}", rr.Scalars(float(value)))
 
-    def best_gait(self, evaluations: int, rollout: Rollout, info: RecordingInfo) -> None:
-        """The new best gait, found by ``evaluations``, walking (``rollout`` with traces)."""
+    def best_gait(
+        self, evaluations: int, rollout: Rollout, info: RecordingInfo, text: str | None = None
+    ) -> None:
+        """The new best gait, found by ``evaluations``, walking (``rollout`` with traces);
+        ``text``: the line of ``/evolution/improved``, by default its fitness."""
+        if text is None:
+            text = f"evaluation {evaluations:,}: best so far {info.fitness:.3f} m"
         self.rec.set_time(EVALUATIONS, sequence=evaluations)
-        self.rec.log(
-            "evolution/improved",
-            rr.TextLog(f"evaluation {evaluations:,}: best so far {info.fitness:.3f} m"),
-        )
+        self.rec.log("evolution/improved", rr.TextLog(text))
         log_gait(_GaitAt(self, evaluations), rollout, info)
         self.model_logged = True
         duration = float(rollout.traces.time[-1]) if len(rollout.traces.time) else 0.0
         self.gait_start += duration + PAUSE
+
+
+def leg_failed_text(cfg: RunConfig, evaluations: int, fitness: float) -> str:
+    """The line of a damaged run's leg failing, at the damage (the recording): ``evaluation 600:
+    leg 1 (RM) failed (locked): the best gait so far makes 0.750 m with it``; or at the first
+    generation after it (the live view): ``evaluation 650: leg 1 (RM) failed (locked) at
+    evaluation 600: best so far 0.750 m``."""
+    leg = robot.mantis(cfg.robot.legs).leg_label(int(cfg.damage.leg))
+    failed = f"{leg} failed ({AblateMode(cfg.damage.mode).value})"
+    at = int(cfg.damage.at)
+    if evaluations == at:
+        return f"evaluation {at:,}: {failed}: the best gait so far makes {fitness:.3f} m with it"
+    return f"evaluation {evaluations:,}: {failed} at evaluation {at:,}: best so far {fitness:.3f} m"
+
+
+class RunGaits:
+    """Simulates a run's gaits again with its settings, the damaged leg working or failed
+    (``evaluation_settings``), in one simulator at a time: a run's gaits come in order, those
+    before its damage first.
+
+    Args:
+        cfg: the run's configuration.
+    """
+
+    def __init__(self, cfg: RunConfig) -> None:
+        self.cfg = cfg
+        self._evaluator: GaitEvaluator | None = None
+        self._damaged = False
+
+    def rollout(self, genome: np.ndarray, damaged: bool) -> tuple[float, Rollout]:
+        """Fitness (m) and rollout with traces of one gait ``(N, 3, 3)``, with the leg failed
+        or not."""
+        if self._evaluator is not None and self._damaged != damaged:
+            self.close()
+        if self._evaluator is None:
+            self._evaluator = GaitEvaluator(evaluation_settings(self.cfg, damaged=damaged))
+            self._damaged = damaged
+        return self._evaluator.rollout(genome, record=True)
+
+    def close(self) -> None:
+        if self._evaluator is not None:
+            self._evaluator.close()
+            self._evaluator = None
+
+    def __enter__(self) -> RunGaits:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 # What a gait's recording has that the evolution's layout does not show: the joint angles, the

@@ -4,8 +4,11 @@ A :class:`LiveView` is the run loop's watcher (``hexapod_ga.evolve.watch``): aft
 generation is checkpointed it logs the generation's fitness (best so far, mean, best, worst),
 its spread and the run's cost so far, and, when the generation found a new best, that gait
 simulated once more with traces in a simulator of its own, walking in 3-D
-(:mod:`hexapod_ga.tracking.evolution_view`). It only reads what the loop gives it and writes
-nothing into the run folder: a run's outputs are the same bytes with it or without it.
+(:mod:`hexapod_ga.tracking.evolution_view`). A run whose leg fails mid-run has the gaits of its
+generations after the damage simulated with the leg failed, those before with it working; the
+first generation after the damage shows the best gait so far, improved or not, with the leg
+failed. The view only reads what the loop gives it and writes nothing into the run folder: a
+run's outputs are the same bytes with it or without it.
 
 The stream goes to the viewer listening at ``127.0.0.1:9876`` (rerun's default), which is
 started if none listens (``rerun``'s native viewer, beside the interpreter); on a machine
@@ -21,11 +24,16 @@ import numpy as np
 import rerun as rr
 
 from hexapod_ga.config.settings import RunConfig
-from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings
+from hexapod_ga.evaluate.gait_evaluator import with_leg_failed
 from hexapod_ga.evolve.watch import GenerationSeen
 from hexapod_ga.replay.recording import APPLICATION_ID
 from hexapod_ga.replay.viewer_layout import recording_info, run_title
-from hexapod_ga.tracking.evolution_view import EvolutionLog, GenerationPoint
+from hexapod_ga.tracking.evolution_view import (
+    EvolutionLog,
+    GenerationPoint,
+    RunGaits,
+    leg_failed_text,
+)
 
 VIEWER_PORT = 9876  # rerun's default gRPC port
 
@@ -34,7 +42,8 @@ class LiveView:
     """Streams a run's evolution to the rerun viewer (the module's docstring).
 
     Args:
-        cfg: the run's configuration (the best gaits are simulated with its settings).
+        cfg: the run's configuration (the best gaits are simulated with its settings, the
+            damaged leg failed after the damage).
         rec: the stream; by default one of its own, connected to the viewer at
             :data:`VIEWER_PORT` (started if none listens there).
     """
@@ -47,7 +56,8 @@ class LiveView:
             rr.spawn(port=VIEWER_PORT, connect=True, recording=rec, **_rerun_executable())
         self.rec = rec
         self.log = EvolutionLog(rec, self.title, cfg.robot.legs)
-        self._evaluator: GaitEvaluator | None = None
+        self._gaits = RunGaits(cfg)
+        self._leg_failed_shown = False
 
     def seen(self, generation: GenerationSeen) -> None:
         fitness = np.asarray(generation.fitness, dtype=float)
@@ -63,19 +73,24 @@ class LiveView:
                 wall_time=generation.wall_time,
             )
         )
-        if generation.improved:
-            self._show_best(generation.evaluations, np.asarray(generation.best_genome))
+        # the generation's gaits, its last one's included, were simulated with the leg failed
+        damaged = with_leg_failed(self.cfg, generation.evaluations - 1)
+        leg_failed = damaged and not self._leg_failed_shown
+        if generation.improved or leg_failed:
+            self._show_best(generation, damaged, leg_failed)
+        self._leg_failed_shown |= damaged
 
-    def _show_best(self, evaluations: int, genome: np.ndarray) -> None:
-        if self._evaluator is None:
-            self._evaluator = GaitEvaluator(evaluation_settings(self.cfg))
-        fitness, rollout = self._evaluator.rollout(genome, record=True)
-        self.log.best_gait(evaluations, rollout, recording_info(self.cfg, fitness, self.title))
+    def _show_best(self, generation: GenerationSeen, damaged: bool, leg_failed: bool) -> None:
+        """The best gait so far, simulated as the generation's gaits were; at the first
+        generation after the damage, with the line of the leg failing."""
+        evaluations = generation.evaluations
+        fitness, rollout = self._gaits.rollout(np.asarray(generation.best_genome), damaged)
+        info = recording_info(self.cfg, fitness, self.title, damaged=damaged)
+        text = leg_failed_text(self.cfg, evaluations, fitness) if leg_failed else None
+        self.log.best_gait(evaluations, rollout, info, text)
 
     def close(self) -> None:
-        if self._evaluator is not None:
-            self._evaluator.close()
-            self._evaluator = None
+        self._gaits.close()
         self.rec.flush()
         self.rec.disconnect()
 
