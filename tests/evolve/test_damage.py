@@ -1,4 +1,5 @@
-"""A leg failing in the middle of evolution (``damage.leg``, ``damage.at``), with real runs.
+"""A leg failing in the middle of evolution (``damage.leg``, ``damage.at``), with real runs, and
+its recovery replayed.
 
 Before the damage a run is the undamaged run of the same seed, bit for bit; from it on every
 gait is simulated with the leg failed, no evaluation from before it is reused after it, the best
@@ -9,6 +10,8 @@ failure), and a kill after the damage resumes to the same bytes.
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,11 +19,12 @@ import pandas as pd
 import pytest
 from support.commands import error_lines, evolve, kill_when_journal_holds, start
 
+from hexapod_ga.config import robot
 from hexapod_ga.config.settings import AblateMode
 from hexapod_ga.evaluate.gait_evaluator import Evaluation, evaluation_settings
 from hexapod_ga.evolve.compose import compose_config, to_run_config
 from hexapod_ga.evolve.memo import GaitMemo
-from hexapod_ga.replay import robustness_tests
+from hexapod_ga.replay import recovery, robustness_tests
 from hexapod_ga.runfolder import layout
 from hexapod_ga.runfolder.journal import journal_dtype, journal_records
 from hexapod_ga.sim.simulator import Ending
@@ -152,9 +156,6 @@ def test_a_run_killed_after_the_damage_resumes_to_the_same_bytes(tmp_path, twins
 
 
 def test_a_damaged_runs_replay_applies_its_damage(twins):
-    import subprocess
-    import sys
-
     folder = twins["decentralized"] / "decentralized-damaged"
     out = subprocess.run(
         [sys.executable, "-m", "hexapod_ga.replay", str(folder)], capture_output=True, text=True
@@ -216,3 +217,75 @@ def test_every_robot_engine_and_failure_mode_takes_a_damage(tmp_path, setting):
     assert damaged[0][before].equals(whole[0][before])
     best = json.loads((tmp_path / "damaged" / layout.BEST).read_text())
     assert best["damage"]["mode"] == AblateMode(setting[3].split("=")[1]).value
+
+
+def replay_recovery(folder: Path, *extra: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "hexapod_ga.replay.recovery", str(folder), *extra],
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_the_recovery_replays_three_gaits_to_best_jsons_fitness_and_writes_them(twins):
+    folder = twins["decentralized"] / "decentralized-damaged"
+    out = replay_recovery(folder)
+    assert out.returncode == 0, out.stderr
+    best = json.loads((folder / layout.BEST).read_text())
+    record = json.loads((folder / recovery.RECORD).read_text())
+    gaits = record["gaits"]
+    assert gaits["before"]["fitness"] == best["damage"]["before"]["fitness"]
+    assert gaits["at_damage"]["fitness"] == best["damage"]["rescored"]["fitness"]
+    assert gaits["recovered"]["fitness"] == best["fitness"]
+    assert [gaits[name]["leg_failed"] for name in recovery.GAITS] == [False, True, True]
+    assert all(gaits[name]["fitness_matches"] for name in recovery.GAITS)
+    assert record["damage"] == {"leg": 1, "at": 600, "mode": "locked"}
+    assert record["run"]["damage"] == "1@600"
+    before = np.asarray(best["damage"]["before"]["genome"])
+    expected = recovery.leg_changes(before, np.asarray(best["genome"]))
+    assert list(record["leg_change"].values()) == pytest.approx(expected.tolist(), abs=0)
+    for name in recovery.RECORDINGS.values():
+        check = subprocess.run(
+            [sys.executable, "-m", "rerun", "rrd", "verify", str(folder / name)],
+            capture_output=True,
+            text=True,
+        )
+        assert check.returncode == 0, check.stderr
+    assert f"wrote {folder / recovery.RECORD}" in out.stdout
+
+
+def test_the_recovery_of_a_run_without_a_damage_or_of_no_run_is_refused_in_one_line(
+    twins, tmp_path
+):
+    runs = twins["decentralized"]
+    out = replay_recovery(runs / "decentralized-whole")
+    assert out.returncode == 2
+    assert error_lines(out.stderr) == [
+        f"hexapod_ga.replay.recovery: error: RUN_DIR={runs / 'decentralized-whole'} is not "
+        "allowed: a complete run folder whose leg failed mid-run (its damage.leg is none)"
+    ]
+    assert not (runs / "decentralized-whole" / recovery.RECORD).exists()
+    out = replay_recovery(tmp_path / "nothing")
+    assert out.returncode == 2
+    assert len(error_lines(out.stderr)) == 1
+    assert "no such folder" in out.stderr
+
+
+def test_a_legs_change_is_its_largest_number_change_as_a_fraction_of_what_it_can_change():
+    before = robot.mantis().reference_gait().copy()
+    after = before.copy()
+    after[0, 0, robot.AMPLITUDE] += np.pi / 4  # the coxa's amplitude lies in [0, pi/2]
+    after[2, 1, robot.PHASE] = robot.wrap_phase(before[2, 1, robot.PHASE] - 0.2)  # across 0 too
+    after[4, 2, robot.OFFSET] += np.deg2rad(10.0)  # tibia offset: 10 of its 100 degrees
+    change = recovery.leg_changes(before, after)
+    low, high = robot.chromosome_bounds()
+    assert change[0] == pytest.approx(0.5)
+    assert high[0, robot.AMPLITUDE] - low[0, robot.AMPLITUDE] == pytest.approx(np.pi / 2)
+    assert change[2] == pytest.approx(0.2 / np.pi)
+    assert change[4] == pytest.approx(0.1)
+    assert change[[1, 3, 5]].tolist() == [0.0, 0.0, 0.0]
+    wrapped = before.copy()
+    wrapped[3, 0, robot.PHASE] = 0.05
+    after = wrapped.copy()
+    after[3, 0, robot.PHASE] = robot.TWO_PI - 0.05  # 0.1 apart around the circle, not 2 pi - 0.1
+    assert recovery.leg_changes(wrapped, after)[3] == pytest.approx(0.1 / np.pi)

@@ -92,6 +92,16 @@ REFERENCE_AMPLITUDE = np.array([0.25, 0.2, 0.05])
 REFERENCE_PHASE = np.array([0.0, 2.0, 2.5])
 
 
+def chromosome_bounds() -> tuple[np.ndarray, np.ndarray]:
+    """(3, 3) lower and upper bounds of one leg chromosome's numbers (rad): the amplitude in
+    [0, half the joint's range], the phase in [0, 2*pi], the offset in the joint's range."""
+    low, high = np.zeros(CHROMOSOME_SHAPE), np.zeros(CHROMOSOME_SHAPE)
+    high[:, AMPLITUDE] = (JOINT_UPPER - JOINT_LOWER) / 2
+    high[:, PHASE] = TWO_PI
+    low[:, OFFSET], high[:, OFFSET] = JOINT_LOWER, JOINT_UPPER
+    return low, high
+
+
 def wrap_phase(phase: np.ndarray) -> np.ndarray:
     """Phases (rad, any shape) wrapped into the genome's range [0, 2*pi)."""
     wrapped = np.mod(phase, TWO_PI)

@@ -255,18 +255,20 @@ def open_viewer(
     return None if code == 0 else f"the rerun viewer stopped at its start (exit code {code})"
 
 
-def opened(program: str, recording: Path) -> bool:
-    """``--open``: the viewer on the recording, or one line on stderr saying why it cannot
-    show and how to open the recording elsewhere."""
-    problem = open_viewer(recording)
+def opened(program: str, recording: Path, *more: Path) -> bool:
+    """``--open``: the viewer on the recordings (one viewer, each a recording of its own), or
+    one line on stderr saying why it cannot show and how to open them elsewhere."""
+    recordings = (recording, *more)
+    problem = open_viewer(recording, command=[sys.executable, "-m", "rerun", *map(str, recordings)])
+    names = " ".join(map(str, recordings))
     if problem:
         print(
             f"{program}: --open: {problem}; the replay is written: open its recording with"
-            f" `rerun {recording}` on a machine with a display",
+            f" `rerun {names}` on a machine with a display",
             file=sys.stderr,
         )
         return False
-    print(f"opened the rerun viewer on {recording}")
+    print(f"opened the rerun viewer on {names}")
     return True
 
 

@@ -93,7 +93,14 @@ FITNESS = Fields({"fitness": Number()})
 DAMAGED_BEST = Fields(
     {
         **BEST.fields,
-        "damage": Fields({"at": Integer(0), "before": FITNESS, "rescored": FITNESS}),
+        "damage": Fields(
+            {
+                "at": Integer(0),
+                "leg": Integer(0),
+                "before": Fields({**FITNESS.fields, "genome": GENOME}),
+                "rescored": FITNESS,
+            }
+        ),
     }
 )
 

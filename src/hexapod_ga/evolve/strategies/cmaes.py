@@ -23,14 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hexapod_ga.config.robot import (
-    AMPLITUDE,
-    CHROMOSOME_SHAPE,
-    JOINT_LOWER,
-    JOINT_UPPER,
-    OFFSET,
-    PHASE,
-)
+from hexapod_ga.config.robot import CHROMOSOME_SHAPE, chromosome_bounds
 from hexapod_ga.config.settings import StrategyConfig
 from hexapod_ga.evolve.operators import random_chromosomes, repair
 from hexapod_ga.evolve.strategies.strategy import (
@@ -86,15 +79,6 @@ CHECKPOINT_TYPES = Allowed(
 class CmaesConfig(StrategyConfig):
     name: str = "cmaes"
     sigma0: float = 0.3  # [choice] initial step size, in units of each number's range
-
-
-def chromosome_bounds() -> tuple[np.ndarray, np.ndarray]:
-    """(3, 3) lower and upper bounds of one leg chromosome's numbers (rad)."""
-    low, high = np.zeros(CHROMOSOME_SHAPE), np.zeros(CHROMOSOME_SHAPE)
-    high[:, AMPLITUDE] = (JOINT_UPPER - JOINT_LOWER) / 2
-    high[:, PHASE] = 2 * np.pi
-    low[:, OFFSET], high[:, OFFSET] = JOINT_LOWER, JOINT_UPPER
-    return low, high
 
 
 class CMAES(
