@@ -7,6 +7,7 @@ import re
 import shlex
 from pathlib import Path
 
+from hexapod_ga.config import damage as damages
 from hexapod_ga.config import robot
 from hexapod_ga.report import pieces
 from hexapod_ga.report.summaries.summary_layout import SUMMARY_FILES
@@ -16,6 +17,11 @@ from support.workflow import REPO, snakemake
 DECIMAL = re.compile(r"(?<![\w.])\d+\.\d+(?![\w.])")
 # The planned run commands of `snakemake -n -p`: the run's overrides and its folder
 PLANNED_RUN = re.compile(r"python -m hexapod_ga (\w[\w.]*=.*) out=(\S+) >")
+# The two summary files of a setting that a table reads after each ``--summary-in``
+SUMMARY_IN = {
+    "robustness.tex": ("robustness_runs", "robustness_meta"),
+    "gaits.tex": ("gaits_runs", "gaits_contacts"),
+}
 # A Markdown code block of shell commands
 SH_BLOCK = re.compile(r"```sh\n(.*?)```", re.S)
 
@@ -32,11 +38,12 @@ def numbers_in_no_table(text: str, tables: list[Path]) -> list[str]:
     return sorted(set(DECIMAL.findall(text)) - printed)
 
 
-def page_commands(page: Path) -> list[list[str]]:
-    """The ``snakemake`` lines of the ``sh`` blocks of the page's "Make it again" section."""
+def page_commands(page: Path, program: str = "snakemake") -> list[list[str]]:
+    """The ``program`` lines of the ``sh`` blocks of the page's "Make it again" section (a line
+    ending in a backslash goes on on the next)."""
     blocks = SH_BLOCK.findall(section(page, "Make it again"))
-    lines = [line for block in blocks for line in block.splitlines()]
-    return [shlex.split(line) for line in lines if line.startswith("snakemake ")]
+    lines = [line for block in blocks for line in block.replace("\\\n", " ").splitlines()]
+    return [shlex.split(line) for line in lines if line.startswith(f"{program} ")]
 
 
 def planned_runs(command: list[str], cwd: Path) -> list[tuple[list[str], str]]:
@@ -58,15 +65,20 @@ def composed(overrides: list[str]):
 
 
 def assert_plans_exactly_its_runs(command: list[str], metas: list[dict], cwd: Path) -> None:
-    """A piece's command plans exactly the runs of its summaries' ``metas`` (one per setting),
-    each with its setting's scale, fitness, budget, window, physics and control step."""
+    """A piece's command plans exactly the runs of its summaries' ``metas`` (one per setting:
+    leg count and damage), each with its setting's damage, scale, fitness, budget, window,
+    physics and control step."""
     planned = planned_runs(command, cwd=cwd)
     runs = [run["run"] for meta in metas for run in meta["runs"]]
     assert sorted(folder for _, folder in planned) == sorted(runs)
-    by_legs = {meta.get("legs", robot.SIX_LEGS): meta for meta in metas}
+    by_setting = {
+        (meta.get("legs", robot.SIX_LEGS), damages.of_mapping(meta.get("damage"))): meta
+        for meta in metas
+    }
+    assert len(by_setting) == len(metas), "two summaries of one setting"
     for overrides, _ in planned:
         cfg = composed(overrides)
-        meta = by_legs[cfg.robot.legs]
+        meta = by_setting[(cfg.robot.legs, damages.of_mapping(cfg.damage))]
         settings = (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window)
         assert settings == (meta["scale"], meta["fitness"], meta["budget"], meta["window"])
         steps = (cfg.sim.physics_step, cfg.sim.control_step)
@@ -80,6 +92,34 @@ def assert_joined_from_pieces(study: Path, setting: Path, piece_folders: list[Pa
     for name in SUMMARY_FILES.values():
         joined = (out / setting / name).read_bytes()
         assert joined == (study / setting / name).read_bytes(), f"{setting}/{name}"
+
+
+def fitness_arguments(folders: list[Path]) -> list[str]:
+    """``--curves C... --finals F... --meta M...`` of the summary ``folders``, one file of each
+    per setting in the sweep's order, as the report's rules pass them."""
+    return [
+        arg
+        for kind in ("curves", "finals", "meta")
+        for arg in (f"--{kind}", *(str(folder / SUMMARY_FILES[kind]) for folder in folders))
+    ]
+
+
+def draw_table(name: str, folders: list[Path], out: Path) -> None:
+    """Write ``out``, the report's table ``name`` (results.tex, findings.md, robustness.tex or
+    gaits.tex), from the summary ``folders`` (one per setting, in the sweep's order) by the
+    command its rule runs (the findings without a scale's extra anchors)."""
+    from hexapod_ga.report import findings
+    from hexapod_ga.report.tables import gait_summary, robustness_summary, table
+
+    if name in SUMMARY_IN:
+        main = {"robustness.tex": robustness_summary.main, "gaits.tex": gait_summary.main}[name]
+        pairs = [
+            [str(folder / SUMMARY_FILES[kind]) for kind in SUMMARY_IN[name]] for folder in folders
+        ]
+        main([arg for pair in pairs for arg in ("--summary-in", *pair)] + ["--table", str(out)])
+        return
+    main = {"results.tex": table.main, "findings.md": findings.main}[name]
+    main([*fitness_arguments(folders), "--out", str(out)])
 
 
 def assert_tables_drawn_again(page: Path, piece_folders: list[Path], tables, cwd: Path) -> None:
