@@ -31,7 +31,8 @@ alternation index      see :func:`alternation_index`: on six legs the tripod ind
 =====================  ========================================================================
 
 A disabled leg is left out of the alternation index and of the gait-level means; its own duty
-factor, touchdowns and phase are still reported (a locked leg stands on the ground all the time).
+factor, touchdowns and phase are still reported (a locked leg holds the standing pose, but in an
+evolved gait its foot is mostly off the ground: ``docs/gaits.md``).
 """
 
 from __future__ import annotations
