@@ -76,8 +76,12 @@ def assert_plans_exactly_its_runs(command: list[str], metas: list[dict], cwd: Pa
         for meta in metas
     }
     assert len(by_setting) == len(metas), "two summaries of one setting"
-    for overrides, _ in planned:
-        cfg = composed(overrides)
+    # the seed decides none of the settings checked: one composition per run but its seed
+    seedless = {
+        tuple(o for o in overrides if not o.startswith("seed=")) for overrides, _ in planned
+    }
+    for overrides in sorted(seedless):
+        cfg = composed(list(overrides))
         meta = by_setting[(cfg.robot.legs, damages.of_mapping(cfg.damage))]
         settings = (cfg.scale, cfg.fitness.name, cfg.budget, cfg.sim.window)
         assert settings == (meta["scale"], meta["fitness"], meta["budget"], meta["window"])
