@@ -61,6 +61,7 @@ OUTPUT_FILE_NAMES = {
     "gaits.tex",
     "robustness.tex",
     "findings.md",
+    "recovery.json",  # python -m hexapod_ga.replay.recovery, in a damaged run's folder
 }
 FILE_SUFFIXES = (
     ".py", ".md", ".yaml", ".yml", ".smk", ".sh", ".toml", ".lock", ".cff", ".urdf", ".json",

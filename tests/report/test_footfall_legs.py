@@ -1,5 +1,6 @@
-"""A footfall diagram names the legs that do not walk: the condition's disabled leg, and the leg a
-damaged run lost mid-run; its title names no working condition a damaged run did not have."""
+"""The legs that do not walk, named: a footfall diagram hatches the condition's disabled leg and the
+leg a damaged run lost mid-run, its title names no working condition a damaged run did not have,
+and a damaged setting's tables say all legs work only until the damage."""
 
 from __future__ import annotations
 
@@ -60,3 +61,16 @@ def test_a_damaged_runs_title_names_its_damage_not_all_legs_working():
     assert ", coev, all legs working, seed 3\n" in whole
     ablated = footfalls.footfall_figure(gait_row("2", "1@600"), contacts())._suptitle.get_text()
     assert "leg 2 (RA) disabled, seed 3" in ablated
+
+
+def test_a_damaged_settings_condition_says_its_legs_work_only_until_the_damage():
+    from hexapod_ga.report import labels
+
+    assert labels.condition_label("none") == "all legs working"
+    assert labels.condition_label("none", 6, "1@600") == "all legs working to evaluation 600"
+    assert labels.condition_label("2", 6, "1@600") == "leg 2 (RA) disabled"
+    damaged = {"engine": "pybullet", "fitness": "walking", "damage": {"leg": "1", "at": 600}}
+    damaged["damage"]["mode"] = "locked"
+    assert labels.condition_of(damaged, "none") == "all legs working to evaluation 600"
+    assert labels.condition_of({"legs": 8}, "7") == "leg 7 (LA) disabled"
+    assert labels.condition_of({}, "none") == "all legs working"

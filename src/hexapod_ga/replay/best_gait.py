@@ -263,8 +263,8 @@ def opened(program: str, recording: Path, *more: Path) -> bool:
     names = " ".join(map(str, recordings))
     if problem:
         print(
-            f"{program}: --open: {problem}; the replay is written: open its recording with"
-            f" `rerun {names}` on a machine with a display",
+            f"{program}: --open: {problem}; the replay is written: open its"
+            f" recording{'s' if more else ''} with `rerun {names}` on a machine with a display",
             file=sys.stderr,
         )
         return False

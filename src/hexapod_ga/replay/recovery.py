@@ -54,12 +54,7 @@ from hexapod_ga.runfolder import atomic, contents, layout, schemas
 from hexapod_ga.sim import Rollout
 
 GAITS = ("before", "at_damage", "recovered")
-RECORDINGS = {
-    "before": "recovery-1-before.rrd",
-    "at_damage": "recovery-2-at-damage.rrd",
-    "recovered": "recovery-3-recovered.rrd",
-}
-RECORD = "recovery.json"
+RECORDINGS, RECORD = layout.RECOVERY_RECORDINGS, layout.RECOVERY
 ALLOWED = "a complete run folder whose leg failed mid-run"
 TITLES = {
     "before": "before the damage",

@@ -219,7 +219,7 @@ def _ahead_lines(ahead_table: pd.DataFrame, meta: dict) -> list[str]:
     ]
     for (ablate, evaluations), rows in ahead_table.groupby(["ablate", "evaluations"], sort=False):
         first = rows.iloc[0]
-        cells = [labels.condition_label(ablate, labels.legs_of(meta)), f"{evaluations:,}"]
+        cells = [labels.condition_of(meta, ablate), f"{evaluations:,}"]
         cells += [first["generations"]] + [_mean_sd_text(first, s) for s in strategies]
         cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0]) for o in others]
         lines.append(_row(cells))
@@ -239,7 +239,7 @@ def _spread_lines(spread_table: pd.DataFrame, meta: dict) -> list[str]:
     ]
     for ablate, rows in spread_table.groupby("ablate", sort=False):
         first = rows.iloc[0]
-        cells = [labels.condition_label(ablate, labels.legs_of(meta))]
+        cells = [labels.condition_of(meta, ablate)]
         cells += [_number(first.get(f"{s}_sd", np.nan)) for s in strategies]
         cells += [_comparison_text(rows[rows["opponent"] == o].iloc[0], "sd_ratio") for o in others]
         lines.append(_row(cells))

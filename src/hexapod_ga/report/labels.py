@@ -167,11 +167,22 @@ def setting_label(meta: dict[str, Any], axes: Iterable[str] | None = None) -> st
     return ", ".join(parts)
 
 
-def condition_label(ablate: str, legs: int | str = robot.SIX_LEGS) -> str:
-    """``"all legs working"`` or ``"leg 2 (RA) disabled"`` (on the Mantis with ``legs`` legs)."""
+def condition_label(
+    ablate: str, legs: int | str = robot.SIX_LEGS, damage: str = damages.NONE
+) -> str:
+    """``"all legs working"`` or ``"leg 2 (RA) disabled"`` (on the Mantis with ``legs`` legs);
+    in a setting whose runs lose a leg mid-run (``damage``, ``"1@600"``), all legs work only
+    until then: ``"all legs working to evaluation 600"``."""
     if ablate == "none":
-        return "all legs working"
+        failing = damages.parse(damage)
+        return "all legs working" + ("" if failing is None else f" to evaluation {failing.at}")
     return f"{robot.mantis(int(legs)).leg_label(int(ablate))} disabled"
+
+
+def condition_of(meta: dict[str, Any], ablate: str) -> str:
+    """The label of condition ``ablate`` in the setting of a summary's ``meta.json`` (or of a
+    row with its ``legs`` and ``damage``): :func:`condition_label` with its legs and damage."""
+    return condition_label(ablate, legs_of(meta), damage_of(meta))
 
 
 def ordered(values: Iterable[str], order: tuple[str, ...]) -> list[str]:

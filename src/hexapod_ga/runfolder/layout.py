@@ -56,6 +56,14 @@ CONTACTS = "contacts.parquet"
 ROBUSTNESS = "robustness.parquet"
 # written on request by `hexapod-ga runs --evolution` (hexapod_ga.tracking.evolution_recording)
 EVOLUTION = "evolution.rrd"
+# written on request for a damaged run by `python -m hexapod_ga.replay.recovery`
+# (hexapod_ga.replay.recovery): a recording of each of three gaits, and what they measure
+RECOVERY_RECORDINGS = {
+    "before": "recovery-1-before.rrd",
+    "at_damage": "recovery-2-at-damage.rrd",
+    "recovered": "recovery-3-recovered.rrd",
+}
+RECOVERY = "recovery.json"
 
 # The folder of a run, fixed by its identity (``RunConfig.out``'s default, the workflow's path);
 # its part below data/runs/ names the run's logs and benchmarks in the workflow

@@ -116,7 +116,7 @@ def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict)
     draw_curves(ax, curves, ablate, column, meta)
     ax.set_title(
         f"{METRICS[column].title} in {labels.setting_label(meta)} "
-        f"({labels.condition_label(ablate, labels.legs_of(meta))})"
+        f"({labels.condition_of(meta, ablate)})"
     )
     # beside the axes, not on them: the bands of 2 seeds fill most of the plot
     ax.legend(
@@ -145,7 +145,7 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
             ax = axes[row, col]
             draw_curves(ax, curves, ablate, column, meta)
             ax.set_title(
-                labels.condition_label(ablate, labels.legs_of(meta)) if row == 0 else "",
+                labels.condition_of(meta, ablate) if row == 0 else "",
                 fontsize="medium",
             )
             ax.set_xlabel(XLABEL if row == len(METRICS) - 1 else "")
@@ -157,9 +157,8 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
 
 def draw_final_best(ax: plt.Axes, finals: pd.DataFrame, meta: dict, legend: bool = True) -> None:
     """One dot per seed and a bar at the mean, per condition and strategy, on one axes."""
-    legs = labels.legs_of(meta)
-    frame = finals.assign(condition=[labels.condition_label(a, legs) for a in finals["ablate"]])
-    order = [labels.condition_label(a, legs) for a in meta["conditions"]]
+    frame = finals.assign(condition=[labels.condition_of(meta, a) for a in finals["ablate"]])
+    order = [labels.condition_of(meta, a) for a in meta["conditions"]]
     strategies = meta["strategies"]
     palette = {s: labels.STRATEGY_COLOURS.get(s, "grey") for s in strategies}
     output.dots_and_bars(
@@ -256,7 +255,7 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
             draw_curves(ax, curves, ablate, column, meta)
             # a leg index names another leg at another leg count: then every row says which
             titled = row == 0 or "legs" in axes_named
-            title = labels.condition_label(ablate, labels.legs_of(meta)) if titled else ""
+            title = labels.condition_of(meta, ablate) if titled else ""
             ax.set_title(title, fontsize="medium")
             ax.set_xlabel(XLABEL if row == len(summaries) - 1 else "")
             name = labels.setting_label(meta, axes_named)

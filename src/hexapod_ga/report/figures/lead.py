@@ -52,7 +52,7 @@ def comparison_figure(curves: pd.DataFrame, meta: dict) -> plt.Figure:
                 top.plot(generations, a12, color=colour, linewidth=1.2)
         top.axhline(0.5, color="grey", linestyle="--", linewidth=0.8)
         top.set_ylim(-0.02, 1.02)
-        top.set_title(labels.condition_label(ablate, labels.legs_of(meta)))
+        top.set_title(labels.condition_of(meta, ablate))
         for strategy in meta["strategies"]:
             if strategy in present:
                 sd = wide[strategy].std(axis=1, ddof=1)

@@ -85,7 +85,7 @@ def recovery_figure(setting: DamagedSetting) -> plt.Figure:
     for ax, ablate in zip(axes.flat, conditions, strict=True):
         _panel(ax, setting, ablate)
         if len(conditions) > 1:
-            ax.set_title(labels.condition_label(ablate, labels.legs_of(meta)), fontsize="medium")
+            ax.set_title(labels.condition_of(meta, ablate), fontsize="medium")
     fig.suptitle(damaged_settings.heading(meta), fontsize="medium")
     fig.legend(
         handles=_legend_handles(meta["strategies"]),

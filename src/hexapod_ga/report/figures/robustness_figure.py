@@ -49,7 +49,7 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
         _panel(
             ax,
             fractions[fractions["ablate"] == ablate],
-            labels.condition_label(ablate, labels.legs_of(meta)),
+            labels.condition_of(meta, ablate),
             order,
             strategies,
             palette,

@@ -127,7 +127,7 @@ def to_markdown(
         for _, row in table.iterrows():
             ratios = ", ".join(f"{r:.2f}" for r in row["ratios"])
             lines.append(
-                f"| {labels.condition_label(row['ablate'], labels.legs_of(meta))} | "
+                f"| {labels.condition_of(meta, row['ablate'])} | "
                 f"{row['opponent']} | {ratios} | {row['slope']:+.3f} | "
                 f"{labels.p_value_text(row['p_holm'])} | {row['verdict']} |"
             )

@@ -150,7 +150,7 @@ def _table(runs: pd.DataFrame, tests: pd.DataFrame, meta: dict) -> list[str]:
     lines = [_row(header), _row(["---"] * len(header))]
     for ablate in meta["conditions"]:
         for measure in MEASURES:
-            cells = [labels.condition_label(ablate, labels.legs_of(meta)), measure.text]
+            cells = [labels.condition_of(meta, ablate), measure.text]
             for strategy in strategies:
                 one = runs[(runs["strategy"] == strategy) & (runs["ablate"] == ablate)]
                 cells.append(_summary_text(one, measure))

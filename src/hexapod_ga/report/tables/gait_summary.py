@@ -179,7 +179,7 @@ def _tabular(
             name = labels.setting_label(dict(zip(labels.SETTING_AXES, setting, strict=True)), axes)
             body.append(rf"\multicolumn{{{len(head2)}}}{{l}}{{\textbf{{{name}}}}} \\")
         for ablate in labels.ordered(of_setting["ablate"], labels.CONDITIONS):
-            cells = [labels.condition_label(ablate, setting[2])]
+            cells = [labels.condition_label(ablate, setting[2], setting[3])]  # legs, damage
             for strategy in strategies:
                 chosen = (of_setting["ablate"] == ablate) & (of_setting["strategy"] == strategy)
                 match = of_setting[chosen]

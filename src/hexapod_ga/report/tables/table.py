@@ -117,8 +117,11 @@ def to_latex(parts: Sequence[tuple[pd.DataFrame, dict]]) -> str:
         add_comparison_columns(head1, head2, rules, first=2 + 2 * len(strategies))
 
     axes = labels.varying_axes(metas)
-    # each row names its legs by its setting's robot
-    parts = [(table.assign(legs=labels.legs_of(meta)), meta) for table, meta in parts]
+    # each row names its condition by its setting's robot and damage
+    parts = [
+        (table.assign(legs=labels.legs_of(meta), damage=labels.damage_of(meta)), meta)
+        for table, meta in parts
+    ]
     body = output.block_rows(
         parts,
         heading=lambda meta: _setting_heading(meta, axes),
@@ -143,7 +146,7 @@ def _row_cells(row: pd.Series, strategies: Sequence[str], compare: bool) -> list
     """One condition's cells: its label, then per strategy fitness and g90, then the test."""
     means = {s: output.fixed(row.get(f"{s}_mean", np.nan)) for s in strategies}
     best = output.largest(means.values())
-    cells = [labels.condition_label(row["ablate"], row["legs"])]
+    cells = [labels.condition_label(row["ablate"], row["legs"], row["damage"])]
     for s in strategies:
         sd = row.get(f"{s}_sd", np.nan)
         cells.append(_mean_sd(means[s], sd, bold=means[s] is not None and means[s] == best))
