@@ -48,6 +48,13 @@ conditions: ["none", "0", "1", "2", "3", "4", "5"]
 # recovery figures). A condition that disables the failing leg is left out of that damage's runs.
 damage: none
 
+# Where the recovery table (reports/recovery.tex, with a damage) finds its baselines when the
+# sweep's own runs have none: a summary folder of runs with the damaged leg disabled from the
+# start, e.g. `--config recovery_baseline=docs/results/window/data/summary/pybullet/walking/window`
+# (the window study's runs with leg 1 disabled). "" (none): a sweep's own undamaged runs of that
+# condition, where it has them.
+recovery_baseline: ""
+
 # Whether every run's best gait is tested after its evolution (hexapod_ga.robustness: a 1 ms
 # physics step, the other engine, each leg failed, other ground friction) and reported
 # (reports/robustness.tex, the robustness figures). It adds about a tenth to the demo's wall time

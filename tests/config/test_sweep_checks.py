@@ -87,7 +87,10 @@ def test_settings_go_engine_by_engine_then_fitness_then_legs():
 
 STRATEGIES = ", ".join(strategy_names())
 SCALES = ", ".join(choices.SCALES)
-KEYS = "engine, fitness, legs, scale, strategies, conditions, robustness, seeds, pieces, damage"
+KEYS = (
+    "engine, fitness, legs, scale, strategies, conditions, robustness, seeds, pieces, damage, "
+    "recovery_baseline"
+)
 SEEDS_ALLOWED = (
     "a list of distinct seeds >= 0, such as seeds=[0,1] (or, in conf/sweep.yaml, a count for "
     "each scale)"
@@ -261,3 +264,19 @@ def test_a_damage_off_a_generation_boundary_of_a_swept_run_is_refused_naming_the
     with pytest.raises(UsageError) as refused:
         check_damages(planned)
     assert str(refused.value) == line
+
+
+def test_a_recovery_baseline_is_a_summary_folder_or_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert sweep().recovery_baseline == ""
+    folder = tmp_path / "baseline"
+    folder.mkdir()
+    for name in ("curves.parquet", "finals.parquet"):
+        (folder / name).write_bytes(b"")
+    assert refusal(recovery_baseline="baseline/") == (
+        "recovery_baseline=baseline/ is not allowed: a summary folder holding curves.parquet, "
+        "finals.parquet, meta.json, such as "
+        "recovery_baseline=docs/results/window/data/summary/pybullet/walking/window"
+    )
+    (folder / "meta.json").write_text("{}")
+    assert sweep(recovery_baseline="baseline/").recovery_baseline == "baseline"

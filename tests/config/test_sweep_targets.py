@@ -165,3 +165,16 @@ def test_the_robustness_code_is_the_tests_the_lower_stages_and_the_urdf_not_the_
     assert "src/hexapod_ga/sim/pybullet_sim.py" in sources
     assert not any("/sweep/" in path or "/report/" in path for path in sources)
     assert len(manifest.source_hash(robot.REPO_ROOT, sources)) == 64
+
+
+def test_the_recovery_table_reads_the_baseline_folder_only_where_the_sweep_names_one():
+    none = plan(damages=("none", "1@600"))
+    assert none.recovery_baseline_files() == [] and none.recovery_baseline_argument() == ""
+    folder = "docs/results/window/data/summary/pybullet/walking/window"
+    given = plan(damages=("none", "1@600"), recovery_baseline=folder)
+    assert given.recovery_baseline_argument() == f" --baseline {folder}"
+    assert given.recovery_baseline_files() == [
+        f"{folder}/curves.parquet",
+        f"{folder}/finals.parquet",
+        f"{folder}/meta.json",
+    ]

@@ -104,9 +104,23 @@ def test_the_report_sets_each_damaged_setting_beside_its_twin(sweep):
     for table in ("results.tex", "gaits.tex"):  # a block each, headed by the damage
         text = (sweep / "reports" / table).read_text()
         assert label in text and "no damage" in text, table
+        assert "all legs working to evaluation 300" in text, table  # the damaged block's row
     assert "recovers faster" in (sweep / "reports/findings.md").read_text() or (
         "too few seeds" in (sweep / "reports/findings.md").read_text()
     )
+
+
+def test_a_recovery_baseline_folder_is_passed_to_the_recovery_table_and_redraws_it(sweep):
+    """``recovery_baseline`` names a summary folder of runs with the leg disabled from the start
+    (the sweep has none): the recovery table is planned again, reading it with --baseline."""
+    out = run_snakemake(
+        "-n", "-p", "--config", *CONFIG, "seeds=[0,1]", f"recovery_baseline={TWIN}", "--",
+        "reports/figures", cwd=sweep, timeout=600,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr[-3000:]
+    planned = [line for line in out.stdout.splitlines() if "recovery_table --curves" in line]
+    assert len(planned) == 1 and f" --baseline {TWIN} --out reports/recovery.tex" in planned[0]
+    assert "rule evolve" not in out.stdout  # no run is made again for it
 
 
 def test_the_recovery_outputs_read_the_runs_own_numbers(sweep):

@@ -92,18 +92,22 @@ rule recovery_table:
     """reports/recovery.tex (a sweep with a damage only): per damaged setting and strategy, the
     fitness before the damage, at it, 300, 600 and 900 evaluations after, the evaluations to
     regain 90 %, beside the undamaged twins and the runs with the leg disabled from the start
-    (docs/damage.md)."""
+    (the sweep's, or those of the summary folder recovery_baseline; docs/damage.md)."""
     input:
         unpack(TARGETS.summaries),
+        baseline=TARGETS.recovery_baseline_files,
     output:
         report(RECOVERY_TABLE, caption="../report/recovery.rst", category="Results"),
+    params:
+        baseline=TARGETS.recovery_baseline_argument,
     log:
         f"{LOGS}/recovery_table.log",
     conda:
         "../envs/hexapod_ga.yaml"
     shell:
         "python -m hexapod_ga.report.tables.recovery_table --curves {input.curves}"
-        " --finals {input.finals} --meta {input.meta} --out {output} > {log} 2>&1"
+        " --finals {input.finals} --meta {input.meta}{params.baseline} --out {output}"
+        " > {log} 2>&1"
 
 
 rule findings:

@@ -108,5 +108,12 @@ properties:
     minItems: 1
     uniqueItems: true
     default: [none]
+  recovery_baseline:
+    description: >
+      a summary folder (curves.parquet, finals.parquet, meta.json) of runs with the damaged leg
+      disabled from the start: the recovery table's baselines where the sweep's runs have none;
+      "" for none
+    type: string
+    default: ""
 required: [engine, fitness, legs, scale, strategies, conditions, robustness, seeds]
 additionalProperties: false

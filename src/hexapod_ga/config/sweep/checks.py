@@ -4,22 +4,23 @@ Every mistake raises one ``usage.UsageError`` naming the key, the value and what
 workflow prints it as ``snakemake: error: ...`` and exits 2 before it plans a job. The checks
 run in this order, so that a config's first mistake is the one said:
 
-==================  =========================================================================
-key                 allowed
-==================  =========================================================================
-``robustness``      true or false (``--config robustness=false`` comes as a string)
-``seeds``           conf/sweep.yaml's count per scale, or a piece's distinct seeds >= 0
-``pieces``          folders, each holding a piece's summaries (``data/summary/...``)
-``engine``          a name of ``choices.ENGINES``, or a list of distinct ones
-``fitness``         a name of ``choices.FITNESSES``, or a list of distinct ones
-``legs``            a count of ``choices.LEG_COUNTS``, or a list of distinct ones
-``damage``          ``none`` or ``LEG@EVALUATION[:MODE]`` (``hexapod_ga.config.damage``), or
-                    a list of distinct ones, each leg one of some configured Mantis
-(every key)         the sweep's schema (``workflow/schemas/sweep.schema.yaml``)
-``strategies``      the strategies' registry's names (the caller passes them)
-``conditions``      ``choices.CONDITIONS``, each a leg of some configured Mantis
-``scale``           ``choices.SCALES`` (a file of ``conf/scale/``), with a count of seeds
-==================  =========================================================================
+======================  =========================================================================
+key                     allowed
+======================  =========================================================================
+``robustness``          true or false (``--config robustness=false`` comes as a string)
+``seeds``               conf/sweep.yaml's count per scale, or a piece's distinct seeds >= 0
+``pieces``              folders, each holding a piece's summaries (``data/summary/...``)
+``engine``              a name of ``choices.ENGINES``, or a list of distinct ones
+``fitness``             a name of ``choices.FITNESSES``, or a list of distinct ones
+``legs``                a count of ``choices.LEG_COUNTS``, or a list of distinct ones
+``damage``              ``none`` or ``LEG@EVALUATION[:MODE]`` (``hexapod_ga.config.damage``), or
+                        a list of distinct ones, each leg one of some configured Mantis
+``recovery_baseline``   "", or a summary folder of curves, finals and meta (``BASELINE_FILES``)
+(every key)             the sweep's schema (``workflow/schemas/sweep.schema.yaml``)
+``strategies``          the strategies' registry's names (the caller passes them)
+``conditions``          ``choices.CONDITIONS``, each a leg of some configured Mantis
+``scale``               ``choices.SCALES`` (a file of ``conf/scale/``), with a count of seeds
+======================  =========================================================================
 
 Snakemake passes ``--config`` values as YAML: numbers, or strings where a list is quoted.
 """
@@ -68,6 +69,8 @@ class Sweep:
         damages: the legs that fail mid-run, as text (``"none"``, ``"1@600"``): "none" first.
             A damage is a setting of its own (its runs' summaries, figures and tables apart
             from the undamaged runs', which are its twins).
+        recovery_baseline: a summary folder of runs with the damaged leg disabled from the
+            start, the recovery table's baselines where the sweep's own runs have none; or "".
     """
 
     engines: tuple[str, ...]
@@ -80,6 +83,7 @@ class Sweep:
     seeds: tuple[int, ...] | Mapping[str, int]
     pieces: tuple[str, ...] = ()
     damages: tuple[str, ...] = (damages.NONE,)
+    recovery_baseline: str = ""
 
     def seeds_of(self, scale: str) -> list[int]:
         """The seeds of a scale's runs: a piece's, or 0 .. n-1 for the scale."""
@@ -173,6 +177,7 @@ def read_sweep(config: Mapping[str, Any], schema: Path, strategies: Sequence[str
     checked["fitness"] = axis_list("fitness", config.get("fitness"), choices.FITNESSES)
     checked["legs"] = legs_list(config.get("legs", SIX_LEGS))
     checked["damage"] = damage_list(config.get("damage", damages.NONE))
+    checked["recovery_baseline"] = baseline_folder(config.get("recovery_baseline"))
     check_schema(checked, schema)
     names_in("strategies", checked["strategies"], strategies)
     names_in("conditions", checked["conditions"], choices.CONDITIONS)
@@ -199,6 +204,7 @@ def read_sweep(config: Mapping[str, Any], schema: Path, strategies: Sequence[str
         seeds=tuple(seeds) if isinstance(seeds, list) else dict(seeds),
         pieces=tuple(checked["pieces"]),
         damages=tuple(checked["damage"]),
+        recovery_baseline=checked["recovery_baseline"],
     )
 
 
@@ -315,6 +321,26 @@ def piece_folders(value: Any) -> list[str]:
                 "pieces=[docs/results/window/pieces/seeds-0]",
             )
     return [str(folder).rstrip("/") for folder in folders]
+
+
+# What a summary folder holds that the recovery table reads of its baselines
+BASELINE_FILES = ("curves.parquet", "finals.parquet", "meta.json")
+
+
+def baseline_folder(value: Any) -> str:
+    """The ``recovery_baseline`` key: a summary folder (``data/summary/...``) of runs with the
+    damaged leg disabled from the start, or "" (none: the default)."""
+    if value in (None, ""):
+        return ""
+    folder = str(value).rstrip("/")
+    if not all(os.path.isfile(os.path.join(folder, name)) for name in BASELINE_FILES):
+        raise UsageError(
+            "recovery_baseline",
+            value,
+            f"a summary folder holding {', '.join(BASELINE_FILES)}, such as "
+            "recovery_baseline=docs/results/window/data/summary/pybullet/walking/window",
+        )
+    return folder
 
 
 def names_in(key: str, given: Any, allowed: Sequence[str]) -> None:

@@ -21,7 +21,7 @@ from typing import Any
 
 from hexapod_ga.config import damage as damages
 from hexapod_ga.config.settings import SIX_LEGS
-from hexapod_ga.config.sweep.checks import Sweep, legs_of_folder
+from hexapod_ga.config.sweep.checks import BASELINE_FILES, Sweep, legs_of_folder
 
 SETTING = "{engine}/{fitness}/{scale}{legs}{damage}"
 SUMMARY_DIR = f"data/summary/{SETTING}"
@@ -211,6 +211,18 @@ class Targets:
         return (
             f" && python -m hexapod_ga.report.tables.robustness_summary {args} --figures {output}"
         )
+
+    def recovery_baseline_files(self, wildcards: Any = None) -> list[str]:
+        """Input of ``recovery_table``: the baseline summary's files (none without one), so that
+        the table is drawn again when they change."""
+        folder = self.sweep.recovery_baseline
+        return [f"{folder}/{name}" for name in BASELINE_FILES] if folder else []
+
+    def recovery_baseline_argument(self, wildcards: Any = None) -> str:
+        """``--baseline DIR`` for the recovery table (the sweep's ``recovery_baseline``), or
+        nothing."""
+        folder = self.sweep.recovery_baseline
+        return f" --baseline {folder}" if folder else ""
 
     def recovery_figures_command(self, wildcards: Any, input: Any, output: Any) -> str:
         """What ``figures`` runs after its own commands: the recovery figures of a sweep with a
