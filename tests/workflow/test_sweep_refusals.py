@@ -33,9 +33,15 @@ pytestmark = pytest.mark.pipeline
             "(data/summary/...), such as pieces=[docs/results/window/pieces/seeds-0]",
         ),
         (
+            ["recovery_baseline=nowhere"],
+            "recovery_baseline=nowhere is not allowed: a summary folder holding curves.parquet, "
+            "finals.parquet, meta.json, such as "
+            "recovery_baseline=docs/results/window/data/summary/pybullet/walking/window",
+        ),
+        (
             ["seed=3"],
             "seed=3 is not allowed: the sweep's keys are engine, fitness, legs, scale, strategies, "
-            "conditions, robustness, seeds, pieces, damage",
+            "conditions, robustness, seeds, pieces, damage, recovery_baseline",
         ),
         (
             ["conditions=[none,left]"],
@@ -47,7 +53,15 @@ pytestmark = pytest.mark.pipeline
             "boundary of coev inside the budget: a multiple of 300 from 300 to 1200",
         ),
     ],
-    ids=["engine", "seeds", "pieces", "unknown key", "conditions", "damage off a boundary"],
+    ids=[
+        "engine",
+        "seeds",
+        "pieces",
+        "recovery baseline",
+        "unknown key",
+        "conditions",
+        "damage off a boundary",
+    ],
 )
 def test_a_sweeps_mistake_is_one_line_and_exit_2(tmp_path, config, line):
     out = snakemake("-n", "--config", *config, cwd=tmp_path)
