@@ -66,6 +66,11 @@ RECORDING, GAIT_JSON = layout.RECORDING, layout.GAIT_JSON
 GAIT_PARQUET, CONTACTS = layout.GAIT_PARQUET, layout.CONTACTS
 
 
+def same_bits(a: float, b: float) -> bool:
+    """Two fitnesses are the same float, bit for bit (JSON round-trips floats exactly)."""
+    return np.float64(a).tobytes() == np.float64(b).tobytes()
+
+
 @dataclass(frozen=True)
 class Replay:
     """One replayed best gait.
@@ -91,7 +96,7 @@ class Replay:
     @property
     def matches(self) -> bool:
         """Replayed and logged fitness are the same float, bit for bit."""
-        return np.float64(self.fitness).tobytes() == np.float64(self.logged_fitness).tobytes()
+        return same_bits(self.fitness, self.logged_fitness)
 
     @property
     def disabled(self) -> int | None:

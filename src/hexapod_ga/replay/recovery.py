@@ -40,7 +40,7 @@ from hexapod_ga.config.settings import AblateMode, RunConfig, parse_ablate
 from hexapod_ga.config.usage import CommandParser, UsageError
 from hexapod_ga.evaluate.gait_evaluator import GaitEvaluator, evaluation_settings, validate_genome
 from hexapod_ga.replay import gait_measures
-from hexapod_ga.replay.best_gait import ending_note, opened
+from hexapod_ga.replay.best_gait import ending_note, opened, same_bits
 from hexapod_ga.replay.finished_run import (
     RunFolderError,
     check_outputs,
@@ -80,19 +80,28 @@ class RecoveryGait:
 
     @property
     def matches(self) -> bool:
-        return np.float64(self.fitness).tobytes() == np.float64(self.logged_fitness).tobytes()
+        return same_bits(self.fitness, self.logged_fitness)
 
 
 @dataclass(frozen=True)
 class Recovery:
-    """A damaged run's three gaits and where its leg failed."""
+    """A damaged run's three gaits; where its leg failed is its config's ``damage``."""
 
     config: RunConfig
-    leg: int
-    at: int
-    mode: str
     gaits: dict[str, RecoveryGait]
     generations: pd.DataFrame | None = None  # the run's, for the recordings' fitness curve
+
+    @property
+    def leg(self) -> int:
+        return int(self.config.damage.leg)
+
+    @property
+    def at(self) -> int:
+        return int(self.config.damage.at)
+
+    @property
+    def mode(self) -> str:
+        return AblateMode(self.config.damage.mode).value
 
 
 def recovery(run_dir: Path | str) -> Recovery:
@@ -125,8 +134,7 @@ def recovery(run_dir: Path | str) -> Recovery:
                     gaits[name] = RecoveryGait(
                         name, genome, damaged, float(logged), float(fitness), rollout
                     )
-    mode = AblateMode(cfg.damage.mode).value
-    return Recovery(cfg, int(cfg.damage.leg), int(cfg.damage.at), mode, gaits, generations)
+    return Recovery(cfg, gaits, generations)
 
 
 def leg_changes(before: np.ndarray, after: np.ndarray) -> np.ndarray:
