@@ -354,3 +354,30 @@ def test_recordings_made_in_parallel_use_streams_of_their_own(smoke_run, tmp_pat
 def settings_steps(run: Path) -> int:
     sim = atomic.read_json(run / layout.MANIFEST)["config"]["sim"]
     return int(round(sim["window"] / sim["control_step"]))
+
+
+def test_a_leg_that_is_out_stands_in_a_footfall_state_of_its_own(smoke_run, tmp_path):
+    """A disabled or failed leg's stance is ``disabled: stance`` / ``failed: stance``, the other
+    legs' ``stance``; each lane's configuration is the same whichever leg is out, so that a
+    recording of gaits with the leg working and failed (an evolution's) labels them all."""
+    result = best_gait.replay(smoke_run)
+    contacts = np.asarray(result.rollout.traces.foot_contact, dtype=bool)
+    intact = viewer_layout.RecordingInfo(title="intact", fitness=result.fitness)
+    out = viewer_layout.RecordingInfo(title="out", fitness=result.fitness, disabled=2, failed=4)
+    paths = [
+        recording.write_recording(tmp_path / f"{info.title}.rrd", result.rollout, info)
+        for info in (intact, out)
+    ]
+    entities = [load_entities(path) for path in paths]
+    for leg, word in ((0, ""), (2, "disabled"), (4, "failed")):
+        entity = "/" + recording.footfall_entity(leg)
+        states = [state[0] for state in entities[1][entity]["StateChange:state"]]
+        x = contacts[:, leg]
+        changes = np.flatnonzero(np.concatenate([[True], x[1:] != x[:-1]]))
+        stance = f"{word}: stance" if word else "stance"
+        assert states == [stance if on else "swing" for on in x[changes]], leg
+        assert states == recording.footfall_states(x[changes], word)
+        configs = [e["static:" + entity]["StateConfiguration:values"].iloc[-1] for e in entities]
+        assert configs[0] == configs[1]
+        assert set(states) <= set(configs[0])
+    assert contacts[:, 2].any() and contacts[:, 4].any()  # this gait's: each out leg touches down

@@ -26,13 +26,36 @@ def improved_lines(path) -> list[tuple[int, str]]:
     return sorted(lines, key=lambda line: line[0])
 
 
-def static_rows(path, entity: str, column: str) -> list:
-    """The values of a static component of ``entity``, every time it was logged, in order (the
-    viewer shows the last)."""
+def states_drawn(path, entity: str) -> dict[int, set[str]]:
+    """The states ``entity`` (a footfall lane) took in each gait drawn: evaluations -> states."""
+    states: dict[int, set[str]] = {}
+    for chunk in RrdReader(path).stream().to_chunks():
+        if chunk.entity_path != entity or chunk.is_static:
+            continue
+        columns = chunk.to_record_batch().to_pydict()
+        for step, state in zip(columns["evaluations"], columns["StateChange:state"], strict=True):
+            states.setdefault(int(step), set()).update(state)
+    return states
+
+
+def lane_labels(path, entity: str) -> dict[str, str]:
+    """What the viewer labels each state of a state timeline lane: the last static
+    ``StateConfiguration`` logged to ``entity`` (the one shown), value -> label, the raw value
+    where it gives no label."""
     rows = []
     for chunk in RrdReader(path).stream().to_chunks():
         if chunk.entity_path == entity and chunk.is_static:
             columns = chunk.to_record_batch().to_pydict()
-            if column in columns:
-                rows += zip(columns["rerun.controls.RowId"], columns[column], strict=True)
-    return [value for _, value in sorted(rows, key=lambda row: row[0])]
+            if "StateConfiguration:values" in columns:
+                labels = columns.get("StateConfiguration:labels") or [None] * len(
+                    columns["StateConfiguration:values"]
+                )
+                rows += zip(
+                    columns["rerun.controls.RowId"],
+                    columns["StateConfiguration:values"],
+                    labels,
+                    strict=True,
+                )
+    _, values, labels = max(rows, key=lambda row: row[0])
+    labels = list(labels or [])
+    return {value: labels[i] if i < len(labels) else value for i, value in enumerate(values)}

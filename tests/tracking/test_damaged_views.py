@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import rerun as rr
-from support.recordings import gait_steps, improved_lines, static_rows
+from support.recordings import gait_steps, improved_lines, lane_labels, states_drawn
 
 from hexapod_ga.evaluate.gait_evaluator import with_leg_failed
 from hexapod_ga.evolve import loop
@@ -27,13 +27,14 @@ AT = 600  # the twelfth generation boundary of decentralized, whose generation i
 RUN = ["strategy=decentralized", "scale=smoke", "sim.window=0.064", "seed=6", "progress=false"]
 DAMAGE = ["damage.leg=1", f"damage.at={AT}"]
 FAILED = "leg 1 (RM) failed (locked)"
-LABELS = "StateConfiguration:labels"
+FOOTFALL = "/footfall/leg1_RM"
+FAILED_STANCE = "failed: stance"
 
 
-def footfall_legends(path) -> list[str]:
-    """The failed leg's footfall legend of each gait drawn, in order: ``failed: stance`` where
-    it was simulated failed."""
-    return [labels[0] for labels in static_rows(path, "/footfall/leg1_RM", LABELS)]
+def failed_leg_stances(path) -> dict[int, set[str]]:
+    """The failed leg's stance states in each gait drawn (evaluations -> states): ``failed:
+    stance`` where it was simulated failed, ``stance`` where it worked."""
+    return {step: states - {"swing"} for step, states in states_drawn(path, FOOTFALL).items()}
 
 
 class WatchedInMemory(LiveView):
@@ -108,8 +109,12 @@ def test_the_recordings_gaits_are_drawn_as_simulated_with_their_logged_fitness(d
     for gait, fitness, _ in evolution_recording.simulated(cfg, gaits):
         assert fitness == gait.fitness, gait.shown_at  # bit for bit
     assert gait_steps(path) == {shown_at for shown_at, *_ in expected}
-    legend = ["failed: stance" if damaged else "stance" for *_, damaged in expected]
-    assert footfall_legends(path) == legend
+    stances = failed_leg_stances(path)
+    for shown_at, _, damaged in expected:  # working, the leg touches down; locked, it may not
+        allowed = {FAILED_STANCE} if damaged else {"stance"}
+        assert stances[shown_at] <= allowed and (damaged or stances[shown_at]), shown_at
+    shown = lane_labels(path, FOOTFALL)  # the viewer labels every gait with the last one's
+    assert {shown[state] for step in stances.values() for state in step} == {"stance"}
     lines = improved_lines(path)
     assert lines == [
         (shown_at, f"evaluation {AT}: {FAILED}: the best gait so far makes {fitness:.3f} m with it")
@@ -138,8 +143,13 @@ def test_the_live_view_simulates_with_the_leg_failed_only_after_the_damage(damag
     stream = folder.parent / "stream.rrd"
     stream.write_bytes(view.stream)
     assert gait_steps(stream) == shown
-    legend = ["failed: stance" if evaluations > AT else "stance" for evaluations, *_ in view.drawn]
-    assert footfall_legends(stream) == legend
+    stances = failed_leg_stances(stream)
+    for evaluations, *_ in view.drawn:
+        damaged = evaluations > AT
+        allowed = {FAILED_STANCE} if damaged else {"stance"}
+        assert stances[evaluations] <= allowed and (damaged or stances[evaluations]), evaluations
+    shown = lane_labels(stream, FOOTFALL)
+    assert {shown[state] for step in stances.values() for state in step} == {"stance"}
     assert not [name for name in view.files if name.endswith(".rrd")]  # nothing in the run folder
 
 

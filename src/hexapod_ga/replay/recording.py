@@ -25,8 +25,10 @@ entity                                 what
                                        ``LineStrips3D``) and where it started (``Points3D``)
 ``/joints/{LEG}/{joint}/commanded``    ``Scalars``, rad, per step; ``.../measured`` likewise
 ``/contacts/{LEG}``                    ``Scalars`` 0/1 per step: foot on the ground
-``/footfall/leg{i}_{LEG}``             ``StateChange`` stance/swing at each change (the viewer's
-                                       state timeline shows it as a footfall diagram)
+``/footfall/leg{i}_{LEG}``             ``StateChange`` at each change: ``stance``, ``swing``, or
+                                       for a leg out ``disabled: stance`` / ``failed: stance``
+                                       (:func:`footfall_states`; the viewer's state timeline
+                                       shows it as a footfall diagram)
 ``/body/tilt``, ``/body/tilt_limit``    ``Scalars``, deg per step: the body's up axis from the
                                        vertical, and the walking fitness's fall limit
 ``/ending``                            ``TextLog`` at the last simulated step: why the
@@ -59,6 +61,8 @@ from hexapod_ga.replay.gait_measures import SET_COLOURS, set_of_leg
 from hexapod_ga.replay.viewer_layout import (
     BAR_SHIFT,
     BODY_FRAME,
+    DISABLED,
+    FAILED,
     FITNESS_SERIES,
     SIM_TIME,
     RecordingInfo,
@@ -78,6 +82,19 @@ JOINT_COLOURS = ((204, 51, 17), (0, 119, 187), (0, 153, 136))  # coxa, femur, ti
 
 def _rgb(hex_colour: str) -> tuple[int, int, int]:
     return tuple(int(hex_colour[i : i + 2], 16) for i in (1, 3, 5))
+
+
+# The footfall lanes' states: a leg that is out stands in a state of its own, so that one static
+# configuration labels every gait of a recording, those with the leg working and those with it
+# failed (an evolution's recording draws both on one lane)
+STANCE, SWING = "stance", "swing"
+
+
+def footfall_states(contact: np.ndarray, out: str = "") -> list[str]:
+    """The footfall state of each of a leg's steps: ``swing`` off the ground; on it ``stance``,
+    or ``{out}: stance`` for a leg that is out (``out``: ``disabled``, ``failed`` or ``""``)."""
+    stance = f"{out}: {STANCE}" if out else STANCE
+    return np.where(np.asarray(contact, dtype=bool), stance, SWING).tolist()
 
 
 def footfall_entity(leg: int, mantis: robot.Mantis | None = None) -> str:
@@ -256,12 +273,11 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
             indexes=[times],
             columns=rr.Scalars.columns(scalars=contacts[:, leg].astype(float)),
         )
-        rec.log(
+        stances = [STANCE, *(f"{state}: {STANCE}" for state in (DISABLED, FAILED))]
+        rec.log(  # the same for every gait of the leg, whether it is out or not
             footfall_entity(leg, mantis),
             rr.StateConfiguration(
-                values=["stance", "swing"],
-                labels=[f"{out}: stance" if out else "stance", "swing"],
-                colors=[stance, SWING_COLOUR],
+                values=[*stances, SWING], colors=[stance] * len(stances) + [SWING_COLOUR]
             ),
             static=True,
         )
@@ -270,7 +286,7 @@ def _log_contacts(rec: rr.RecordingStream, traces: Traces, times, info: Recordin
         rec.send_columns(  # each state from the step it was first seen at, like the plots
             footfall_entity(leg, mantis),
             indexes=[rr.TimeColumn(SIM_TIME, duration=traces.time[changes])],
-            columns=rr.StateChange.columns(state=np.where(x[changes], "stance", "swing").tolist()),
+            columns=rr.StateChange.columns(state=footfall_states(x[changes], out)),
         )
 
 

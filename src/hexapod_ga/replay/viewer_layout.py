@@ -13,6 +13,7 @@ from hexapod_ga.runfolder import layout
 ROBOT = "mantis"  # the URDF loader's entity prefix: the URDF's robot name
 BODY_FRAME = "body"  # the URDF's root link
 SIM_TIME = "sim_time"
+DISABLED, FAILED = "disabled", "failed"  # what the legends say of a leg that is out
 # The run's fitness curve (generations.parquet): its column, name, colour and the colour's name.
 # The max and mean are also drawn as bars, max left of mean in each generation's pair.
 FITNESS_SERIES = (
@@ -49,8 +50,8 @@ class RecordingInfo:
     def leg_state(self, leg: int) -> str:
         """``"disabled"``, ``"failed"`` or ``""``: what the legends say of a leg that is out."""
         if leg == self.disabled:
-            return "disabled"
-        return "failed" if leg == self.failed else ""
+            return DISABLED
+        return FAILED if leg == self.failed else ""
 
 
 def run_title(cfg: RunConfig) -> str:
