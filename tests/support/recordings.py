@@ -26,6 +26,19 @@ def improved_lines(path) -> list[tuple[int, str]]:
     return sorted(lines, key=lambda line: line[0])
 
 
+def lane_times(path, entity: str) -> dict[int, list[float]]:
+    """The ``sim_time`` (s) of each state change of ``entity`` (a footfall lane), per gait
+    drawn: evaluations -> times."""
+    times: dict[int, list[float]] = {}
+    for chunk in RrdReader(path).stream().to_chunks():
+        if chunk.entity_path != entity or chunk.is_static:
+            continue
+        columns = chunk.to_record_batch().to_pydict()
+        for step, time in zip(columns["evaluations"], columns["sim_time"], strict=True):
+            times.setdefault(int(step), []).append(time.total_seconds())
+    return times
+
+
 def states_drawn(path, entity: str) -> dict[int, set[str]]:
     """The states ``entity`` (a footfall lane) took in each gait drawn: evaluations -> states."""
     states: dict[int, set[str]] = {}

@@ -4,6 +4,7 @@ run's ``evolution.rrd`` holds the same from its logs."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import subprocess
@@ -15,9 +16,11 @@ import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
 from support.commands import evolve
-from support.recordings import gait_steps
+from support.recordings import gait_steps, lane_times
 
+from hexapod_ga.config import robot
 from hexapod_ga.runfolder import layout
+from hexapod_ga.tracking import evolution_recording, evolution_view
 from hexapod_ga.tracking.evolution_recording import improvements
 
 pytestmark = [pytest.mark.slow, pytest.mark.sim]
@@ -126,3 +129,21 @@ def test_the_evolution_of_a_run_not_finished_is_refused_in_one_line(tmp_path):
         f"hexapod-ga runs: error: --evolution={tmp_path} is not allowed: a finished run's "
         "folder; it is empty\n"
     )
+
+
+def test_the_footfall_lanes_are_a_diagram_on_sim_time_and_say_so(runs):
+    """Each best gait's footfall states fall on the one evaluation that found it, and along
+    ``sim_time`` one gait after another: the view's name sends the reader to ``sim_time``."""
+    plain, _, _ = runs
+    recording = evolution_recording.write_evolution(plain)
+    spans = [
+        (min(times), max(times))
+        for _, times in sorted(lane_times(recording, "/footfall/leg0_RP").items())
+    ]
+    assert len(spans) == len(gait_steps(recording)) > 1
+    assert all(end < start for (_, end), (start, _) in itertools.pairwise(spans))  # in turn
+    layout = evolution_view.evolution_blueprint("t", robot.SIX_LEGS)
+    (lanes,) = [
+        view for view in layout.root_container.contents[0].contents if view.origin == "/footfall"
+    ]
+    assert "on timeline 'sim_time'" in str(lanes.name)

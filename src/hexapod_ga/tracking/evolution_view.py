@@ -72,6 +72,13 @@ class GenerationPoint:
     wall_time: float | None
 
 
+def footfall_lanes_name(legs: int) -> str:
+    """The footfall view's name. Its lanes are a footfall diagram only on ``sim_time``, where
+    the best gaits walk one after another; on ``evaluations`` all of a gait's states fall on
+    the evaluation that found it, so each lane holds only each gait's last state."""
+    return f"footfall of the best gaits ({legs} legs): on timeline '{SIM_TIME}'"
+
+
 def evolution_blueprint(title: str, legs: int = robot.SIX_LEGS) -> rrb.Blueprint:
     """The layout: the best gait so far in 3-D on the left; fitness, spread and cost right."""
     view_3d = rrb.Spatial3DView(
@@ -89,7 +96,7 @@ def evolution_blueprint(title: str, legs: int = robot.SIX_LEGS) -> rrb.Blueprint
         rrb.Horizontal(
             rrb.Vertical(
                 view_3d,
-                rrb.StateTimelineView(name=f"footfall ({legs} legs)", origin="/footfall"),
+                rrb.StateTimelineView(name=footfall_lanes_name(legs), origin="/footfall"),
                 row_shares=[3, 1],
             ),
             rrb.Vertical(
