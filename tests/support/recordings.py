@@ -26,29 +26,26 @@ def improved_lines(path) -> list[tuple[int, str]]:
     return sorted(lines, key=lambda line: line[0])
 
 
-def lane_times(path, entity: str) -> dict[int, list[float]]:
-    """The ``sim_time`` (s) of each state change of ``entity`` (a footfall lane), per gait
-    drawn: evaluations -> times."""
-    times: dict[int, list[float]] = {}
+def lane_changes(path, entity: str) -> dict[int, list[tuple[float, str]]]:
+    """The state changes of ``entity`` (a footfall lane) in each gait drawn: evaluations ->
+    (``sim_time`` in s, state) for each."""
+    changes: dict[int, list[tuple[float, str]]] = {}
     for chunk in RrdReader(path).stream().to_chunks():
         if chunk.entity_path != entity or chunk.is_static:
             continue
         columns = chunk.to_record_batch().to_pydict()
-        for step, time in zip(columns["evaluations"], columns["sim_time"], strict=True):
-            times.setdefault(int(step), []).append(time.total_seconds())
-    return times
+        steps, times = columns["evaluations"], columns["sim_time"]
+        for step, time, (state,) in zip(steps, times, columns["StateChange:state"], strict=True):
+            changes.setdefault(int(step), []).append((time.total_seconds(), state))
+    return changes
 
 
 def states_drawn(path, entity: str) -> dict[int, set[str]]:
     """The states ``entity`` (a footfall lane) took in each gait drawn: evaluations -> states."""
-    states: dict[int, set[str]] = {}
-    for chunk in RrdReader(path).stream().to_chunks():
-        if chunk.entity_path != entity or chunk.is_static:
-            continue
-        columns = chunk.to_record_batch().to_pydict()
-        for step, state in zip(columns["evaluations"], columns["StateChange:state"], strict=True):
-            states.setdefault(int(step), set()).update(state)
-    return states
+    return {
+        step: {state for _, state in changes}
+        for step, changes in lane_changes(path, entity).items()
+    }
 
 
 def lane_labels(path, entity: str) -> dict[str, str]:

@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 from rerun.chunk import RrdReader
 from support.commands import evolve
-from support.recordings import gait_steps, lane_times
+from support.recordings import gait_steps, lane_changes
 
 from hexapod_ga.config import robot
 from hexapod_ga.runfolder import layout
@@ -138,7 +138,8 @@ def test_the_footfall_lanes_are_a_diagram_on_sim_time_and_say_so(runs):
     recording = evolution_recording.write_evolution(plain)
     spans = [
         (min(times), max(times))
-        for _, times in sorted(lane_times(recording, "/footfall/leg0_RP").items())
+        for _, changes in sorted(lane_changes(recording, "/footfall/leg0_RP").items())
+        for times in [[time for time, _ in changes]]
     ]
     assert len(spans) == len(gait_steps(recording)) > 1
     assert all(end < start for (_, end), (start, _) in itertools.pairwise(spans))  # in turn
