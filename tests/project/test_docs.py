@@ -46,6 +46,7 @@ OUTPUT_FILE_NAMES = {
     "multirun.yaml",
     ".lock",
     "checkpoint.npz",
+    "checkpoint.pkl",  # an older version's checkpoint, never read (docs/guarantees.md)
     "evaluations.journal",
     "gait.json",
     "gait.parquet",

@@ -103,6 +103,22 @@ def test_a_cut_journal_and_a_pickle_checkpoint_are_unreadable_naming_the_file(tm
     assert read_run_folder(old, LockTable()).status == f"unreadable: {layout.OLD_CHECKPOINT}"
 
 
+def test_a_run_of_an_older_version_is_running_while_its_process_holds_it(tmp_path):
+    """An older version's run, still going, keeps a pickle checkpoint: never read, the run is
+    shown running (its progress not known); once its process is gone, unreadable."""
+    made = make_folders(tmp_path, {"stopped": 1})
+    (old,) = made["stopped"]
+    (old / layout.CHECKPOINT).rename(old / layout.OLD_CHECKPOINT)
+    with LockHolder([old]) as holder:
+        entry = read_run_folder(old, LockTable())
+    assert entry.state is State.running and entry.evaluations is None
+    assert (
+        entry.status
+        == f"running (pid {holder.pid}; its checkpoint.pkl of an older version not read)"
+    )
+    assert read_run_folder(old, LockTable()).status == f"unreadable: {layout.OLD_CHECKPOINT}"
+
+
 def test_whether_a_run_is_running_is_unknown_where_the_kernel_cannot_say(folders, tmp_path):
     _, made = folders
     nowhere = LockTable(proc_locks=tmp_path / "no-such-table")

@@ -10,7 +10,9 @@ is never taken: whether a process runs it is the kernel's answer
 state            when
 ===============  ===========================================================================
 ``finished``     the manifest says complete and the run's outputs are there
-``running``      a process holds the folder's lock (its pid, where the kernel gives it)
+``running``      a process holds the folder's lock (its pid, where the kernel gives it); a
+                 run of an older version, whose pickle checkpoint is never read, without
+                 its progress
 ``stopped``      a run that ended before its budget, resumable: at its last checkpoint, k of
                  n evaluations (0 if it stopped before its first)
 ``unreadable``   a file that is cut short or not what hexapod_ga wrote: the file is named
@@ -22,8 +24,6 @@ state            when
 
 from __future__ import annotations
 
-import functools
-import json
 import math
 import os
 import re
@@ -43,8 +43,8 @@ from hexapod_ga.runfolder import layout
 from hexapod_ga.runfolder.atomic import UnreadableRunFile, read_json
 from hexapod_ga.runfolder.checkpoint import read_checkpoint, refuse_old_checkpoint
 from hexapod_ga.runfolder.journal import journal_dtype
-from hexapod_ga.runfolder.occupancy import result_config
 from hexapod_ga.tracking.lock_view import Holder, LockTable
+from hexapod_ga.tracking.run_size import generation_size, run_total
 
 # what marks a folder as a run folder, and the layout's last folder (seed-N)
 RUN_MARKS = (layout.MANIFEST, layout.CHECKPOINT, layout.OLD_CHECKPOINT, layout.JOURNAL, layout.LOCK)
@@ -269,11 +269,25 @@ def check_parquet_tail(path: Path) -> None:
         raise UnreadableRunFile(path, "not a whole Parquet table: cut short or overwritten")
 
 
+# A running run of an older version, whose checkpoint (a pickle) is never read
+OLD_CHECKPOINT_NOTE = f"its {layout.OLD_CHECKPOINT} of an older version not read"
+
+
+def _holder_text(holder: Holder) -> str:
+    return "" if holder.pid is None else f"pid {holder.pid}"
+
+
 def _unfinished(entry, folder, names, manifest, holder: Holder) -> None:
     """A run not finished: running, stopped at its last checkpoint, or unknown. Its progress
     and clocks are its checkpoint's, read as data (``read_checkpoint`` without an allow-list
-    decodes no object); none yet: 0 evaluations."""
+    decodes no object); none yet: 0 evaluations. A checkpoint of a version before this one's
+    format (``checkpoint.pkl``, a pickle) is never read: the run is running if its process
+    holds it (an older version's, its progress not known here), else unreadable."""
     if layout.OLD_CHECKPOINT in names:
+        if holder.held:
+            entry.state = State.running
+            entry.detail = "; ".join(filter(None, (_holder_text(holder), OLD_CHECKPOINT_NOTE)))
+            return
         refuse_old_checkpoint(folder)
     config = (manifest or {}).get("config")
     if layout.CHECKPOINT in names:
@@ -291,7 +305,7 @@ def _unfinished(entry, folder, names, manifest, holder: Holder) -> None:
     if per_generation:
         entry.total = run_total(config, per_generation)
     if holder.held:
-        entry.state, entry.detail = State.running, "" if holder.pid is None else f"pid {holder.pid}"
+        entry.state, entry.detail = State.running, _holder_text(holder)
     elif holder.held is None:
         entry.state, entry.detail = State.unknown, holder.reason
     else:
@@ -322,36 +336,6 @@ def checkpoint_rows(folder: Path) -> list[dict[str, Any]]:
     if not path.is_file():
         return []
     return list(read_checkpoint(path).run.get("generation_rows", []))
-
-
-def run_total(config: dict[str, Any], per_generation: int) -> int | None:
-    """The evaluations a run of ``config`` makes: whole generations of its budget."""
-    if config.get("budget") is None:
-        return None
-    return int(config["budget"]) // per_generation * per_generation
-
-
-def generation_size(config: dict[str, Any]) -> int | None:
-    """Evaluations per generation of the run's strategy (the run loop's own rule); None for a
-    config that does not name a strategy the package has."""
-    shaping = {
-        key: config.get(key) for key in ("strategy", "ga", "ablate", "robot", "scale", "budget")
-    }
-    try:
-        return _generation_size(json.dumps(shaping, sort_keys=True))
-    except Exception:  # a config this code cannot rebuild: the total is not known
-        return None
-
-
-@functools.cache
-def _generation_size(shaping: str) -> int:
-    # imported here: the run loop brings the strategies and the evaluator (0.5 s), which a
-    # catalog of finished runs does not need
-    from hexapod_ga.evolve.compose import run_config_from_dict
-    from hexapod_ga.evolve.loop import evaluations_per_generation
-
-    config = {key: value for key, value in json.loads(shaping).items() if value is not None}
-    return evaluations_per_generation(run_config_from_dict(result_config(config)))
 
 
 def _setting(config: dict[str, Any], keys: tuple[str, ...]) -> Any:
