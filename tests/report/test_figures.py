@@ -88,6 +88,21 @@ def test_settings_drawn_together_share_one_provenance_and_each_names_its_own_fie
     assert labels.provenance_groups(LEG_METAS[1:2]) == [labels.provenance(LEG_METAS[1]).split(", ")]
 
 
+def test_a_tables_provenance_gives_the_shared_fields_once_and_each_settings_others():
+    assert labels.provenance_sentence(LEG_METAS) == (
+        "Engine pybullet, fitness walking, scale study, 5 seeds (0--4), window 4.16 s; "
+        "4 legs: budget 1,600 evaluations per run; 6 legs: budget 1,500 evaluations per run; "
+        "8 legs: budget 1,600 evaluations per run."
+    )  # the leg count names each block: not said again
+    same_budget = [{**meta, "budget": 1500} for meta in LEG_METAS]
+    assert labels.provenance_sentence(same_budget) == (
+        "Engine pybullet, fitness walking, scale study, 5 seeds (0--4), budget 1,500 "
+        "evaluations per run, window 4.16 s."
+    )
+    one = labels.provenance(LEG_METAS[0]).replace("-", "--")
+    assert labels.provenance_sentence(LEG_METAS[:1]) == f"{one[0].upper()}{one[1:]}."
+
+
 @pytest.mark.parametrize("width", [4.0, 6.0, 9.6])
 def test_a_footer_is_broken_between_fields_into_lines_the_figure_holds(width):
     fig = fitness_figures.plt.figure(figsize=(width, 4), layout="constrained")

@@ -152,13 +152,10 @@ def test_two_engines_table_shows_each_engines_numbers_in_its_own_block(
 def test_two_engines_table_caption_names_both_and_compiles(engines_tex, tmp_path):
     tex = engines_tex.read_text()
     caption = re.search(r"\\caption\{(.*)\}\n\\label", tex, re.S).group(1)
-    for words in (
-        "under PyBullet and MuJoCo",
-        "Engine pybullet, fitness paper, scale demo",
-        "Engine mujoco, fitness paper, scale demo",
-        "conditions of each engine",
-    ):
+    for words in ("under PyBullet and MuJoCo", "conditions of each engine"):
         assert words in caption, words
+    # what the engines share, once: the blocks' names say which engine each is
+    assert "Fitness paper, scale demo" in caption and caption.count("scale demo") == 1
     out = compile_latex(engines_tex, tmp_path)
     assert out.returncode == 0, out.stdout[-3000:]
     assert "Overfull \\hbox" not in out.stdout

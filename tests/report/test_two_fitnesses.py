@@ -105,4 +105,4 @@ def test_two_fitnesses_table_shows_each_fitnesss_numbers_in_its_own_block(fitnes
     assert blocks["paper fitness"] != blocks["walking fitness"]
     caption = re.search(r"\\caption\{(.*)\}\n\\label", text, re.S).group(1)
     assert "under paper fitness and walking fitness" in caption
-    assert "Engine pybullet, fitness walking, scale demo" in caption
+    assert "Engine pybullet, scale demo" in caption and caption.count("scale demo") == 1

@@ -205,19 +205,24 @@ def seeds_text(seeds: list[int]) -> str:
 def provenance_fields(meta: dict[str, Any], with_legs: bool = False) -> list[str]:
     """The fields of a summary's provenance: engine, fitness, scale, seeds, budget, window, and
     the leg count where it is not six (or ``with_legs``)."""
-    fields = [
-        f"engine {meta['engine']}",
-        f"fitness {meta['fitness']}",
-        f"scale {meta['scale']}",
-        seeds_text(meta["seeds"]),
-        f"budget {meta['budget']:,} evaluations per run",
-        f"window {meta['window']:g} s",
-    ]
+    return list(_provenance_parts(meta, with_legs).values())
+
+
+def _provenance_parts(meta: dict[str, Any], with_legs: bool) -> dict[str, str]:
+    """:func:`provenance_fields` by what each says (the setting axes' names among them)."""
+    parts = {
+        "engine": f"engine {meta['engine']}",
+        "fitness": f"fitness {meta['fitness']}",
+        "scale": f"scale {meta['scale']}",
+        "seeds": seeds_text(meta["seeds"]),
+        "budget": f"budget {meta['budget']:,} evaluations per run",
+        "window": f"window {meta['window']:g} s",
+    }
     if with_legs or legs_of(meta) != SIX_LEGS:
-        fields.append(legs_label(legs_of(meta)))
+        parts["legs"] = legs_label(legs_of(meta))
     if damage_of(meta) != damages.NONE:
-        fields.append(damage_label(damage_of(meta), legs_of(meta)))
-    return fields
+        parts["damage"] = damage_label(damage_of(meta), legs_of(meta))
+    return parts
 
 
 def provenance(meta: dict[str, Any]) -> str:
@@ -233,6 +238,22 @@ def provenance_groups(metas: Sequence[dict[str, Any]]) -> list[list[str]]:
     shared = [field for field in fields[0] if all(field in other for other in fields[1:])]
     own = [[field for field in setting if field not in shared] for setting in fields]
     return [shared, *(group for group in own if group)]
+
+
+def provenance_sentence(metas: Sequence[dict[str, Any]]) -> str:
+    """The tables' provenance, in LaTeX, one sentence: the fields the settings share, once;
+    then, for a setting with fields of its own besides the axes its block is named by (a leg
+    count's budget), ``{its name}: {those fields}``. For one setting, :func:`provenance`."""
+    axes = varying_axes(metas)
+    parts = [_provenance_parts(meta, "legs" in axes) for meta in metas]
+    shared = [field for field in parts[0].values() if all(field in p.values() for p in parts)]
+    text = ", ".join(shared)
+    for meta, setting in zip(metas, parts, strict=True):
+        own = [f for kind, f in setting.items() if f not in shared and kind not in axes]
+        if own:
+            text += f"; {setting_label(meta, axes)}: {', '.join(own)}"
+    text = text.replace("-", "--")
+    return f"{text[0].upper()}{text[1:]}."
 
 
 def untested_note(tables) -> str:

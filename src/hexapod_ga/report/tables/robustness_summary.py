@@ -173,17 +173,27 @@ def _caption(parts: Sequence[tuple[pd.DataFrame, dict]], compare: bool) -> str:
             "the "
             f"probability that a {COMPARED[0]} gait keeps more than a {COMPARED[1]} gait."
         )
+    metas = [meta for _, meta in parts]
+    if len(parts) == 1:
+        (table, meta), provenance = parts[0], labels.provenance_sentence(metas)
+        return f"{text} {provenance[:-1]}; {_runs_text(table, meta)}."
+    text += f" {labels.provenance_sentence(metas)}"
+    axes = labels.varying_axes(metas)
     for table, meta in parts:
-        n = ", ".join(
-            f"{s} {int(table[f'{s}_n'].max())}" for s in meta["strategies"] if f"{s}_n" in table
-        )
-        provenance = labels.provenance(meta).replace("-", "--")
-        text += (
-            f" {provenance[0].upper()}{provenance[1:]}; "
-            f"runs per strategy: {n}; {meta['runs_reproduced']} of {meta['runs_tested']} runs "
-            "reproduced their fitness under their own settings bit for bit."
-        )
+        label = labels.setting_label(meta, axes)
+        text += f" {label[0].upper()}{label[1:]}: {_runs_text(table, meta)}."
     return text
+
+
+def _runs_text(table: pd.DataFrame, meta: dict) -> str:
+    """How many runs of each strategy a setting's rows pool, and how many reproduced."""
+    n = ", ".join(
+        f"{s} {int(table[f'{s}_n'].max())}" for s in meta["strategies"] if f"{s}_n" in table
+    )
+    return (
+        f"runs per strategy: {n}; {meta['runs_reproduced']} of {meta['runs_tested']} runs "
+        "reproduced their fitness under their own settings bit for bit"
+    )
 
 
 def write_table(summaries: Sequence[Summary], out: Path) -> None:

@@ -199,10 +199,7 @@ def _caption(metas: Sequence[dict], n_conditions: int) -> str:
             f"Vargha--Delaney effect size, the probability that a {COMPARED[0]} run beats a "
             f"{COMPARED[1]} run."
         )
-    for meta in metas:
-        provenance = labels.provenance(meta).replace("-", "--")
-        text += f" {provenance[0].upper()}{provenance[1:]}."
-    return text
+    return f"{text} {labels.provenance_sentence(metas)}"
 
 
 def _conditions(n: int) -> str:
