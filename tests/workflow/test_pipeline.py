@@ -108,8 +108,11 @@ def check_figures_and_table(
         assert list(blocks) == [labels.fitness_label(f) for f in fitnesses]
     else:
         blocks = {labels.fitness_label(fitnesses[0]): table_rows(text)}
+    if len(fitnesses) > 1:  # what the settings share, once; each block names its fitness
+        assert f"Engine {engine}, scale smoke" in text and text.count("scale smoke") == 1
+    else:
+        assert f"Engine {engine}, fitness {fitnesses[0]}, scale smoke" in text
     for fitness in fitnesses:
-        assert f"Engine {engine}, fitness {fitness}, scale smoke" in text
         finals = pd.read_parquet(summary_dir(workdir, engine, fitness) / "finals.parquet")
         runs = len(strategies) * len(conditions) * 2
         assert len(finals) == runs and set(finals["engine"]) == {engine}
