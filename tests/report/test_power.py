@@ -55,15 +55,19 @@ def test_the_vectorised_brown_forsythe_is_scipys():
 
 
 def test_the_window_studys_planned_families_detect_the_ratios_docs_statistics_gives():
-    # docs/statistics.md's power table: the window study's spread, its 10 planned seeds
+    # docs/statistics.md's power table: the spread of the window study's first 30 runs (seeds
+    # 0-4, its first three pieces), with which its 10 seeds were planned before they ran
     import pandas as pd
 
     from hexapod_ga.report.statistics import plan
 
     repo = Path(__file__).resolve().parents[2]
-    finals = pd.read_parquet(
-        repo / "docs/results/window/data/summary/pybullet/walking/window/finals.parquet"
+    pieces = repo / "docs/results/window/pieces"
+    finals = pd.concat(
+        pd.read_parquet(pieces / name / "data/summary/pybullet/walking/window/finals.parquet")
+        for name in ("seeds-0", "seeds-1-2", "seeds-3-4")
     )
+    assert sorted(finals["seed"].unique()) == [0, 1, 2, 3, 4]
     sd = power.log_spread(finals["best_fitness_common"], finals["strategy"] + finals["ablate"])
     assert sd == pytest.approx(0.244, abs=5e-4)
     window = plan.study_of("window", (6,))
