@@ -261,3 +261,17 @@ def test_the_speed_is_the_fitness_over_the_time_it_was_scored_in(tmp_path):
         assert row.speed_mean == pytest.approx(speeds.mean(), rel=1e-12)
         assert row.speed_sd == pytest.approx(speeds.std(ddof=1), rel=1e-12)
         assert row.speed_n == len(runs)
+
+
+def test_the_gaits_table_does_not_depend_on_the_order_its_runs_are_read(tmp_path):
+    # 120 replayed best gaits (the window study's), read in two orders: a mean's last bits
+    # depend on the order of its sum, so the rows are put in the runs' canonical order first
+    from hexapod_ga.config import robot
+
+    folder = robot.REPO_ROOT / "docs/results/window/data/summary/pybullet/walking/window"
+    frame = pd.read_parquet(folder / "gait_runs.parquet")
+    shuffled = frame.iloc[np.random.default_rng(7).permutation(len(frame))]
+    report_gaits.write_table(frame, tmp_path / "a.tex", tmp_path / "a.parquet")
+    report_gaits.write_table(shuffled, tmp_path / "b.tex", tmp_path / "b.parquet")
+    assert (tmp_path / "a.parquet").read_bytes() == (tmp_path / "b.parquet").read_bytes()
+    assert (tmp_path / "a.tex").read_bytes() == (tmp_path / "b.tex").read_bytes()

@@ -110,11 +110,10 @@ def rows_of_setting(frame: pd.DataFrame, setting: tuple[str, ...]) -> pd.DataFra
     return frame[chosen]
 
 
-def write_summary(
-    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
-) -> None:
-    """The gaits summary of a scale: one row per run, and every run's contacts in one table,
-    the runs in the canonical order (``run_order.run_rank``), however they were read."""
+def in_run_order(frame: pd.DataFrame) -> pd.DataFrame:
+    """The gait rows in the canonical order (setting, then ``run_order.run_rank``), however
+    they were read: what is computed from them does not depend on the order of the pieces or
+    run folders they came from (a mean's last bits depend on the order of its sum)."""
 
     def rank(row: pd.Series) -> tuple:
         setting = (
@@ -128,7 +127,15 @@ def write_summary(
         )
 
     order = sorted(range(len(frame)), key=lambda i: rank(frame.iloc[i]))
-    frame = frame.iloc[order].reset_index(drop=True)
+    return frame.iloc[order].reset_index(drop=True)
+
+
+def write_summary(
+    frame: pd.DataFrame, contacts: dict[str, pd.DataFrame], gaits_path: Path, contacts_path: Path
+) -> None:
+    """The gaits summary of a scale: one row per run, and every run's contacts in one table,
+    the runs in the canonical order (``in_run_order``), however they were read."""
+    frame = in_run_order(frame)
     atomic.atomic_write_parquet(Path(gaits_path), frame)
     stems = [footfall_stem(row) for _, row in frame.iterrows()]
     long = pd.concat([contacts[stem].assign(run=stem) for stem in stems], ignore_index=True)

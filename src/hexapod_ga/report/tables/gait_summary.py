@@ -61,7 +61,12 @@ from hexapod_ga.replay import gait_measures
 from hexapod_ga.report import labels, output
 from hexapod_ga.report.figures.footfalls import FITNESS_NAME, write_footfall_figures
 from hexapod_ga.report.summaries import gait_runs
-from hexapod_ga.report.summaries.gait_runs import read_runs, read_summaries, write_summary
+from hexapod_ga.report.summaries.gait_runs import (
+    in_run_order,
+    read_runs,
+    read_summaries,
+    write_summary,
+)
 from hexapod_ga.runfolder import atomic, layout
 
 # What `hexapod_ga.replay.best_gait` writes in each run folder (names kept in hexapod_ga.runfolder)
@@ -303,7 +308,9 @@ def _caption(frame: pd.DataFrame, falls: Sequence[str] = ()) -> str:
 def write_table(
     frame: pd.DataFrame, tex: Path | str | None = None, parquet: Path | str | None = None
 ) -> pd.DataFrame:
-    """Write ``gaits.tex`` and/or ``gaits.parquet`` (atomic); return the table's frame."""
+    """Write ``gaits.tex`` and/or ``gaits.parquet`` (atomic); return the table's frame. The
+    runs are taken in the canonical order, so the numbers do not depend on the order read."""
+    frame = in_run_order(frame)
     table = summary(frame)
     if tex is not None:
         Path(tex).parent.mkdir(parents=True, exist_ok=True)
