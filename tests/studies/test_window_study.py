@@ -28,6 +28,7 @@ SETTING = Path("data/summary/pybullet/walking/window")
 SUMMARY = STUDY / SETTING
 REPORTS = STUDY / "reports"
 PIECES = sorted((STUDY / "pieces").iterdir())
+PLANNED_PIECES = 11
 
 
 def test_the_joined_summaries_are_the_pieces_joined(tmp_path):
@@ -96,13 +97,24 @@ def meta_of(piece: Path) -> dict:
 
 
 @pytest.mark.pipeline  # Snakemake dry runs
-def test_each_done_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_path):
+def test_each_pieces_command_plans_exactly_its_runs_with_its_settings(tmp_path):
     commands = [c for c in page_commands(PAGE) if c[-1] == "summaries"]
-    assert len(commands) == 3
+    assert len(commands) == len(PIECES) == PLANNED_PIECES
     for piece in PIECES:
-        seeds = ",".join(map(str, meta_of(piece)["seeds"]))
-        (command,) = [c for c in commands if f"seeds=[{seeds}]" in c]
-        assert_plans_exactly_its_runs(command, [meta_of(piece)], cwd=tmp_path)
+        meta = meta_of(piece)
+        wanted = {f"seeds=[{','.join(map(str, meta['seeds']))}]"}
+        wanted.add(f"conditions=[{','.join(meta['conditions'])}]")
+        (command,) = [c for c in commands if wanted <= set(c)]
+        assert_plans_exactly_its_runs(command, [meta], cwd=tmp_path)
+
+
+def test_the_study_is_the_plans_ten_seeds_four_conditions_and_three_strategies():
+    meta = json.loads((SUMMARY / "meta.json").read_text())
+    assert meta["seeds"] == list(range(10))
+    assert meta["conditions"] == ["none", "0", "1", "2"]
+    assert meta["strategies"] == ["decentralized", "coev", "centralized"]
+    cells = {(run["strategy"], run["ablate"], run["seed"]) for run in meta["runs"]}
+    assert len(meta["runs"]) == len(cells) == 10 * 4 * 3
 
 
 def test_the_page_names_the_commit_of_every_run_and_its_cost():
