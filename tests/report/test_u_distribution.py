@@ -74,3 +74,18 @@ def test_the_untied_distribution_has_the_extreme_splits_at_two_over_c_20_10():
     p = u_distribution.untied_two_sided_p(10, 10)
     assert p[0] == p[-1] == pytest.approx(2 / 184_756)  # 1.1e-5
     assert u_distribution.untied_u_probabilities(5, 5).sum() == pytest.approx(1.0)
+
+
+def test_the_reports_tests_are_the_exact_test_at_ten_against_ten_and_with_ties():
+    # every Mann-Whitney p the report prints comes from stats.mann_whitney_u: the exact test,
+    # where scipy's automatic method would approximate (both samples above 8) or ignore ties
+    from hexapod_ga.report.statistics import stats
+
+    a, b = np.arange(10) + 4.5, np.arange(10.0)  # untied, U = 85 of 100
+    exact = scipy_stats.mannwhitneyu(a, b, method="exact").pvalue
+    approximated = scipy_stats.mannwhitneyu(a, b, method="auto").pvalue
+    assert abs(exact - approximated) > 0.05 * exact  # the two differ here
+    assert stats.mann_whitney_u(a, b)[1] == exact
+    assert stats.location_tests([(a, b)]).p[0] == exact
+    tied_a, tied_b = np.floor(a), b  # five values tied across the samples
+    assert stats.mann_whitney_u(tied_a, tied_b) == u_distribution.tied_test(tied_a, tied_b)

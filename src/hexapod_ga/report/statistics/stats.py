@@ -4,7 +4,7 @@
 function                               what
 =====================================  ===========================================================
 :func:`mean_confidence_interval`       mean over seeds with a two-sided t-based confidence band
-:func:`mann_whitney_u`                 two-sided Mann-Whitney U test of two samples (scipy)
+:func:`mann_whitney_u`                 two-sided exact Mann-Whitney U test of two samples, ties too
 :func:`holm`                           Holm's step-down correction of a family of p-values
 :func:`vargha_delaney_a12`             Vargha-Delaney A12 effect size, P(a > b) + P(a = b) / 2
 :func:`brown_forsythe`                 Brown-Forsythe test of equal variances (Levene's, median)
@@ -36,6 +36,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from hexapod_ga.report.statistics import u_distribution
 
 ALPHA = 0.05
 # Brown-Forsythe's smallest sample (see the module's docstring).
@@ -92,7 +94,8 @@ def mean_confidence_interval(values: np.ndarray, confidence: float = 0.95) -> Co
 
 
 def mann_whitney_u(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
-    """Two-sided Mann-Whitney U test (scipy's exact test when small and untied).
+    """Two-sided exact Mann-Whitney U test (:func:`u_distribution.exact_test`: exact at every
+    sample size, ties included; never the normal approximation).
 
     Args:
         a, b: the two samples, shape ``(n_a,)`` and ``(n_b,)``; NaNs are dropped.
@@ -107,8 +110,7 @@ def mann_whitney_u(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
         return float("nan"), float("nan")
     if np.unique(np.concatenate([a, b])).size == 1:
         return a.size * b.size / 2.0, 1.0
-    result = _scipy_stats().mannwhitneyu(a, b, alternative="two-sided", method="auto")
-    return float(result.statistic), float(result.pvalue)
+    return u_distribution.exact_test(a, b)
 
 
 def holm(p_values: np.ndarray) -> np.ndarray:
