@@ -45,8 +45,9 @@ def incomplete_outputs(workdir: Path) -> set[str]:
     outputs = set()
     for name in names:
         try:
-            outputs.add(base64.b64decode(name, validate=True).decode())
-        except (binascii.Error, UnicodeDecodeError):  # a file of Snakemake's that is no marker
+            # Snakemake names a marker by the URL-safe base64 of the output's path
+            outputs.add(base64.urlsafe_b64decode(name.encode()).decode())
+        except (binascii.Error, UnicodeDecodeError, ValueError):  # no marker of an output
             continue
     return outputs
 
@@ -84,14 +85,14 @@ def _default_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
-    smoke_pipeline, tmp_path
-):
-    command = [str(SNAKEMAKE), "-s", str(SNAKEFILE), *COMMAND]
-    with open(tmp_path / "first.log", "w") as log:
+def interrupt(command: list[str], workdir: Path) -> bool:
+    """Start the pipeline in ``workdir`` and send it a Ctrl-C once two runs are complete and one
+    is half done while no run writes its outputs. Whether the Ctrl-C landed so: a loaded machine
+    can hold this process between its look and its signal while a run writes its outputs."""
+    with open(workdir / "first.log", "w") as log:
         first = subprocess.Popen(
             command,
-            cwd=tmp_path,
+            cwd=workdir,
             stdout=log,
             stderr=subprocess.STDOUT,
             start_new_session=True,
@@ -102,8 +103,8 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
         try:
             deadline = time.monotonic() + TIMEOUT
             while time.monotonic() < deadline and first.poll() is None:
-                complete, half_done = complete_and_half_done_runs(tmp_path)
-                if len(complete) >= 2 and half_done and not writing_outputs(tmp_path):
+                complete, half_done = complete_and_half_done_runs(workdir)
+                if len(complete) >= 2 and half_done and not writing_outputs(workdir):
                     break
                 time.sleep(0.05)
             assert first.poll() is None, "the pipeline ended before it could be interrupted"
@@ -113,6 +114,20 @@ def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_
             if first.poll() is None:  # the test failed: leave no pipeline running behind it
                 os.killpg(first.pid, signal.SIGKILL)
                 first.wait()
+    return not writing_outputs(workdir)
+
+
+def test_interrupted_pipeline_keeps_complete_runs_resumes_the_rest_and_ends_the_same(
+    smoke_pipeline, tmp_path
+):
+    command = [str(SNAKEMAKE), "-s", str(SNAKEFILE), *COMMAND]
+    for _ in range(3):  # a Ctrl-C that landed while a run wrote its outputs is not the case here
+        if interrupt(command, tmp_path):
+            break
+        for leftover in tmp_path.iterdir():
+            shutil.rmtree(leftover) if leftover.is_dir() else leftover.unlink()
+    else:
+        pytest.fail("each of 3 Ctrl-Cs landed while a run wrote its outputs")
     complete, half_done = complete_and_half_done_runs(tmp_path)
     assert len(complete) >= 2 and half_done
     before = {
