@@ -7,8 +7,10 @@ writes, for every test, the CPU time of its own process and of the processes it 
 the wall time. A module or session fixture's cost lands on the first test that asks for it.
 Jobs that SLURM runs are not the test's children and are not counted.
 
-Prints markdown tables: CPU s by module, the costliest tests, and each worker's CPU and wall
-time (the longest worker is the suite's wall time); exits with pytest's exit code.
+Prints markdown tables: CPU s by module, the costliest tests, each worker's CPU and wall time,
+when it finished and its last test (the last to finish is the suite's wall time), and how many
+workers were running a test in each tenth of the suite's time (a tail where fewer than the cores
+are busy is time a different order of the tests could save); exits with pytest's exit code.
 
 Run: ``python benchmarks/suite_cost.py [--workers 3] [--top 25] [-- PYTEST_ARGS ...]``, from the
 repository with ``.venv`` set up (``make setup``), e.g. ``-- -m "not slow"``.
@@ -40,16 +42,19 @@ def _cpu_seconds() -> float:
 # -- the plugin: loaded in every pytest worker --------------------------------------------------
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_protocol(item, nextitem):
-    cpu, wall = _cpu_seconds(), time.monotonic()
+    cpu, start = _cpu_seconds(), time.monotonic()
     yield
     folder = os.environ.get(RECORDS)
     if folder is None:
         return
+    end = time.monotonic()  # one clock for every process of the machine
     record = {
         "test": item.nodeid,
         "worker": os.environ.get("PYTEST_XDIST_WORKER", "main"),
         "cpu": _cpu_seconds() - cpu,
-        "wall": time.monotonic() - wall,
+        "wall": end - start,
+        "start": start,
+        "end": end,
     }
     with open(Path(folder) / f"{record['worker']}.jsonl", "a") as out:
         out.write(json.dumps(record) + "\n")
@@ -78,10 +83,36 @@ def tables(records: list[dict], top: int) -> str:
     lines += ["", f"| the {top} costliest tests | CPU s | wall s |", "|---|---|---|"]
     for r in sorted(records, key=lambda r: -r["cpu"])[:top]:
         lines.append(f"| {r['test']} | {r['cpu']:.1f} | {r['wall']:.1f} |")
-    lines += ["", "| worker | tests | CPU s | wall s |", "|---|---|---|---|"]
+    first = min(r["start"] for r in records)
+    ends = {name: max(r["end"] for r in records if r["worker"] == name) - first for name in workers}
+    lines += ["", "| worker | tests | CPU s | wall s | done at (s) | its last test |"]
+    lines.append("|---|---|---|---|---|---|")
     for name, (cpu, wall, count) in sorted(workers.items()):
-        lines.append(f"| {name} | {count} | {cpu:.0f} | {wall:.0f} |")
+        last = max((r for r in records if r["worker"] == name), key=lambda r: r["end"])
+        lines.append(
+            f"| {name} | {count} | {cpu:.0f} | {wall:.0f} | {ends[name]:.0f} | {last['test']} |"
+        )
+    lines += ["", busy_workers(records, first, max(ends.values()))]
     return "\n".join(lines)
+
+
+def busy_workers(records: list[dict], first: float, span: float, slices: int = 10) -> str:
+    """How many workers were running a test, on average, in each tenth of the suite's wall time:
+    fewer than the cores at the end is a tail that a different order of the tests would fill."""
+    width = span / slices
+    cells = []
+    for k in range(slices):
+        low, high = first + k * width, first + (k + 1) * width
+        busy = sum(max(0.0, min(r["end"], high) - max(r["start"], low)) for r in records)
+        cells.append(f"{busy / width:.1f}")
+    head = " | ".join(f"{k * 10}–{(k + 1) * 10} %" for k in range(slices))
+    return "\n".join(
+        [
+            f"| workers busy, by tenth of {span:.0f} s | {head} |",
+            "|---" * (slices + 1) + "|",
+            f"| mean | {' | '.join(cells)} |",
+        ]
+    )
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -88,3 +88,23 @@ def test_the_sweep_cost_sums_each_strategys_runs_from_their_own_clocks(tmp_path)
     for strategy in ("decentralized", "coev"):
         assert rows[strategy][:5] == ["pybullet", "paper", "smoke", "6", "none"]
         assert rows[strategy][6] == "2"
+
+
+def test_the_suite_cost_names_when_each_worker_finished_and_how_many_were_busy():
+    sys.path.insert(0, str(BENCHMARKS))
+    try:
+        import suite_cost
+    finally:
+        sys.path.remove(str(BENCHMARKS))
+    # gw0 runs 0-60 s and 60-100 s; gw1 runs 0-50 s: the last 50 s one worker runs alone
+    spans = [("a.py::x", "gw0", 50.0, 0.0, 60.0), ("b.py::y", "gw0", 30.0, 60.0, 100.0),
+             ("a.py::z", "gw1", 40.0, 0.0, 50.0)]  # fmt: skip
+    records = [
+        dict(test=test, worker=worker, cpu=cpu, wall=end - start, start=start, end=end)
+        for test, worker, cpu, start, end in spans
+    ]
+    text = suite_cost.tables(records, top=2)
+    assert "| gw0 | 2 | 80 | 100 | 100 | b.py::y |" in text
+    assert "| gw1 | 1 | 40 | 50 | 50 | a.py::z |" in text
+    busy = text.splitlines()[-1].strip("|").split("|")
+    assert [cell.strip() for cell in busy] == ["mean", *["2.0"] * 5, *["1.0"] * 5]
