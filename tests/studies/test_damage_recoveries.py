@@ -20,7 +20,7 @@ HEADING = "Seed 0's four recoveries, looked at"
 RECOVERIES = sorted((STUDY / "recoveries").glob("*-seed-0.json"))
 DAMAGED = Path("data/summary/pybullet/walking/window/damage-1-locked-at-600")
 # seed 0's piece: its summaries, made at the study's commit
-FINALS = STUDY / "pending" / "seeds-0" / DAMAGED / "finals.parquet"
+FINALS = STUDY / "pieces" / "seeds-0" / DAMAGED / "finals.parquet"
 # the numbers of the section that are not a replay's: the viewer's version, the oscillators' Hz
 NOT_MEASURED = {"0.41", "0.5"}
 

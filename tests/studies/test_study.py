@@ -82,7 +82,9 @@ def test_each_committed_table_is_recomputed_from_the_committed_summaries(name, w
 
 
 # The studies whose numbers the README quotes
-STUDIES = [REPO / "docs" / "results" / name for name in ("study", "window", "legs", "budget")]
+STUDIES = [
+    REPO / "docs" / "results" / name for name in ("study", "window", "legs", "budget", "damage")
+]
 TABLES = ("findings.md", "results.tex", "robustness.tex", "gaits.tex")
 
 
