@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from support.report import expected_figure_stems, figure_files, pdf_pages
+from support.report import edges_drawn_on, expected_figure_stems, figure_files, pdf_pages
 from support.report_sweep import ENGINE, FITNESS, summary_args
 from support.workflow import SWEEP_STRATEGIES
 
@@ -57,8 +57,7 @@ def test_figures_are_reproducible_byte_for_byte(summary, figure_dir, tmp_path):
 def test_condition_figure_names_the_leg_and_states_its_provenance(summary):
     curves, _, meta = summary
     fig = fitness_figures.condition_figure(curves, "2", "fitness_max", meta)
-    ax = fig.axes[0]
-    assert ax.get_title() == (
+    assert fig.get_suptitle().replace("\n", " ") == (
         "Maximum fitness over time in PyBullet, paper fitness "
         f"({robot.mantis().leg_label(2)} disabled)"
     )
@@ -142,3 +141,21 @@ def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
     np.testing.assert_allclose(line.get_xdata(), expected.index / 50)
     np.testing.assert_allclose(line.get_ydata(), expected.to_numpy())
     fitness_figures.plt.close(fig)
+
+
+# a damaged setting of one condition: the longest titles on the narrowest figures
+DAMAGED = {"damage": {"leg": "1", "mode": "locked", "at": 600}}
+
+
+@pytest.mark.parametrize("conditions", [["none"], ["none", "0", "1", "2"], None])
+def test_no_title_label_legend_or_footer_runs_off_a_figure(summary, conditions):
+    curves, finals, meta = summary
+    meta = dict(meta, **DAMAGED, conditions=conditions or meta["conditions"])
+    figures = [
+        fitness_figures.condition_figure(curves, "none", "fitness_mean", meta),
+        fitness_figures.summary_grid(curves, meta),
+        fitness_figures.final_best_figure(finals, meta),
+    ]
+    for fig in figures:
+        assert edges_drawn_on(fig) == []
+        fitness_figures.plt.close(fig)

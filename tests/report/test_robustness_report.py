@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 from support import fabricate
 from support.gaits import fabricate_gaits
-from support.report import compile_together, pdf_pages
+from support.report import compile_together, edges_drawn_on, pdf_pages
 from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 
 from hexapod_ga.config import choices, robot
@@ -237,6 +237,16 @@ def test_figure_has_a_panel_per_condition_and_a_dot_per_seed_strategy_and_family
     ticks = [t.get_text() for t in panels[0].get_xticklabels()]
     assert ticks == [robustness_runs.FAMILY_LABELS[f] for f in robustness_tests.FAMILIES]
     assert "median over the failed legs" in fig.legends[0].get_title().get_text()
+
+
+@pytest.mark.parametrize("conditions", [["none"], list(CONDITIONS)])
+def test_no_title_legend_or_footer_of_the_figure_runs_off_it(summary, conditions):
+    rows, meta = summary
+    damaged = {"damage": {"leg": "1", "mode": "locked", "at": 600}}  # the longest titles
+    meta = dict(meta, **damaged, conditions=conditions)
+    fig = robustness_figure.robustness_figure(rows[rows["ablate"].isin(conditions)], meta)
+    assert edges_drawn_on(fig) == []
+    robustness_figure.plt.close(fig)
 
 
 def test_figure_is_written_as_pdf_and_png_in_the_engines_folder(summary_files, tmp_path):

@@ -38,6 +38,23 @@ COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
 FITNESS_COMPARISON_STEMS = ["fitnesses-final-best", "fitnesses-max-fitness"]
 
 
+def edges_drawn_on(fig) -> list[str]:
+    """The edges of a figure, as drawn into its PNG, that something dark reaches (a title, a
+    label, a legend or a footer running past the edge and cut off there): none in a figure
+    whose texts all fit, as constrained layout leaves a margin round everything it places."""
+    import numpy as np
+
+    fig.canvas.draw()
+    darkest = np.asarray(fig.canvas.buffer_rgba())[..., :3].min(axis=2)
+    edges = {
+        "left": darkest[:, :2],
+        "right": darkest[:, -2:],
+        "top": darkest[:2, :],
+        "bottom": darkest[-2:, :],
+    }
+    return [name for name, pixels in edges.items() if (pixels < 128).any()]
+
+
 def figure_files(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
 

@@ -39,7 +39,7 @@ import seaborn as sns  # noqa: E402
 
 from hexapod_ga.report import command_line, labels, output  # noqa: E402
 from hexapod_ga.report.figures import lead, legs
-from hexapod_ga.report.figures.provenance import provenance_footer
+from hexapod_ga.report.figures.provenance import fitted, provenance_footer
 from hexapod_ga.report.statistics import leg_counts, plan, stats  # noqa: E402
 
 
@@ -114,10 +114,11 @@ def condition_figure(curves: pd.DataFrame, ablate: str, column: str, meta: dict)
     """The paper's figure for one condition: mean or maximum fitness over time."""
     fig, ax = plt.subplots(figsize=(8.0, 4.0), layout="constrained")
     draw_curves(ax, curves, ablate, column, meta)
-    ax.set_title(
+    title = (
         f"{METRICS[column].title} in {labels.setting_label(meta)} "
         f"({labels.condition_of(meta, ablate)})"
     )
+    fig.suptitle(fitted(fig, title))
     # beside the axes, not on them: the bands of 2 seeds fill most of the plot
     ax.legend(
         title=f"strategy; mean and\n{CONFIDENCE:.0%} CI over seeds",
@@ -148,8 +149,9 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
                 labels.condition_of(meta, ablate) if row == 0 else "",
                 fontsize="medium",
             )
-            ax.set_xlabel(XLABEL if row == len(METRICS) - 1 else "")
+            ax.set_xlabel("")
             ax.set_ylabel(METRICS[column].short if col == 0 else "")
+    fig.supxlabel(XLABEL, fontsize="medium")  # once: one a panel runs into the next
     _strategy_legend(fig, axes[0, 0], f"mean and {CONFIDENCE:.0%} t-CI over seeds")
     provenance_footer(fig, meta)
     return fig
@@ -184,13 +186,15 @@ def draw_final_best(ax: plt.Axes, finals: pd.DataFrame, meta: dict, legend: bool
 def final_best_figure(finals: pd.DataFrame, meta: dict) -> plt.Figure:
     """Best fitness at the common evaluation count: one dot per seed, per condition and strategy."""
     n_conditions = len(meta["conditions"])
-    fig, ax = plt.subplots(figsize=(1.3 * n_conditions + 2.0, 4.2), layout="constrained")
+    # at least 5 in: the legend, the title and the footer of a sweep of one condition
+    fig, ax = plt.subplots(figsize=(max(1.3 * n_conditions + 2.0, 5.0), 4.6), layout="constrained")
     draw_final_best(ax, finals, meta)
-    ax.set_title(
+    title = (
         f"{labels.setting_label(meta)}: best fitness after "
         f"{meta['common_evaluations']:,} evaluations ({meta['common_generations']} effective "
         "generations); bar: mean over seeds"
     )
+    fig.suptitle(fitted(fig, title))
     provenance_footer(fig, meta)
     return fig
 
@@ -257,7 +261,7 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
             titled = row == 0 or "legs" in axes_named
             title = labels.condition_of(meta, ablate) if titled else ""
             ax.set_title(title, fontsize="medium")
-            ax.set_xlabel(XLABEL if row == len(summaries) - 1 else "")
+            ax.set_xlabel("")
             name = labels.setting_label(meta, axes_named)
             ax.set_ylabel(f"{name}\n{METRICS[column].short}" if col == 0 else "")
     _strategy_legend(
@@ -267,6 +271,7 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
         f"{' and '.join(labels.AXIS_NOUNS[axis] for axis in axes_named)}: mean and "
         f"{CONFIDENCE:.0%} t-CI over seeds",
     )
+    fig.supxlabel(XLABEL, fontsize="medium")
     provenance_footer(fig, *(meta for _, _, meta in summaries))
     return fig
 

@@ -1,5 +1,5 @@
 """The provenance footer under every figure: the runs' setting, commit and budget, broken into
-lines that fit the figure's width.
+lines that fit the figure's width; and any title broken between words to fit it the same way.
 """
 
 from __future__ import annotations
@@ -28,14 +28,24 @@ def provenance_footer(fig: plt.Figure, *metas: dict) -> None:
     fig.text(0.5, 0.01, "\n".join(lines), ha="center", va="bottom", fontsize="small")
 
 
-def _fit(fig: plt.Figure, pieces: Sequence[str], separator: str) -> list[str]:
+def fitted(fig: plt.Figure, text: str, fontsize: str = "large") -> str:
+    """``text`` broken between words into lines no wider than the figure allows, measured as
+    drawn in ``fontsize`` (its own line breaks kept): a title that cannot run off the figure."""
+    return "\n".join(
+        "\n".join(_fit(fig, line.split(" "), " ", fontsize)) for line in text.split("\n")
+    )
+
+
+def _fit(
+    fig: plt.Figure, pieces: Sequence[str], separator: str, fontsize: str = "small"
+) -> list[str]:
     """The pieces joined by the separator, a new line begun before a piece that would make the
-    line wider than the figure allows (measured as drawn, in the footer's font)."""
+    line wider than the figure allows (measured as drawn, in ``fontsize``: the footer's)."""
     renderer = fig.canvas.get_renderer()
     limit = FOOTER_WIDTH * fig.bbox.width
 
     def width(text: str) -> float:
-        probe = fig.text(0, 0, text, fontsize="small")
+        probe = fig.text(0, 0, text, fontsize=fontsize)
         extent = probe.get_window_extent(renderer).width
         probe.remove()
         return extent

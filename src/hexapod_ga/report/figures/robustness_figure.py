@@ -18,6 +18,7 @@ import seaborn as sns  # noqa: E402
 
 from hexapod_ga.replay import robustness_tests  # noqa: E402
 from hexapod_ga.report import labels, output  # noqa: E402
+from hexapod_ga.report.figures.provenance import fitted, provenance_footer  # noqa: E402
 from hexapod_ga.report.summaries.robustness_runs import (  # noqa: E402
     FAMILY_LABELS,
     FIGURE_STEM,
@@ -40,7 +41,8 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
     fig, axes = plt.subplots(
         n_rows,
         n_cols,
-        figsize=(3.4 * n_cols, 3.0 * n_rows + 0.9),
+        # at least 7 in: the legend's row of strategies and its title, for one condition
+        figsize=(max(3.4 * n_cols, 7.0), 3.0 * n_rows + 1.2),
         sharey=True,
         squeeze=False,
         layout="constrained",
@@ -63,21 +65,15 @@ def robustness_figure(rows: pd.DataFrame, meta: dict) -> plt.Figure:
         ],
         loc="outside upper center",
         ncols=len(strategies),
-        title=(
-            f"{labels.setting_label(meta)}: each run's best gait tested after "
-            "evolution\none dot per seed (a leg failed: median over the failed legs), bar at "
-            "the median over seeds"
+        title=fitted(
+            fig,
+            f"{labels.setting_label(meta)}: each run's best gait tested after evolution\n"
+            "one dot per seed (a leg failed: median over the failed legs), bar at the median "
+            "over seeds",
+            fontsize="medium",
         ),
     )
-    fig.text(
-        0.5,
-        0.005,
-        labels.provenance(meta),
-        ha="center",
-        va="bottom",
-        fontsize="small",
-    )
-    fig.get_layout_engine().set(rect=(0, 0.04, 1, 0.96))
+    provenance_footer(fig, meta)
     return fig
 
 
