@@ -9,7 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from support.report import edges_drawn_on, expected_figure_stems, figure_files, pdf_pages
+from support.report import (
+    edges_drawn_on,
+    expected_figure_stems,
+    figure_files,
+    overlapping_texts,
+    pdf_pages,
+)
 from support.report_sweep import ENGINE, FITNESS, summary_args
 from support.workflow import SWEEP_STRATEGIES
 
@@ -158,4 +164,5 @@ def test_no_title_label_legend_or_footer_runs_off_a_figure(summary, conditions):
     ]
     for fig in figures:
         assert edges_drawn_on(fig) == []
+        assert overlapping_texts(fig) == []
         fitness_figures.plt.close(fig)

@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 from support import fabricate
 from support.gaits import fabricate_gaits
-from support.report import compile_together, edges_drawn_on, pdf_pages
+from support.report import compile_together, edges_drawn_on, overlapping_texts, pdf_pages
 from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 
 from hexapod_ga.config import choices, robot
@@ -246,6 +246,7 @@ def test_no_title_legend_or_footer_of_the_figure_runs_off_it(summary, conditions
     meta = dict(meta, **damaged, conditions=conditions)
     fig = robustness_figure.robustness_figure(rows[rows["ablate"].isin(conditions)], meta)
     assert edges_drawn_on(fig) == []
+    assert overlapping_texts(fig) == []
     robustness_figure.plt.close(fig)
 
 

@@ -55,6 +55,28 @@ def edges_drawn_on(fig) -> list[str]:
     return [name for name, pixels in edges.items() if (pixels < 128).any()]
 
 
+def overlapping_texts(fig) -> list[tuple[str, str]]:
+    """Pairs of a drawn figure's titles, axis labels, legend texts and footers that overlap
+    (tick labels left out: matplotlib keeps some it does not draw)."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    texts = [*fig.texts, fig._suptitle, fig._supxlabel, fig._supylabel]
+    for ax in fig.axes:
+        texts += [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label]
+    for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]:
+        if legend is not None:
+            texts += [legend.get_title(), *legend.get_texts()]
+    unique = list({id(t): t for t in texts if t is not None}.values())  # suptitle is in texts
+    drawn = [t for t in unique if t.get_visible() and t.get_text().strip()]
+    boxes = [(t.get_text(), t.get_window_extent(renderer)) for t in drawn]
+    return [
+        (one, other)
+        for k, (one, box) in enumerate(boxes)
+        for other, second in boxes[k + 1 :]
+        if box.overlaps(second)
+    ]
+
+
 def figure_files(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.is_file())
 

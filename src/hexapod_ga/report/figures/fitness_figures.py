@@ -149,9 +149,9 @@ def summary_grid(curves: pd.DataFrame, meta: dict) -> plt.Figure:
                 labels.condition_of(meta, ablate) if row == 0 else "",
                 fontsize="medium",
             )
-            ax.set_xlabel("")
+            # once, under the first column: one a panel runs into the next panel's
+            ax.set_xlabel(XLABEL if (row, col) == (len(METRICS) - 1, 0) else "")
             ax.set_ylabel(METRICS[column].short if col == 0 else "")
-    fig.supxlabel(XLABEL, fontsize="medium")  # once: one a panel runs into the next
     _strategy_legend(fig, axes[0, 0], f"mean and {CONFIDENCE:.0%} t-CI over seeds")
     provenance_footer(fig, meta)
     return fig
@@ -261,7 +261,7 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
             titled = row == 0 or "legs" in axes_named
             title = labels.condition_of(meta, ablate) if titled else ""
             ax.set_title(title, fontsize="medium")
-            ax.set_xlabel("")
+            ax.set_xlabel(XLABEL if (row, col) == (len(summaries) - 1, 0) else "")
             name = labels.setting_label(meta, axes_named)
             ax.set_ylabel(f"{name}\n{METRICS[column].short}" if col == 0 else "")
     _strategy_legend(
@@ -271,7 +271,6 @@ def comparison_max_fitness_figure(summaries: Sequence[Summary]) -> plt.Figure:
         f"{' and '.join(labels.AXIS_NOUNS[axis] for axis in axes_named)}: mean and "
         f"{CONFIDENCE:.0%} t-CI over seeds",
     )
-    fig.supxlabel(XLABEL, fontsize="medium")
     provenance_footer(fig, *(meta for _, _, meta in summaries))
     return fig
 
