@@ -84,15 +84,19 @@ def tables(records: list[dict], top: int) -> str:
     for r in sorted(records, key=lambda r: -r["cpu"])[:top]:
         lines.append(f"| {r['test']} | {r['cpu']:.1f} | {r['wall']:.1f} |")
     first = min(r["start"] for r in records)
-    ends = {name: max(r["end"] for r in records if r["worker"] == name) - first for name in workers}
+    last: dict[str, dict] = {}  # each worker's last test to end
+    for r in records:
+        if r["worker"] not in last or r["end"] > last[r["worker"]]["end"]:
+            last[r["worker"]] = r
     lines += ["", "| worker | tests | CPU s | wall s | done at (s) | its last test |"]
     lines.append("|---|---|---|---|---|---|")
     for name, (cpu, wall, count) in sorted(workers.items()):
-        last = max((r for r in records if r["worker"] == name), key=lambda r: r["end"])
+        done = last[name]["end"] - first
         lines.append(
-            f"| {name} | {count} | {cpu:.0f} | {wall:.0f} | {ends[name]:.0f} | {last['test']} |"
+            f"| {name} | {count} | {cpu:.0f} | {wall:.0f} | {done:.0f} | {last[name]['test']} |"
         )
-    lines += ["", busy_workers(records, first, max(ends.values()))]
+    span = max(r["end"] for r in last.values()) - first
+    lines += ["", busy_workers(records, first, span)]
     return "\n".join(lines)
 
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 from support.report import (
+    DAMAGED_META,
     edges_drawn_on,
     expected_figure_stems,
     figure_files,
@@ -149,14 +150,10 @@ def test_curves_are_the_mean_over_seeds_against_effective_generations(summary):
     fitness_figures.plt.close(fig)
 
 
-# a damaged setting of one condition: the longest titles on the narrowest figures
-DAMAGED = {"damage": {"leg": "1", "mode": "locked", "at": 600}}
-
-
 @pytest.mark.parametrize("conditions", [["none"], ["none", "0", "1", "2"], None])
 def test_no_title_label_legend_or_footer_runs_off_a_figure(summary, conditions):
     curves, finals, meta = summary
-    meta = dict(meta, **DAMAGED, conditions=conditions or meta["conditions"])
+    meta = dict(meta, **DAMAGED_META, conditions=conditions or meta["conditions"])
     figures = [
         fitness_figures.condition_figure(curves, "none", "fitness_mean", meta),
         fitness_figures.summary_grid(curves, meta),

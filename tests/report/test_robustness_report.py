@@ -13,7 +13,13 @@ import pandas as pd
 import pytest
 from support import fabricate
 from support.gaits import fabricate_gaits
-from support.report import compile_together, edges_drawn_on, overlapping_texts, pdf_pages
+from support.report import (
+    DAMAGED_META,
+    compile_together,
+    edges_drawn_on,
+    overlapping_texts,
+    pdf_pages,
+)
 from support.workflow import SNAKEMAKE, SWEEP_STRATEGIES, planned_jobs
 
 from hexapod_ga.config import choices, robot
@@ -242,8 +248,7 @@ def test_figure_has_a_panel_per_condition_and_a_dot_per_seed_strategy_and_family
 @pytest.mark.parametrize("conditions", [["none"], list(CONDITIONS)])
 def test_no_title_legend_or_footer_of_the_figure_runs_off_it(summary, conditions):
     rows, meta = summary
-    damaged = {"damage": {"leg": "1", "mode": "locked", "at": 600}}  # the longest titles
-    meta = dict(meta, **damaged, conditions=conditions)
+    meta = dict(meta, **DAMAGED_META, conditions=conditions)  # the longest titles
     fig = robustness_figure.robustness_figure(rows[rows["ablate"].isin(conditions)], meta)
     assert edges_drawn_on(fig) == []
     assert overlapping_texts(fig) == []

@@ -38,6 +38,10 @@ COMPARISON_STEMS = ["engines-final-best", "engines-max-fitness"]
 FITNESS_COMPARISON_STEMS = ["fitnesses-final-best", "fitnesses-max-fitness"]
 
 
+# A damaged setting's meta keys: the longest titles a figure gets, to draw on the narrowest figures
+DAMAGED_META = {"damage": {"leg": "1", "mode": "locked", "at": 600}}
+
+
 def edges_drawn_on(fig) -> list[str]:
     """The edges of a figure, as drawn into its PNG, that something dark reaches (a title, a
     label, a legend or a footer running past the edge and cut off there): none in a figure
